@@ -1,0 +1,37 @@
+"""drcore: the Dutch-roll mode of an aircraft, computed three ways.
+
+The exact linearized lateral eigenproblem, the traditional sideslip-yaw approximation, and
+W. F. Phillips' improved closed-form approximation ("Improved Closed-Form Approximation for Dutch
+Roll", Journal of Aircraft 37(3), 2000), plus the full lateral model with I_xz and C_Y,pbar.
+
+Examples
+--------
+>>> import drcore
+>>> rep = drcore.evaluate(drcore.examples()["jet-transport"])
+>>> ev = rep["methods"]["exact"]["eigenvalue"]
+>>> round(ev["re"], 5), round(ev["im"], 5)
+(-0.00963, 0.11127)
+"""
+
+from drcore.aircraft import Aircraft
+from drcore.api import SWEEP_PARAMETERS, evaluate, evaluate_batch, evaluate_columns, sweep
+from drcore.errors import DrcoreError, InputError
+from drcore.examples import examples
+from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES
+
+__all__ = [
+    "DEFAULT_METHODS",
+    "METHODS",
+    "SWEEP_PARAMETERS",
+    "WARNING_CODES",
+    "Aircraft",
+    "DrcoreError",
+    "InputError",
+    "evaluate",
+    "evaluate_batch",
+    "evaluate_columns",
+    "examples",
+    "sweep",
+]
+
+__version__ = "1.0.0"

@@ -1,0 +1,5 @@
+import sys
+
+from drcore.cli import main
+
+sys.exit(main())

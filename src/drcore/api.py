@@ -1,0 +1,390 @@
+"""The library's entry points: one aircraft, a list of them, or columns, all on one kernel."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from drcore.aircraft import DERIVATIVES, Aircraft, Checked, Inputs, check_columns, normalize_columns
+from drcore.errors import InputError
+from drcore.kernel import (
+    DEFAULT_METHODS,
+    WARNING_CODES,
+    Solution,
+    check_methods,
+    masked_columns,
+    solve,
+)
+from drcore.ratios import compute_ratios
+from drcore.report import DutchRollReport
+from drcore.reporting import complexes, floats, reports, warning_message
+
+__all__ = [
+    "SWEEP_PARAMETERS",
+    "evaluate",
+    "evaluate_batch",
+    "evaluate_columns",
+    "inputs_of",
+    "sweep",
+]
+
+_FIELDS = (
+    "wing_area",
+    "span",
+    "weight",
+    "mass",
+    "ixx",
+    "izz",
+    "ixz",
+    "airspeed",
+    "density",
+    "altitude",
+    "gravity",
+    *DERIVATIVES,
+)
+_TOP = frozenset((*_FIELDS, "units", "name")) - frozenset(DERIVATIVES)
+_DERIVS = frozenset(DERIVATIVES)
+
+
+def _flat(a: Aircraft | Mapping[str, Any], i: int) -> dict[str, Any]:
+    """One aircraft's fields, flat, checked for shape only (values are checked in columns)."""
+    if isinstance(a, Aircraft):
+        return {**a.columns(), "units": a.units, "name": a.name}
+    if not isinstance(a, Mapping):
+        raise InputError("aircraft", "an object", type(a).__name__, index=i)
+    derivs = a.get("derivatives")
+    if not isinstance(derivs, Mapping):
+        raise InputError(
+            "derivatives", "an object of the nine derivatives", repr(derivs)[:60], index=i
+        )
+    extra = set(a) - _TOP - {"derivatives"}
+    if extra:
+        raise InputError(
+            sorted(extra)[0], "one of the aircraft's fields", "an unknown field", index=i
+        )
+    extra = set(derivs) - _DERIVS
+    if extra:
+        name = sorted(extra)[0]
+        raise InputError(
+            f"derivatives.{name}", "one of " + ", ".join(DERIVATIVES), "an unknown field", index=i
+        )
+    label = a.get("name")
+    if label is not None and not isinstance(label, str):
+        raise InputError("name", "a string", repr(label)[:60], index=i)
+    return {**a, **derivs}
+
+
+def _stack_rows(
+    rows: list[dict[str, Any]],
+) -> tuple[dict[str, list[Any]], list[Any], list[str | None]]:
+    cols = {k: [row.get(k) for row in rows] for k in _FIELDS}
+    cols = {k: v for k, v in cols.items() if any(x is not None for x in v)}
+    return cols, [row.get("units") for row in rows], [row.get("name") for row in rows]
+
+
+def _check_units(units: list[Any]) -> None:
+    for i, u in enumerate(units):
+        if u not in ("imperial", "si"):
+            got = "nothing" if u is None else repr(u)[:60]
+            raise InputError(
+                "units", "'imperial' or 'si'", got, index=None if len(units) == 1 else i
+            )
+
+
+def _overflow_rows(inp: Inputs) -> NDArray[np.bool_]:
+    r = compute_ratios(inp)
+    bad = np.zeros(inp.n, dtype=bool)
+    for value in (*r.as_named().values(), r.ts, r.ex, r.ez):
+        bad |= ~(np.abs(value) <= 1e150)
+    return bad
+
+
+_OVERFLOW = ("aircraft", "inputs whose dimensionless ratios are representable (|R| <= 1e150)")
+
+
+def inputs_of(aircraft: Sequence[Aircraft | Mapping[str, Any]]) -> Inputs:
+    """Stack aircraft (objects or contract-shaped mappings) into checked input columns.
+
+    Raises
+    ------
+    InputError
+        For the first bad aircraft, with its index.
+    """
+    cols, units, _ = _stack_rows([_flat(a, i) for i, a in enumerate(aircraft)])
+    _check_units(units)
+    inp = normalize_columns(cols, units)
+    bad = _overflow_rows(inp)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(*_OVERFLOW, "values that overflow them", index=None if inp.n == 1 else i)
+    return inp
+
+
+def evaluate_batch(
+    aircraft: Sequence[Aircraft | Mapping[str, Any]],
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    errors: str = "raise",
+) -> list[Any]:
+    """Evaluate many aircraft in one vectorized call; one report each, in order.
+
+    Parameters
+    ----------
+    aircraft : sequence of Aircraft or mappings
+        Mappings in the contract's request shape (derivatives nested under ``derivatives``).
+    methods : iterable of str
+        Any of ``"exact"``, ``"traditional"``, ``"improved"``, ``"full"``.
+    errors : {"raise", "collect"}
+        ``"raise"``: the first bad aircraft raises :class:`InputError` (with its index).
+        ``"collect"``: a bad aircraft gets its :class:`InputError` in its place in the result and
+        the others are still evaluated.
+
+    Returns
+    -------
+    list
+        Report dicts shaped like the contract's ``DutchRollReport`` (and, with
+        ``errors="collect"``, InputError instances where an aircraft was invalid).
+
+    Examples
+    --------
+    >>> from drcore import evaluate_batch, examples
+    >>> reps = evaluate_batch(list(examples().values()))
+    >>> [round(r["methods"]["exact"]["eigenvalue"]["im"], 5) for r in reps]
+    [0.2179, 0.11127]
+    """
+    chosen = check_methods(methods)
+    if errors not in ("raise", "collect"):
+        raise InputError("errors", "'raise' or 'collect'", repr(errors))
+    n = len(aircraft)
+    if n == 0:
+        return []
+
+    def at(i: int) -> int | None:
+        return None if n == 1 else i
+
+    out: list[Any] = [None] * n
+    good: list[int] = []
+    rows: list[dict[str, Any]] = []
+    for i, a in enumerate(aircraft):
+        try:
+            flat = _flat(a, i)
+            _check_units([flat.get("units")])
+        except InputError as exc:
+            out[i] = InputError(exc.param, exc.expected, exc.got, index=at(i))
+            continue
+        good.append(i)
+        rows.append(flat)
+    if rows:
+        cols, units, names = _stack_rows(rows)
+        checked: Checked = check_columns(cols, units)
+        for k, e in checked.errors.items():
+            out[good[k]] = InputError(e.param, e.expected, e.got, index=at(good[k]))
+        kept, inp = checked.rows, checked.inputs
+        bad = _overflow_rows(inp)
+        if bad.any():
+            for k in kept[bad].tolist():
+                out[good[k]] = InputError(
+                    *_OVERFLOW, "values that overflow them", index=at(good[k])
+                )
+            kept = kept[~bad]
+            inp = Inputs(**{f: getattr(inp, f)[~bad] for f in Inputs.__slots__})
+    if errors == "raise":
+        first = next((e for e in out if isinstance(e, InputError)), None)
+        if first is not None:
+            raise first
+    if rows and kept.size:
+        sol = solve(inp, chosen)
+        done = reports(sol, [names[k] for k in kept.tolist()], [units[k] for k in kept.tolist()])
+        for k, rep in zip(kept.tolist(), done, strict=True):
+            out[good[k]] = rep
+    return out
+
+
+def evaluate(
+    aircraft: Aircraft | Mapping[str, Any],
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+) -> DutchRollReport:
+    """Evaluate one aircraft's Dutch roll by each requested method.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or mapping
+        A mapping is read in the contract's request shape (``Aircraft.from_dict``).
+    methods : iterable of str
+        Any of ``"exact"``, ``"traditional"``, ``"improved"``, ``"full"``; default the first three.
+
+    Returns
+    -------
+    dict
+        The contract's ``DutchRollReport``: ratios, one mode result per method, the other modes,
+        warnings. Every float is finite; a quantity that does not exist is None.
+
+    Raises
+    ------
+    InputError
+        Naming the bad parameter, what was expected and what was got.
+
+    Examples
+    --------
+    >>> from drcore import evaluate, examples
+    >>> rep = evaluate(examples()["light-airplane"])
+    >>> ev = rep["methods"]["traditional"]["eigenvalue"]
+    >>> round(ev["re"], 5), round(ev["im"], 5)
+    (-0.04695, 0.19635)
+    >>> [w["code"] for w in rep["warnings"]]
+    ['traditional_outside_validity']
+    """
+    ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
+    result: DutchRollReport = evaluate_batch([ac], methods)[0]
+    return result
+
+
+def _solution_of_columns(
+    columns: Mapping[str, ArrayLike | None],
+    units: str | Sequence[str] | NDArray[Any],
+    methods: Iterable[str] | str,
+) -> Solution:
+    chosen = check_methods(methods)
+    inp = normalize_columns(columns, units)
+    bad = _overflow_rows(inp)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(*_OVERFLOW, "values that overflow them", index=None if inp.n == 1 else i)
+    return solve(inp, chosen)
+
+
+def evaluate_columns(
+    columns: Mapping[str, ArrayLike | None],
+    units: str | Sequence[str] | NDArray[Any] = "imperial",
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+) -> dict[str, dict[str, NDArray[Any]]]:
+    """Evaluate many aircraft given as columns; answer in columns.
+
+    Parameters
+    ----------
+    columns : mapping
+        The contract's field names to equal-length 1-D arrays (scalars broadcast): ``wing_area``,
+        ``span``, ``weight`` or ``mass``, ``ixx``, ``izz``, ``ixz`` (default 0), ``airspeed``,
+        ``density`` or ``altitude``, ``gravity`` (optional) and the nine derivatives at top level
+        (``columns["Cl_pbar"]``; ``CY_pbar`` defaults to 0).
+    units : str or sequence of str
+        ``"imperial"`` or ``"si"``, for all rows or per row.
+    methods : iterable of str
+        Default ``("exact", "traditional", "improved")``.
+
+    Returns
+    -------
+    dict
+        ``{method: {field: ndarray}}`` with the contract's mode-result fields: ``eigenvalue``,
+        ``eigenvalue_per_s``, ``other_root`` and ``eigenvector_beta`` ... ``eigenvector_psi``
+        complex; ``evaluable``, ``oscillatory``, ``within_validity`` and ``warn_<code>`` bool; the
+        rest float, with errors against exact as ``error_eigenvalue``, ``error_damping_rate``,
+        ``error_damped_frequency`` and the improved components by their names. A quantity that
+        does not exist is masked (``numpy.ma.MaskedArray``, zeros under the mask, never NaN).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from drcore import evaluate_columns, examples
+    >>> jet = examples()["jet-transport"]
+    >>> cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    >>> cols.update(jet["derivatives"])
+    >>> cols["Cl_pbar"] = np.linspace(-0.05, -0.6, 3)
+    >>> res = evaluate_columns(cols, "imperial", ["exact", "improved"])
+    >>> res["improved"]["within_validity"]
+    array([False,  True,  True])
+    """
+    return masked_columns(_solution_of_columns(columns, units, methods))
+
+
+SWEEP_PARAMETERS = _FIELDS
+_PAIRED = {"weight": "mass", "mass": "weight", "density": "altitude", "altitude": "density"}
+
+
+def sweep(
+    aircraft: Aircraft | Mapping[str, Any],
+    parameter: str,
+    values: ArrayLike,
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+) -> dict[str, Any]:
+    """Vary one input of an aircraft and follow each method's Dutch-roll root.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or mapping
+    parameter : str
+        A derivative name (``"Cl_pbar"``) or ``wing_area``, ``span``, ``weight``, ``mass``,
+        ``ixx``, ``izz``, ``ixz``, ``airspeed``, ``density``, ``altitude``, ``gravity``.
+    values : array_like
+        The values it takes, in the aircraft's units.
+    methods : iterable of str
+
+    Returns
+    -------
+    dict
+        ``name``, ``parameter``, ``values`` and, per method, the series ``eigenvalue``,
+        ``damping_rate_per_s``, ``damped_frequency_rad_s``, ``damping_ratio`` and
+        ``within_validity`` (None where a point has no such quantity); ``warnings`` lists each
+        code once with its methods and the number of points it applies to.
+
+    Examples
+    --------
+    >>> from drcore import examples, sweep
+    >>> s = sweep(examples()["jet-transport"], "ixx", [1.15e5, 2.3e5], ["exact"])
+    >>> [round(z["re"], 5) for z in s["methods"]["exact"]["eigenvalue"]]
+    [-0.00963, -0.00839]
+    """
+    chosen = check_methods(methods)
+    ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
+    if parameter not in SWEEP_PARAMETERS:
+        raise InputError("parameter", "one of " + ", ".join(SWEEP_PARAMETERS), repr(parameter)[:60])
+    try:
+        arr = np.asarray(values, dtype=np.float64).ravel()
+    except (TypeError, ValueError) as exc:
+        raise InputError("values", "a list of finite numbers", repr(values)[:60]) from exc
+    if arr.size == 0:
+        raise InputError("values", "at least one value", "an empty list")
+    cols: dict[str, Any] = ac.columns()
+    cols[parameter] = arr
+    if parameter in _PAIRED:
+        cols[_PAIRED[parameter]] = None
+    try:
+        sol = _solution_of_columns(cols, ac.units, chosen)
+    except InputError as exc:
+        if exc.param in (parameter, "aircraft") or parameter in exc.param.split("/"):
+            raise InputError("values", exc.expected, exc.got, index=exc.index) from None
+        raise
+    series: dict[str, Any] = {}
+    for m, c in sol.methods.items():
+        series[m] = {
+            "eigenvalue": complexes(c["eigenvalue"]),
+            "damping_rate_per_s": floats(c["damping_rate_per_s"]),
+            "damped_frequency_rad_s": floats(c["damped_frequency_rad_s"]),
+            "damping_ratio": floats(c["damping_ratio"]),
+            "within_validity": c["within_validity"].tolist(),
+        }
+    warnings = []
+    for code in WARNING_CODES:
+        per_method = sol.warnings.get(code)
+        if not per_method:
+            continue
+        hit = np.logical_or.reduce(list(per_method.values()))
+        first = int(np.argmax(hit))
+        warnings.append(
+            {
+                "code": code,
+                "message": warning_message(code, float(sol.ratios.lp[first])),
+                "methods": list(per_method),
+                "points": int(hit.sum()),
+            }
+        )
+    return {
+        "name": ac.name,
+        "parameter": parameter,
+        "values": arr.tolist(),
+        "methods": series,
+        "warnings": warnings,
+    }

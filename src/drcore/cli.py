@@ -1,0 +1,158 @@
+"""``python -m drcore aircraft.json``: the methods side by side, for an engineer at a terminal."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from drcore.api import evaluate
+from drcore.errors import DrcoreError
+from drcore.kernel import DEFAULT_METHODS, METHODS
+from drcore.report import DutchRollReport
+
+__all__ = ["format_table", "main"]
+
+
+def _num(x: float | None, fmt: str = ".4g") -> str:
+    return "-" if x is None else format(x, fmt)
+
+
+def _complex(z: Mapping[str, object] | None) -> str:
+    if z is None:
+        return "-"
+    re, im = float(z["re"]), float(z["im"])  # type: ignore[arg-type]
+    return f"{re:.5f} {'+' if im >= 0 else '-'} {abs(im):.5f}i"
+
+
+def _pct(x: float | None) -> str:
+    return "-" if x is None else f"{100.0 * x:+.2f}%"
+
+
+def format_table(report: DutchRollReport) -> str:
+    """The report as a plain-text table, one column per method.
+
+    Examples
+    --------
+    >>> from drcore import evaluate, examples
+    >>> print(format_table(evaluate(examples()["jet-transport"])).splitlines()[0])
+    Jet transport at 35,000 ft, M 0.8 (Phillips 2000)
+    """
+    methods = list(report["methods"])
+    rows: list[tuple[str, list[str]]] = []
+
+    def row(label: str, key: str, fmt: Any) -> None:
+        rows.append((label, [fmt(report["methods"][m].get(key)) for m in methods]))
+
+    row("eigenvalue (dimensionless)", "eigenvalue", _complex)
+    row("eigenvalue (1/s)", "eigenvalue_per_s", _complex)
+    row("natural frequency (rad/s)", "natural_frequency_rad_s", _num)
+    row("damped frequency (rad/s)", "damped_frequency_rad_s", _num)
+    row("damping ratio", "damping_ratio", _num)
+    row("damping rate (1/s)", "damping_rate_per_s", _num)
+    row("period (s)", "period_s", _num)
+    row("time to half (s)", "time_to_half_s", _num)
+    row("time to double (s)", "time_to_double_s", _num)
+    for label, key in (
+        ("error vs exact: eigenvalue", "eigenvalue"),
+        ("error vs exact: damping", "damping_rate"),
+        ("error vs exact: frequency", "damped_frequency"),
+    ):
+        cells = []
+        for m in methods:
+            err = report["methods"][m].get("error_vs_exact")
+            cells.append(_pct(err[key]) if err else "-")  # type: ignore[literal-required]
+        rows.append((label, cells))
+    rows.append(
+        (
+            "within validity",
+            ["yes" if report["methods"][m]["within_validity"] else "NO" for m in methods],
+        )
+    )
+    width = max(len(label) for label, _ in rows)
+    col = max(24, *(len(c) for _, cells in rows for c in cells)) + 2
+    lines = [
+        report["name"] or "aircraft",
+        f"R_l,pbar = {report['roll_damping_ratio']:.4g}   b/2V0 = {report['time_scale_s']:.4g} s",
+        "",
+        " " * width + "".join(m.rjust(col) for m in methods),
+    ]
+    lines += [label.ljust(width) + "".join(c.rjust(col) for c in cells) for label, cells in rows]
+    om = report["other_modes"]
+    if om:
+        lines.append("")
+        for name in ("roll", "spiral"):
+            mode = om.get(name)
+            if mode:
+                lam = mode["eigenvalue_per_s"]["re"]
+                tc = mode.get("time_constant_s")
+                lines.append(
+                    f"{name}: {lam:.4g} 1/s" + (f", time constant {tc:.4g} s" if tc else "")
+                )
+        rs = om.get("roll_spiral")
+        if rs:
+            lines.append(f"coupled roll-spiral: {_complex(rs['eigenvalue_per_s'])} 1/s")
+    if report["warnings"]:
+        lines.append("")
+        lines += [
+            f"warning [{', '.join(w['methods'])}] {w['code']}: {w['message']}"
+            for w in report["warnings"]
+        ]
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = argparse.ArgumentParser(
+        prog="python -m drcore",
+        description="Dutch-roll mode of an aircraft in a JSON file (the HTTP request shape).",
+    )
+    parser.add_argument("file", help="aircraft JSON file, or - for standard input")
+    parser.add_argument("--json", action="store_true", help="print the full report as JSON")
+    parser.add_argument(
+        "--methods",
+        default=",".join(DEFAULT_METHODS),
+        help=f"comma-separated, any of {', '.join(METHODS)} (default: %(default)s)",
+    )
+    args = parser.parse_args(argv)
+    try:
+        if args.file == "-":
+            text = sys.stdin.read()
+        else:
+            with open(args.file, encoding="utf-8") as fh:
+                text = fh.read()
+        data = json.loads(text, parse_constant=_reject_constant)
+        methods = data.pop("methods", None) if isinstance(data, dict) else None
+        chosen = (
+            [m.strip() for m in args.methods.split(",") if m.strip()]
+            if methods is None
+            else methods
+        )
+        report = evaluate(data, methods=chosen)
+    except OSError as exc:
+        print(f"drcore: cannot read {args.file}: {exc.strerror}", file=sys.stderr)
+        return 2
+    except json.JSONDecodeError as exc:
+        print(
+            f"drcore: {args.file} is not valid JSON: {exc.msg} at line {exc.lineno}",
+            file=sys.stderr,
+        )
+        return 2
+    except DrcoreError as exc:
+        print(f"drcore: {args.file}: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(report, indent=2, allow_nan=False))
+    else:
+        print(format_table(report))
+    return 0
+
+
+def _reject_constant(name: str) -> float:
+    raise json.JSONDecodeError(f"{name} is not a JSON number", name, 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

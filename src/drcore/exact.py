@@ -1,0 +1,222 @@
+"""The exact linearized lateral eigenproblem (Eq. 1, and the full model of SPEC section 5).
+
+The 6x6 matrix has two zero roots (xi, psi); the other four are those of the quartic
+det(lambda I - A4) for the (beta, pbar, rbar, phi) block, multiplied out in closed form below (it is
+Eq. 15 cleared of its denominators). The Dutch-roll root is found by Newton's method on that
+quartic, seeded by the closed-form estimate; deflating the Dutch-roll quadratic leaves roll and
+spiral as the roots of a real quadratic. Any aircraft where Newton does not converge, lands on a
+real root, or leaves a complex remainder (roll and spiral merged into a pair) is solved by LAPACK
+instead, for that aircraft only, and its modes are identified by nearness to the estimate.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drcore.modes import Pair
+from drcore.ratios import Ratios, state_matrix
+
+__all__ = ["NEWTON_STEPS", "ExactSolution", "quartic", "solve"]
+
+NEWTON_STEPS = 4
+# The last Newton step relative to the root; convergence is quadratic, so the error left is of
+# its square times |p''/2p'| |lambda| (order one for separated roots): ~1e-14.
+_CONVERGED = 1e-7
+_REAL = 1e-9  # |Im| below this fraction of the root's size is a real root
+
+C128 = NDArray[np.complex128]
+F64 = NDArray[np.float64]
+B = NDArray[np.bool_]
+
+
+@dataclass(frozen=True, slots=True)
+class ExactSolution:
+    """All non-zero roots of N aircraft, identified.
+
+    ``dutch`` is the Dutch-roll pair. Where ``coupled`` is False, ``roll`` and ``spiral`` are real
+    roots (stored as complex with zero imaginary part); where True they have merged into a coupled
+    roll-spiral oscillation, ``roll`` its upper root and ``spiral`` the lower. ``lapack`` marks the
+    rows the fallback solved.
+    """
+
+    dutch: Pair
+    roll: C128
+    spiral: C128
+    coupled: B
+    lapack: B
+
+
+def quartic(r: Ratios) -> tuple[F64, F64, F64, F64]:
+    """Coefficients of lambda^4 + a3 lambda^3 + a2 lambda^2 + a1 lambda + a0 = det(lambda I - A4).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from drcore.ratios import Ratios, state_matrix
+    >>> rng = np.random.default_rng(1)
+    >>> r = Ratios(*rng.normal(size=(11, 3)), ex=np.zeros(3), ez=np.zeros(3))
+    >>> np.allclose(np.poly(state_matrix(r, 4)[0])[1:], [c[0] for c in quartic(r)])
+    True
+    """
+    yr1 = 1.0 - r.Yr
+    a3 = -(r.Yb + r.lp + r.nr)
+    a2 = r.Yb * (r.lp + r.nr) + r.lp * r.nr - r.lr * r.np + yr1 * r.nb - r.Yp * r.lb
+    a1 = (
+        r.Yb * (r.lr * r.np - r.lp * r.nr)
+        + r.Yp * (r.lb * r.nr - r.lr * r.nb)
+        + yr1 * (r.lb * r.np - r.lp * r.nb)
+        - r.gy * r.lb
+    )
+    a0 = r.gy * (r.lb * r.nr - r.lr * r.nb)
+    return a3, a2, a1, a0
+
+
+def _newton(coef: tuple[F64, F64, F64, F64], z: C128, steps: int) -> tuple[C128, F64]:
+    a3, a2, a1, a0 = coef
+    step = np.zeros(z.shape)
+    for _ in range(steps):
+        p = (((z + a3) * z + a2) * z + a1) * z + a0
+        dp = ((4.0 * z + 3.0 * a3) * z + 2.0 * a2) * z + a1
+        s = p / dp
+        z = z - s
+        step = np.abs(s)
+    return z, step
+
+
+def solve(r: Ratios, estimate: Pair) -> ExactSolution:
+    """Identify the Dutch-roll, roll and spiral roots of N aircraft.
+
+    Parameters
+    ----------
+    r : Ratios
+        Ratios with the product of inertia already folded in (``ratios.primed``) for the full model.
+    estimate : Pair
+        A closed-form Dutch-roll estimate (improved where it can be evaluated, else traditional):
+        the Newton seed, and the yardstick for identification in the fallback.
+
+    Examples
+    --------
+    >>> import drcore
+    >>> rep = drcore.evaluate(drcore.Aircraft.from_dict(drcore.examples()["jet-transport"]),
+    ...                       methods=["exact"])
+    >>> ev = rep["methods"]["exact"]["eigenvalue"]
+    >>> round(ev["re"], 4), round(ev["im"], 4)  # the paper prints -0.00964 + 0.11129i
+    (-0.0096, 0.1113)
+    """
+    coef = quartic(r)
+    a3, _a2, _, a0 = coef
+    with np.errstate(all="ignore"):
+        z, step = _newton(coef, estimate.lam, NEWTON_STEPS)
+        z = np.where(z.imag < 0.0, np.conj(z), z)
+        size = np.abs(z)
+        # Deflate (lambda^2 - s lambda + P): the remainder is lambda^2 + b1 lambda + b0. b0 from a0
+        # rather than from a2 keeps the small spiral root accurate.
+        s = 2.0 * z.real
+        prod = size * size
+        b1 = a3 + s
+        b0 = a0 / prod
+        disc = b1 * b1 - 4.0 * b0
+        big = -0.5 * (b1 + np.copysign(np.sqrt(np.abs(disc)), b1))
+        small = b0 / big
+        roll0, spiral0 = _polish(coef, big), _polish(coef, small)
+        swap = np.abs(spiral0 - r.lp) < np.abs(roll0 - r.lp)
+        roll = np.where(swap, spiral0, roll0)
+        spiral = np.where(swap, roll0, spiral0)
+    good = (
+        estimate.oscillatory
+        & np.isfinite(z)
+        & (step <= _CONVERGED * size)
+        & (z.imag > _REAL * size)
+        & (disc >= 0.0)
+        & np.isfinite(roll)
+        & np.isfinite(spiral)
+        & (np.abs(big) > 0.0)
+    )
+    lam = np.where(good, z, 0.0 + 0.0j)
+    n = lam.shape[0]
+    out = ExactSolution(
+        dutch=Pair(lam=lam, lam2=np.conj(lam), oscillatory=good.copy(), ok=good.copy()),
+        roll=np.where(good, roll, 0.0).astype(np.complex128),
+        spiral=np.where(good, spiral, 0.0).astype(np.complex128),
+        coupled=np.zeros(n, dtype=bool),
+        lapack=~good,
+    )
+    if not good.all():
+        _fallback(r, estimate, np.flatnonzero(~good), out)
+    return out
+
+
+def _polish(coef: tuple[F64, F64, F64, F64], x: F64) -> F64:
+    z, _ = _newton(coef, x, 2)  # type: ignore[arg-type]  # real in, real out
+    return np.where(np.isfinite(z), z, x).real
+
+
+# The six ways to split four roots into a Dutch-roll pair (I, J) and the rest (K, L).
+_I = np.array([0, 0, 0, 1, 1, 2])
+_J = np.array([1, 2, 3, 2, 3, 3])
+_K = np.array([2, 1, 1, 0, 0, 0])
+_L = np.array([3, 3, 2, 3, 2, 1])
+
+
+def _is_pair(a: NDArray[Any], b: NDArray[Any], scale: F64) -> B:
+    tol = _REAL * scale
+    both_real = (np.abs(a.imag) <= tol) & (np.abs(b.imag) <= tol)
+    conjugate = (np.abs(a - np.conj(b)) <= tol) & (np.abs(a.imag) > tol)
+    return np.asarray(both_real | conjugate)
+
+
+def _fallback(r: Ratios, estimate: Pair, idx: NDArray[np.intp], out: ExactSolution) -> None:
+    """LAPACK on the (beta, pbar, rbar, phi) block for rows ``idx``; fills ``out`` in place."""
+    sub = Ratios(*(getattr(r, f)[idx] for f in Ratios.__slots__))
+    a = state_matrix(sub, 4)
+    try:
+        w = np.linalg.eigvals(a)
+    except np.linalg.LinAlgError:
+        w = np.full((idx.size, 4), np.nan + 0j)
+        for j in range(idx.size):  # only when LAPACK failed on some matrix of the stack
+            with contextlib.suppress(np.linalg.LinAlgError):
+                w[j] = np.linalg.eigvals(a[j])
+    finite = np.isfinite(w).all(axis=-1)
+    w = np.where(finite[:, None], w, 0.0)
+    scale = 1.0 + np.abs(w).max(axis=-1)
+    e1 = np.where(estimate.ok[idx], estimate.lam[idx], 0.0)
+    e2 = np.where(estimate.ok[idx], estimate.lam2[idx], 0.0)
+    wi, wj, wk, wl = w[:, _I], w[:, _J], w[:, _K], w[:, _L]
+    cost = np.minimum(
+        np.abs(wi - e1[:, None]) + np.abs(wj - e2[:, None]),
+        np.abs(wi - e2[:, None]) + np.abs(wj - e1[:, None]),
+    )
+    valid = _is_pair(wi, wj, scale[:, None]) & _is_pair(wk, wl, scale[:, None])
+    cost = np.where(valid, cost, np.inf)
+    best = np.argmin(cost, axis=-1)[:, None]
+    ok = finite & np.isfinite(np.take_along_axis(cost, best, axis=-1)[:, 0])
+    p, q, k, m = (np.take_along_axis(x, best, axis=-1)[:, 0] for x in (wi, wj, wk, wl))
+
+    sc = scale
+    osc = np.abs(p.imag) > _REAL * sc
+    # Upper root of a complex pair; of two real roots the one with the larger real part.
+    first = np.where(osc, p.imag >= q.imag, p.real >= q.real)
+    lam = np.where(first, p, q)
+    lam2 = np.where(first, q, p)
+    lam = np.where(osc, lam.real + 1j * np.abs(lam.imag), lam.real + 0j)
+    lam2 = np.where(osc, np.conj(lam), lam2.real + 0j)
+
+    coupled = np.abs(k.imag) > _REAL * sc
+    k_first = np.where(coupled, k.imag >= m.imag, np.abs(k - sub.lp) <= np.abs(m - sub.lp))
+    roll = np.where(k_first, k, m)
+    spiral = np.where(k_first, m, k)
+    roll = np.where(coupled, roll.real + 1j * np.abs(roll.imag), roll.real + 0j)
+    spiral = np.where(coupled, np.conj(roll), spiral.real + 0j)
+
+    out.dutch.lam[idx] = np.where(ok, lam, 0.0)
+    out.dutch.lam2[idx] = np.where(ok, lam2, 0.0)
+    out.dutch.oscillatory[idx] = ok & osc
+    out.dutch.ok[idx] = ok
+    out.roll[idx] = np.where(ok, roll, 0.0)
+    out.spiral[idx] = np.where(ok, spiral, 0.0)
+    out.coupled[idx] = ok & coupled

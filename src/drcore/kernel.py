@@ -1,0 +1,345 @@
+"""The columnar kernel: every requested method for N aircraft at once.
+
+Everything is array expressions and stacked solves over N. Long inputs are taken in chunks of
+:data:`CHUNK` rows so that the temporaries stay in cache: the chunk loop is the only Python loop,
+and it runs N / CHUNK times, never once per aircraft.
+
+Inside the kernel a quantity that does not exist is NaN; nothing here is public, and the public
+wrappers turn NaN into a mask (:func:`masked_columns`) or into None (``drcore.reporting``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drcore import exact as _exact
+from drcore import improved as _improved
+from drcore import traditional as _traditional
+from drcore.aircraft import Inputs
+from drcore.errors import InputError
+from drcore.modes import (
+    STATES,
+    Pair,
+    closed_form_eigenvector,
+    finish_eigenvectors,
+    normalize_eigenvectors,
+)
+from drcore.ratios import Ratios, compute_ratios, eq1, primed
+
+__all__ = [
+    "APPROXIMATIONS",
+    "CHUNK",
+    "COMPONENT_FIELDS",
+    "DEFAULT_METHODS",
+    "ERROR_FIELDS",
+    "FLOAT_FIELDS",
+    "METHODS",
+    "WARNING_CODES",
+    "Solution",
+    "check_methods",
+    "masked_columns",
+    "solve",
+]
+
+METHODS = ("exact", "traditional", "improved", "full")
+DEFAULT_METHODS = ("exact", "traditional", "improved")
+APPROXIMATIONS = ("traditional", "improved")
+CHUNK = 16384
+
+FLOAT_FIELDS = (
+    "damping_rate_per_s",
+    "damped_frequency_rad_s",
+    "natural_frequency_rad_s",
+    "damping_ratio",
+    "period_s",
+    "time_to_half_s",
+    "time_to_double_s",
+)
+ERROR_FIELDS = ("error_eigenvalue", "error_damping_rate", "error_damped_frequency")
+COMPONENT_FIELDS = (
+    "R_Ds",
+    "R_Dc",
+    "R_Dp",
+    "yaw_damping_per_s",
+    "coupling_damping_per_s",
+    "phase_damping_per_s",
+)
+WARNING_CODES = (
+    "traditional_outside_validity",
+    "improved_outside_validity",
+    "non_oscillatory",
+    "divergent",
+    "not_evaluable",
+    "roll_spiral_coupled",
+    "eigenvector_unavailable",
+)
+
+C128 = NDArray[np.complex128]
+F64 = NDArray[np.float64]
+B = NDArray[np.bool_]
+Columns = dict[str, NDArray[Any]]
+
+_LN2 = math.log(2.0)
+_NAN = float("nan")
+
+
+@dataclass(frozen=True, slots=True)
+class Solution:
+    """What the kernel computed for N aircraft (NaN where a quantity does not exist).
+
+    ``methods[m]`` holds the mode-result columns of method ``m`` (``eigenvector`` as (N, 6));
+    ``other_modes`` the roll, spiral and coupled roll-spiral columns of the exact solver (or of
+    the full one without it); ``warnings[code][method]`` a bool column per warning.
+    """
+
+    n: int
+    ratios: Ratios
+    methods: dict[str, Columns]
+    other_modes: Columns | None
+    other_modes_source: str | None
+    warnings: dict[str, dict[str, B]]
+
+
+def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
+    """The requested methods, checked and de-duplicated in order."""
+    if isinstance(methods, str):
+        methods = (methods,)
+    out: list[str] = []
+    for m in methods:
+        if not isinstance(m, str) or m not in METHODS:
+            allowed = ", ".join(f"'{x}'" for x in METHODS)
+            raise InputError("methods", f"a list of {allowed}", repr(m))
+        if m not in out:
+            out.append(m)
+    if not out:
+        raise InputError("methods", "at least one method", "an empty list")
+    return tuple(out)
+
+
+def _blank(x: NDArray[Any], valid: B) -> NDArray[Any]:
+    """``x`` with NaN where not ``valid`` (in place: ``x`` is always a fresh temporary here)."""
+    if not valid.all():
+        x[~valid] = _NAN
+    return x
+
+
+def _mode_columns(pair: Pair, ts: F64) -> Columns:
+    """SPEC section 3: the dimensional quantities of a root pair."""
+    ok, osc = pair.ok, pair.oscillatory
+    ls = pair.lam / ts
+    ls2 = pair.lam2 / ts
+    sigma = -ls.real
+    wd = ls.imag.copy()
+    prod = (ls * ls2).real
+    wn = np.sqrt(np.abs(prod))  # |ls| for a conjugate pair; sqrt(l1 l2) for two real roots
+    has_wn = ok & (osc | (prod > 0.0)) & (wn > 0.0)
+    return {
+        "evaluable": ok,
+        "oscillatory": osc,
+        "eigenvalue": _blank(pair.lam.copy(), ok),
+        "other_root": _blank(pair.lam2.copy(), ok),
+        "eigenvalue_per_s": _blank(ls, ok),
+        "damping_rate_per_s": _blank(sigma.copy(), ok),
+        "damped_frequency_rad_s": _blank(wd, osc),
+        "natural_frequency_rad_s": _blank(wn, has_wn),
+        "damping_ratio": _blank(-0.5 * (ls.real + ls2.real) / wn, has_wn),
+        "period_s": _blank(2.0 * np.pi / wd, osc & (wd > 0.0)),
+        "time_to_half_s": _blank(_LN2 / sigma, ok & (sigma > 0.0)),
+        "time_to_double_s": _blank(-_LN2 / sigma, ok & (sigma < 0.0)),
+    }
+
+
+def _eigen_columns(v: C128, ok: B) -> Columns:
+    vn = normalize_eigenvectors(v, ok)
+    beta = np.abs(vn[:, 0])
+    return {
+        "eigenvector": _blank(vn, ok),
+        "phi_beta_ratio": _blank(np.abs(vn[:, 4]) / beta, ok & (beta > 0.0)),
+    }
+
+
+def _errors(approx: Columns, exact: Columns) -> Columns:
+    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d."""
+    e = exact["eigenvalue"]
+    es = exact["damping_rate_per_s"]
+    ew = exact["damped_frequency_rad_s"]
+    return {
+        "error_eigenvalue": np.abs(approx["eigenvalue"] - e) / np.abs(e),
+        "error_damping_rate": (approx["damping_rate_per_s"] - es) / np.abs(es),
+        "error_damped_frequency": (approx["damped_frequency_rad_s"] - ew) / np.abs(ew),
+    }
+
+
+def _other_modes(sol: _exact.ExactSolution, ts: F64) -> Columns:
+    single = sol.dutch.ok & ~sol.coupled
+    out: Columns = {"ok": sol.dutch.ok, "coupled": sol.coupled}
+    for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
+        rs = root.real / ts
+        out[f"{name}_eigenvalue"] = _blank(root.real.copy(), single)
+        out[f"{name}_eigenvalue_per_s"] = _blank(rs.copy(), single)
+        out[f"{name}_time_constant_s"] = _blank(-1.0 / rs, single & (rs < 0.0))
+        out[f"{name}_time_to_half_s"] = _blank(-_LN2 / rs, single & (rs < 0.0))
+        out[f"{name}_time_to_double_s"] = _blank(_LN2 / rs, single & (rs > 0.0))
+    if sol.coupled.any():
+        pair = Pair(lam=sol.roll, lam2=sol.spiral, oscillatory=sol.coupled, ok=sol.coupled)
+        coupled = _mode_columns(pair, ts)
+    else:
+        nan_c = np.full(sol.roll.shape, complex(_NAN, _NAN))
+        nan_f = np.full(sol.roll.shape, _NAN)
+        coupled = {"eigenvalue": nan_c, "eigenvalue_per_s": nan_c}
+        coupled.update(dict.fromkeys(FLOAT_FIELDS, nan_f))
+    for key in ("eigenvalue", "eigenvalue_per_s", *FLOAT_FIELDS):
+        out[f"roll_spiral_{key}"] = coupled[key]
+    return out
+
+
+def _estimate(e_imp: Pair, e_trad: Pair) -> Pair:
+    """The Newton seed: the improved root where it exists and oscillates, else the traditional."""
+    pick = e_imp.ok & e_imp.oscillatory
+    return Pair(
+        lam=np.where(pick, e_imp.lam, e_trad.lam),
+        lam2=np.where(pick, e_imp.lam2, e_trad.lam2),
+        oscillatory=np.where(pick, True, e_trad.oscillatory),
+        ok=np.where(pick, True, e_trad.ok),
+    )
+
+
+def _solve_chunk(
+    r: Ratios, chosen: tuple[str, ...]
+) -> tuple[dict[str, Columns], Columns | None, dict[str, dict[str, B]]]:
+    n = r.ts.shape[0]
+    abs_lp = np.abs(r.lp)
+    out: dict[str, Columns] = {}
+    warnings: dict[str, dict[str, B]] = {code: {} for code in WARNING_CODES}
+    trad = _traditional.roots(r)
+    imp, comp = _improved.roots(r)
+    solutions: dict[str, _exact.ExactSolution] = {}
+    for m in chosen:
+        if m in ("exact", "full"):
+            if m == "exact":
+                rr, estimate = eq1(r), _estimate(imp, trad)
+            else:
+                rr = primed(r)
+                estimate = _estimate(_improved.roots(rr)[0], _traditional.roots(rr))
+            sol = _exact.solve(rr, estimate)
+            solutions[m] = sol
+            pair = sol.dutch
+            v, vok = closed_form_eigenvector(rr, pair.lam)
+            v, vok = finish_eigenvectors(rr, pair.lam, v, vok, pair.ok)
+            within = np.ones(n, dtype=bool)
+            warnings["roll_spiral_coupled"][m] = sol.coupled
+        elif m == "traditional":
+            pair = trad
+            v, vok = _traditional.eigenvector(r, pair.lam)
+            vok &= pair.ok
+            within = abs_lp >= _traditional.VALIDITY_LIMIT
+            warnings["traditional_outside_validity"][m] = ~within
+        else:
+            pair = imp
+            v, vok = _improved.eigenvector(r, pair.lam)
+            vok &= pair.ok
+            within = abs_lp >= _improved.VALIDITY_LIMIT
+            warnings["improved_outside_validity"][m] = ~within
+        cols = _mode_columns(pair, r.ts)
+        cols.update(_eigen_columns(v, vok))
+        cols["within_validity"] = within
+        if m == "improved":
+            values = (comp.R_Ds, comp.R_Dc, comp.R_Dp, comp.yaw, comp.coupling, comp.phase)
+            for key, value in zip(COMPONENT_FIELDS, values, strict=True):
+                cols[key] = _blank(value.copy(), pair.ok)
+        warnings["not_evaluable"][m] = ~pair.ok
+        warnings["non_oscillatory"][m] = pair.ok & ~pair.oscillatory
+        warnings["divergent"][m] = pair.ok & (pair.lam.real > 0.0)
+        warnings["eigenvector_unavailable"][m] = pair.ok & ~vok
+        out[m] = cols
+    if "exact" in out:
+        for m in APPROXIMATIONS:
+            if m in out:
+                out[m].update(_errors(out[m], out["exact"]))
+    source = next((m for m in ("exact", "full") if m in solutions), None)
+    other = _other_modes(solutions[source], r.ts) if source else None
+    return out, other, warnings
+
+
+def _sub(r: Ratios, a: int, b: int) -> Ratios:
+    return Ratios(*(getattr(r, f)[a:b] for f in Ratios.__slots__))
+
+
+def _stack(parts: list[dict[str, NDArray[Any]]]) -> dict[str, NDArray[Any]]:
+    if len(parts) == 1:
+        return parts[0]
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
+def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
+    """Evaluate ``chosen`` methods for the checked inputs ``inp``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from drcore import examples
+    >>> from drcore.aircraft import Aircraft
+    >>> from drcore.api import inputs_of
+    >>> sol = solve(inputs_of([Aircraft.from_dict(examples()["jet-transport"])]), ("exact",))
+    >>> np.round(sol.methods["exact"]["eigenvalue"], 5)
+    array([-0.00963+0.11127j])
+    """
+    r = compute_ratios(inp)
+    n = inp.n
+    with np.errstate(all="ignore"):
+        chunks = [_solve_chunk(_sub(r, a, a + CHUNK), chosen) for a in range(0, n, CHUNK)]
+    methods = {m: _stack([c[0][m] for c in chunks]) for m in chosen}
+    first_other = chunks[0][1]
+    other = None if first_other is None else _stack([c[1] for c in chunks])  # type: ignore[misc]
+    warnings: dict[str, dict[str, B]] = {}
+    for code in WARNING_CODES:
+        per_method = {
+            m: _stack([{"w": c[2][code][m]} for c in chunks])["w"] for m in chunks[0][2][code]
+        }
+        per_method = {m: w for m, w in per_method.items() if w.any()}
+        if per_method:
+            warnings[code] = per_method
+    source = next((m for m in ("exact", "full") if m in chosen), None)
+    return Solution(
+        n=n,
+        ratios=r,
+        methods=methods,
+        other_modes=other,
+        other_modes_source=source,
+        warnings=warnings,
+    )
+
+
+def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
+    valid = np.isfinite(x)
+    if valid.all():
+        return np.ma.MaskedArray(x, mask=np.zeros(x.shape, dtype=bool))
+    data = x.copy()
+    data[~valid] = 0
+    return np.ma.MaskedArray(data, mask=~valid)
+
+
+def masked_columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
+    """The public column form: NaN becomes a mask over zeros, warnings become ``warn_<code>``."""
+    out: dict[str, dict[str, NDArray[Any]]] = {}
+    for m, cols in sol.methods.items():
+        res: dict[str, NDArray[Any]] = {}
+        for key, value in cols.items():
+            if key == "eigenvector":
+                for i, s in enumerate(STATES):
+                    res[f"eigenvector_{s}"] = _masked(np.ascontiguousarray(value[:, i]))
+            elif value.dtype == np.bool_:
+                res[key] = value
+            else:
+                res[key] = _masked(value)
+        for code, per_method in sol.warnings.items():
+            if m in per_method:
+                res[f"warn_{code}"] = per_method[m]
+        out[m] = res
+    return out

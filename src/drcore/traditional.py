@@ -1,0 +1,48 @@
+"""The traditional sideslip-yaw Dutch-roll approximation (Phillips, Eqs. 6-7)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drcore.modes import Pair, pair_from_quadratic
+from drcore.ratios import Ratios
+
+__all__ = ["VALIDITY_LIMIT", "eigenvector", "roots"]
+
+VALIDITY_LIMIT = 1.0
+"""|R_l,pbar| below which roll is not suppressed enough for the approximation to hold."""
+
+
+def roots(r: Ratios) -> Pair:
+    """Eq. 6: lambda = (R_Yb + R_nr)/2 +- i sqrt((1 - R_Yr) R_nb + R_Yb R_nr - ((R_Yb + R_nr)/2)^2).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from drcore.ratios import Ratios
+    >>> z = np.zeros(1)
+    >>> r = Ratios(Yb=z - 0.1, Yp=z, Yr=z, gy=z, lb=z, lp=z - 1, lr=z, nb=z + 0.01, np=z,
+    ...            nr=z - 0.02, ts=z + 0.1, ex=z, ez=z)
+    >>> complex(roots(r).lam[0])  # -0.06 + i sqrt(0.01 + 0.002 - 0.0036)
+    (-0.060000000000000005+0.0916515138991168j)
+    """
+    center = 0.5 * (r.Yb + r.nr)
+    radicand = (1.0 - r.Yr) * r.nb + r.Yb * r.nr - center**2
+    ok = np.isfinite(center) & np.isfinite(radicand)
+    return pair_from_quadratic(center, radicand, ok)
+
+
+def eigenvector(
+    r: Ratios, lam: NDArray[np.complex128]
+) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
+    """Eq. 7: (beta, pbar, rbar, xi, phi, psi) = (1, 0, Rz, 1/lambda + Rz/lambda^2, 0, Rz/lambda),
+    Rz = R_nb / (lambda - R_nr), stacked as (N, 6), with the mask of rows where it exists.
+    """
+    with np.errstate(all="ignore"):
+        rz = r.nb / (lam - r.nr)
+        inv = 1.0 / lam
+        zero = np.zeros_like(lam)
+        v = np.stack([np.ones_like(lam), zero, rz, inv + rz * inv * inv, zero, rz * inv], axis=-1)
+        ok = (np.abs(lam - r.nr) > 1e-300) & (np.abs(lam) > 1e-300) & np.isfinite(v).all(axis=-1)
+    return v, ok

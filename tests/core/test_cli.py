@@ -1,0 +1,68 @@
+"""``python -m drcore``: a readable table, JSON on request, one clear line for a bad file."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import drcore
+from drcore.cli import main
+
+
+def _write(tmp_path: Path, data: object, name: str = "ac.json") -> Path:
+    p = tmp_path / name
+    p.write_text(json.dumps(data) if not isinstance(data, str) else data)
+    return p
+
+
+def test_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, drcore.examples()["jet-transport"])
+    assert main([str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "Jet transport" in out
+    for label in ("natural frequency", "damping ratio", "period", "time to half", "error vs exact"):
+        assert label in out
+    assert "-0.00963 + 0.11127i" in out and "-0.01106 + 0.10052i" in out
+    assert "traditional_outside_validity" in out
+
+
+def test_json_and_methods(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, drcore.examples()["light-airplane"])
+    assert main([str(path), "--json", "--methods", "exact,full"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert list(rep["methods"]) == ["exact", "full"]
+    assert rep["methods"]["exact"]["eigenvalue"]["im"] == pytest.approx(0.21791, abs=1e-4)
+
+
+@pytest.mark.parametrize(
+    ("content", "fragment"),
+    [
+        ("{not json", "is not valid JSON"),
+        ('{"units": "si", "span": NaN}', "NaN is not a JSON number"),
+        ("[1, 2]", "Parameter 'aircraft' must be an object"),
+        (json.dumps({**drcore.examples()["jet-transport"], "span": -2}), "Parameter 'span'"),
+    ],
+)
+def test_bad_files_get_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], content: str, fragment: str
+) -> None:
+    path = _write(tmp_path, content)
+    assert main([str(path)]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_missing_file_as_a_process(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "drcore", str(tmp_path / "nope.json")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("drcore: cannot read") and "Traceback" not in proc.stderr
