@@ -57,7 +57,7 @@ def test_missing_and_unknown_derivatives() -> None:
         Aircraft.from_dict(jet)
     jet = drcore.examples()["jet-transport"]
     jet["derivatives"]["Cn_gamma"] = 0.1
-    with pytest.raises(InputError, match="derivatives.Cn_gamma"):
+    with pytest.raises(InputError, match=r"derivatives\.Cn_gamma"):
         Aircraft.from_dict(jet)
 
 
