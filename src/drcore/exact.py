@@ -2,11 +2,12 @@
 
 The 6x6 matrix has two zero roots (xi, psi); the other four are those of the quartic
 det(lambda I - A4) for the (beta, pbar, rbar, phi) block, multiplied out in closed form below (it is
-Eq. 15 cleared of its denominators). The Dutch-roll root is found by Newton's method on that
-quartic, seeded by the closed-form estimate; deflating the Dutch-roll quadratic leaves roll and
-spiral as the roots of a real quadratic. Any aircraft where Newton does not converge, lands on a
-real root, or leaves a complex remainder (roll and spiral merged into a pair) is solved by LAPACK
-instead, for that aircraft only, and its modes are identified by nearness to the estimate.
+Eq. 15 cleared of its denominators). The Dutch-roll quadratic factor is found by Newton's method
+on that quartic in Bairstow's real form, seeded by the closed-form estimate; deflating it leaves
+roll and spiral as the roots of a real quadratic. Any aircraft where Newton does not converge,
+lands on real roots, or leaves a complex remainder (roll and spiral merged into a pair) is solved
+by LAPACK instead, for that aircraft only, and its modes are identified by nearness to the
+estimate.
 """
 
 from __future__ import annotations
@@ -24,8 +25,8 @@ from drcore.ratios import Ratios, state_matrix
 __all__ = ["NEWTON_STEPS", "ExactSolution", "quartic", "solve"]
 
 NEWTON_STEPS = 4
-# The last Newton step relative to the root; convergence is quadratic, so the error left is of
-# its square times |p''/2p'| |lambda| (order one for separated roots): ~1e-14.
+# The last Newton correction relative to the root; convergence is quadratic, so the error left is
+# of its square times a factor of order one for separated roots: ~1e-14.
 _CONVERGED = 1e-7
 _REAL = 1e-9  # |Im| below this fraction of the root's size is a real root
 
@@ -76,16 +77,30 @@ def quartic(r: Ratios) -> tuple[F64, F64, F64, F64]:
     return a3, a2, a1, a0
 
 
-def _newton(coef: tuple[F64, F64, F64, F64], z: C128, steps: int) -> tuple[C128, F64]:
+def _bairstow(
+    coef: tuple[F64, F64, F64, F64], r: F64, s: F64, steps: int
+) -> tuple[F64, F64, F64, F64]:
+    """Newton's method for the quadratic factor x^2 - r x - s of the quartic (Bairstow).
+
+    Real arithmetic throughout: the same quadratic convergence as Newton on a complex root, at
+    a third of the cost. Returns r, s and the last corrections dr, ds.
+    """
     a3, a2, a1, a0 = coef
-    step = np.zeros(z.shape)
+    dr = ds = np.zeros_like(r)
     for _ in range(steps):
-        p = (((z + a3) * z + a2) * z + a1) * z + a0
-        dp = ((4.0 * z + 3.0 * a3) * z + 2.0 * a2) * z + a1
-        s = p / dp
-        z = z - s
-        step = np.abs(s)
-    return z, step
+        b3 = a3 + r
+        b2 = a2 + r * b3 + s
+        b1 = a1 + r * b2 + s * b3
+        b0 = a0 + r * b1 + s * b2
+        c3 = b3 + r
+        c2 = b2 + r * c3 + s
+        c1 = b1 + r * c2 + s * c3
+        inv = 1.0 / (c2 * c2 - c3 * c1)
+        dr = (b0 * c3 - b1 * c2) * inv
+        ds = (b1 * c1 - b0 * c2) * inv
+        r = r + dr
+        s = s + ds
+    return r, s, dr, ds
 
 
 def solve(r: Ratios, estimate: Pair) -> ExactSolution:
@@ -94,10 +109,11 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     Parameters
     ----------
     r : Ratios
-        Ratios with the product of inertia already folded in (``ratios.primed``) for the full model.
+        Ratios with the product of inertia already folded in (``ratios.primed``) for the full
+        model, or with it and R_Y,pbar zeroed (``ratios.eq1``) for Eq. 1.
     estimate : Pair
         A closed-form Dutch-roll estimate (improved where it can be evaluated, else traditional):
-        the Newton seed, and the yardstick for identification in the fallback.
+        the seed, and the yardstick for identification in the fallback.
 
     Examples
     --------
@@ -109,51 +125,47 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     (-0.0096, 0.1113)
     """
     coef = quartic(r)
-    a3, _a2, _, a0 = coef
-    with np.errstate(all="ignore"):
-        z, step = _newton(coef, estimate.lam, NEWTON_STEPS)
-        z = np.where(z.imag < 0.0, np.conj(z), z)
-        size = np.abs(z)
-        # Deflate (lambda^2 - s lambda + P): the remainder is lambda^2 + b1 lambda + b0. b0 from a0
-        # rather than from a2 keeps the small spiral root accurate.
-        s = 2.0 * z.real
-        prod = size * size
-        b1 = a3 + s
-        b0 = a0 / prod
-        disc = b1 * b1 - 4.0 * b0
-        big = -0.5 * (b1 + np.copysign(np.sqrt(np.abs(disc)), b1))
-        small = b0 / big
-        roll0, spiral0 = _polish(coef, big), _polish(coef, small)
-        swap = np.abs(spiral0 - r.lp) < np.abs(roll0 - r.lp)
-        roll = np.where(swap, spiral0, roll0)
-        spiral = np.where(swap, roll0, spiral0)
+    a3, a2, _, a0 = coef
+    seed = estimate.lam
+    # The Dutch-roll factor x^2 - 2 Re(lam) x + |lam|^2.
+    u, v, du, dv = _bairstow(coef, 2.0 * seed.real, -(seed.real**2 + seed.imag**2), NEWTON_STEPS)
+    prod = -v
+    omega2 = prod - 0.25 * u * u
+    size = np.sqrt(np.abs(prod))
+    # Deflate: the remainder is x^2 + b1 x + b0; b0 from a0 = prod * b0 rather than from a2
+    # keeps the small spiral root accurate.
+    b1 = a3 + u
+    b0 = a0 / prod
+    disc = b1 * b1 - 4.0 * b0
+    big = -0.5 * (b1 + np.copysign(np.sqrt(np.abs(disc)), b1))
+    small = b0 / big
     good = (
         estimate.oscillatory
-        & np.isfinite(z)
-        & (step <= _CONVERGED * size)
-        & (z.imag > _REAL * size)
+        & (np.abs(du) <= _CONVERGED * size)
+        & (np.abs(dv) <= _CONVERGED * prod)
+        & (omega2 > (_REAL * size) ** 2)
         & (disc >= 0.0)
-        & np.isfinite(roll)
-        & np.isfinite(spiral)
+        & np.isfinite(big)
+        & np.isfinite(small)
         & (np.abs(big) > 0.0)
     )
-    lam = np.where(good, z, 0.0 + 0.0j)
-    n = lam.shape[0]
+    lam = 0.5 * u + 1j * np.sqrt(np.abs(omega2))
+    near = np.abs(small - r.lp) < np.abs(big - r.lp)  # roll is the root nearer R_l,pbar
+    roll = np.where(near, small, big).astype(np.complex128)
+    spiral = np.where(near, big, small).astype(np.complex128)
+    bad = ~good
+    if bad.any():
+        lam[bad] = roll[bad] = spiral[bad] = 0.0
     out = ExactSolution(
         dutch=Pair(lam=lam, lam2=np.conj(lam), oscillatory=good.copy(), ok=good.copy()),
-        roll=np.where(good, roll, 0.0).astype(np.complex128),
-        spiral=np.where(good, spiral, 0.0).astype(np.complex128),
-        coupled=np.zeros(n, dtype=bool),
-        lapack=~good,
+        roll=roll,
+        spiral=spiral,
+        coupled=np.zeros(lam.shape[0], dtype=bool),
+        lapack=bad,
     )
-    if not good.all():
-        _fallback(r, estimate, np.flatnonzero(~good), out)
+    if bad.any():
+        _fallback(r, estimate, np.flatnonzero(bad), out)
     return out
-
-
-def _polish(coef: tuple[F64, F64, F64, F64], x: F64) -> F64:
-    z, _ = _newton(coef, x, 2)  # type: ignore[arg-type]  # real in, real out
-    return np.where(np.isfinite(z), z, x).real
 
 
 # The six ways to split four roots into a Dutch-roll pair (I, J) and the rest (K, L).

@@ -157,10 +157,10 @@ def _mode_columns(pair: Pair, ts: F64) -> Columns:
 
 def _eigen_columns(v: C128, ok: B) -> Columns:
     vn = normalize_eigenvectors(v, ok)
-    beta = np.abs(vn[:, 0])
+    beta = np.abs(vn[0])
     return {
-        "eigenvector": _blank(vn, ok),
-        "phi_beta_ratio": _blank(np.abs(vn[:, 4]) / beta, ok & (beta > 0.0)),
+        "eigenvector": vn,
+        "phi_beta_ratio": _blank(np.abs(vn[4]) / beta, ok & (beta > 0.0)),
     }
 
 
@@ -272,9 +272,10 @@ def _sub(r: Ratios, a: int, b: int) -> Ratios:
 
 
 def _stack(parts: list[dict[str, NDArray[Any]]]) -> dict[str, NDArray[Any]]:
+    """Join chunks along the aircraft axis, the last one (eigenvectors are (6, N))."""
     if len(parts) == 1:
         return parts[0]
-    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    return {k: np.concatenate([p[k] for p in parts], axis=-1) for k in parts[0]}
 
 
 def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
@@ -317,12 +318,11 @@ def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
 
 
 def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
-    valid = np.isfinite(x)
-    if valid.all():
-        return np.ma.MaskedArray(x, mask=np.zeros(x.shape, dtype=bool))
-    data = x.copy()
-    data[~valid] = 0
-    return np.ma.MaskedArray(data, mask=~valid)
+    missing = ~np.isfinite(x)
+    if missing.any():
+        x = x.copy()
+        x[missing] = 0
+    return np.ma.MaskedArray(x, mask=missing)
 
 
 def masked_columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
@@ -333,7 +333,7 @@ def masked_columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
         for key, value in cols.items():
             if key == "eigenvector":
                 for i, s in enumerate(STATES):
-                    res[f"eigenvector_{s}"] = _masked(np.ascontiguousarray(value[:, i]))
+                    res[f"eigenvector_{s}"] = _masked(value[i])
             elif value.dtype == np.bool_:
                 res[key] = value
             else:

@@ -1,7 +1,9 @@
-"""What every solver shares: a root pair, its eigenvector in closed form, and the dimensional
-quantities of SPEC section 3.
+"""What every solver shares: a root pair, its eigenvector in closed form, and the eigenvector
+normalization the paper prints.
 
-All functions work on stacks of N aircraft; nothing here loops over aircraft.
+All functions work on stacks of N aircraft; nothing here loops over aircraft. Eigenvectors are
+(6, N) arrays, one contiguous row per state (beta, pbar, rbar, xi, phi, psi): elementwise work
+on rows is several times faster than reductions along a short trailing axis.
 """
 
 from __future__ import annotations
@@ -49,48 +51,58 @@ def pair_from_quadratic(center: F64, radicand: F64, ok: B) -> Pair:
     """Roots center +- i sqrt(radicand), or center +- sqrt(-radicand) when radicand < 0."""
     osc = radicand > 0.0
     root = np.sqrt(np.abs(radicand))
-    lam = np.where(osc, center + 1j * root, center + root)
-    lam2 = np.where(osc, center - 1j * root, center - root)
-    return Pair(lam=_clean(lam, ok), lam2=_clean(lam2, ok), oscillatory=osc & ok, ok=ok)
-
-
-def _clean(z: C128, ok: B) -> C128:
-    return np.where(ok & np.isfinite(z), z, 0.0 + 0.0j)
+    lam = center + 1j * root
+    lam2 = center - 1j * root
+    real = ~osc
+    if real.any():
+        lam[real] = center[real] + root[real]
+        lam2[real] = center[real] - root[real]
+    bad = ~(ok & np.isfinite(lam) & np.isfinite(lam2))
+    if bad.any():
+        lam[bad] = 0.0
+        lam2[bad] = 0.0
+    return Pair(lam=lam, lam2=lam2, oscillatory=osc & ok, ok=ok)
 
 
 def closed_form_eigenvector(r: Ratios, lam: C128) -> tuple[C128, B]:
-    """Eqs. 12-13: the eigenvector (beta = 1) of Eq. 1 for a root ``lam``, stacked as (N, 6).
+    """Eqs. 12-13: the eigenvector (beta = 1) of Eq. 1 for a root ``lam``, as a (6, N) array.
 
     Exact for an exact root, and the paper's approximation for an approximate one. With primed
     ratios (``ratios.primed``) it serves the full model too: R_Y,pbar only enters the sideslip
-    equation, which Eqs. 12-13 do not use. Returns the vectors and a mask of rows where the formula
-    holds (D and lambda not vanishing); elsewhere the caller takes a null vector instead.
+    equation, which Eqs. 12-13 do not use. Returns the vectors and a mask of rows where the
+    formula holds (D and lambda not vanishing); elsewhere the caller takes a null vector.
     """
-    with np.errstate(all="ignore"):
-        a = r.lp - lam
-        c = r.nr - lam
-        d = a * c - r.lr * r.np
-        rx = (r.nb * r.lr - r.lb * c) / d
-        rz = (r.lb * r.np - r.nb * a) / d
-        inv = 1.0 / lam
-        v = np.stack(
-            [np.ones_like(lam), rx, rz, (1.0 + rz * inv) * inv, rx * inv, rz * inv], axis=-1
-        )
-        scale = np.abs(a * c) + np.abs(r.lr * r.np)
-        ok = (np.abs(d) > 1e-12 * scale) & (np.abs(lam) > 1e-300) & np.isfinite(v).all(axis=-1)
+    a = r.lp - lam
+    c = r.nr - lam
+    coupling = r.lr * r.np
+    d = a * c - coupling
+    inv_d = 1.0 / d
+    inv = 1.0 / lam
+    v = np.empty((6, lam.shape[0]), dtype=np.complex128)
+    v[0] = 1.0
+    rx = v[1]
+    rz = v[2]
+    np.multiply(r.nb * r.lr - r.lb * c, inv_d, out=rx)  # Eq. 13
+    np.multiply(r.lb * r.np - r.nb * a, inv_d, out=rz)
+    np.multiply(rx, inv, out=v[4])  # phi = Rx / lambda
+    np.multiply(rz, inv, out=v[5])  # psi = Rz / lambda
+    np.multiply(1.0 + v[5], inv, out=v[3])  # xi = (1 + Rz/lambda) / lambda
+    scale = np.abs(a * c) + np.abs(coupling)
+    ok = (np.abs(d) > 1e-12 * scale) & (np.abs(lam) > 1e-300)
+    ok &= np.isfinite(v[3]) & np.isfinite(v[4]) & np.isfinite(v[5])
     return v, ok
 
 
 def null_vectors(r: Ratios, lam: C128) -> C128:
-    """Null vectors of (A - lam I) for the few rows where Eqs. 12-13 do not apply, by SVD."""
+    """Null vectors, (6, k), of (A - lam I) for the few rows where Eqs. 12-13 do not apply."""
     a = state_matrix(r).astype(np.complex128)
     a -= lam[:, None, None] * np.eye(6)
     _, _, vh = np.linalg.svd(a)
-    return np.asarray(vh[:, -1, :].conj(), dtype=np.complex128)
+    return np.asarray(vh[:, -1, :].conj().T, dtype=np.complex128)
 
 
 def finish_eigenvectors(r: Ratios, lam: C128, v: C128, ok: B, need: B) -> tuple[C128, B]:
-    """Replace the rows of ``v`` the closed form could not give (``need & ~ok``) by null vectors.
+    """Fill the rows of ``v`` the closed form could not give (``need & ~ok``) with null vectors.
 
     Returns the vectors and the mask of rows that have one.
     """
@@ -98,11 +110,9 @@ def finish_eigenvectors(r: Ratios, lam: C128, v: C128, ok: B, need: B) -> tuple[
     if todo.any():
         idx = np.flatnonzero(todo)
         sub = Ratios(*(getattr(r, f)[idx] for f in Ratios.__slots__))
-        with np.errstate(all="ignore"):
-            nv = null_vectors(sub, lam[idx])
-        good = np.isfinite(nv).all(axis=-1)
-        v = v.copy()
-        v[idx[good]] = nv[good]
+        nv = null_vectors(sub, lam[idx])
+        good = np.isfinite(nv).all(axis=0)
+        v[:, idx[good]] = nv[:, good]
         ok = ok.copy()
         ok[idx[good]] = True
     return v, ok & need
@@ -110,16 +120,27 @@ def finish_eigenvectors(r: Ratios, lam: C128, v: C128, ok: B, need: B) -> tuple[
 
 def normalize_eigenvectors(v: C128, ok: B) -> C128:
     """Unit 2-norm, then rotated so the largest-magnitude component is real and positive, as the
-    paper prints them. Rows where ``ok`` is False come back as zeros.
+    paper prints them. ``v`` is (6, N); columns where ``ok`` is False, or that cannot be
+    normalized, come back as NaN.
     """
-    with np.errstate(all="ignore"):
-        mag2 = v.real * v.real + v.imag * v.imag
-        k = np.argmax(mag2, axis=-1)[:, None]
-        big = np.take_along_axis(v, k, axis=-1)
-        big_mag = np.sqrt(np.take_along_axis(mag2, k, axis=-1))
-        norm = np.sqrt(np.sum(mag2, axis=-1, keepdims=True))
-        out = v * (np.conj(big) / (big_mag * norm))
-        # The reference component is real by construction; drop its rounding residue.
-        np.put_along_axis(out, k, big_mag / norm, axis=-1)
-    good = ok & np.isfinite(out).all(axis=-1)
-    return np.where(good[:, None], out, 0.0 + 0.0j)
+    n = v.shape[1]
+    mag2 = np.abs(v) ** 2
+    best = mag2.max(axis=0)
+    norm2 = mag2.sum(axis=0)
+    top = mag2 == best
+    # The index of the largest component, by arithmetic (argmax along a short axis is slow).
+    k = top[1] * 1
+    for j in range(2, 6):
+        k += top[j] * j
+    ties = top.sum(axis=0) > 1
+    if ties.any():  # equal magnitudes to the last bit: keep the first, as argmax would
+        cols = np.flatnonzero(ties)
+        k[cols] = np.argmax(top[:, cols], axis=0)
+    flat = k * n + np.arange(n)
+    big = v.ravel()[flat]
+    out = v * (big.conj() / np.sqrt(best * norm2))
+    out.ravel()[flat] = np.sqrt(best / norm2)  # the reference component, exactly real
+    good = ok & (norm2 > 0.0) & (norm2 < np.inf)
+    if not good.all():
+        out[:, ~good] = np.nan
+    return out

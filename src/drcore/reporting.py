@@ -52,6 +52,7 @@ def complexes(col: NDArray[Any]) -> list[dict[str, float] | None]:
 
 
 def _eigenvectors(v: NDArray[np.complex128]) -> list[dict[str, Any] | None]:
+    v = v.T  # (N, 6): one list of six components per aircraft
     re = v.real.tolist()
     im = v.imag.tolist()
     mag = np.abs(v).tolist()

@@ -37,12 +37,14 @@ def eigenvector(
     r: Ratios, lam: NDArray[np.complex128]
 ) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
     """Eq. 7: (beta, pbar, rbar, xi, phi, psi) = (1, 0, Rz, 1/lambda + Rz/lambda^2, 0, Rz/lambda),
-    Rz = R_nb / (lambda - R_nr), stacked as (N, 6), with the mask of rows where it exists.
+    Rz = R_nb / (lambda - R_nr), as a (6, N) array, with the mask of rows where it exists.
     """
-    with np.errstate(all="ignore"):
-        rz = r.nb / (lam - r.nr)
-        inv = 1.0 / lam
-        zero = np.zeros_like(lam)
-        v = np.stack([np.ones_like(lam), zero, rz, inv + rz * inv * inv, zero, rz * inv], axis=-1)
-        ok = (np.abs(lam - r.nr) > 1e-300) & (np.abs(lam) > 1e-300) & np.isfinite(v).all(axis=-1)
+    inv = 1.0 / lam
+    v = np.zeros((6, lam.shape[0]), dtype=np.complex128)
+    v[0] = 1.0
+    np.divide(r.nb, lam - r.nr, out=v[2])
+    np.multiply(v[2], inv, out=v[5])
+    np.multiply(1.0 + v[5], inv, out=v[3])
+    ok = (np.abs(lam - r.nr) > 1e-300) & (np.abs(lam) > 1e-300)
+    ok &= np.isfinite(v[2]) & np.isfinite(v[3])
     return v, ok
