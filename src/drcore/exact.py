@@ -125,7 +125,7 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     (-0.0096, 0.1113)
     """
     coef = quartic(r)
-    a3, a2, _, a0 = coef
+    a3, _, _, a0 = coef
     seed = estimate.lam
     # The Dutch-roll factor x^2 - 2 Re(lam) x + |lam|^2.
     u, v, du, dv = _bairstow(coef, 2.0 * seed.real, -(seed.real**2 + seed.imag**2), NEWTON_STEPS)

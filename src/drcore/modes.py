@@ -138,7 +138,7 @@ def normalize_eigenvectors(v: C128, ok: B) -> C128:
         k[cols] = np.argmax(top[:, cols], axis=0)
     flat = k * n + np.arange(n)
     big = v.ravel()[flat]
-    out = v * (big.conj() / np.sqrt(best * norm2))
+    out: C128 = v * (big.conj() / np.sqrt(best * norm2))
     out.ravel()[flat] = np.sqrt(best / norm2)  # the reference component, exactly real
     good = ok & (norm2 > 0.0) & (norm2 < np.inf)
     if not good.all():

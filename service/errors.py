@@ -1,0 +1,232 @@
+"""Every error the service sends is an RFC 9457 problem (``application/problem+json``).
+
+A problem carries ``type``, ``title``, ``status``, ``detail`` and ``errors``, a list of
+``{"loc", "msg"}`` naming each bad field by its path in the request (``["body", "span"]``).
+Nothing in a problem reveals a stack trace, a version or a file path.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from http import HTTPStatus
+from typing import Any, Literal
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from pydantic import ValidationError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.responses import Response
+
+from drcore import InputError
+from drcore.aircraft import DERIVATIVES
+from service.responses import ProblemResponse
+
+__all__ = [
+    "InputShape",
+    "ProblemException",
+    "input_error_loc",
+    "input_error_problem",
+    "install_handlers",
+    "internal_problem",
+    "problem",
+    "too_large_problem",
+    "validation_problem",
+]
+
+Loc = Sequence[str | int]
+InputShape = Literal["aircraft", "batch", "columns", "sweep"]
+"""The request shape a drcore :class:`InputError` is placed into (see :func:`input_error_loc`)."""
+
+_TYPE = "urn:drcore:problem:"
+
+
+def problem(
+    status: int, kind: str, title: str, detail: str, errors: Iterable[dict[str, Any]] = ()
+) -> dict[str, Any]:
+    """A problem document; ``kind`` names its ``type`` (``about:blank`` for plain HTTP errors)."""
+    return {
+        "type": "about:blank" if kind == "about:blank" else _TYPE + kind,
+        "title": title,
+        "status": status,
+        "detail": detail,
+        "errors": list(errors),
+    }
+
+
+class ProblemException(Exception):
+    """Raised by a route to answer with ``problem`` (a dict from :func:`problem`)."""
+
+    def __init__(self, problem: dict[str, Any]) -> None:
+        super().__init__(problem["detail"])
+        self.problem = problem
+
+
+def _summary(errors: list[dict[str, Any]]) -> str:
+    first = errors[0]
+    where = ".".join(str(part) for part in first["loc"])
+    more = len(errors) - 1
+    tail = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
+    return f"{where}: {first['msg']}{tail}"
+
+
+def _describe(value: Any) -> str:
+    """A short, safe rendering of a bad JSON value for a message."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return f"a boolean ({'true' if value else 'false'})"
+    if isinstance(value, str):
+        text = value if len(value) <= 32 else value[:29] + "..."
+        return f"a string ({text!r})"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "NaN" if math.isnan(value) else ("Infinity" if value > 0 else "-Infinity")
+    if isinstance(value, int | float):
+        text = repr(value)
+        return text if len(text) <= 32 else "a number too large to represent"
+    if isinstance(value, list):
+        return "an array"
+    if isinstance(value, dict):
+        return "an object"
+    return type(value).__name__
+
+
+# Error types whose message is clearer with the value that was sent.
+_SHOW_INPUT = frozenset(
+    (
+        "float_type",
+        "finite_number",
+        "int_type",
+        "int_from_float",
+        "string_type",
+        "literal_error",
+        "list_type",
+        "dict_type",
+        "model_type",
+        "greater_than",
+        "greater_than_equal",
+    )
+)
+_MESSAGES = {"extra_forbidden": "Unknown field: not part of the contract, so not permitted."}
+
+
+def _message(error: Any) -> str:
+    kind = error["type"]
+    message = _MESSAGES.get(kind, error["msg"])
+    if kind in _SHOW_INPUT:
+        message = f"{message}; got {_describe(error.get('input'))}"
+    return message
+
+
+def validation_problem(exc: ValidationError, prefix: Loc = ("body",)) -> dict[str, Any]:
+    """The 422 problem for a pydantic ``ValidationError``, each location under ``prefix``."""
+    raw = exc.errors(include_url=False, include_context=False)
+    if any(e["type"] == "json_invalid" for e in raw):
+        message = next(e["msg"] for e in raw if e["type"] == "json_invalid")
+        errors = [{"loc": list(prefix), "msg": message}]
+        return problem(422, "malformed-json", "Malformed JSON", message, errors)
+    errors = [{"loc": [*prefix, *e["loc"]], "msg": _message(e)} for e in raw]
+    return problem(422, "invalid-input", "Invalid input", _summary(errors), errors)
+
+
+def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str | int]:
+    """Where the parameter a drcore :class:`InputError` names sits in a request of ``shape``.
+
+    ``aircraft``: one aircraft at the body's top level; ``batch``: the ``exc.index``-th of
+    ``aircraft``; ``sweep``: an aircraft under ``aircraft`` beside ``parameter`` and ``values``;
+    ``columns``: the columnar batch, with the row index last.
+    """
+    param = exc.param
+    if shape == "columns":
+        if param in ("units", "methods"):
+            return ["body", param]
+        if param in ("columns", "aircraft"):  # about a whole row, not one column
+            return ["body", "columns"]
+        return ["body", "columns", param, *([] if exc.index is None else [exc.index])]
+    if shape == "sweep" and param in ("parameter", "values", "methods"):
+        return ["body", param, *([] if exc.index is None else [exc.index])]
+    if param == "methods":
+        return ["body", "methods"]
+    prefix: list[str | int] = ["body"]
+    if shape == "sweep":
+        prefix.append("aircraft")
+    elif shape == "batch":
+        prefix += ["aircraft"] if exc.index is None else ["aircraft", exc.index]
+    if param == "aircraft":
+        return prefix
+    parts: list[str | int] = list(param.split("."))
+    if param in DERIVATIVES:
+        parts = ["derivatives", param]
+    return [*prefix, *parts]
+
+
+def input_error_problem(exc: InputError, loc: Loc) -> dict[str, Any]:
+    """The 422 problem for a drcore :class:`InputError` whose parameter sits at ``loc``."""
+    message = str(exc)
+    return problem(
+        422, "invalid-input", "Invalid input", message, [{"loc": list(loc), "msg": message}]
+    )
+
+
+def too_large_problem(loc: Loc, detail: str) -> dict[str, Any]:
+    """The 413 problem for a body, batch or sweep over its limit."""
+    return problem(
+        413, "too-large", "Content too large", detail, [{"loc": list(loc), "msg": detail}]
+    )
+
+
+def internal_problem() -> dict[str, Any]:
+    """The 500 problem: deliberately says nothing about what failed."""
+    return problem(
+        500,
+        "internal",
+        "Internal server error",
+        "The server failed to answer this request; the failure has been logged.",
+    )
+
+
+async def _problem_exception(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, ProblemException)
+    return ProblemResponse(exc.problem, status_code=exc.problem["status"])
+
+
+async def _input_error(request: Request, exc: Exception) -> Response:
+    # The one place a drcore InputError becomes HTTP: the route says, through request.state,
+    # which request shape the error's parameter belongs to.
+    assert isinstance(exc, InputError)
+    shape = getattr(request.state, "input_shape", "aircraft")
+    return ProblemResponse(input_error_problem(exc, input_error_loc(exc, shape)), status_code=422)
+
+
+async def _request_validation(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, RequestValidationError)
+    errors = [{"loc": list(e["loc"]), "msg": _message(e)} for e in exc.errors()]
+    body = problem(422, "invalid-input", "Invalid input", _summary(errors), errors)
+    return ProblemResponse(body, status_code=422)
+
+
+async def _http_exception(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, StarletteHTTPException)
+    status = exc.status_code
+    title = HTTPStatus(status).phrase
+    if status == 404:
+        detail = f"Nothing at {request.url.path}."
+        errors = [{"loc": ["path"], "msg": detail}]
+    elif status == 405:
+        detail = f"{request.method} is not allowed on {request.url.path}."
+        errors = [{"loc": ["method"], "msg": detail}]
+    else:
+        detail = exc.detail if isinstance(exc.detail, str) else title
+        errors = []
+    headers = dict(exc.headers) if exc.headers else None
+    return ProblemResponse(
+        problem(status, "about:blank", title, detail, errors), status_code=status, headers=headers
+    )
+
+
+def install_handlers(app: FastAPI) -> None:
+    """Register the problem+json exception handlers on ``app``."""
+    app.add_exception_handler(ProblemException, _problem_exception)
+    app.add_exception_handler(InputError, _input_error)
+    app.add_exception_handler(RequestValidationError, _request_validation)
+    app.add_exception_handler(StarletteHTTPException, _http_exception)

@@ -1,0 +1,110 @@
+"""The OpenAPI document: FastAPI's, plus the request bodies the heavy routes parse themselves.
+
+Those routes read the raw body and validate it with a pydantic ``TypeAdapter`` (faster than
+FastAPI's body handling), so FastAPI cannot see their request types; each route points at its
+schema through ``openapi_extra`` (:func:`request_body`) and :func:`build_openapi` adds the
+schemas to ``components``.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from fastapi import FastAPI
+from fastapi.openapi.utils import get_openapi
+from pydantic import TypeAdapter
+
+from service import schemas
+from service.responses import PROBLEM_MEDIA_TYPE
+
+__all__ = [
+    "NOT_FOUND_RESPONSES",
+    "PROBLEM_RESPONSES",
+    "build_openapi",
+    "render_openapi",
+    "request_body",
+]
+
+_REF = "#/components/schemas/{model}"
+
+# Components the routes refer to by name without FastAPI knowing the type.
+_COMPONENTS: dict[str, Any] = {
+    "DutchRollRequest": schemas.DutchRollRequest,
+    "BatchRequest": schemas.BatchRequest,
+    "SweepRequest": schemas.SweepRequest,
+    "Problem": schemas.Problem,
+}
+
+
+def request_body(component: str, examples: dict[str, Any]) -> dict[str, Any]:
+    """``openapi_extra`` for a route whose JSON body is the schema ``component``."""
+    assert component in _COMPONENTS, component
+    return {
+        "requestBody": {
+            "required": True,
+            "content": {
+                "application/json": {
+                    "schema": {"$ref": _REF.format(model=component)},
+                    "examples": {
+                        key: {"summary": summary, "value": value}
+                        for key, (summary, value) in examples.items()
+                    },
+                }
+            },
+        }
+    }
+
+
+def _problem(description: str) -> dict[str, Any]:
+    return {
+        "description": description,
+        "content": {PROBLEM_MEDIA_TYPE: {"schema": {"$ref": _REF.format(model="Problem")}}},
+    }
+
+
+PROBLEM_RESPONSES: dict[int | str, dict[str, Any]] = {
+    413: _problem("The body, the batch or the sweep is over its limit."),
+    422: _problem("Invalid input: malformed JSON, or a field missing, unknown or out of range."),
+}
+"""The problem responses of every route that takes a body."""
+NOT_FOUND_RESPONSES: dict[int | str, dict[str, Any]] = {
+    404: _problem("Nothing has this id."),
+    422: _problem("Invalid path parameter."),
+}
+"""The problem responses of a route that looks something up by a path parameter."""
+
+
+def build_openapi(app: FastAPI) -> dict[str, Any]:
+    """The app's OpenAPI document (cached on the app after the first call)."""
+    if app.openapi_schema:
+        return app.openapi_schema
+    document = get_openapi(
+        title=app.title,
+        version=app.version,
+        summary=app.summary,
+        description=app.description,
+        routes=app.routes,
+        tags=app.openapi_tags,
+    )
+    components = document.setdefault("components", {}).setdefault("schemas", {})
+    for name, tp in _COMPONENTS.items():
+        schema = TypeAdapter(tp).json_schema(ref_template=_REF, mode="validation")
+        for key, sub in schema.pop("$defs", {}).items():
+            _add(components, key, sub)
+        _add(components, name, schema)
+    document["components"]["schemas"] = dict(sorted(components.items()))
+    app.openapi_schema = document
+    return document
+
+
+def _add(components: dict[str, Any], name: str, schema: dict[str, Any]) -> None:
+    existing = components.get(name)
+    if existing is not None and existing != schema:
+        raise RuntimeError(f"OpenAPI component {name!r} would be defined twice, differently")
+    components[name] = schema
+
+
+def render_openapi(document: dict[str, Any]) -> str:
+    """The committed form of the document: sorted keys, indent 2, a trailing newline."""
+    return json.dumps(document, indent=2, sort_keys=True, ensure_ascii=False) + "\n"

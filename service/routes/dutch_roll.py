@@ -1,0 +1,265 @@
+"""``/v1/dutch-roll``: one aircraft, a batch, a sweep.
+
+These routes read the raw body and validate it with a ``TypeAdapter`` in one pass from JSON,
+and send drcore's dicts serialized by orjson with no response validation: the request and
+report of a single aircraft cost a fraction of what FastAPI's default body parsing and
+response-model round trip would. The work of a batch or a sweep runs in the thread pool, so a
+large one does not stall the event loop.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from fastapi import APIRouter, Request
+from pydantic import TypeAdapter, ValidationError
+from starlette.concurrency import run_in_threadpool
+from starlette.datastructures import State
+from starlette.responses import Response
+
+import drcore
+from service import schemas
+from service.errors import (
+    ProblemException,
+    input_error_loc,
+    input_error_problem,
+    too_large_problem,
+    validation_problem,
+)
+from service.openapi import PROBLEM_RESPONSES, request_body
+from service.responses import JSONResponse
+from service.svg import SVG_MEDIA_TYPE, sweep_chart
+
+__all__ = ["router"]
+
+router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
+
+_REQUEST = TypeAdapter(schemas.ValidDutchRollRequest)
+_BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
+_AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
+_SWEEP = TypeAdapter(schemas.SweepRequest)
+
+
+def _parse(adapter: TypeAdapter[Any], body: bytes) -> Any:
+    try:
+        return adapter.validate_json(body)
+    except ValidationError as exc:
+        raise ProblemException(validation_problem(exc)) from None
+
+
+def _as_columns(rows: list[dict[str, Any]]) -> dict[str, list[Any]]:
+    """Request rows turned into the columnar form (for the documentation's example)."""
+    flat = [
+        {k: v for k, v in row.items() if k not in ("name", "units", "derivatives")}
+        | row["derivatives"]
+        for row in rows
+    ]
+    return {key: [f[key] for f in flat] for key in flat[0]}
+
+
+_EXAMPLES = drcore.examples()
+_JET, _LIGHT = _EXAMPLES["jet-transport"], _EXAMPLES["light-airplane"]
+
+
+@router.post(
+    "",
+    operation_id="evaluateDutchRoll",
+    summary="Evaluate one aircraft",
+    response_model=schemas.DutchRollReport,
+    response_class=JSONResponse,
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body(
+        "DutchRollRequest",
+        {
+            "jet-transport": ("The paper's jet transport at 35,000 ft", _JET),
+            "light-airplane": ("The paper's light airplane", _LIGHT),
+        },
+    ),
+)
+async def evaluate_dutch_roll(request: Request) -> Response:
+    """The Dutch-roll mode of one aircraft by each requested method, with the other lateral
+    modes and the warnings that apply."""
+    data = _parse(_REQUEST, await request.body())
+    methods = data.pop("methods")
+    report = drcore.evaluate(data, methods)
+    return JSONResponse(report)
+
+
+@router.post(
+    "/batch",
+    operation_id="evaluateDutchRollBatch",
+    summary="Evaluate many aircraft",
+    response_model=schemas.BatchResponse | schemas.ColumnsResponse,
+    response_class=JSONResponse,
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body(
+        "BatchRequest",
+        {
+            "rows": ("Aircraft objects, one result each", {"aircraft": [_JET, _LIGHT]}),
+            "columns": (
+                "Columns, answered in columns",
+                {"columns": _as_columns([_JET, _LIGHT]), "units": "imperial"},
+            ),
+        },
+    ),
+)
+async def evaluate_dutch_roll_batch(request: Request) -> Response:
+    """Many aircraft in one vectorized evaluation.
+
+    ``aircraft``: one result per aircraft, in order; an aircraft that fails validation gets
+    ``{"error": problem}`` in its place and does not fail the others. ``columns`` (with
+    ``units``): one column per method and mode-result field, null where a quantity does not
+    exist, complex columns as ``{"re": [...], "im": [...]}``.
+    """
+    body = await request.body()
+    limit = request.app.state.settings.max_batch_items
+    return await run_in_threadpool(_batch, body, limit, request.state)
+
+
+def _batch(body: bytes, limit: int, state: State) -> Response:
+    data = _parse(_BATCH, body)
+    methods = data.get("methods", schemas.DEFAULT_METHODS)
+    if "columns" in data:
+        state.input_shape = "columns"
+        columns = data["columns"]
+        n = len(next(iter(columns.values())))
+        if n > limit:
+            detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
+            raise ProblemException(too_large_problem(["body", "columns"], detail))
+        result = drcore.evaluate_columns(columns, data["units"], methods)
+        return JSONResponse({"columns": _encode_columns(result)})
+
+    items = data["aircraft"]
+    if len(items) > limit:
+        detail = f"A batch takes at most {limit} aircraft; got {len(items)}."
+        raise ProblemException(too_large_problem(["body", "aircraft"], detail))
+    results: list[Any] = [None] * len(items)
+    valid: list[dict[str, Any]] = []
+    where: list[int] = []
+    for i, item in enumerate(items):
+        try:
+            valid.append(_AIRCRAFT.validate_python(item))
+        except ValidationError as exc:
+            results[i] = {"error": validation_problem(exc, ("body", "aircraft", i))}
+            continue
+        where.append(i)
+    if valid:
+        # One vectorized call; drcore's own checks (altitude range, inertia coupling) fail
+        # only their aircraft, which get their InputError back in place.
+        outcomes = drcore.evaluate_batch(valid, methods, errors="collect")
+        for i, outcome in zip(where, outcomes, strict=True):
+            if isinstance(outcome, drcore.InputError):
+                # drcore counted only the valid aircraft; say where this one is in the request.
+                exc = drcore.InputError(outcome.param, outcome.expected, outcome.got, index=i)
+                outcome = {"error": input_error_problem(exc, input_error_loc(exc, "batch"))}
+            results[i] = outcome
+    return JSONResponse({"results": results})
+
+
+def _encode_columns(result: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two."""
+    out: dict[str, dict[str, Any]] = {}
+    for method, fields in result.items():
+        out[method] = {name: _encode_column(column) for name, column in fields.items()}
+    return out
+
+
+def _encode_column(column: Any) -> Any:
+    data = np.ma.getdata(column)
+    mask = np.ma.getmaskarray(column)
+    if np.iscomplexobj(data):
+        re, im = np.ascontiguousarray(data.real), np.ascontiguousarray(data.imag)
+        if mask.any():
+            re, im = np.where(mask, np.nan, re), np.where(mask, np.nan, im)
+        return {"re": re, "im": im}
+    if not mask.any():
+        return np.ascontiguousarray(data)
+    if data.dtype.kind == "f":
+        # The response serializer writes NaN as null: masking costs no Python loop.
+        return np.where(mask, np.nan, data)
+    values = data.tolist()
+    for i in np.flatnonzero(mask).tolist():
+        values[i] = None
+    return values
+
+
+@router.post(
+    "/sweep",
+    operation_id="sweepDutchRoll",
+    summary="Sweep one input of an aircraft",
+    response_model=schemas.SweepResult,
+    response_class=JSONResponse,
+    responses={
+        200: {
+            "description": "The series as JSON, or with `Accept: image/svg+xml` a chart.",
+            "content": {SVG_MEDIA_TYPE: {"schema": {"type": "string"}}},
+        },
+        **PROBLEM_RESPONSES,
+    },
+    openapi_extra=request_body(
+        "SweepRequest",
+        {
+            "roll-damping": (
+                "The jet's eigenvalue as its roll damping C_l,pbar varies",
+                {
+                    "aircraft": _JET,
+                    "parameter": "Cl_pbar",
+                    "values": {"start": -0.9, "stop": -0.05, "num": 35},
+                },
+            ),
+            "ixx-doubled": (
+                "The jet, and the jet with I_xx doubled",
+                {"aircraft": _JET, "parameter": "ixx", "values": [115000.0, 230000.0]},
+            ),
+        },
+    ),
+)
+async def sweep_dutch_roll(request: Request) -> Response:
+    """Each method's Dutch-roll eigenvalue as one input of the aircraft varies over ``values``
+    (a list, or ``{"start", "stop", "num"}``). With ``Accept: image/svg+xml``: a chart of the
+    eigenvalue's real and imaginary parts against the input, a line per method."""
+    body = await request.body()
+    limit = request.app.state.settings.max_sweep_points
+    svg = wants_svg(request.headers.get("accept", ""))
+    request.state.input_shape = "sweep"
+    return await run_in_threadpool(_sweep, body, limit, svg)
+
+
+def _sweep(body: bytes, limit: int, svg: bool) -> Response:
+    data = _parse(_SWEEP, body)
+    values = data["values"]
+    n = values["num"] if isinstance(values, dict) else len(values)
+    if n > limit:
+        detail = f"A sweep takes at most {limit} points; got {n}."
+        raise ProblemException(too_large_problem(["body", "values"], detail))
+    if isinstance(values, dict):
+        values = np.linspace(values["start"], values["stop"], values["num"])
+    aircraft = drcore.Aircraft.from_dict(data["aircraft"])
+    methods = data.get("methods", schemas.DEFAULT_METHODS)
+    result = drcore.sweep(aircraft, data["parameter"], values, methods)
+    if svg:
+        return Response(sweep_chart(result, aircraft.units), media_type=SVG_MEDIA_TYPE)
+    return JSONResponse(result)
+
+
+def wants_svg(accept: str) -> bool:
+    """Whether an ``Accept`` header prefers ``image/svg+xml`` to JSON (q-values honoured;
+    on a tie, and for ``*/*``, JSON)."""
+    svg_q = json_q = 0.0
+    for part in accept.split(","):
+        media, _, params = part.strip().partition(";")
+        q = 1.0
+        for param in params.split(";"):
+            key, _, value = param.strip().partition("=")
+            if key == "q":
+                try:
+                    q = float(value)
+                except ValueError:
+                    q = 0.0
+        media = media.strip().lower()
+        if media == SVG_MEDIA_TYPE:
+            svg_q = max(svg_q, q)
+        elif media in ("application/json", "application/*", "*/*"):
+            json_q = max(json_q, q)
+    return svg_q > json_q

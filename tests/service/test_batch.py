@@ -1,0 +1,226 @@
+"""POST /v1/dutch-roll/batch: rows in order with per-item errors, and the columnar form."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import httpx
+import pytest
+
+import drcore
+
+from .conftest import ClientFactory
+from .helpers import assert_finite, assert_problem, assert_problem_body, locs
+
+pytestmark = pytest.mark.anyio
+
+
+def columns_of(rows: list[dict[str, Any]]) -> dict[str, list[Any]]:
+    flat = [
+        {k: v for k, v in r.items() if k not in ("name", "units", "derivatives")} | r["derivatives"]
+        for r in rows
+    ]
+    return {k: [f[k] for f in flat] for k in flat[0]}
+
+
+async def batch(client: httpx.AsyncClient, body: Any) -> dict[str, Any]:
+    response = await client.post("/v1/dutch-roll/batch", json=body)
+    assert response.status_code == 200, response.text
+    assert response.headers["content-type"] == "application/json"
+    return response.json()
+
+
+async def test_results_in_order_equal_single_evaluations(
+    client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any]
+) -> None:
+    doubled = {**jet, "ixx": 2 * jet["ixx"], "name": "doubled"}
+    rows = [light, jet, doubled, light]
+    results = (await batch(client, {"aircraft": rows}))["results"]
+    assert [r["name"] for r in results] == [r["name"] for r in rows]
+    for row, result in zip(rows, results, strict=True):
+        single = (await client.post("/v1/dutch-roll", json=row)).json()
+        assert result == single
+    exact = results[2]["methods"]["exact"]["eigenvalue"]
+    assert exact["re"] == pytest.approx(-0.00839, abs=1e-4)
+    assert exact["im"] == pytest.approx(0.11090, abs=1e-4)
+    assert_finite(results)
+
+
+async def test_an_invalid_item_fails_alone(
+    client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any]
+) -> None:
+    bad_span = {**jet, "span": -1}
+    too_high = {k: v for k, v in light.items() if k != "density"} | {"altitude": 1e7}
+    nan_text = httpx.Request("POST", "/", json={"aircraft": [jet, {**jet, "span": 1.25}]}).content
+    rows: list[Any] = [jet, bad_span, 42, light, too_high, {**jet, "mass": 1.0}]
+    results = (await batch(client, {"aircraft": rows}))["results"]
+    assert "methods" in results[0] and "methods" in results[3]
+    for i in (1, 2, 4, 5):
+        assert set(results[i]) == {"error"}
+        assert_problem_body(results[i]["error"], 422)
+        assert all(loc[:3] == ["body", "aircraft", i] for loc in locs(results[i]["error"]))
+    assert locs(results[1]["error"]) == [["body", "aircraft", 1, "span"]]
+    assert locs(results[2]["error"]) == [["body", "aircraft", 2]]
+    assert locs(results[4]["error"]) == [["body", "aircraft", 4, "altitude"]]  # drcore's check
+    assert "at index 4" in results[4]["error"]["detail"]
+    assert locs(results[5]["error"]) == [
+        ["body", "aircraft", 5, "weight"],
+        ["body", "aircraft", 5, "mass"],
+    ]
+
+    response = await client.post("/v1/dutch-roll/batch", content=nan_text.replace(b"1.25", b"NaN"))
+    results = response.json()["results"]
+    assert "methods" in results[0]
+    assert locs(results[1]["error"]) == [["body", "aircraft", 1, "span"]]
+
+
+async def test_valid_items_go_through_one_vectorized_call(
+    client: httpx.AsyncClient,
+    jet: dict[str, Any],
+    light: dict[str, Any],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    calls: list[int] = []
+    real = drcore.evaluate_batch
+
+    def counting(aircraft: Any, *args: Any, **kwargs: Any) -> Any:
+        calls.append(len(aircraft))
+        return real(aircraft, *args, **kwargs)
+
+    def forbidden(*args: Any, **kwargs: Any) -> Any:
+        raise AssertionError("the batch route must not loop over drcore.evaluate")
+
+    monkeypatch.setattr(drcore, "evaluate_batch", counting)
+    monkeypatch.setattr(drcore, "evaluate", forbidden)
+    rows = [jet, light, {**jet, "span": 0}] * 5
+    await batch(client, {"aircraft": rows})
+    assert calls == [10]
+
+
+async def test_methods_apply_to_every_item(
+    client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any]
+) -> None:
+    results = (await batch(client, {"aircraft": [jet, light], "methods": ["full"]}))["results"]
+    assert [list(r["methods"]) for r in results] == [["full"], ["full"]]
+
+
+async def test_items_may_mix_units_and_forms(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    by_altitude = {k: v for k, v in jet.items() if k != "density"} | {"altitude": 35000.0}
+    si = copy.deepcopy(jet) | {"units": "si", "span": 36.576, "wing_area": 185.806}
+    results = (await batch(client, {"aircraft": [jet, by_altitude, si]}))["results"]
+    assert all("methods" in r for r in results)
+    a, b = (r["methods"]["exact"]["eigenvalue"] for r in results[:2])
+    assert a["re"] == pytest.approx(b["re"], abs=1e-4)
+
+
+async def test_an_empty_batch(client: httpx.AsyncClient) -> None:
+    assert await batch(client, {"aircraft": []}) == {"results": []}
+
+
+async def test_batch_limit(make_client: ClientFactory, jet: dict[str, Any]) -> None:
+    async with make_client(max_batch_items=3) as client:
+        assert len((await batch(client, {"aircraft": [jet] * 3}))["results"]) == 3
+        response = await client.post("/v1/dutch-roll/batch", json={"aircraft": [jet] * 4})
+        problem = assert_problem(response, 413)
+        assert locs(problem) == [["body", "aircraft"]]
+        assert "at most 3" in problem["detail"]
+        columns = {"columns": columns_of([jet] * 4), "units": "imperial"}
+        response = await client.post("/v1/dutch-roll/batch", json=columns)
+        assert locs(assert_problem(response, 413)) == [["body", "columns"]]
+
+
+@pytest.mark.parametrize(
+    ("body", "loc"),
+    [
+        ({}, ["body"]),
+        ({"aircraft": [], "columns": {}, "units": "si"}, ["body"]),
+        ({"aircraft": {}}, ["body", "aircraft"]),
+        ({"aircraft": [], "units": "si"}, ["body", "units"]),
+        ({"aircraft": [], "methods": ["nope"]}, ["body", "methods", 0]),
+        ({"aircraft": [], "extra": 1}, ["body", "extra"]),
+    ],
+)
+async def test_bad_envelopes(client: httpx.AsyncClient, body: Any, loc: list[Any]) -> None:
+    response = await client.post("/v1/dutch-roll/batch", json=body)
+    assert loc in locs(assert_problem(response, 422))
+
+
+async def test_columns_answer_in_columns(
+    client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any]
+) -> None:
+    doubled = {**jet, "ixx": 2 * jet["ixx"]}
+    rows = [jet, light, doubled]
+    body = {"columns": columns_of(rows), "units": "imperial"}
+    out = (await batch(client, body))["columns"]
+    assert list(out) == ["exact", "traditional", "improved"]
+    ev = out["exact"]["eigenvalue"]
+    assert ev["re"] == pytest.approx([-0.00964, -0.04498, -0.00839], abs=1e-4)
+    assert ev["im"] == pytest.approx([0.11129, 0.21791, 0.11090], abs=1e-4)
+    assert out["improved"]["eigenvalue"]["re"][0] == pytest.approx(-0.00957, abs=1e-4)
+    assert out["exact"]["time_to_double_s"] == [None, None, None]  # masked: all damped
+    assert out["exact"]["oscillatory"] == [True, True, True]
+    assert set(out["exact"]["eigenvector_phi"]) == {"re", "im"}
+    assert_finite(out)
+
+    rows_out = (await batch(client, {"aircraft": rows}))["results"]
+    for i, row in enumerate(rows_out):
+        for method, result in row["methods"].items():
+            assert out[method]["damping_ratio"][i] == pytest.approx(result["damping_ratio"])
+
+
+async def test_columns_mask_is_null(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    cols = columns_of([jet, jet])
+    cols["Cl_pbar"] = [-0.312, 0.0]
+    out = (await batch(client, {"columns": cols, "units": "imperial"}))["columns"]
+    improved = out["improved"]
+    assert improved["evaluable"] == [True, False]
+    assert improved["eigenvalue"]["re"][1] is None and improved["eigenvalue"]["im"][1] is None
+    assert improved["damping_rate_per_s"][1] is None
+    assert improved["damping_rate_per_s"][0] is not None
+    assert out["exact"]["eigenvalue"]["re"][1] is not None
+
+
+@pytest.mark.parametrize(
+    ("change", "status", "loc"),
+    [
+        ({"span": [120.0]}, 422, ["body", "columns"]),
+        ({"span": ...}, 422, ["body", "columns", "span"]),
+        ({"span": [120.0, -1.0]}, 422, ["body", "columns", "span", 1]),
+        ({"span": [120.0, True]}, 422, ["body", "columns", "span", 1]),
+        ({"Cl_pbar": "x"}, 422, ["body", "columns", "Cl_pbar"]),
+        ({"mass": [1.0, 1.0]}, 422, ["body", "columns", "mass"]),
+        ({"density": ...}, 422, ["body", "columns", "altitude"]),
+        ({"colour": [1, 2]}, 422, ["body", "columns", "colour"]),
+        ({"density": ..., "altitude": [0.0, 1e7]}, 422, ["body", "columns", "altitude", 1]),
+    ],
+)
+async def test_bad_columns(
+    client: httpx.AsyncClient, jet: dict[str, Any], change: dict[str, Any], status: int, loc: Any
+) -> None:
+    cols = columns_of([jet, jet])
+    for key, value in change.items():
+        if value is ...:
+            cols.pop(key)
+        else:
+            cols[key] = value
+    response = await client.post(
+        "/v1/dutch-roll/batch", json={"columns": cols, "units": "imperial"}
+    )
+    assert loc in locs(assert_problem(response, status))
+
+
+async def test_columns_with_nan_and_without_units(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    cols = columns_of([jet, jet])
+    response = await client.post("/v1/dutch-roll/batch", json={"columns": cols})
+    assert ["body", "units"] in locs(assert_problem(response, 422))
+    cols["span"] = [120.0, 0.125]
+    content = httpx.Request("POST", "/", json={"columns": cols, "units": "si"}).content
+    response = await client.post(
+        "/v1/dutch-roll/batch", content=content.replace(b"0.125", b"Infinity")
+    )
+    assert locs(assert_problem(response, 422)) == [["body", "columns", "span", 1]]

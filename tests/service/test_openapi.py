@@ -1,0 +1,116 @@
+"""The OpenAPI document: the committed file is what the app serves, and it is usable."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import httpx
+import pytest
+
+from service.openapi import render_openapi
+
+pytestmark = pytest.mark.anyio
+
+COMMITTED = Path(__file__).resolve().parents[2] / "openapi" / "openapi.json"
+
+OPERATIONS = {
+    ("post", "/v1/dutch-roll"): "evaluateDutchRoll",
+    ("post", "/v1/dutch-roll/batch"): "evaluateDutchRollBatch",
+    ("post", "/v1/dutch-roll/sweep"): "sweepDutchRoll",
+    ("get", "/v1/examples"): "listExamples",
+    ("get", "/v1/examples/{id}"): "getExample",
+    ("get", "/healthz"): "healthz",
+}
+
+
+@pytest.fixture
+async def served(client: httpx.AsyncClient) -> dict[str, Any]:
+    response = await client.get("/openapi.json")
+    assert response.status_code == 200
+    return response.json()
+
+
+async def test_the_committed_document_is_what_the_app_serves(served: dict[str, Any]) -> None:
+    assert COMMITTED.read_text(encoding="utf-8") == render_openapi(served), (
+        "openapi/openapi.json is stale: run `python scripts/write_openapi.py`"
+    )
+
+
+async def test_operation_ids_are_pinned(served: dict[str, Any]) -> None:
+    found = {
+        (method, path): op["operationId"]
+        for path, item in served["paths"].items()
+        for method, op in item.items()
+    }
+    assert found == OPERATIONS
+
+
+async def test_request_bodies_are_described(served: dict[str, Any], jet: dict[str, Any]) -> None:
+    components = served["components"]["schemas"]
+    bodies = {
+        "/v1/dutch-roll": "DutchRollRequest",
+        "/v1/dutch-roll/batch": "BatchRequest",
+        "/v1/dutch-roll/sweep": "SweepRequest",
+    }
+    for path, component in bodies.items():
+        content = served["paths"][path]["post"]["requestBody"]["content"]["application/json"]
+        assert content["schema"] == {"$ref": f"#/components/schemas/{component}"}
+        assert component in components
+        assert content["examples"]
+    single = served["paths"]["/v1/dutch-roll"]["post"]["requestBody"]["content"]
+    first = next(iter(single["application/json"]["examples"].values()))
+    assert first["value"] == jet  # the paper's jet is the example /docs opens with
+    required = components["Aircraft"]["required"]
+    assert {"units", "wing_area", "span", "ixx", "izz", "airspeed", "derivatives"} <= set(required)
+    assert components["Aircraft"]["additionalProperties"] is False
+
+
+def _refs(node: Any) -> set[str]:
+    if isinstance(node, dict):
+        found = {node["$ref"]} if isinstance(node.get("$ref"), str) else set()
+        return found.union(*(_refs(v) for v in node.values()))
+    if isinstance(node, list):
+        return set().union(*(_refs(v) for v in node))
+    return set()
+
+
+async def test_every_reference_resolves(served: dict[str, Any]) -> None:
+    components = served["components"]["schemas"]
+    for ref in _refs(served):
+        assert ref.startswith("#/components/schemas/")
+        assert ref.removeprefix("#/components/schemas/") in components, ref
+
+
+async def test_errors_are_documented_as_problems(served: dict[str, Any]) -> None:
+    for (method, path), _ in OPERATIONS.items():
+        responses = served["paths"][path][method]["responses"]
+        for status, response in responses.items():
+            if status.startswith(("4", "5")):
+                assert list(response["content"]) == ["application/problem+json"], (path, status)
+    sweep = served["paths"]["/v1/dutch-roll/sweep"]["post"]["responses"]["200"]["content"]
+    assert set(sweep) == {"application/json", "image/svg+xml"}
+
+
+async def test_the_documentation_examples_are_valid_requests(
+    client: httpx.AsyncClient, served: dict[str, Any]
+) -> None:
+    for path in ("/v1/dutch-roll", "/v1/dutch-roll/batch", "/v1/dutch-roll/sweep"):
+        content = served["paths"][path]["post"]["requestBody"]["content"]["application/json"]
+        for name, example in content["examples"].items():
+            response = await client.post(path, json=example["value"])
+            assert response.status_code == 200, (path, name, response.text)
+
+
+async def test_docs_page(client: httpx.AsyncClient) -> None:
+    response = await client.get("/docs")
+    assert response.status_code == 200
+    assert "text/html" in response.headers["content-type"]
+    assert "/openapi.json" in response.text
+
+
+def test_the_document_is_json_with_sorted_keys() -> None:
+    text = COMMITTED.read_text(encoding="utf-8")
+    assert text.endswith("}\n")
+    assert json.dumps(json.loads(text), indent=2, sort_keys=True, ensure_ascii=False) + "\n" == text

@@ -1,0 +1,87 @@
+"""The service's types agree with drcore: names, fields, and the reports it really sends."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, get_args
+
+import pytest
+from pydantic import TypeAdapter
+
+import drcore
+import drcore.report
+from drcore.aircraft import DERIVATIVES
+from service import schemas
+
+
+def test_method_names() -> None:
+    assert get_args(schemas.Method) == drcore.METHODS
+    assert schemas.DEFAULT_METHODS == drcore.DEFAULT_METHODS
+
+
+def test_sweep_parameters() -> None:
+    assert set(get_args(schemas.SweepParameter)) == set(drcore.SWEEP_PARAMETERS)
+
+
+def test_aircraft_fields() -> None:
+    assert tuple(schemas.Derivatives.__annotations__) == DERIVATIVES
+    fields = set(schemas.Aircraft.__annotations__) - {"derivatives"}
+    drcore_fields = {f.name for f in dataclasses.fields(drcore.Aircraft)} - set(DERIVATIVES)
+    assert fields == drcore_fields
+    assert set(schemas.Columns.__annotations__) == drcore_fields - {"name", "units"} | set(
+        DERIVATIVES
+    )
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "Complex",
+        "EigenComponent",
+        "ErrorVsExact",
+        "Components",
+        "ModeResult",
+        "OtherMode",
+        "Ratios",
+    ],
+)
+def test_report_parts_match_drcore(name: str) -> None:
+    ours = getattr(schemas, name).__annotations__
+    theirs = getattr(drcore.report, name).__annotations__
+    assert list(ours) == list(theirs)
+
+
+def _cases() -> list[tuple[dict[str, Any], tuple[str, ...]]]:
+    ex = drcore.examples()
+    jet = ex["jet-transport"]
+    no_roll_damping = {**jet, "derivatives": {**jet["derivatives"], "Cl_pbar": 0.0}}
+    low_roll_damping = {**jet, "derivatives": {**jet["derivatives"], "Cl_pbar": -0.01}}
+    return [
+        (jet, drcore.METHODS),
+        (ex["light-airplane"], drcore.DEFAULT_METHODS),
+        (no_roll_damping, drcore.METHODS),
+        (low_roll_damping, drcore.METHODS),
+        (jet, ("traditional",)),
+    ]
+
+
+@pytest.mark.parametrize(("aircraft", "methods"), _cases())
+def test_reports_are_documented_exactly(aircraft: dict[str, Any], methods: tuple[str, ...]) -> None:
+    # Validating drops keys the schema does not know: a round trip that loses nothing means
+    # every field drcore sends is documented, with its type.
+    report = drcore.evaluate(aircraft, methods)
+    adapter = TypeAdapter(schemas.DutchRollReport)
+    assert adapter.dump_python(adapter.validate_python(report, strict=True)) == report
+
+
+def test_sweeps_are_documented_exactly() -> None:
+    jet = drcore.examples()["jet-transport"]
+    result = drcore.sweep(jet, "Cl_pbar", [-0.3, -0.1, 0.0], drcore.METHODS)
+    adapter = TypeAdapter(schemas.SweepResult)
+    assert adapter.dump_python(adapter.validate_python(result, strict=True)) == result
+
+
+def test_examples_are_valid_requests() -> None:
+    adapter = TypeAdapter(schemas.ValidAircraft)
+    for example in drcore.examples().values():
+        adapter.validate_python(example)
