@@ -157,8 +157,8 @@ def test_exact_eigenvectors_have_small_residual(seed: int) -> None:
         lam = complex(res["eigenvalue"][i])
         v = np.array([complex(res[f"eigenvector_{s}"][i]) for s in states])
         assert np.linalg.norm(v) == pytest.approx(1.0, abs=1e-12)
-        k = np.argmax(np.abs(v))
-        assert v[k].imag == 0 and v[k].real > 0
+        tops = np.abs(v) >= np.abs(v).max() * (1 - 1e-12)
+        assert any(z.imag == 0 and z.real > 0 for z in v[tops])
         scale = np.linalg.norm(a, 2) + abs(lam)
         assert np.linalg.norm((a - lam * np.eye(6)) @ v) < 1e-9 * scale
 

@@ -64,8 +64,9 @@ def test_invariants_on_realistic_aircraft(ac: dict[str, Any]) -> None:
             [complex(mode["eigenvector"][s]["re"], mode["eigenvector"][s]["im"]) for s in STATES]
         )
         assert np.linalg.norm(v) == pytest.approx(1.0, abs=1e-12)
-        k = int(np.argmax(np.abs(v)))
-        assert v[k].imag == 0.0 and v[k].real > 0.0
+        # The largest component is real and positive; under a tie (to rounding), one of them.
+        tops = np.abs(v) >= np.abs(v).max() * (1 - 1e-12)
+        assert any(z.imag == 0.0 and z.real > 0.0 for z in v[tops])
         for s in STATES:
             c = mode["eigenvector"][s]
             assert c["magnitude"] == pytest.approx(abs(complex(c["re"], c["im"])), abs=1e-15)
