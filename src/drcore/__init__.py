@@ -14,7 +14,15 @@ Examples
 """
 
 from drcore.aircraft import Aircraft
-from drcore.api import SWEEP_PARAMETERS, evaluate, evaluate_batch, evaluate_columns, sweep
+from drcore.api import (
+    SWEEP_PARAMETERS,
+    BatchText,
+    evaluate,
+    evaluate_batch,
+    evaluate_batch_json,
+    evaluate_columns,
+    sweep,
+)
 from drcore.errors import DrcoreError, InputError
 from drcore.examples import examples
 from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES
@@ -25,10 +33,12 @@ __all__ = [
     "SWEEP_PARAMETERS",
     "WARNING_CODES",
     "Aircraft",
+    "BatchText",
     "DrcoreError",
     "InputError",
     "evaluate",
     "evaluate_batch",
+    "evaluate_batch_json",
     "evaluate_columns",
     "examples",
     "sweep",

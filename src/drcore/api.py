@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -20,12 +21,15 @@ from drcore.kernel import (
 )
 from drcore.ratios import compute_ratios
 from drcore.report import DutchRollReport
+from drcore.report_json import Dumps, report_texts, stdlib_dumps
 from drcore.reporting import complexes, floats, reports, warning_message
 
 __all__ = [
     "SWEEP_PARAMETERS",
+    "BatchText",
     "evaluate",
     "evaluate_batch",
+    "evaluate_batch_json",
     "evaluate_columns",
     "inputs_of",
     "sweep",
@@ -158,49 +162,132 @@ def evaluate_batch(
     chosen = check_methods(methods)
     if errors not in ("raise", "collect"):
         raise InputError("errors", "'raise' or 'collect'", repr(errors))
+    prepared = _prepare(aircraft)
+    out: list[Any] = [None] * len(aircraft)
+    for i, err in prepared.errors.items():
+        out[i] = err
+    if errors == "raise" and prepared.errors:
+        raise prepared.errors[min(prepared.errors)]
+    if prepared.rows:
+        sol = solve(prepared.inputs, chosen)
+        for i, rep in zip(prepared.rows, reports(sol, prepared.names, prepared.units), strict=True):
+            out[i] = rep
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class _Prepared:
+    """A batch after checking: the inputs of the good rows, where they were, the errors."""
+
+    inputs: Inputs
+    rows: list[int]
+    names: list[str | None]
+    units: list[str]
+    errors: dict[int, InputError]
+
+
+def _prepare(aircraft: Sequence[Aircraft | Mapping[str, Any]]) -> _Prepared:
     n = len(aircraft)
-    if n == 0:
-        return []
 
     def at(i: int) -> int | None:
         return None if n == 1 else i
 
-    out: list[Any] = [None] * n
+    errors: dict[int, InputError] = {}
     good: list[int] = []
-    rows: list[dict[str, Any]] = []
+    flat_rows: list[dict[str, Any]] = []
     for i, a in enumerate(aircraft):
         try:
             flat = _flat(a, i)
             _check_units([flat.get("units")])
         except InputError as exc:
-            out[i] = InputError(exc.param, exc.expected, exc.got, index=at(i))
+            errors[i] = InputError(exc.param, exc.expected, exc.got, index=at(i))
             continue
         good.append(i)
-        rows.append(flat)
-    if rows:
-        cols, units, names = _stack_rows(rows)
-        checked: Checked = check_columns(cols, units)
-        for k, e in checked.errors.items():
-            out[good[k]] = InputError(e.param, e.expected, e.got, index=at(good[k]))
-        kept, inp = checked.rows, checked.inputs
-        bad = _overflow_rows(inp)
-        if bad.any():
-            for k in kept[bad].tolist():
-                out[good[k]] = InputError(
-                    *_OVERFLOW, "values that overflow them", index=at(good[k])
-                )
-            kept = kept[~bad]
-            inp = Inputs(**{f: getattr(inp, f)[~bad] for f in Inputs.__slots__})
-    if errors == "raise":
-        first = next((e for e in out if isinstance(e, InputError)), None)
-        if first is not None:
-            raise first
-    if rows and kept.size:
-        sol = solve(inp, chosen)
-        done = reports(sol, [names[k] for k in kept.tolist()], [units[k] for k in kept.tolist()])
-        for k, rep in zip(kept.tolist(), done, strict=True):
-            out[good[k]] = rep
-    return out
+        flat_rows.append(flat)
+    if not flat_rows:
+        return _Prepared(Inputs(*(np.zeros(0) for _ in Inputs.__slots__)), [], [], [], errors)
+    cols, units, names = _stack_rows(flat_rows)
+    checked: Checked = check_columns(cols, units)
+    for k, e in checked.errors.items():
+        errors[good[k]] = InputError(e.param, e.expected, e.got, index=at(good[k]))
+    kept, inp = checked.rows, checked.inputs
+    bad = _overflow_rows(inp)
+    if bad.any():
+        for k in kept[bad].tolist():
+            errors[good[k]] = InputError(*_OVERFLOW, "values that overflow them", index=at(good[k]))
+        kept = kept[~bad]
+        inp = Inputs(**{f: getattr(inp, f)[~bad] for f in Inputs.__slots__})
+    ks = kept.tolist()
+    return _Prepared(
+        inp, [good[k] for k in ks], [names[k] for k in ks], [units[k] for k in ks], errors
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class BatchText:
+    """A batch evaluated, its reports still to be written as JSON text.
+
+    ``errors`` maps the position of each invalid aircraft to its InputError; ``blocks()`` yields
+    the JSON text of the other aircraft's reports, in order, a list per block of up to
+    ``report_json.BLOCK`` of them. ``n`` is the number of aircraft sent.
+    """
+
+    n: int
+    errors: dict[int, InputError]
+    rows: list[int]
+    _solution: Solution | None
+    _names: list[str | None]
+    _units: list[str]
+    _dumps: Dumps
+
+    def blocks(self) -> Iterator[list[str]]:
+        if self._solution is not None:
+            yield from report_texts(self._solution, self._names, self._units, self._dumps)
+
+
+def evaluate_batch_json(
+    aircraft: Sequence[Aircraft | Mapping[str, Any]],
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    dumps: Dumps = stdlib_dumps,
+) -> BatchText:
+    """Like ``evaluate_batch(..., errors="collect")``, with the reports as JSON text.
+
+    For a service answering a large batch: no report dict is ever built (the text comes from
+    the kernel's columns, a block at a time), and the text can be sent while the rest is still
+    being written. ``json.loads`` of each text equals the dict ``evaluate_batch`` returns.
+
+    Parameters
+    ----------
+    aircraft, methods
+        As for :func:`evaluate_batch`.
+    dumps : callable
+        Serializes a C-contiguous float matrix (NaN and infinity as null) and a dict to JSON
+        bytes; ``orjson.dumps`` with ``OPT_SERIALIZE_NUMPY`` is the fast choice.
+
+    Examples
+    --------
+    >>> import json
+    >>> from drcore import evaluate_batch_json, examples
+    >>> out = evaluate_batch_json([examples()["jet-transport"], {"units": "si"}])
+    >>> sorted(out.errors), out.rows
+    ([1], [0])
+    >>> texts = [t for block in out.blocks() for t in block]
+    >>> round(json.loads(texts[0])["methods"]["exact"]["eigenvalue"]["im"], 6)
+    0.111269
+    """
+    chosen = check_methods(methods)
+    prepared = _prepare(aircraft)
+    sol = solve(prepared.inputs, chosen) if prepared.rows else None
+    return BatchText(
+        n=len(aircraft),
+        errors=prepared.errors,
+        rows=prepared.rows,
+        _solution=sol,
+        _names=prepared.names,
+        _units=prepared.units,
+        _dumps=dumps,
+    )
 
 
 def evaluate(

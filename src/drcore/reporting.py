@@ -6,7 +6,9 @@ a quantity that does not exist, becomes None. The per-row work is only dict asse
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import contextlib
+import gc
+from collections.abc import Iterator, Sequence
 from typing import Any, cast
 
 import numpy as np
@@ -23,10 +25,9 @@ from drcore.kernel import (
     Columns,
     Solution,
 )
-from drcore.modes import STATES
 from drcore.report import DutchRollReport
 
-__all__ = ["complexes", "floats", "reports", "warning_message"]
+__all__ = ["complexes", "floats", "gc_paused", "reports", "warning_entries", "warning_message"]
 
 
 def floats(col: NDArray[Any]) -> list[float | None]:
@@ -41,9 +42,9 @@ def floats(col: NDArray[Any]) -> list[float | None]:
 
 def complexes(col: NDArray[Any]) -> list[dict[str, float] | None]:
     """A complex column as ``{"re", "im"}`` dicts, None where NaN."""
-    re = col.real.tolist()
-    im = col.imag.tolist()
-    out: list[dict[str, float] | None] = [{"re": a, "im": b} for a, b in zip(re, im, strict=True)]
+    out: list[dict[str, float] | None] = [
+        {"re": a, "im": b} for a, b in zip(col.real.tolist(), col.imag.tolist(), strict=True)
+    ]
     bad = ~np.isfinite(col)
     if bad.any():
         for i in np.flatnonzero(bad).tolist():
@@ -52,67 +53,88 @@ def complexes(col: NDArray[Any]) -> list[dict[str, float] | None]:
 
 
 def _eigenvectors(v: NDArray[np.complex128]) -> list[dict[str, Any] | None]:
-    v = v.T  # (N, 6): one list of six components per aircraft
-    re = v.real.tolist()
-    im = v.imag.tolist()
-    mag = np.abs(v).tolist()
-    phase = np.degrees(np.angle(v)).tolist()
-    missing = cast(list[bool], (~np.isfinite(v).all(axis=-1)).tolist())
-    out: list[dict[str, Any] | None] = []
-    for i, gone in enumerate(missing):
-        if gone:
-            out.append(None)
-            continue
-        a, b, c, d = re[i], im[i], mag[i], phase[i]
-        out.append(
-            {
-                s: {"re": a[k], "im": b[k], "magnitude": c[k], "phase_deg": d[k]}
-                for k, s in enumerate(STATES)
-            }
+    """(6, N) eigenvectors as one ``{state: {re, im, magnitude, phase_deg}}`` dict per column."""
+    parts = [
+        (
+            row.real.tolist(),
+            row.imag.tolist(),
+            np.abs(row).tolist(),
+            np.degrees(np.angle(row)).tolist(),
         )
+        for row in v
+    ]
+    b, p, r, x, f, s = parts
+    out: list[dict[str, Any] | None] = [
+        {
+            "beta": {"re": b0, "im": b1, "magnitude": b2, "phase_deg": b3},
+            "pbar": {"re": p0, "im": p1, "magnitude": p2, "phase_deg": p3},
+            "rbar": {"re": r0, "im": r1, "magnitude": r2, "phase_deg": r3},
+            "xi": {"re": x0, "im": x1, "magnitude": x2, "phase_deg": x3},
+            "phi": {"re": f0, "im": f1, "magnitude": f2, "phase_deg": f3},
+            "psi": {"re": s0, "im": s1, "magnitude": s2, "phase_deg": s3},
+        }
+        for (b0, b1, b2, b3, p0, p1, p2, p3, r0, r1, r2, r3, x0, x1, x2, x3, f0, f1, f2, f3, s0, s1,
+             s2, s3) in zip(*b, *p, *r, *x, *f, *s, strict=True)
+    ]  # fmt: skip
+    missing = ~np.isfinite(v).all(axis=0)
+    if missing.any():
+        for i in np.flatnonzero(missing).tolist():
+            out[i] = None
     return out
 
 
 def _mode_results(m: str, cols: Columns, n: int) -> list[dict[str, Any]]:
     ev = complexes(cols["eigenvalue"])
-    ev_s = complexes(cols["eigenvalue_per_s"])
-    other = complexes(cols["other_root"])
-    fl = [(k, floats(cols[k])) for k in FLOAT_FIELDS]
-    vec = _eigenvectors(cols["eigenvector"])
-    pbr = floats(cols["phi_beta_ratio"])
-    evaluable = cols["evaluable"].tolist()
-    osc = cols["oscillatory"].tolist()
-    within = cols["within_validity"].tolist()
-    errors = [floats(cols[k]) for k in ERROR_FIELDS] if "error_eigenvalue" in cols else None
-    comps = [(k, floats(cols[k])) for k in COMPONENT_FIELDS] if m == "improved" else None
-    results: list[dict[str, Any]] = []
-    for i in range(n):
-        ok = evaluable[i]
-        res: dict[str, Any] = {
+    columns: list[list[Any]] = [
+        ev,
+        complexes(cols["eigenvalue_per_s"]),
+        complexes(cols["other_root"]),
+        cols["evaluable"].tolist(),
+        cols["oscillatory"].tolist(),
+        *(floats(cols[k]) for k in FLOAT_FIELDS),
+        _eigenvectors(cols["eigenvector"]),
+        floats(cols["phi_beta_ratio"]),
+        cols["within_validity"].tolist(),
+    ]
+    results = [
+        {
             "evaluable": ok,
-            "eigenvalue": ev[i],
-            "eigenvalue_per_s": ev_s[i],
-            "roots": [ev[i], other[i]] if ok else None,
-            "oscillatory": osc[i] if ok else None,
+            "eigenvalue": lam,
+            "eigenvalue_per_s": lam_s,
+            "roots": [lam, lam2] if ok else None,
+            "oscillatory": osc if ok else None,
+            "damping_rate_per_s": sigma,
+            "damped_frequency_rad_s": wd,
+            "natural_frequency_rad_s": wn,
+            "damping_ratio": zeta,
+            "period_s": period,
+            "time_to_half_s": half,
+            "time_to_double_s": double,
+            "eigenvector": vec,
+            "phi_beta_ratio": pbr,
+            "within_validity": within,
         }
-        for k, values in fl:
-            res[k] = values[i]
-        res["eigenvector"] = vec[i]
-        res["phi_beta_ratio"] = pbr[i]
-        res["within_validity"] = within[i]
-        if m in APPROXIMATIONS:
-            res["error_vs_exact"] = (
-                {
-                    "eigenvalue": errors[0][i],
-                    "damping_rate": errors[1][i],
-                    "damped_frequency": errors[2][i],
-                }
-                if errors is not None and ok and errors[0][i] is not None
-                else None
+        for (lam, lam_s, lam2, ok, osc, sigma, wd, wn, zeta, period, half, double, vec, pbr,
+             within) in zip(*columns, strict=True)
+    ]  # fmt: skip
+    if m in APPROXIMATIONS:
+        if "error_eigenvalue" in cols:
+            e_lam, e_sigma, e_wd = (floats(cols[k]) for k in ERROR_FIELDS)
+            for res, a, b, c in zip(results, e_lam, e_sigma, e_wd, strict=True):
+                res["error_vs_exact"] = (
+                    {"eigenvalue": a, "damping_rate": b, "damped_frequency": c}
+                    if a is not None
+                    else None
+                )
+        else:
+            for res in results:
+                res["error_vs_exact"] = None
+    if m == "improved":
+        comps = [floats(cols[k]) for k in COMPONENT_FIELDS]
+        for res, *c in zip(results, *comps, strict=True):
+            res["components"] = (
+                dict(zip(COMPONENT_FIELDS, c, strict=True)) if res["evaluable"] else None
             )
-        if comps is not None:
-            res["components"] = {k: v[i] for k, v in comps} if ok else None
-        results.append(res)
     return results
 
 
@@ -120,50 +142,57 @@ def _other_mode_reports(sol: Solution) -> list[dict[str, Any]]:
     om = sol.other_modes
     if om is None:
         return [{} for _ in range(sol.n)]
-    ok = om["ok"].tolist()
-    coupled = om["coupled"].tolist()
-    single = {
-        name: [
-            floats(om[f"{name}_{k}"])
-            for k in (
-                "eigenvalue",
-                "eigenvalue_per_s",
-                "time_constant_s",
-                "time_to_half_s",
-                "time_to_double_s",
-            )
-        ]
-        for name in ("roll", "spiral")
+    source = sol.other_modes_source
+    neutral = {
+        "eigenvalues": [{"re": 0.0, "im": 0.0}, {"re": 0.0, "im": 0.0}],
+        "states": ["xi", "psi"],
     }
-    rs_ev = complexes(om["roll_spiral_eigenvalue"])
-    rs_ev_s = complexes(om["roll_spiral_eigenvalue_per_s"])
-    rs_f = [(k, floats(om[f"roll_spiral_{k}"])) for k in FLOAT_FIELDS]
-    out: list[dict[str, Any]] = []
-    for i in range(sol.n):
-        rep: dict[str, Any] = {"source": sol.other_modes_source}
-        for name in ("roll", "spiral"):
-            ev, ev_s, tc, th, td = single[name]
-            rep[name] = (
-                {
-                    "eigenvalue": {"re": ev[i], "im": 0.0},
-                    "eigenvalue_per_s": {"re": ev_s[i], "im": 0.0},
-                    "time_constant_s": tc[i],
-                    "time_to_half_s": th[i],
-                    "time_to_double_s": td[i],
-                }
-                if ok[i] and not coupled[i]
-                else None
-            )
-        rep["roll_spiral"] = (
-            {"eigenvalue": rs_ev[i], "eigenvalue_per_s": rs_ev_s[i], **{k: v[i] for k, v in rs_f}}
-            if ok[i] and coupled[i]
-            else None
-        )
-        rep["neutral"] = {
-            "eigenvalues": [{"re": 0.0, "im": 0.0}, {"re": 0.0, "im": 0.0}],
-            "states": ["xi", "psi"],
+    keys = (
+        "eigenvalue",
+        "eigenvalue_per_s",
+        "time_constant_s",
+        "time_to_half_s",
+        "time_to_double_s",
+    )
+    single = [floats(om[f"{name}_{k}"]) for name in ("roll", "spiral") for k in keys]
+    out: list[dict[str, Any]] = [
+        {
+            "source": source,
+            "roll": {
+                "eigenvalue": {"re": r0, "im": 0.0},
+                "eigenvalue_per_s": {"re": r1, "im": 0.0},
+                "time_constant_s": r2,
+                "time_to_half_s": r3,
+                "time_to_double_s": r4,
+            },
+            "spiral": {
+                "eigenvalue": {"re": s0, "im": 0.0},
+                "eigenvalue_per_s": {"re": s1, "im": 0.0},
+                "time_constant_s": s2,
+                "time_to_half_s": s3,
+                "time_to_double_s": s4,
+            },
+            "roll_spiral": None,
+            "neutral": neutral,
         }
-        out.append(rep)
+        for r0, r1, r2, r3, r4, s0, s1, s2, s3, s4 in zip(*single, strict=True)
+    ]
+    # Rows without a real roll and spiral: a coupled pair, or no exact solution at all.
+    odd = ~(om["ok"] & ~om["coupled"])
+    if odd.any():
+        rs_ev = complexes(om["roll_spiral_eigenvalue"])
+        rs_ev_s = complexes(om["roll_spiral_eigenvalue_per_s"])
+        rs_f = [(k, floats(om[f"roll_spiral_{k}"])) for k in FLOAT_FIELDS]
+        coupled = om["coupled"].tolist()
+        for i in np.flatnonzero(odd).tolist():
+            rep = out[i]
+            rep["roll"] = rep["spiral"] = None
+            if coupled[i]:
+                rep["roll_spiral"] = {
+                    "eigenvalue": rs_ev[i],
+                    "eigenvalue_per_s": rs_ev_s[i],
+                    **{k: v[i] for k, v in rs_f},
+                }
     return out
 
 
@@ -194,42 +223,97 @@ def warning_message(code: str, lp: float) -> str:
     }[code]
 
 
-def _row_warnings(sol: Solution) -> list[list[dict[str, Any]]]:
-    per_row: list[list[dict[str, Any]]] = [[] for _ in range(sol.n)]
-    lp = sol.ratios.lp
+_PER_ROW_MESSAGE = frozenset(("traditional_outside_validity", "improved_outside_validity"))
+Entry = tuple[str, str, tuple[str, ...]]
+
+
+def warning_entries(sol: Solution) -> list[list[Entry]]:
+    """Each row's warnings as (code, message, methods), in the order of ``WARNING_CODES``."""
+    per_row: list[list[Entry]] = [[] for _ in range(sol.n)]
     for code in WARNING_CODES:
         per_method = sol.warnings.get(code)
         if not per_method:
             continue
-        any_row = np.logical_or.reduce(list(per_method.values()))
-        for i in np.flatnonzero(any_row).tolist():
-            methods = [m for m, mask in per_method.items() if mask[i]]
-            message = warning_message(code, float(lp[i]))
-            per_row[i].append({"code": code, "message": message, "methods": methods})
+        names = list(per_method)
+        # Which methods a row's warning names, as bits: one tuple per combination, not per row.
+        sig = np.zeros(sol.n, dtype=np.int64)
+        for j, m in enumerate(names):
+            sig |= per_method[m].astype(np.int64) << j
+        rows = np.flatnonzero(sig)
+        combos: dict[int, tuple[str, ...]] = {}
+        if code in _PER_ROW_MESSAGE:
+            messages = [warning_message(code, x) for x in sol.ratios.lp[rows].tolist()]
+        else:
+            messages = [warning_message(code, 0.0)] * rows.size
+        for i, bits, message in zip(rows.tolist(), sig[rows].tolist(), messages, strict=True):
+            methods = combos.get(bits)
+            if methods is None:
+                methods = combos[bits] = tuple(m for j, m in enumerate(names) if bits >> j & 1)
+            per_row[i].append((code, message, methods))
     return per_row
+
+
+def _row_warnings(sol: Solution) -> list[list[dict[str, Any]]]:
+    return [
+        [{"code": c, "message": msg, "methods": list(ms)} for c, msg, ms in row]
+        for row in warning_entries(sol)
+    ]
+
+
+@contextlib.contextmanager
+def gc_paused() -> Iterator[None]:
+    """Hold the cyclic garbage collector while building many small acyclic objects.
+
+    Tens of dicts per report and no cycles among them: the collector would only rescan the
+    growing heap again and again (a third of the time for a large batch).
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def reports(
     sol: Solution, names: Sequence[str | None], units: Sequence[str]
 ) -> list[DutchRollReport]:
     """The contract's report dicts, one per row of ``sol``."""
-    ratio_lists = [(k, v.tolist()) for k, v in sol.ratios.as_named().items()]
-    ts = sol.ratios.ts.tolist()
-    modes = [(m, _mode_results(m, cols, sol.n)) for m, cols in sol.methods.items()]
+    with gc_paused():
+        return _reports(sol, names, units)
+
+
+def _reports(
+    sol: Solution, names: Sequence[str | None], units: Sequence[str]
+) -> list[DutchRollReport]:
+    named = sol.ratios.as_named()
+    ratio_keys = list(named)
+    ratio_rows = zip(*(v.tolist() for v in named.values()), strict=True)
+    methods = list(sol.methods)
+    per_method = [_mode_results(m, cols, sol.n) for m, cols in sol.methods.items()]
     others = _other_mode_reports(sol)
     warns = _row_warnings(sol)
-    out: list[DutchRollReport] = []
-    for i in range(sol.n):
-        ratios = {k: v[i] for k, v in ratio_lists}
-        rep = {
-            "name": names[i],
-            "units": units[i],
-            "ratios": ratios,
-            "roll_damping_ratio": ratios["R_l_pbar"],
-            "time_scale_s": ts[i],
-            "methods": {m: results[i] for m, results in modes},
-            "other_modes": others[i],
-            "warnings": warns[i],
+    out = [
+        {
+            "name": name,
+            "units": unit,
+            "ratios": dict(zip(ratio_keys, ratios, strict=True)),
+            "roll_damping_ratio": ratios[5],
+            "time_scale_s": ts,
+            "methods": dict(zip(methods, modes, strict=True)),
+            "other_modes": other,
+            "warnings": warn,
         }
-        out.append(cast(DutchRollReport, rep))
-    return out
+        for name, unit, ratios, ts, other, warn, *modes in zip(
+            names,
+            units,
+            ratio_rows,
+            sol.ratios.ts.tolist(),
+            others,
+            warns,
+            *per_method,
+            strict=True,
+        )
+    ]
+    return cast(list[DutchRollReport], out)
