@@ -58,7 +58,9 @@ class Client:
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.buf = b""
 
-    def request(self, method: str, path: str, body: bytes = b"", ctype: str = "application/json") -> tuple[int, bytes]:
+    def request(
+        self, method: str, path: str, body: bytes = b"", ctype: str = "application/json"
+    ) -> tuple[int, bytes]:
         head = (
             f"{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: {ctype}\r\n"
             f"Content-Length: {len(body)}\r\n\r\n"
@@ -72,22 +74,53 @@ class Client:
         header, _, rest = self.buf.partition(b"\r\n\r\n")
         lines = header.split(b"\r\n")
         status = int(lines[0].split()[1])
-        length = 0
+        length, chunked = 0, False
         for line in lines[1:]:
             k, _, v = line.partition(b":")
-            if k.strip().lower() == b"content-length":
+            name = k.strip().lower()
+            if name == b"content-length":
                 length = int(v)
-        parts = [rest]
-        have = len(rest)
-        while have < length:
-            chunk = self.sock.recv(max(65536, length - have))
+            elif name == b"transfer-encoding" and b"chunked" in v.lower():
+                chunked = True
+        self.buf = rest
+        if not chunked:
+            return status, self._read(length)
+        parts = []
+        while True:
+            size_line = self._line()
+            size = int(size_line.split(b";")[0], 16)
+            if size == 0:
+                self._line()  # the empty line after the last chunk (no trailers sent)
+                return status, b"".join(parts)
+            parts.append(self._read(size))
+            self._line()
+
+    def _fill(self) -> None:
+        chunk = self.sock.recv(1 << 20)
+        if not chunk:
+            raise ConnectionError("server closed the connection mid-body")
+        self.buf += chunk
+
+    def _line(self) -> bytes:
+        while b"\r\n" not in self.buf:
+            self._fill()
+        line, _, self.buf = self.buf.partition(b"\r\n")
+        return line
+
+    def _read(self, n: int) -> bytes:
+        parts = [self.buf[:n]]
+        have = len(parts[0])
+        self.buf = self.buf[n:]
+        while have < n:
+            chunk = self.sock.recv(max(1 << 20, n - have))
             if not chunk:
                 raise ConnectionError("server closed the connection mid-body")
+            if have + len(chunk) > n:
+                self.buf = chunk[n - have :]
+                chunk = chunk[: n - have]
             parts.append(chunk)
             have += len(chunk)
-        data = b"".join(parts)
-        self.buf = data[length:]
-        return status, data[:length]
+        return b"".join(parts)
 
     def close(self) -> None:
         self.sock.close()
@@ -119,7 +152,9 @@ def memory_mb(pid: int, key: str = "VmHWM") -> float:
 @contextlib.contextmanager
 def server(cmd: list[str], port: int, ready: str = "/healthz") -> Iterator[subprocess.Popen[bytes]]:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(
+        cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
     try:
         deadline = time.monotonic() + 30
         while True:
@@ -132,7 +167,9 @@ def server(cmd: list[str], port: int, ready: str = "/healthz") -> Iterator[subpr
             except OSError:
                 pass
             if time.monotonic() > deadline or proc.poll() is not None:
-                raise RuntimeError(f"server {cmd} did not start: {proc.stderr.read() if proc.stderr else ''}")
+                raise RuntimeError(
+                    f"server {cmd} did not start: {proc.stderr.read() if proc.stderr else ''}"
+                )
             time.sleep(0.1)
         yield proc
     finally:
@@ -269,7 +306,11 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     which = set(args.only.split(","))
-    meta = {"machine": platform.machine(), "cpus": os.cpu_count(), "python": platform.python_version()}
+    meta = {
+        "machine": platform.machine(),
+        "cpus": os.cpu_count(),
+        "python": platform.python_version(),
+    }
     results: list[dict[str, Any]] = []
     if which & {"batch", "columns", "memory"}:
         results += bench_batch(args.rounds)

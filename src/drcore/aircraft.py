@@ -133,6 +133,9 @@ def _item(values: Any, i: int) -> Any:
     return values
 
 
+_NUMBER_TYPES = frozenset((float, int, np.float64, np.float32, np.int64, np.int32))
+
+
 def _column(
     check: _Checker, name: str, value: Any, optional: bool
 ) -> tuple[F64, NDArray[np.bool_]]:
@@ -140,15 +143,20 @@ def _column(
     n = check.n
     if value is None:
         return np.zeros(n), np.zeros(n, dtype=bool)
-    if isinstance(value, list | tuple) and optional and any(v is None for v in value):
+    kinds = set(map(type, value)) if isinstance(value, list | tuple) else None
+    if kinds is not None and optional and type(None) in kinds:
         present = np.array([v is not None for v in value], dtype=bool)
         value = [0.0 if v is None else v for v in value]
+        kinds = set(map(type, value))
     else:
         present = None
     if isinstance(value, bool | str | bytes):
         raise InputError(name, "a finite number", _got(value))
-    if isinstance(value, list | tuple) and any(
-        isinstance(v, bool | str | bytes) or v is None for v in value
+    # A list of plain numbers is the common case: one pass over the types, in C, clears it.
+    if (
+        kinds is not None
+        and not kinds <= _NUMBER_TYPES
+        and any(isinstance(v, bool | str | bytes) or v is None for v in value)
     ):
         bad = np.array([isinstance(v, bool | str | bytes) or v is None for v in value])
         check.fail(name, "a finite number", bad, value)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -23,6 +24,7 @@ from drcore.ratios import compute_ratios
 from drcore.report import DutchRollReport
 from drcore.report_json import Dumps, report_texts, stdlib_dumps
 from drcore.reporting import complexes, floats, reports, warning_message
+from drcore.scalar import attempt
 
 __all__ = [
     "SWEEP_PARAMETERS",
@@ -51,6 +53,7 @@ _FIELDS = (
 )
 _TOP = frozenset((*_FIELDS, "units", "name")) - frozenset(DERIVATIVES)
 _DERIVS = frozenset(DERIVATIVES)
+_TOP_AND_DERIVS = _TOP | {"derivatives"}
 
 
 def _flat(a: Aircraft | Mapping[str, Any], i: int) -> dict[str, Any]:
@@ -64,13 +67,13 @@ def _flat(a: Aircraft | Mapping[str, Any], i: int) -> dict[str, Any]:
         raise InputError(
             "derivatives", "an object of the nine derivatives", repr(derivs)[:60], index=i
         )
-    extra = set(a) - _TOP - {"derivatives"}
-    if extra:
+    if not _TOP_AND_DERIVS.issuperset(a.keys()):
+        extra = set(a) - _TOP - {"derivatives"}
         raise InputError(
             sorted(extra)[0], "one of the aircraft's fields", "an unknown field", index=i
         )
-    extra = set(derivs) - _DERIVS
-    if extra:
+    if not _DERIVS.issuperset(derivs.keys()):
+        extra = set(derivs) - _DERIVS
         name = sorted(extra)[0]
         raise InputError(
             f"derivatives.{name}", "one of " + ", ".join(DERIVATIVES), "an unknown field", index=i
@@ -84,8 +87,14 @@ def _flat(a: Aircraft | Mapping[str, Any], i: int) -> dict[str, Any]:
 def _stack_rows(
     rows: list[dict[str, Any]],
 ) -> tuple[dict[str, list[Any]], list[Any], list[str | None]]:
-    cols = {k: [row.get(k) for row in rows] for k in _FIELDS}
-    cols = {k: v for k, v in cols.items() if any(x is not None for x in v)}
+    cols: dict[str, list[Any]] = {}
+    for k in _FIELDS:
+        try:  # most fields are in every row: itemgetter over map runs in C
+            cols[k] = list(map(operator.itemgetter(k), rows))
+        except KeyError:
+            values = [row.get(k) for row in rows]
+            if any(x is not None for x in values):
+                cols[k] = values
     return cols, [row.get("units") for row in rows], [row.get("name") for row in rows]
 
 
@@ -99,14 +108,22 @@ def _check_units(units: list[Any]) -> None:
 
 
 def _overflow_rows(inp: Inputs) -> NDArray[np.bool_]:
+    """Rows whose ratios, or whose time scale b/(2 V0) either way up, leave the range where
+    every derived quantity stays finite."""
     r = compute_ratios(inp)
     bad = np.zeros(inp.n, dtype=bool)
-    for value in (*r.as_named().values(), r.ts, r.ex, r.ez):
-        bad |= ~(np.abs(value) <= 1e150)
+    with np.errstate(all="ignore"):
+        for value in (*r.as_named().values(), r.ts, 1.0 / r.ts, r.ex, r.ez):
+            bad |= ~(np.abs(value) <= _RANGE)
     return bad
 
 
-_OVERFLOW = ("aircraft", "inputs whose dimensionless ratios are representable (|R| <= 1e150)")
+_RANGE = 1e150
+_OVERFLOW = (
+    "aircraft",
+    "inputs whose dimensionless ratios and time scale b/(2 V0) are representable "
+    f"(|R| <= {_RANGE:g} and {1 / _RANGE:g} <= b/(2 V0) <= {_RANGE:g})",
+)
 
 
 def inputs_of(aircraft: Sequence[Aircraft | Mapping[str, Any]]) -> Inputs:
@@ -198,7 +215,8 @@ def _prepare(aircraft: Sequence[Aircraft | Mapping[str, Any]]) -> _Prepared:
     for i, a in enumerate(aircraft):
         try:
             flat = _flat(a, i)
-            _check_units([flat.get("units")])
+            if flat.get("units") not in ("imperial", "si"):
+                _check_units([flat.get("units")])
         except InputError as exc:
             errors[i] = InputError(exc.param, exc.expected, exc.got, index=at(i))
             continue
@@ -324,8 +342,12 @@ def evaluate(
     >>> [w["code"] for w in rep["warnings"]]
     ['traditional_outside_validity']
     """
+    # The common case in plain floats (drcore.scalar); the kernel for anything unusual.
+    fast = attempt(aircraft, methods)
+    if fast.report is not None:
+        return fast.report
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
-    result: DutchRollReport = evaluate_batch([ac], methods)[0]
+    result: DutchRollReport = evaluate_batch([ac], fast.methods)[0]
     return result
 
 

@@ -177,8 +177,10 @@ def _errors(approx: Columns, exact: Columns) -> Columns:
 
 
 def _other_modes(sol: _exact.ExactSolution, ts: F64) -> Columns:
-    single = sol.dutch.ok & ~sol.coupled
-    out: Columns = {"ok": sol.dutch.ok, "coupled": sol.coupled}
+    # A mode is reported whole or not at all: never a complex with a null part.
+    ok = sol.dutch.ok & np.isfinite(sol.roll / ts) & np.isfinite(sol.spiral / ts)
+    single = ok & ~sol.coupled
+    out: Columns = {"ok": ok, "coupled": sol.coupled & ok}
     for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
         rs = root.real / ts
         out[f"{name}_eigenvalue"] = _blank(root.real.copy(), single)
@@ -186,8 +188,8 @@ def _other_modes(sol: _exact.ExactSolution, ts: F64) -> Columns:
         out[f"{name}_time_constant_s"] = _blank(-1.0 / rs, single & (rs < 0.0))
         out[f"{name}_time_to_half_s"] = _blank(-_LN2 / rs, single & (rs < 0.0))
         out[f"{name}_time_to_double_s"] = _blank(_LN2 / rs, single & (rs > 0.0))
-    if sol.coupled.any():
-        pair = Pair(lam=sol.roll, lam2=sol.spiral, oscillatory=sol.coupled, ok=sol.coupled)
+    if out["coupled"].any():
+        pair = Pair(lam=sol.roll, lam2=sol.spiral, oscillatory=out["coupled"], ok=out["coupled"])
         coupled = _mode_columns(pair, ts)
     else:
         nan_c = np.full(sol.roll.shape, complex(_NAN, _NAN))
