@@ -437,6 +437,9 @@ class Aircraft:
         unknown = sorted(set(flat) - _KNOWN)
         if unknown:
             raise InputError(unknown[0], "one of the aircraft's fields", "an unknown field")
+        misplaced = sorted(set(flat) & set(DERIVATIVES))
+        if misplaced:
+            raise InputError(misplaced[0], "inside 'derivatives'", "it at top level")
         if "units" not in flat:
             raise InputError("units", "'imperial' or 'si'", "nothing")
         for d in DERIVATIVES:

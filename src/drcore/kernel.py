@@ -248,9 +248,16 @@ def _solve_chunk(
             vok &= pair.ok
             within = abs_lp >= _improved.VALIDITY_LIMIT
             warnings["improved_outside_validity"][m] = ~within
-        cols = _mode_columns(pair, r.ts)
-        cols.update(_eigen_columns(v, vok))
-        cols["within_validity"] = within
+        # Only what needs the chunk's intermediates; the dimensional quantities, which follow
+        # from these elementwise, are formed once on the whole batch (``solve``).
+        cols: Columns = {
+            "lam": pair.lam,
+            "lam2": pair.lam2,
+            "oscillatory": pair.oscillatory,
+            "evaluable": pair.ok,
+            "eigenvector": normalize_eigenvectors(v, vok),
+            "within_validity": within,
+        }
         if m == "improved":
             values = (comp.R_Ds, comp.R_Dc, comp.R_Dp, comp.yaw, comp.coupling, comp.phase)
             for key, value in zip(COMPONENT_FIELDS, values, strict=True):
@@ -260,24 +267,71 @@ def _solve_chunk(
         warnings["divergent"][m] = pair.ok & (pair.lam.real > 0.0)
         warnings["eigenvector_unavailable"][m] = pair.ok & ~vok
         out[m] = cols
+    source = next((m for m in ("exact", "full") if m in solutions), None)
+    other = None
+    if source:
+        sol = solutions[source]
+        other = {"ok": sol.dutch.ok, "coupled": sol.coupled, "roll": sol.roll, "spiral": sol.spiral}
+    return out, other, warnings
+
+
+def _finish(
+    primary: dict[str, Columns], other: Columns | None, ts: F64
+) -> tuple[dict[str, Columns], Columns | None]:
+    """The mode-result columns of every method from the gathered primary ones."""
+    out: dict[str, Columns] = {}
+    for m, p in primary.items():
+        pair = Pair(lam=p["lam"], lam2=p["lam2"], oscillatory=p["oscillatory"], ok=p["evaluable"])
+        cols = _mode_columns(pair, ts)
+        vn = p["eigenvector"]
+        beta = np.abs(vn[0])
+        cols["eigenvector"] = vn
+        cols["phi_beta_ratio"] = _blank(np.abs(vn[4]) / beta, pair.ok & (beta > 0.0))
+        cols["within_validity"] = p["within_validity"]
+        for key in COMPONENT_FIELDS:
+            if key in p:
+                cols[key] = p[key]
+        out[m] = cols
     if "exact" in out:
         for m in APPROXIMATIONS:
             if m in out:
                 out[m].update(_errors(out[m], out["exact"]))
-    source = next((m for m in ("exact", "full") if m in solutions), None)
-    other = _other_modes(solutions[source], r.ts) if source else None
-    return out, other, warnings
+    if other is None:
+        return out, None
+    sol = _exact.ExactSolution(
+        dutch=Pair(lam=other["roll"], lam2=other["roll"], oscillatory=other["ok"], ok=other["ok"]),
+        roll=other["roll"],
+        spiral=other["spiral"],
+        coupled=other["coupled"],
+        lapack=other["ok"],
+    )
+    return out, _other_modes(sol, ts)
 
 
 def _sub(r: Ratios, a: int, b: int) -> Ratios:
     return Ratios(*(getattr(r, f)[a:b] for f in Ratios.__slots__))
 
 
-def _stack(parts: list[dict[str, NDArray[Any]]]) -> dict[str, NDArray[Any]]:
-    """Join chunks along the aircraft axis, the last one (eigenvectors are (6, N))."""
-    if len(parts) == 1:
-        return parts[0]
-    return {k: np.concatenate([p[k] for p in parts], axis=-1) for k in parts[0]}
+class _Gather:
+    """Full-length outputs filled chunk by chunk, along the aircraft axis (the last one).
+
+    Copying each chunk's columns out at once (rather than keeping every chunk and joining them
+    at the end) lets the allocator reuse the chunk's memory for the next: an order of magnitude
+    fewer fresh pages, which was a third of the kernel's time.
+    """
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.out: dict[str, NDArray[Any]] | None = None
+
+    def put(self, cols: dict[str, NDArray[Any]], a: int) -> None:
+        if self.out is None:
+            if not cols or self.n == next(iter(cols.values())).shape[-1]:
+                self.out = cols
+                return
+            self.out = {k: np.empty((*v.shape[:-1], self.n), v.dtype) for k, v in cols.items()}
+        for k, v in cols.items():
+            self.out[k][..., a : a + v.shape[-1]] = v
 
 
 def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
@@ -295,25 +349,31 @@ def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
     """
     r = compute_ratios(inp)
     n = inp.n
+    methods = {m: _Gather(n) for m in chosen}
+    other = _Gather(n)
+    flags = {code: _Gather(n) for code in WARNING_CODES}
     with np.errstate(all="ignore"):
-        chunks = [_solve_chunk(_sub(r, a, a + CHUNK), chosen) for a in range(0, n, CHUNK)]
-    methods = {m: _stack([c[0][m] for c in chunks]) for m in chosen}
-    first_other = chunks[0][1]
-    other = None if first_other is None else _stack([c[1] for c in chunks])  # type: ignore[misc]
+        for a in range(0, n, CHUNK):
+            chunk, chunk_other, chunk_warnings = _solve_chunk(_sub(r, a, a + CHUNK), chosen)
+            for m, cols in chunk.items():
+                methods[m].put(cols, a)
+            if chunk_other is not None:
+                other.put(chunk_other, a)
+            for code, per_method in chunk_warnings.items():
+                flags[code].put(per_method, a)
+            del chunk, chunk_other, chunk_warnings
+        full, other_modes = _finish({m: g.out or {} for m, g in methods.items()}, other.out, r.ts)
     warnings: dict[str, dict[str, B]] = {}
-    for code in WARNING_CODES:
-        per_method = {
-            m: _stack([{"w": c[2][code][m]} for c in chunks])["w"] for m in chunks[0][2][code]
-        }
-        per_method = {m: w for m, w in per_method.items() if w.any()}
+    for code, gathered in flags.items():
+        per_method = {m: w for m, w in (gathered.out or {}).items() if w.any()}
         if per_method:
             warnings[code] = per_method
     source = next((m for m in ("exact", "full") if m in chosen), None)
     return Solution(
         n=n,
         ratios=r,
-        methods=methods,
-        other_modes=other,
+        methods=full,
+        other_modes=other_modes,
         other_modes_source=source,
         warnings=warnings,
     )

@@ -16,7 +16,10 @@ from numpy.typing import NDArray
 from drcore.ratios import Ratios, state_matrix
 
 __all__ = [
+    "ANCHOR",
+    "SINGULAR_D",
     "STATES",
+    "TINY",
     "Pair",
     "closed_form_eigenvector",
     "finish_eigenvectors",
@@ -25,6 +28,13 @@ __all__ = [
 ]
 
 STATES = ("beta", "pbar", "rbar", "xi", "phi", "psi")
+
+SINGULAR_D = 1e-12
+"""|D| of Eqs. 12-13 below this fraction of its terms: the closed form does not hold."""
+TINY = 1e-300
+"""A root or denominator this small is zero."""
+ANCHOR = 1e8
+"""A closed-form component (beta = 1) this large: beta hardly moves, use the null vector."""
 
 C128 = NDArray[np.complex128]
 F64 = NDArray[np.float64]
@@ -88,8 +98,10 @@ def closed_form_eigenvector(r: Ratios, lam: C128) -> tuple[C128, B]:
     np.multiply(rz, inv, out=v[5])  # psi = Rz / lambda
     np.multiply(1.0 + v[5], inv, out=v[3])  # xi = (1 + Rz/lambda) / lambda
     scale = np.abs(a * c) + np.abs(coupling)
-    ok = (np.abs(d) > 1e-12 * scale) & (np.abs(lam) > 1e-300)
-    ok &= np.isfinite(v[3]) & np.isfinite(v[4]) & np.isfinite(v[5])
+    ok = (np.abs(d) > SINGULAR_D * scale) & (np.abs(lam) > TINY)
+    # beta = 1 is a poor anchor when the mode hardly moves beta: then the null vector is better.
+    ok &= (np.abs(v[3]) < ANCHOR) & (np.abs(v[4]) < ANCHOR) & (np.abs(v[5]) < ANCHOR)
+    ok &= (np.abs(rx) < ANCHOR) & (np.abs(rz) < ANCHOR)
     return v, ok
 
 
@@ -124,10 +136,12 @@ def normalize_eigenvectors(v: C128, ok: B) -> C128:
     normalized, come back as NaN.
     """
     n = v.shape[1]
-    mag2 = np.abs(v) ** 2
-    best = mag2.max(axis=0)
-    norm2 = mag2.sum(axis=0)
-    top = mag2 == best
+    mag = np.abs(v)
+    best = mag.max(axis=0)
+    top = mag == best
+    # Relative to the largest component, squares cannot overflow whatever the scale of v.
+    rel = mag / best
+    norm2 = (rel * rel).sum(axis=0)
     # The index of the largest component, by arithmetic (argmax along a short axis is slow).
     k = top[1] * 1
     for j in range(2, 6):
@@ -138,9 +152,9 @@ def normalize_eigenvectors(v: C128, ok: B) -> C128:
         k[cols] = np.argmax(top[:, cols], axis=0)
     flat = k * n + np.arange(n)
     big = v.ravel()[flat]
-    out: C128 = v * (big.conj() / np.sqrt(best * norm2))
-    out.ravel()[flat] = np.sqrt(best / norm2)  # the reference component, exactly real
-    good = ok & (norm2 > 0.0) & (norm2 < np.inf)
+    out: C128 = v * (big.conj() / (best * best * np.sqrt(norm2)))
+    out.ravel()[flat] = 1.0 / np.sqrt(norm2)  # the reference component, exactly real
+    good = ok & (best > 0.0) & (best < np.inf) & np.isfinite(norm2)
     if not good.all():
         out[:, ~good] = np.nan
     return out

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.modes import Pair, pair_from_quadratic
+from drcore.modes import TINY, Pair, pair_from_quadratic
 from drcore.ratios import Ratios
 
 __all__ = ["VALIDITY_LIMIT", "eigenvector", "roots"]
@@ -45,6 +45,6 @@ def eigenvector(
     np.divide(r.nb, lam - r.nr, out=v[2])
     np.multiply(v[2], inv, out=v[5])
     np.multiply(1.0 + v[5], inv, out=v[3])
-    ok = (np.abs(lam - r.nr) > 1e-300) & (np.abs(lam) > 1e-300)
+    ok = (np.abs(lam - r.nr) > TINY) & (np.abs(lam) > TINY)
     ok &= np.isfinite(v[2]) & np.isfinite(v[3])
     return v, ok

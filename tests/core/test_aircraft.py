@@ -104,3 +104,17 @@ def test_columns_errors_carry_the_row_index() -> None:
     cols["span"] = np.array([120.0, 120.0])
     with pytest.raises(InputError, match="length 2 like the other columns; got length 3"):
         normalize_columns({**cols, "ixx": np.ones(3)}, "imperial")
+
+
+@pytest.mark.parametrize("twice", [False, True])
+def test_a_derivative_at_top_level_is_refused_everywhere(twice: bool) -> None:
+    jet = drcore.examples()["jet-transport"]
+    ac = {**jet, "CY_pbar": 0.1}
+    if not twice:
+        del ac["derivatives"]["CY_pbar"]
+    with pytest.raises(InputError, match="'CY_pbar' must be inside 'derivatives'"):
+        Aircraft.from_dict(ac)
+    with pytest.raises(InputError, match="CY_pbar"):
+        drcore.evaluate(ac)
+    with pytest.raises(InputError, match="CY_pbar"):
+        drcore.evaluate_batch([ac])
