@@ -6,7 +6,7 @@ TEST_VENV := .venv-test
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: run test bench openapi lint clean
+.PHONY: run test bench load audit openapi lint clean
 
 $(RUN_VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(RUN_VENV)
@@ -32,6 +32,17 @@ test: $(TEST_VENV)/.installed
 
 bench: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/python bench/run_all.py
+
+# The bounded load test of the real server (loopback, --workers 2, 3 rounds of 30 s): a JSON
+# summary of throughput, latency, errors and memory per round.
+load: $(TEST_VENV)/.installed
+	$(TEST_VENV)/bin/python bench/load.py
+
+# Known vulnerabilities in the pinned dependencies (constraints.txt), from PyPI's per-release
+# JSON API. Strict: a release it cannot look up fails the audit rather than pass unchecked. Not
+# part of `make test`, as it needs the network and its answer changes as advisories appear.
+audit: $(TEST_VENV)/.installed
+	$(TEST_VENV)/bin/pip-audit -r constraints.txt --no-deps --disable-pip --strict --progress-spinner off
 
 openapi: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/python scripts/write_openapi.py

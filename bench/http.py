@@ -186,9 +186,16 @@ def ours(port: int, workers: int = 1) -> list[str]:
             "--workers", str(workers), "--log-level", "warning"]  # fmt: skip
 
 
-def baseline(port: int) -> list[str]:
-    return [sys.executable, "-m", "uvicorn", "bench.baseline_app:app", "--host", "127.0.0.1",
-            "--port", str(port), *UVICORN_OPTIONS]  # fmt: skip
+def baseline(port: int, same_as_ours: bool = False) -> list[str]:
+    """The baseline app under uvicorn's defaults, or (for the echo) under the HTTP protocol
+    ``python -m service`` runs, so that the two servers differ only in their endpoint."""
+    cmd = [sys.executable, "-m", "uvicorn", "bench.baseline_app:app", "--host", "127.0.0.1",
+           "--port", str(port), *UVICORN_OPTIONS]  # fmt: skip
+    if same_as_ours:
+        from service.__main__ import PROTOCOL
+
+        cmd += ["--http", PROTOCOL]
+    return cmd
 
 
 def fleet_rows(n: int, seed: int = 0) -> list[dict[str, Any]]:
@@ -242,8 +249,8 @@ def bench_batch(rounds: int, n: int = 10_000) -> list[dict[str, Any]]:
         {"benchmark": "http.batch columns vs rows", "aircraft": n,
          "columns_aircraft_per_s": round(cols_rate), "rows_aircraft_per_s": round(ours_rate),
          "ratio": round(cols_rate / ours_rate, 2), "target": "about 3.5"},
-        {"benchmark": "http.memory peak RSS over 10,000-aircraft batches", "peak_rss_mb": round(peak, 1),
-         "target": "< 300 MB"},
+        {"benchmark": "http.memory peak RSS over 10,000-aircraft batches",
+         "peak_rss_mb": round(peak, 1), "target": "< 300 MB"},
     ]  # fmt: skip
 
 
@@ -251,7 +258,7 @@ def bench_single(requests: int = 2000) -> dict[str, Any]:
     body = json.dumps(drcore.examples()["jet-transport"]).encode()
     p_ours, p_echo = free_port(), free_port()
     lat_ours, lat_echo = [], []
-    with server(ours(p_ours), p_ours), server(baseline(p_echo), p_echo, "/docs"):
+    with server(ours(p_ours), p_ours), server(baseline(p_echo, True), p_echo, "/docs"):
         a, b = Client(p_ours), Client(p_echo)
         for _ in range(200):
             _timed(a, "/v1/dutch-roll", body)
@@ -296,7 +303,8 @@ def bench_workers(seconds: float = 8.0, n: int = 1000, clients: int = 4) -> dict
             _load(port, body, n, clients, 1.0)  # warm every worker
             rates[workers] = _load(port, body, n, clients, seconds)
     return {"benchmark": "http.workers 2 vs 1 under 4 clients", "batch_aircraft": n,
-            "one_worker_aircraft_per_s": round(rates[1]), "two_workers_aircraft_per_s": round(rates[2]),
+            "one_worker_aircraft_per_s": round(rates[1]),
+            "two_workers_aircraft_per_s": round(rates[2]),
             "ratio": round(rates[2] / rates[1], 2), "target": ">= 1.7"}  # fmt: skip
 
 

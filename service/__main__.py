@@ -1,19 +1,38 @@
-"""``python -m service [--host H] [--port P] [--workers N]``: serve the app with uvicorn.
+"""``python -m service [--host H] [--port P] [--workers N] [--log-level L]``: serve the app with
+uvicorn.
 
 Defaults come from the settings (``DRCORE_HOST``, ``DRCORE_PORT``, ``DRCORE_WORKERS``,
-``DRCORE_LOG_LEVEL``), which default to 127.0.0.1:8000 with one worker.
+``DRCORE_LOG_LEVEL``), which default to 127.0.0.1:8000 with one worker; the timeouts too
+(``DRCORE_HEADER_TIMEOUT_S``, ``DRCORE_BODY_TIMEOUT_S``, ``DRCORE_WRITE_TIMEOUT_S``,
+``DRCORE_KEEP_ALIVE_TIMEOUT_S``, ``DRCORE_SHUTDOWN_TIMEOUT_S``).
+
+The server runs uvicorn's h11 protocol with the client timeouts of :mod:`service.protocol`, logs
+one JSON line per request (stdout) and JSON for everything else (stderr), sends no ``Server``
+header, and on SIGTERM stops listening, lets the requests in flight finish (up to the shutdown
+timeout) and exits 0. With ``--workers`` above 1 it gives the workers a temporary
+``PROMETHEUS_MULTIPROC_DIR`` (unless one is set) so that ``/metrics`` sums them all, and removes
+it on exit.
 """
 
 from __future__ import annotations
 
 import argparse
-import copy
+import os
+import shutil
+import signal
+import sys
+import tempfile
 from collections.abc import Sequence
+from types import FrameType
 
 import uvicorn
-from uvicorn.config import LOGGING_CONFIG
+from uvicorn.main import STARTUP_FAILURE
+from uvicorn.supervisors.multiprocess import Multiprocess
 
 from service.config import Settings
+from service.logs import log_config
+
+PROTOCOL = "service.protocol:GuardedH11Protocol"
 
 
 def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Namespace:
@@ -40,24 +59,73 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
     return args
 
 
+class _Supervisor(Multiprocess):
+    """uvicorn's worker supervisor, but on shutdown it closes its own copy of the listening
+    socket before it stops the workers: otherwise the kernel keeps accepting connections into
+    the backlog while the workers drain, and resets them all when the supervisor exits."""
+
+    def terminate_all(self) -> None:
+        for sock in self.sockets:
+            sock.close()
+        super().terminate_all()
+
+
+def _exit_quietly(signum: int, frame: FrameType | None) -> None:
+    raise SystemExit(0)
+
+
+def serve(config: uvicorn.Config) -> None:
+    """Run ``config`` as ``uvicorn.run`` would, with :class:`_Supervisor` for the workers."""
+    try:
+        if config.workers > 1:
+            sock = config.bind_socket()
+            try:
+                _Supervisor(config, sockets=[sock]).run()
+            finally:
+                sock.close()
+            return
+        config.load_app()
+        server = uvicorn.Server(config)
+        # uvicorn drains on SIGTERM, then re-raises the signal with the handler that was there
+        # before it: this one, so that a graceful stop exits 0 as it does with workers.
+        signal.signal(signal.SIGTERM, _exit_quietly)
+        server.run()
+        if not server.started:
+            sys.exit(STARTUP_FAILURE)
+    except KeyboardInterrupt:
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Serve ``service.main:app`` until interrupted."""
-    args = parse_args(argv, Settings())
-    # The service's own logger (unexpected errors) goes where uvicorn's error log goes.
-    log_config = copy.deepcopy(LOGGING_CONFIG)
-    log_config["loggers"]["service"] = {
-        "handlers": ["default"],
-        "level": args.log_level.upper() if args.log_level != "trace" else "DEBUG",
-        "propagate": False,
-    }
-    uvicorn.run(
+    settings = Settings()
+    args = parse_args(argv, settings)
+    metrics_dir = None
+    if args.workers > 1 and not os.environ.get("PROMETHEUS_MULTIPROC_DIR"):
+        # Set before the workers start (they inherit the environment), as prometheus_client
+        # chooses its mode when first imported.
+        metrics_dir = tempfile.mkdtemp(prefix="drcore-metrics-")
+        os.environ["PROMETHEUS_MULTIPROC_DIR"] = metrics_dir
+    config = uvicorn.Config(
         "service.main:app",
         host=args.host,
         port=args.port,
         workers=args.workers,
         log_level=args.log_level,
-        log_config=log_config,
+        log_config=log_config(args.log_level, settings.access_log),
+        access_log=False,  # service.access replaces uvicorn's
+        http=PROTOCOL,
+        timeout_keep_alive=settings.keep_alive_timeout_s,  # type: ignore[arg-type]
+        timeout_graceful_shutdown=settings.shutdown_timeout_s,
+        server_header=False,
+        lifespan="on",
     )
+    try:
+        serve(config)
+    finally:
+        if metrics_dir is not None:
+            os.environ.pop("PROMETHEUS_MULTIPROC_DIR", None)
+            shutil.rmtree(metrics_dir, ignore_errors=True)
 
 
 if __name__ == "__main__":

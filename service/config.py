@@ -31,9 +31,31 @@ class Settings(BaseSettings):
     max_body_bytes: int = Field(64 * 1024 * 1024, ge=1)
     max_sweep_points: int = Field(1000, ge=1)
     log_level: LogLevel = "info"
+    # One JSON line per request on stdout (logger ``service.access``), at level info.
+    access_log: bool = True
     cors_origins: Annotated[list[str], NoDecode] = Field(default_factory=list)
-    # Reserved for authentication, which is not implemented yet; kept out of reprs and logs.
+    # When set, every route but /healthz, /readyz, /docs and /openapi.json asks for one of these
+    # keys (``Authorization: Bearer <key>`` or ``X-API-Key: <key>``); kept out of reprs and logs.
     api_keys: Annotated[list[str], NoDecode] = Field(default_factory=list, repr=False)
+
+    # The compute bound: a batch or a sweep that has not been answered this long after its body
+    # arrived (queueing for a slot included) gets a 503. Its thread cannot be interrupted and
+    # finishes its work unobserved, holding its slot until then; so at most
+    # ``max_concurrent_evaluations`` evaluations, abandoned ones included, run in a worker.
+    request_timeout_s: float = Field(30.0, gt=0)
+    max_concurrent_evaluations: int = Field(4, ge=1, le=64)
+
+    # Client timeouts, enforced by the server's HTTP protocol (``service.protocol``): the request
+    # head (request line and headers) must arrive within ``header_timeout_s`` of the connection
+    # opening or of its first byte; the body within ``body_timeout_s`` of the head; a client that
+    # reads nothing of a response for ``write_timeout_s`` is dropped; an idle keep-alive
+    # connection is closed after ``keep_alive_timeout_s``.
+    header_timeout_s: float = Field(10.0, gt=0)
+    body_timeout_s: float = Field(60.0, gt=0)
+    write_timeout_s: float = Field(60.0, gt=0)
+    keep_alive_timeout_s: float = Field(5.0, gt=0)
+    # On SIGTERM, requests in flight get this long to finish before the server closes them.
+    shutdown_timeout_s: int = Field(30, ge=1)
 
     @field_validator("cors_origins", "api_keys", mode="before")
     @classmethod

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
@@ -10,12 +12,14 @@ from starlette.middleware import Middleware
 from starlette.middleware.cors import CORSMiddleware
 
 import drcore
+from service.compute import ComputeGate
 from service.config import Settings
 from service.errors import install_handlers
-from service.middleware import BodyLimitMiddleware, UnexpectedErrorMiddleware
-from service.openapi import build_openapi
+from service.middleware import AccessMiddleware, BodyLimitMiddleware, UnexpectedErrorMiddleware
+from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
-from service.routes import dutch_roll, examples, health
+from service.routes import dutch_roll, examples, health, metrics
+from service.security import ApiKeyMiddleware, document_security
 
 __all__ = ["app", "create_app"]
 
@@ -27,33 +31,72 @@ plus the full lateral model with I_xz and C_Y,pbar.
 Complex numbers are `{"re", "im"}`; every number in a response is finite, and a quantity that
 does not exist is `null`. Every error is an RFC 9457 `application/problem+json` document.
 `GET /v1/examples` gives the paper's two aircraft, ready to POST.
+
+Every response carries an `X-Request-ID` (the request's own, if it sent a sane one). When the
+service runs with API keys, every route but `/healthz`, `/readyz`, `/docs` and `/openapi.json`
+needs one, as `Authorization: Bearer <key>` or `X-API-Key: <key>`.
 """
 
 _TAGS = [
     {"name": "dutch-roll", "description": "Evaluate one aircraft, a batch, or a sweep."},
     {"name": "examples", "description": "The paper's worked examples."},
-    {"name": "health", "description": "Liveness."},
+    {"name": "health", "description": "Liveness and readiness."},
+    {"name": "operations", "description": "Metrics for operators."},
 ]
+
+_UNAUTHORIZED = problem_response(
+    "No API key, or not a valid one (only when the service runs with API keys)."
+)
+_BODY_ROUTES = ("/v1/dutch-roll", "/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
+_BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
+_TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
+_OVER_BOUND = problem_response(
+    "The evaluation did not finish within the compute bound of one request."
+)
+
+
+def _document_operations(document: dict[str, Any]) -> None:
+    """The responses that the service's operational layer adds to the routes' own."""
+    paths = document["paths"]
+    for path in _BODY_ROUTES:
+        paths[path]["post"]["responses"]["408"] = _TIMED_OUT_BODY
+    for path in _BOUNDED_ROUTES:
+        paths[path]["post"]["responses"]["503"] = _OVER_BOUND
+    document_security(document, _UNAUTHORIZED)
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the application; ``settings`` default to those of the environment."""
     settings = Settings() if settings is None else settings
-    middleware = [
-        Middleware(UnexpectedErrorMiddleware),
-        Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes),
-    ]
+    # Outermost first. The access log sees every answer, CORS headers go on errors too, and an
+    # unauthorized request is refused before its body is read.
+    middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
-        # Outermost, so that error responses carry the CORS headers too.
-        middleware.insert(
-            0,
+        middleware.append(
             Middleware(
                 CORSMiddleware,
                 allow_origins=settings.cors_origins,
                 allow_methods=["GET", "POST"],
                 allow_headers=["*"],
-            ),
+                expose_headers=["X-Request-ID"],
+            )
         )
+    middleware.append(Middleware(UnexpectedErrorMiddleware))
+    if settings.api_keys:
+        middleware.append(Middleware(ApiKeyMiddleware, keys=settings.api_keys))
+    middleware.append(Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes))
+
+    compute = ComputeGate(settings.request_timeout_s, settings.max_concurrent_evaluations)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        app.state.ready = health.self_check()
+        try:
+            yield
+        finally:
+            app.state.ready = False
+            compute.close()
+
     app = FastAPI(
         title="drcore",
         version=drcore.__version__,
@@ -63,14 +106,21 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         default_response_class=JSONResponse,
         middleware=middleware,
         redoc_url=None,
+        lifespan=lifespan,
     )
     app.state.settings = settings
+    app.state.compute = compute
+    app.state.ready = None  # not yet checked: /readyz checks on first call without a lifespan
     install_handlers(app)
-    for module in (dutch_roll, examples, health):
+    for module in (dutch_roll, examples, health, metrics):
         app.include_router(module.router)
 
     def openapi() -> dict[str, Any]:
-        return build_openapi(app)
+        if app.openapi_schema:
+            return app.openapi_schema
+        document = build_openapi(app)
+        _document_operations(document)
+        return document
 
     app.openapi = openapi  # type: ignore[method-assign]
     return app

@@ -22,6 +22,7 @@ __all__ = [
     "NOT_FOUND_RESPONSES",
     "PROBLEM_RESPONSES",
     "build_openapi",
+    "problem_response",
     "render_openapi",
     "request_body",
 ]
@@ -56,7 +57,8 @@ def request_body(component: str, examples: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _problem(description: str) -> dict[str, Any]:
+def problem_response(description: str) -> dict[str, Any]:
+    """An OpenAPI response whose body is a problem document."""
     return {
         "description": description,
         "content": {PROBLEM_MEDIA_TYPE: {"schema": {"$ref": _REF.format(model="Problem")}}},
@@ -64,13 +66,15 @@ def _problem(description: str) -> dict[str, Any]:
 
 
 PROBLEM_RESPONSES: dict[int | str, dict[str, Any]] = {
-    413: _problem("The body, the batch or the sweep is over its limit."),
-    422: _problem("Invalid input: malformed JSON, or a field missing, unknown or out of range."),
+    413: problem_response("The body, the batch or the sweep is over its limit."),
+    422: problem_response(
+        "Invalid input: malformed JSON, or a field missing, unknown or out of range."
+    ),
 }
 """The problem responses of every route that takes a body."""
 NOT_FOUND_RESPONSES: dict[int | str, dict[str, Any]] = {
-    404: _problem("Nothing has this id."),
-    422: _problem("Invalid path parameter."),
+    404: problem_response("Nothing has this id."),
+    422: problem_response("Invalid path parameter."),
 }
 """The problem responses of a route that looks something up by a path parameter."""
 

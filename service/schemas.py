@@ -41,6 +41,7 @@ __all__ = [
     "Problem",
     "ProblemError",
     "Ratios",
+    "Readiness",
     "ReportWarning",
     "SweepRange",
     "SweepRequest",
@@ -577,3 +578,9 @@ class Health(TypedDict):
     """Liveness."""
 
     status: Literal["ok"]
+
+
+class Readiness(TypedDict):
+    """Readiness."""
+
+    status: Literal["ready"]

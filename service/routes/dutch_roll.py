@@ -3,23 +3,28 @@
 These routes read the raw body and validate it with a ``TypeAdapter`` in one pass from JSON,
 and send drcore's dicts serialized by orjson with no response validation: the request and
 report of a single aircraft cost a fraction of what FastAPI's default body parsing and
-response-model round trip would. The work of a batch or a sweep runs in the thread pool, so a
-large one does not stall the event loop.
+response-model round trip would. The work of a batch or a sweep runs in the thread pool of the
+compute bound (``service.compute``), so a large one does not stall the event loop and one over
+the time limit is answered 503.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable, Coroutine, Iterator
+from typing import Any, cast
 
 import numpy as np
+import orjson
 from fastapi import APIRouter, Request
+from fastapi.routing import APIRoute
 from pydantic import TypeAdapter, ValidationError
-from starlette.concurrency import run_in_threadpool
 from starlette.datastructures import State
-from starlette.responses import Response
+from starlette.responses import Response, StreamingResponse
 
 import drcore
+from drcore.reporting import gc_paused
 from service import schemas
+from service.compute import evaluate_bounded
 from service.errors import (
     ProblemException,
     input_error_loc,
@@ -27,11 +32,17 @@ from service.errors import (
     too_large_problem,
     validation_problem,
 )
+from service.metrics import observe_batch
 from service.openapi import PROBLEM_RESPONSES, request_body
-from service.responses import JSONResponse
+from service.responses import JSONResponse, dumps
 from service.svg import SVG_MEDIA_TYPE, sweep_chart
 
 __all__ = ["router"]
+
+try:  # the included route's context (its dependencies with the router's), FastAPI >= 0.16x
+    from fastapi.routing import _effective_route_context_var as _route_context
+except ImportError:  # pragma: no cover - then the direct route is never taken
+    _route_context = None  # type: ignore[assignment]
 
 router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
 
@@ -62,8 +73,42 @@ _EXAMPLES = drcore.examples()
 _JET, _LIGHT = _EXAMPLES["jet-transport"], _EXAMPLES["light-airplane"]
 
 
-@router.post(
+class _DirectRoute(APIRoute):
+    """A route whose endpoint takes the ``Request`` and returns a ``Response``, and is called
+    with it directly.
+
+    FastAPI's request handler prepares parameters, dependencies and the response model for each
+    request: for an endpoint that reads its own body and makes its own response there is nothing
+    to prepare, and skipping it saves some 20 us a request (of a p50 near 0.5 ms), still inside
+    FastAPI's routing, body limit and exception handlers. With any dependency on the route or
+    where it is included (read from FastAPI's included-route context), or on a FastAPI without
+    that context, FastAPI's own handler runs instead, so that a dependency always runs.
+    """
+
+    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        context = _route_context.get() if _route_context is not None else None
+        dependant = (
+            context.dependant if context is not None and context.original_route is self else None
+        )
+        if _route_context is None or (dependant or self.dependant).dependencies:
+            return super().get_route_handler()
+        return cast(Callable[[Request], Coroutine[Any, Any, Response]], self.endpoint)
+
+
+async def evaluate_dutch_roll(request: Request) -> Response:
+    """The Dutch-roll mode of one aircraft by each requested method, with the other lateral
+    modes and the warnings that apply."""
+    data = _parse(_REQUEST, await request.body())
+    methods = data.pop("methods")
+    report = drcore.evaluate(data, methods)
+    return JSONResponse(report)
+
+
+router.add_api_route(
     "",
+    evaluate_dutch_roll,
+    methods=["POST"],
+    route_class_override=_DirectRoute,
     operation_id="evaluateDutchRoll",
     summary="Evaluate one aircraft",
     response_model=schemas.DutchRollReport,
@@ -77,13 +122,6 @@ _JET, _LIGHT = _EXAMPLES["jet-transport"], _EXAMPLES["light-airplane"]
         },
     ),
 )
-async def evaluate_dutch_roll(request: Request) -> Response:
-    """The Dutch-roll mode of one aircraft by each requested method, with the other lateral
-    modes and the warnings that apply."""
-    data = _parse(_REQUEST, await request.body())
-    methods = data.pop("methods")
-    report = drcore.evaluate(data, methods)
-    return JSONResponse(report)
 
 
 @router.post(
@@ -114,11 +152,34 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
     """
     body = await request.body()
     limit = request.app.state.settings.max_batch_items
-    return await run_in_threadpool(_batch, body, limit, request.state)
+    return await evaluate_bounded(request, _batch, body, limit, request.state)
+
+
+def _rows_envelope(body: bytes) -> dict[str, Any] | None:
+    """``{"aircraft": [...], "methods": [...]}`` parsed by orjson when it is plainly that shape,
+    else None (and the full schema validation answers, with its messages). The aircraft
+    themselves are checked by drcore, all at once."""
+    try:
+        with gc_paused():
+            data = orjson.loads(body)
+    except orjson.JSONDecodeError:
+        return None
+    if not isinstance(data, dict) or not isinstance(data.get("aircraft"), list):
+        return None
+    if not data.keys() <= {"aircraft", "methods"}:
+        return None
+    methods = data.get("methods", schemas.DEFAULT_METHODS)
+    if not isinstance(methods, list | tuple) or not methods:
+        return None
+    if not all(isinstance(m, str) and m in drcore.METHODS for m in methods):
+        return None
+    return data
 
 
 def _batch(body: bytes, limit: int, state: State) -> Response:
-    data = _parse(_BATCH, body)
+    data = _rows_envelope(body)
+    if data is None:
+        data = _parse(_BATCH, body)
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     if "columns" in data:
         state.input_shape = "columns"
@@ -127,6 +188,7 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         if n > limit:
             detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
             raise ProblemException(too_large_problem(["body", "columns"], detail))
+        observe_batch("columns", n)
         result = drcore.evaluate_columns(columns, data["units"], methods)
         return JSONResponse({"columns": _encode_columns(result)})
 
@@ -134,27 +196,57 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
     if len(items) > limit:
         detail = f"A batch takes at most {limit} aircraft; got {len(items)}."
         raise ProblemException(too_large_problem(["body", "aircraft"], detail))
-    results: list[Any] = [None] * len(items)
-    valid: list[dict[str, Any]] = []
-    where: list[int] = []
-    for i, item in enumerate(items):
+    n = len(items)
+    observe_batch("rows", n)
+    # One vectorized evaluation checks and solves every aircraft; the few it refuses are checked
+    # again by the schema, so that a problem reads the same as for a single aircraft.
+    out = drcore.evaluate_batch_json(items, methods, dumps=dumps)
+    errors: dict[int, bytes] = {}
+    for i, err in out.errors.items():
         try:
-            valid.append(_AIRCRAFT.validate_python(item))
+            _AIRCRAFT.validate_python(items[i])
         except ValidationError as exc:
-            results[i] = {"error": validation_problem(exc, ("body", "aircraft", i))}
+            errors[i] = dumps({"error": validation_problem(exc, ("body", "aircraft", i))})
             continue
-        where.append(i)
-    if valid:
-        # One vectorized call; drcore's own checks (altitude range, inertia coupling) fail
-        # only their aircraft, which get their InputError back in place.
-        outcomes = drcore.evaluate_batch(valid, methods, errors="collect")
-        for i, outcome in zip(where, outcomes, strict=True):
-            if isinstance(outcome, drcore.InputError):
-                # drcore counted only the valid aircraft; say where this one is in the request.
-                exc = drcore.InputError(outcome.param, outcome.expected, outcome.got, index=i)
-                outcome = {"error": input_error_problem(exc, input_error_loc(exc, "batch"))}
-            results[i] = outcome
-    return JSONResponse({"results": results})
+        exc = drcore.InputError(err.param, err.expected, err.got, index=i)
+        errors[i] = dumps({"error": input_error_problem(exc, input_error_loc(exc, "batch"))})
+    del items, data
+    positions = out.rows
+    return StreamingResponse(
+        _results(n, errors, positions, out.blocks()),
+        media_type="application/json",
+    )
+
+
+def _results(
+    n: int, errors: dict[int, bytes], positions: list[int], blocks: Iterator[list[str]]
+) -> Iterator[bytes]:
+    """``{"results": [...]}`` a block at a time: reports in order, problems in their places.
+
+    Streaming keeps a 10,000-aircraft answer (some 55 MB) from ever being held whole, and lets
+    the first bytes leave while the rest is being written.
+    """
+    yield b'{"results":['
+    pos = 0  # next position of the request to write
+    row = 0  # next report among positions
+    sep = ""
+    for block in blocks:
+        pieces: list[str] = []
+        for text in block:
+            target = positions[row]
+            while pos < target:
+                pieces.append(errors[pos].decode())
+                pos += 1
+            pieces.append(text)
+            pos += 1
+            row += 1
+        if pieces:
+            yield (sep + ",".join(pieces)).encode()
+            sep = ","
+    tail = [errors[i].decode() for i in range(pos, n)]
+    if tail:
+        yield (sep + ",".join(tail)).encode()
+    yield b"]}"
 
 
 def _encode_columns(result: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -223,7 +315,7 @@ async def sweep_dutch_roll(request: Request) -> Response:
     limit = request.app.state.settings.max_sweep_points
     svg = wants_svg(request.headers.get("accept", ""))
     request.state.input_shape = "sweep"
-    return await run_in_threadpool(_sweep, body, limit, svg)
+    return await evaluate_bounded(request, _sweep, body, limit, svg)
 
 
 def _sweep(body: bytes, limit: int, svg: bool) -> Response:
@@ -233,6 +325,7 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
     if n > limit:
         detail = f"A sweep takes at most {limit} points; got {n}."
         raise ProblemException(too_large_problem(["body", "values"], detail))
+    observe_batch("sweep", n)
     if isinstance(values, dict):
         values = np.linspace(values["start"], values["stop"], values["num"])
     aircraft = drcore.Aircraft.from_dict(data["aircraft"])

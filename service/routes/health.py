@@ -1,18 +1,42 @@
-"""``/healthz``: liveness."""
+"""``/healthz``: liveness; ``/readyz``: readiness."""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+import math
+
+from fastapi import APIRouter, FastAPI, Request
 from starlette.responses import Response
 
+import drcore
 from service import schemas
-from service.responses import JSONResponse, dumps
+from service.errors import problem
+from service.openapi import problem_response
+from service.responses import JSONResponse, ProblemResponse, dumps
 
-__all__ = ["router"]
+__all__ = ["router", "self_check"]
 
 router = APIRouter(tags=["health"])
 
 _OK = dumps({"status": "ok"})
+_READY = dumps({"status": "ready"})
+_JET = drcore.examples()["jet-transport"]
+
+
+def self_check() -> bool:
+    """Whether the numerical core answers the paper's jet transport as it should: one exact
+    evaluation, a damped oscillatory root with finite parts."""
+    try:
+        z = drcore.evaluate(_JET, ["exact"])["methods"]["exact"]["eigenvalue"]
+    except Exception:
+        return False
+    return z is not None and math.isfinite(z["re"]) and math.isfinite(z["im"]) and z["re"] < 0
+
+
+def is_ready(app: FastAPI) -> bool:
+    """The application has passed its self-check (at startup, or now) and is not stopping."""
+    if getattr(app.state, "ready", None) is None:
+        app.state.ready = self_check()
+    return bool(app.state.ready)
 
 
 @router.get(
@@ -25,3 +49,21 @@ _OK = dumps({"status": "ok"})
 async def healthz() -> Response:
     """``{"status": "ok"}`` while the process serves requests."""
     return JSONResponse(_OK)
+
+
+@router.get(
+    "/readyz",
+    operation_id="readyz",
+    summary="Readiness",
+    response_model=schemas.Readiness,
+    response_class=JSONResponse,
+    responses={503: problem_response("Not ready: starting, stopping, or the self-check failed.")},
+)
+async def readyz(request: Request) -> Response:
+    """``{"status": "ready"}`` once the numerical core has passed its self-check (the paper's
+    jet transport, evaluated at startup) and until the server begins to stop; a 503 problem
+    otherwise. Never asks for an API key."""
+    if is_ready(request.app):
+        return JSONResponse(_READY)
+    detail = "The service is not ready: it is starting or stopping, or its self-check failed."
+    return ProblemResponse(problem(503, "not-ready", "Service Unavailable", detail), 503)

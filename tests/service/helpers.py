@@ -49,3 +49,20 @@ def assert_finite(value: Any) -> None:
             assert_finite(v)
     elif isinstance(value, float):
         assert math.isfinite(value)
+
+
+def assert_close(a: Any, b: Any, rel: float = 1e-12) -> None:
+    """Equal structure, equal strings and flags, floats within ``rel`` (a batch and a single
+    evaluation may differ in the last bit: numpy's vector loops round their tails apart)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and a.keys() == b.keys()
+        for k in a:
+            assert_close(a[k], b[k], rel)
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b)
+        for x, y in zip(a, b, strict=True):
+            assert_close(x, y, rel)
+    elif isinstance(a, float) and isinstance(b, float):
+        assert abs(a - b) <= rel * max(abs(a), abs(b)) + 1e-300, (a, b)
+    else:
+        assert a == b

@@ -11,7 +11,7 @@ import pytest
 import drcore
 
 from .conftest import ClientFactory
-from .helpers import assert_finite, assert_problem, assert_problem_body, locs
+from .helpers import assert_close, assert_finite, assert_problem, assert_problem_body, locs
 
 pytestmark = pytest.mark.anyio
 
@@ -40,7 +40,7 @@ async def test_results_in_order_equal_single_evaluations(
     assert [r["name"] for r in results] == [r["name"] for r in rows]
     for row, result in zip(rows, results, strict=True):
         single = (await client.post("/v1/dutch-roll", json=row)).json()
-        assert result == single
+        assert_close(result, single)
     exact = results[2]["methods"]["exact"]["eigenvalue"]
     assert exact["re"] == pytest.approx(-0.00839, abs=1e-4)
     assert exact["im"] == pytest.approx(0.11090, abs=1e-4)
@@ -82,20 +82,22 @@ async def test_valid_items_go_through_one_vectorized_call(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     calls: list[int] = []
-    real = drcore.evaluate_batch
+    real = drcore.evaluate_batch_json
 
     def counting(aircraft: Any, *args: Any, **kwargs: Any) -> Any:
         calls.append(len(aircraft))
         return real(aircraft, *args, **kwargs)
 
     def forbidden(*args: Any, **kwargs: Any) -> Any:
-        raise AssertionError("the batch route must not loop over drcore.evaluate")
+        raise AssertionError("the batch route must not loop over single evaluations")
 
-    monkeypatch.setattr(drcore, "evaluate_batch", counting)
+    monkeypatch.setattr(drcore, "evaluate_batch_json", counting)
     monkeypatch.setattr(drcore, "evaluate", forbidden)
+    monkeypatch.setattr(drcore, "evaluate_batch", forbidden)
     rows = [jet, light, {**jet, "span": 0}] * 5
-    await batch(client, {"aircraft": rows})
-    assert calls == [10]
+    results = (await batch(client, {"aircraft": rows}))["results"]
+    assert calls == [15]  # drcore checks every item, all at once, and solves the good ones
+    assert ["error" in r for r in results] == [False, False, True] * 5
 
 
 async def test_methods_apply_to_every_item(

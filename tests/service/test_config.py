@@ -21,6 +21,14 @@ ENV = (
     "LOG_LEVEL",
     "CORS_ORIGINS",
     "API_KEYS",
+    "ACCESS_LOG",
+    "REQUEST_TIMEOUT_S",
+    "MAX_CONCURRENT_EVALUATIONS",
+    "HEADER_TIMEOUT_S",
+    "BODY_TIMEOUT_S",
+    "WRITE_TIMEOUT_S",
+    "KEEP_ALIVE_TIMEOUT_S",
+    "SHUTDOWN_TIMEOUT_S",
 )
 
 
@@ -38,6 +46,22 @@ def test_defaults() -> None:
     assert s.max_body_bytes >= 10_000 * 2_000  # 10,000 aircraft, pretty-printed, fit
     assert s.cors_origins == [] and s.api_keys == []
     assert s.log_level == "info"
+    assert s.access_log is True
+    assert (s.request_timeout_s, s.max_concurrent_evaluations) == (30.0, 4)
+    assert (s.header_timeout_s, s.body_timeout_s, s.write_timeout_s) == (10.0, 60.0, 60.0)
+    assert (s.keep_alive_timeout_s, s.shutdown_timeout_s) == (5.0, 30)
+
+
+def test_operational_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DRCORE_ACCESS_LOG", "false")
+    monkeypatch.setenv("DRCORE_REQUEST_TIMEOUT_S", "2.5")
+    monkeypatch.setenv("DRCORE_MAX_CONCURRENT_EVALUATIONS", "2")
+    monkeypatch.setenv("DRCORE_HEADER_TIMEOUT_S", "3")
+    monkeypatch.setenv("DRCORE_KEEP_ALIVE_TIMEOUT_S", "0.5")
+    s = Settings()
+    assert s.access_log is False
+    assert (s.request_timeout_s, s.max_concurrent_evaluations) == (2.5, 2)
+    assert (s.header_timeout_s, s.keep_alive_timeout_s) == (3.0, 0.5)
 
 
 def test_environment(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -64,6 +88,10 @@ def test_environment(monkeypatch: pytest.MonkeyPatch) -> None:
         ("WORKERS", "0"),
         ("MAX_BODY_BYTES", "-1"),
         ("LOG_LEVEL", "loud"),
+        ("REQUEST_TIMEOUT_S", "0"),
+        ("MAX_CONCURRENT_EVALUATIONS", "0"),
+        ("HEADER_TIMEOUT_S", "-1"),
+        ("BODY_TIMEOUT_S", "soon"),
     ],
 )
 def test_bad_environment(monkeypatch: pytest.MonkeyPatch, name: str, value: str) -> None:

@@ -1,0 +1,205 @@
+"""uvicorn's h11 protocol with the client timeouts it lacks.
+
+uvicorn closes a keep-alive connection that stays idle (``timeout_keep_alive``), but arms no timer
+while a request is arriving: a client that opens a connection and sends nothing, or trickles its
+headers a byte at a time (slowloris), or sends a head and then its body at a crawl, or never reads
+the response, holds the connection and its memory for as long as it likes. This subclass adds
+one timer per phase, each a single ``call_later`` armed only while its phase is incomplete:
+
+* **head**: the request line and headers must be complete within ``header_timeout_s`` of the
+  connection opening (or, on a keep-alive connection, of the first byte of the next request);
+* **body**: the body within ``body_timeout_s`` of the head;
+* **write**: a client that lets the server's send buffer stay full for ``write_timeout_s`` is
+  dropped.
+
+A head or body that times out is answered ``408`` (an ``application/problem+json`` document) and
+the connection closed; the application, if it was reading the body, sees the client disconnect.
+A malformed request gets uvicorn's ``400`` but as a problem document too. The timeouts come from
+the ``DRCORE_*`` settings (:class:`~service.config.Settings`); ``python -m service`` selects this
+protocol with ``http="service.protocol:GuardedH11Protocol"``.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import functools
+import logging
+from typing import Any
+
+import h11
+from uvicorn.protocols.http.h11_impl import H11Protocol
+
+from service.config import Settings
+from service.errors import problem
+from service.responses import PROBLEM_MEDIA_TYPE, dumps
+
+__all__ = ["GuardedH11Protocol", "Timeouts", "timeouts"]
+
+logger = logging.getLogger("service")
+
+
+class Timeouts:
+    """The three client timeouts, in seconds."""
+
+    __slots__ = ("body", "head", "write")
+
+    def __init__(self, head: float, body: float, write: float) -> None:
+        self.head, self.body, self.write = head, body, write
+
+
+@functools.cache
+def timeouts() -> Timeouts:
+    """This process's timeouts, read once from the environment."""
+    s = Settings()
+    return Timeouts(s.header_timeout_s, s.body_timeout_s, s.write_timeout_s)
+
+
+def _raw_problem(status: int, reason: str, detail: str) -> bytes:
+    body = dumps(problem(status, "about:blank", reason, detail))
+    head = (
+        f"HTTP/1.1 {status} {reason}\r\n"
+        f"content-type: {PROBLEM_MEDIA_TYPE}\r\n"
+        f"content-length: {len(body)}\r\n"
+        "connection: close\r\n\r\n"
+    )
+    return head.encode("ascii") + body
+
+
+class GuardedH11Protocol(H11Protocol):
+    """:class:`uvicorn.protocols.http.h11_impl.H11Protocol` with head, body and write timeouts."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._limits = timeouts()
+        self._head_timer: asyncio.TimerHandle | None = None
+        self._body_timer: asyncio.TimerHandle | None = None
+        self._write_timer: asyncio.TimerHandle | None = None
+
+    # -- the connection's life --------------------------------------------------------------
+
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+        """Arm the head timer: even a connection that sends nothing is bounded."""
+        super().connection_made(transport)
+        self._head_timer = self.loop.call_later(self._limits.head, self._on_head_timeout)
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        """Disarm every timer."""
+        self._cancel_timers()
+        super().connection_lost(exc)
+
+    def data_received(self, data: bytes) -> None:
+        """Feed h11, then arm or disarm the head and body timers for the phase it is in."""
+        super().data_received(data)
+        self._track()
+
+    def on_response_complete(self) -> None:
+        """uvicorn's keep-alive handling, then the timers of a pipelined next request."""
+        super().on_response_complete()
+        self._track()
+
+    def _track(self) -> None:
+        state = self.conn.their_state
+        if state is h11.IDLE:
+            # Awaiting a request head. A new connection's timer is already armed; on a kept-alive
+            # connection uvicorn's keep-alive timer runs until the first byte, this one after.
+            if self._head_timer is None and self.timeout_keep_alive_task is None:
+                self._head_timer = self.loop.call_later(self._limits.head, self._on_head_timeout)
+            return
+        if self._head_timer is not None:
+            self._head_timer.cancel()
+            self._head_timer = None
+        if state is h11.SEND_BODY:
+            if self._body_timer is None:
+                self._body_timer = self.loop.call_later(self._limits.body, self._on_body_timeout)
+        elif self._body_timer is not None:
+            self._body_timer.cancel()
+            self._body_timer = None
+
+    def _cancel_timers(self) -> None:
+        for timer in (self._head_timer, self._body_timer, self._write_timer):
+            if timer is not None:
+                timer.cancel()
+        self._head_timer = self._body_timer = self._write_timer = None
+
+    # -- the timeouts -----------------------------------------------------------------------
+
+    def _peer(self) -> str | None:
+        return f"{self.client[0]}:{self.client[1]}" if self.client else None
+
+    def _on_head_timeout(self) -> None:
+        self._head_timer = None
+        if self.transport.is_closing() or self.conn.their_state is not h11.IDLE:
+            return
+        logger.warning(
+            "Closed a connection whose request head did not arrive in time",
+            extra={"event": "header_timeout", "client": self._peer()},
+        )
+        detail = f"The request's headers did not arrive within {self._limits.head:g} s."
+        self._abort(_raw_problem(408, "Request Timeout", detail))
+
+    def _on_body_timeout(self) -> None:
+        self._body_timer = None
+        if self.transport.is_closing() or self.conn.their_state is not h11.SEND_BODY:
+            return
+        logger.warning(
+            "Closed a connection whose request body did not arrive in time",
+            extra={"event": "body_timeout", "client": self._peer()},
+        )
+        cycle = self.cycle
+        response: bytes | None = None
+        if cycle is not None and not cycle.response_started:
+            detail = f"The request body did not arrive within {self._limits.body:g} s."
+            response = _raw_problem(408, "Request Timeout", detail)
+            # The access log's status for a request that the application did not answer.
+            self.scope["state"]["drcore.aborted"] = 408
+        if cycle is not None:
+            # The application, if it is still reading, sees the client gone; what it sends
+            # from now on is dropped.
+            cycle.disconnected = True
+            cycle.message_event.set()
+        self._abort(response)
+
+    def _on_write_timeout(self) -> None:
+        self._write_timer = None
+        if self.transport.is_closing():
+            return
+        logger.warning(
+            "Dropped a client that read nothing of its response in time",
+            extra={"event": "write_timeout", "client": self._peer()},
+        )
+        if self.cycle is not None:
+            self.cycle.disconnected = True
+            self.cycle.message_event.set()
+        self.transport.abort()  # closing would wait for a flush that never comes
+        self.flow.resume_writing()
+
+    def _abort(self, response: bytes | None) -> None:
+        self._cancel_timers()
+        if response is not None:
+            self.transport.write(response)
+        self.transport.close()
+
+    # -- write flow control -----------------------------------------------------------------
+
+    def pause_writing(self) -> None:
+        """The send buffer is full: from now the client has ``write_timeout_s`` to read."""
+        super().pause_writing()
+        if self._write_timer is None:
+            self._write_timer = self.loop.call_later(self._limits.write, self._on_write_timeout)
+
+    def resume_writing(self) -> None:
+        """The client reads again."""
+        super().resume_writing()
+        if self._write_timer is not None:
+            self._write_timer.cancel()
+            self._write_timer = None
+
+    # -- errors -----------------------------------------------------------------------------
+
+    def send_400_response(self, msg: str) -> None:
+        """uvicorn's answer to a malformed request, as a problem document."""
+        if self.cycle is None or self.cycle.response_complete:
+            detail = "The request is not valid HTTP/1.1."
+            self.transport.write(_raw_problem(400, "Bad Request", detail))
+        self._cancel_timers()
+        self.transport.close()

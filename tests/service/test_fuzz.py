@@ -1,0 +1,106 @@
+"""Contract fuzzing: schemathesis generates requests from the committed ``openapi/openapi.json``,
+valid ones and invalid ones, and sends them to the app in process (ASGI, no server).
+
+Every response must be no server error, have a documented status and content type, conform to
+its documented schema, and every 4xx must be an RFC 9457 problem that leaks nothing.
+
+Two checks of schemathesis's defaults are left out where the contract deliberately differs:
+
+* ``positive_data_acceptance`` everywhere: JSON Schema cannot say "exactly one of weight and
+  mass" nor drcore's domain rules (the altitude range, the inertia coupling, ratios that
+  overflow), so a schema-valid request may rightly get a 422;
+* ``negative_data_rejection`` on ``POST /v1/dutch-roll/batch``: a batch with an invalid aircraft
+  is answered 200 with a problem in that aircraft's place, as API.md requires.
+
+Bounded so that it takes well under a minute on two cores: ``MAX_EXAMPLES`` per operation and
+mode (``FUZZ_EXAMPLES=1000`` for a deeper run), derandomized in CI (``CI=true``).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import orjson
+import pytest
+import schemathesis
+from hypothesis import HealthCheck, settings
+from schemathesis.specs.openapi.checks import negative_data_rejection, positive_data_acceptance
+
+import drcore
+from service.config import Settings
+from service.main import create_app
+
+COMMITTED = Path(__file__).resolve().parents[2] / "openapi" / "openapi.json"
+MAX_EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "60"))
+KEY = "fuzz-key-0123456789"
+LEAKS = ("Traceback", 'File "', "site-packages", "/work/", "\\n  ")
+
+_CI = bool(os.environ.get("CI"))
+
+
+def problem_documents(ctx: Any, response: Any, case: Any) -> bool | None:
+    """Every 4xx and 5xx is ``application/problem+json`` with the RFC 9457 members, and its
+    text names no trace, file or version (the request's own path values aside)."""
+    status = response.status_code
+    if status < 400:
+        return None
+    ctype = response.headers.get("content-type", [""])[0]
+    assert ctype == "application/problem+json", f"{status} sent as {ctype!r}"
+    body = orjson.loads(response.content)
+    assert {"type", "title", "status", "detail", "errors"} <= set(body), body
+    assert body["status"] == status
+    assert all(isinstance(e, dict) and set(e) == {"loc", "msg"} for e in body["errors"]), body
+    text = response.content.decode()
+    for value in (case.path_parameters or {}).values():  # echoed back in a 404's detail
+        text = text.replace(str(value)[:37], "")
+    for leak in (*LEAKS, drcore.__version__):
+        assert leak not in text, (leak, body)
+    return True
+
+
+def _schema(**overrides: Any) -> Any:
+    schema = schemathesis.openapi.from_path(COMMITTED)
+    schema.app = create_app(Settings(**overrides))
+    schema.config.generation.update(
+        modes=["positive", "negative"], max_examples=MAX_EXAMPLES, deterministic=_CI
+    )
+    return schema
+
+
+open_schema = _schema()
+keyed_schema = _schema(api_keys=[KEY])
+
+_SETTINGS = settings(
+    max_examples=MAX_EXAMPLES,
+    deadline=None,
+    derandomize=_CI,
+    database=None,
+    suppress_health_check=list(HealthCheck),
+)
+
+
+def _excluded(case: Any) -> list[Any]:
+    excluded = [positive_data_acceptance]
+    if case.operation.path == "/v1/dutch-roll/batch":
+        excluded.append(negative_data_rejection)
+    return excluded
+
+
+@open_schema.parametrize()
+@_SETTINGS
+def test_the_contract_holds_under_fuzzing(case: Any) -> None:
+    case.call_and_validate(excluded_checks=_excluded(case), additional_checks=[problem_documents])
+
+
+@keyed_schema.parametrize()
+@_SETTINGS
+@pytest.mark.parametrize("header", ["authorization", "x-api-key"])
+def test_the_contract_holds_with_api_keys(case: Any, header: str) -> None:
+    value = f"Bearer {KEY}" if header == "authorization" else KEY
+    case.call_and_validate(
+        headers={header: value},
+        excluded_checks=_excluded(case),
+        additional_checks=[problem_documents],
+    )
