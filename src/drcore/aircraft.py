@@ -242,7 +242,7 @@ def _normalize_quietly(
         if optional:
             value = np.where(present, value, _OPTIONAL_DEFAULTS[name])
         else:
-            check.fail(name, "present (a finite number)", ~present, [_Said("nothing")] * n)
+            check.fail(name, "present (a finite number)", ~present, _Said("nothing"))
         out[name] = value
         if name in _POSITIVE:
             check.fail(name, "a finite number > 0", present & ~(value > 0.0), value)
@@ -254,11 +254,9 @@ def _normalize_quietly(
 
     w, has_w = _column(check, "weight", columns.get("weight"), True)
     m, has_m = _column(check, "mass", columns.get("mass"), True)
+    check.fail("weight/mass", "exactly one of 'weight' or 'mass'", has_w & has_m, _Said("both"))
     check.fail(
-        "weight/mass", "exactly one of 'weight' or 'mass'", has_w & has_m, [_Said("both")] * n
-    )
-    check.fail(
-        "weight/mass", "exactly one of 'weight' or 'mass'", ~has_w & ~has_m, [_Said("neither")] * n
+        "weight/mass", "exactly one of 'weight' or 'mass'", ~has_w & ~has_m, _Said("neither")
     )
     check.fail("weight", "a finite number > 0", has_w & ~(w > 0.0), w)
     check.fail("mass", "a finite number > 0", has_m & ~(m > 0.0), m)
@@ -271,13 +269,13 @@ def _normalize_quietly(
         "density/altitude",
         "exactly one of 'density' or 'altitude'",
         has_rho & has_alt,
-        [_Said("both")] * n,
+        _Said("both"),
     )
     check.fail(
         "density/altitude",
         "exactly one of 'density' or 'altitude'",
         ~has_rho & ~has_alt,
-        [_Said("neither")] * n,
+        _Said("neither"),
     )
     check.fail("density", "a finite number > 0", has_rho & ~(rho > 0.0), rho)
     if has_alt.any():

@@ -20,7 +20,7 @@ from drcore.kernel import (
     masked_columns,
     solve,
 )
-from drcore.ratios import compute_ratios
+from drcore.ratios import Ratios, compute_ratios
 from drcore.report import DutchRollReport
 from drcore.report_json import Dumps, report_texts, stdlib_dumps
 from drcore.reporting import complexes, floats, reports, warning_message
@@ -108,14 +108,18 @@ def _check_units(units: list[Any]) -> None:
 
 
 def _overflow_rows(inp: Inputs) -> NDArray[np.bool_]:
+    return _checked_ratios(inp)[0]
+
+
+def _checked_ratios(inp: Inputs) -> tuple[NDArray[np.bool_], Ratios]:
     """Rows whose ratios, or whose time scale b/(2 V0) either way up, leave the range where
-    every derived quantity stays finite."""
+    every derived quantity stays finite; and the ratios, for the solver to reuse."""
     r = compute_ratios(inp)
     bad = np.zeros(inp.n, dtype=bool)
     with np.errstate(all="ignore"):
         for value in (*r.as_named().values(), r.ts, 1.0 / r.ts, r.ex, r.ez):
             bad |= ~(np.abs(value) <= _RANGE)
-    return bad
+    return bad, r
 
 
 _RANGE = 1e150
@@ -358,11 +362,11 @@ def _solution_of_columns(
 ) -> Solution:
     chosen = check_methods(methods)
     inp = normalize_columns(columns, units)
-    bad = _overflow_rows(inp)
+    bad, r = _checked_ratios(inp)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise InputError(*_OVERFLOW, "values that overflow them", index=None if inp.n == 1 else i)
-    return solve(inp, chosen)
+    return solve(inp, chosen, r)
 
 
 def evaluate_columns(

@@ -334,7 +334,7 @@ class _Gather:
             self.out[k][..., a : a + v.shape[-1]] = v
 
 
-def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
+def solve(inp: Inputs, chosen: tuple[str, ...], ratios: Ratios | None = None) -> Solution:
     """Evaluate ``chosen`` methods for the checked inputs ``inp``.
 
     Examples
@@ -347,7 +347,7 @@ def solve(inp: Inputs, chosen: tuple[str, ...]) -> Solution:
     >>> np.round(sol.methods["exact"]["eigenvalue"], 5)
     array([-0.00963+0.11127j])
     """
-    r = compute_ratios(inp)
+    r = compute_ratios(inp) if ratios is None else ratios
     n = inp.n
     methods = {m: _Gather(n) for m in chosen}
     other = _Gather(n)
