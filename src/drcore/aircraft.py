@@ -178,6 +178,8 @@ def _column(
         arr = np.broadcast_to(arr, (n,))
     if present is None:
         present = np.ones(n, dtype=bool)
+        if np.isfinite(arr).all():  # the usual column: nothing to set aside
+            return arr, present
     bad = present & ~np.isfinite(arr)
     check.fail(name, "a finite number", bad, arr)
     return np.where(bad | ~present, 0.0, arr), present
@@ -239,7 +241,7 @@ def _normalize_quietly(
     for name in (*_POSITIVE, *DERIVATIVES, "ixz"):
         optional = name in _OPTIONAL_DEFAULTS
         value, present = _column(check, name, columns.get(name), optional)
-        if optional:
+        if optional and not present.all():
             value = np.where(present, value, _OPTIONAL_DEFAULTS[name])
         else:
             check.fail(name, "present (a finite number)", ~present, _Said("nothing"))
@@ -249,8 +251,11 @@ def _normalize_quietly(
 
     g, has_g = _column(check, "gravity", columns.get("gravity"), True)
     check.fail("gravity", "a finite number > 0", has_g & ~(g > 0.0), g)
-    gravity = np.where(has_g, g, np.where(imperial, GRAVITY["imperial"], GRAVITY["si"]))
-    gravity = np.where(gravity > 0.0, gravity, 1.0)
+    if has_g.any():
+        gravity = np.where(has_g, g, np.where(imperial, GRAVITY["imperial"], GRAVITY["si"]))
+        gravity = np.where(gravity > 0.0, gravity, 1.0)
+    else:
+        gravity = np.where(imperial, GRAVITY["imperial"], GRAVITY["si"])
 
     w, has_w = _column(check, "weight", columns.get("weight"), True)
     m, has_m = _column(check, "mass", columns.get("mass"), True)
@@ -260,7 +265,7 @@ def _normalize_quietly(
     )
     check.fail("weight", "a finite number > 0", has_w & ~(w > 0.0), w)
     check.fail("mass", "a finite number > 0", has_m & ~(m > 0.0), m)
-    mass = np.where(has_w, w / gravity, m)
+    mass = w / gravity if has_w.all() else np.where(has_w, w / gravity, m)
     check.fail("weight", "a value giving a finite mass (weight / gravity)", ~np.isfinite(mass), w)
 
     rho, has_rho = _column(check, "density", columns.get("density"), True)

@@ -117,8 +117,13 @@ def _checked_ratios(inp: Inputs) -> tuple[NDArray[np.bool_], Ratios]:
     r = compute_ratios(inp)
     bad = np.zeros(inp.n, dtype=bool)
     with np.errstate(all="ignore"):
-        for value in (*r.as_named().values(), r.ts, 1.0 / r.ts, r.ex, r.ez):
+        for value in (*r.as_named().values(), r.ts, r.ex, r.ez):
+            # Two reductions settle the usual column; NaN fails them and takes the row check.
+            if inp.n and value.min() >= -_RANGE and value.max() <= _RANGE:
+                continue
             bad |= ~(np.abs(value) <= _RANGE)
+        if inp.n and not r.ts.min() >= 1.0 / _RANGE:  # ts > 0 here: 1 / ts <= _RANGE
+            bad |= ~(np.abs(r.ts) >= 1.0 / _RANGE)
     return bad, r
 
 

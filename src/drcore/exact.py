@@ -19,12 +19,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.modes import Pair
+from drcore.modes import Pair, join_complex
 from drcore.ratios import Ratios, state_matrix
 
-__all__ = ["NEWTON_STEPS", "ExactSolution", "quartic", "solve"]
+__all__ = ["EXTRA_STEPS", "NEWTON_STEPS", "ExactSolution", "quartic", "solve"]
 
 NEWTON_STEPS = 4
+EXTRA_STEPS = 3
+"""Further steps for the rows that have not converged in NEWTON_STEPS, before the fallback."""
 # The last Newton correction relative to the root; convergence is quadratic, so the error left is
 # of its square times a factor of order one for separated roots: ~1e-14.
 _CONVERGED = 1e-7
@@ -84,23 +86,51 @@ def _bairstow(
 
     Real arithmetic throughout: the same quadratic convergence as Newton on a complex root, at
     a third of the cost. Returns r, s and the last corrections dr, ds.
+
+    In place in a few buffers, a third faster than fresh temporaries; the sums are associated
+    as ``b2 = (a2 + r b3) + s`` and so on, as ``drcore.scalar`` computes them, bit for bit.
     """
     a3, a2, a1, a0 = coef
-    dr = ds = np.zeros_like(r)
+    mul = np.multiply
+    b3, b2, b1, b0, c3, c2, c1, t, inv, dr, ds = np.zeros((11, *r.shape))
+    r = r.copy()
+    s = s.copy()
     for _ in range(steps):
-        b3 = a3 + r
-        b2 = a2 + r * b3 + s
-        b1 = a1 + r * b2 + s * b3
-        b0 = a0 + r * b1 + s * b2
-        c3 = b3 + r
-        c2 = b2 + r * c3 + s
-        c1 = b1 + r * c2 + s * c3
-        inv = 1.0 / (c2 * c2 - c3 * c1)
-        dr = (b0 * c3 - b1 * c2) * inv
-        ds = (b1 * c1 - b0 * c2) * inv
-        r = r + dr
-        s = s + ds
+        np.add(a3, r, out=b3)
+        mul(r, b3, out=b2)
+        b2 += a2
+        b2 += s
+        mul(r, b2, out=b1)
+        b1 += a1
+        b1 += mul(s, b3, out=t)
+        mul(r, b1, out=b0)
+        b0 += a0
+        b0 += mul(s, b2, out=t)
+        np.add(b3, r, out=c3)
+        mul(r, c3, out=c2)
+        c2 += b2
+        c2 += s
+        mul(r, c2, out=c1)
+        c1 += b1
+        c1 += mul(s, c3, out=t)
+        mul(c2, c2, out=inv)
+        inv -= mul(c3, c1, out=t)
+        np.divide(1.0, inv, out=inv)
+        mul(b0, c3, out=dr)
+        dr -= mul(b1, c2, out=t)
+        dr *= inv
+        mul(b1, c1, out=ds)
+        ds -= mul(b0, c2, out=t)
+        ds *= inv
+        r += dr
+        s += ds
     return r, s, dr, ds
+
+
+def _converged(u: F64, v: F64, du: F64, dv: F64) -> B:
+    """The last corrections small against |lambda| and |lambda|^2 (squares, not roots)."""
+    prod = -v
+    return np.asarray((du * du <= _CONVERGED**2 * np.abs(prod)) & (np.abs(dv) <= _CONVERGED * prod))
 
 
 def solve(r: Ratios, estimate: Pair) -> ExactSolution:
@@ -125,13 +155,20 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     (-0.0096, 0.1113)
     """
     coef = quartic(r)
-    a3, _, _, a0 = coef
     seed = estimate.lam
     # The Dutch-roll factor x^2 - 2 Re(lam) x + |lam|^2.
     u, v, du, dv = _bairstow(coef, 2.0 * seed.real, -(seed.real**2 + seed.imag**2), NEWTON_STEPS)
+    # A poor seed (small |R_l,pbar|) needs a step or two more: taken on those rows alone, it
+    # spares them the fallback's cost.
+    slow = np.flatnonzero(~_converged(u, v, du, dv))
+    if slow.size and EXTRA_STEPS > 0:
+        a3, a2, a1, a0 = coef
+        sub = (a3[slow], a2[slow], a1[slow], a0[slow])
+        u[slow], v[slow], du[slow], dv[slow] = _bairstow(sub, u[slow], v[slow], EXTRA_STEPS)
+    a3, _, _, a0 = coef
     prod = -v
     omega2 = prod - 0.25 * u * u
-    size = np.sqrt(np.abs(prod))
+    size2 = np.abs(prod)  # |lambda|^2: squares compared, not roots (sqrt is the costly pass)
     # Deflate: the remainder is x^2 + b1 x + b0; b0 from a0 = prod * b0 rather than from a2
     # keeps the small spiral root accurate.
     b1 = a3 + u
@@ -141,18 +178,23 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     small = b0 / big
     good = (
         estimate.oscillatory
-        & (np.abs(du) <= _CONVERGED * size)
-        & (np.abs(dv) <= _CONVERGED * prod)
-        & (omega2 > (_REAL * size) ** 2)
+        & _converged(u, v, du, dv)
+        & (omega2 > _REAL**2 * size2)
         & (disc >= 0.0)
         & np.isfinite(big)
         & np.isfinite(small)
         & (np.abs(big) > 0.0)
     )
-    lam = 0.5 * u + 1j * np.sqrt(np.abs(omega2))
+    lam = join_complex(0.5 * u, np.sqrt(np.abs(omega2)))
     near = np.abs(small - r.lp) < np.abs(big - r.lp)  # roll is the root nearer R_l,pbar
-    roll = np.where(near, small, big).astype(np.complex128)
-    spiral = np.where(near, big, small).astype(np.complex128)
+    roll = np.zeros(lam.shape, dtype=np.complex128)
+    spiral = np.zeros(lam.shape, dtype=np.complex128)
+    if near.all():  # the usual case, without the cost of a select
+        roll.real = small
+        spiral.real = big
+    else:
+        roll.real = np.where(near, small, big)
+        spiral.real = np.where(near, big, small)
     bad = ~good
     if bad.any():
         lam[bad] = roll[bad] = spiral[bad] = 0.0

@@ -129,38 +129,40 @@ def _blank(x: NDArray[Any], valid: B) -> NDArray[Any]:
     return x
 
 
-def _mode_columns(pair: Pair, ts: F64) -> Columns:
-    """SPEC section 3: the dimensional quantities of a root pair."""
+def _mode_columns(pair: Pair, inv_ts: F64) -> Columns:
+    """SPEC section 3: the dimensional quantities of a root pair (``inv_ts`` is 2 V0 / b).
+
+    Takes over ``pair``'s root arrays: they are blanked in place.
+    """
     ok, osc = pair.ok, pair.oscillatory
-    ls = pair.lam / ts
-    ls2 = pair.lam2 / ts
+    ls = pair.lam * inv_ts
     sigma = -ls.real
     wd = ls.imag.copy()
-    prod = (ls * ls2).real
-    wn = np.sqrt(np.abs(prod))  # |ls| for a conjugate pair; sqrt(l1 l2) for two real roots
-    has_wn = ok & (osc | (prod > 0.0)) & (wn > 0.0)
+    wn = np.abs(ls)  # of a conjugate pair
+    zeta = sigma / wn
+    has_wn = ok & (wn > 0.0)
+    real = ok & ~osc
+    if real.any():  # two real roots: omega_n = sqrt(l1 l2) where their product is positive
+        idx = np.flatnonzero(real)
+        l1, l2 = ls[idx], pair.lam2[idx] * inv_ts[idx]
+        prod = (l1 * l2).real
+        wn[idx] = np.sqrt(np.abs(prod))
+        zeta[idx] = -0.5 * (l1.real + l2.real) / wn[idx]
+        has_wn[idx] &= (prod > 0.0) & (wn[idx] > 0.0)
+    half = _LN2 / sigma
     return {
         "evaluable": ok,
         "oscillatory": osc,
-        "eigenvalue": _blank(pair.lam.copy(), ok),
-        "other_root": _blank(pair.lam2.copy(), ok),
+        "eigenvalue": _blank(pair.lam, ok),
+        "other_root": _blank(pair.lam2, ok),
         "eigenvalue_per_s": _blank(ls, ok),
-        "damping_rate_per_s": _blank(sigma.copy(), ok),
+        "damping_rate_per_s": _blank(sigma, ok),
         "damped_frequency_rad_s": _blank(wd, osc),
         "natural_frequency_rad_s": _blank(wn, has_wn),
-        "damping_ratio": _blank(-0.5 * (ls.real + ls2.real) / wn, has_wn),
-        "period_s": _blank(2.0 * np.pi / wd, osc & (wd > 0.0)),
-        "time_to_half_s": _blank(_LN2 / sigma, ok & (sigma > 0.0)),
-        "time_to_double_s": _blank(-_LN2 / sigma, ok & (sigma < 0.0)),
-    }
-
-
-def _eigen_columns(v: C128, ok: B) -> Columns:
-    vn = normalize_eigenvectors(v, ok)
-    beta = np.abs(vn[0])
-    return {
-        "eigenvector": vn,
-        "phi_beta_ratio": _blank(np.abs(vn[4]) / beta, ok & (beta > 0.0)),
+        "damping_ratio": _blank(zeta, has_wn),
+        "period_s": _blank((2.0 * np.pi) / wd, osc & (wd > 0.0)),
+        "time_to_half_s": _blank(half.copy(), ok & (sigma > 0.0)),
+        "time_to_double_s": _blank(np.negative(half, out=half), ok & (sigma < 0.0)),
     }
 
 
@@ -176,34 +178,45 @@ def _errors(approx: Columns, exact: Columns) -> Columns:
     }
 
 
-def _other_modes(sol: _exact.ExactSolution, ts: F64) -> Columns:
+def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
     # A mode is reported whole or not at all: never a complex with a null part.
-    ok = sol.dutch.ok & np.isfinite(sol.roll / ts) & np.isfinite(sol.spiral / ts)
-    single = ok & ~sol.coupled
-    out: Columns = {"ok": ok, "coupled": sol.coupled & ok}
+    coupled = sol.coupled
+    any_coupled = bool(coupled.any())
+    ok = sol.dutch.ok.copy()
+    for root in (sol.roll, sol.spiral):
+        ok &= np.isfinite(root.real / ts)
+        if any_coupled:
+            ok &= np.isfinite(root.imag / ts)
+    single = ok & ~coupled
+    out: Columns = {"ok": ok, "coupled": coupled & ok}
     for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
         rs = root.real / ts
+        decays = single & (rs < 0.0)
         out[f"{name}_eigenvalue"] = _blank(root.real.copy(), single)
-        out[f"{name}_eigenvalue_per_s"] = _blank(rs.copy(), single)
-        out[f"{name}_time_constant_s"] = _blank(-1.0 / rs, single & (rs < 0.0))
-        out[f"{name}_time_to_half_s"] = _blank(-_LN2 / rs, single & (rs < 0.0))
+        out[f"{name}_eigenvalue_per_s"] = rs
+        out[f"{name}_time_constant_s"] = _blank(-1.0 / rs, decays)
+        out[f"{name}_time_to_half_s"] = _blank(-_LN2 / rs, decays)
         out[f"{name}_time_to_double_s"] = _blank(_LN2 / rs, single & (rs > 0.0))
-    if out["coupled"].any():
-        pair = Pair(lam=sol.roll, lam2=sol.spiral, oscillatory=out["coupled"], ok=out["coupled"])
-        coupled = _mode_columns(pair, ts)
+        _blank(rs, single)
+    if any_coupled:
+        c = out["coupled"]
+        pair = Pair(lam=sol.roll.copy(), lam2=sol.spiral.copy(), oscillatory=c, ok=c)
+        coupled_cols = _mode_columns(pair, inv_ts)
     else:
-        nan_c = np.full(sol.roll.shape, complex(_NAN, _NAN))
-        nan_f = np.full(sol.roll.shape, _NAN)
-        coupled = {"eigenvalue": nan_c, "eigenvalue_per_s": nan_c}
-        coupled.update(dict.fromkeys(FLOAT_FIELDS, nan_f))
+        nan_c = np.full(coupled.shape, complex(_NAN, _NAN))
+        nan_f = np.full(coupled.shape, _NAN)
+        coupled_cols = {"eigenvalue": nan_c, "eigenvalue_per_s": nan_c}
+        coupled_cols.update(dict.fromkeys(FLOAT_FIELDS, nan_f))
     for key in ("eigenvalue", "eigenvalue_per_s", *FLOAT_FIELDS):
-        out[f"roll_spiral_{key}"] = coupled[key]
+        out[f"roll_spiral_{key}"] = coupled_cols[key]
     return out
 
 
 def _estimate(e_imp: Pair, e_trad: Pair) -> Pair:
     """The Newton seed: the improved root where it exists and oscillates, else the traditional."""
     pick = e_imp.ok & e_imp.oscillatory
+    if pick.all():
+        return e_imp
     return Pair(
         lam=np.where(pick, e_imp.lam, e_trad.lam),
         lam2=np.where(pick, e_imp.lam2, e_trad.lam2),
@@ -213,8 +226,10 @@ def _estimate(e_imp: Pair, e_trad: Pair) -> Pair:
 
 
 def _solve_chunk(
-    r: Ratios, chosen: tuple[str, ...]
+    r: Ratios, chosen: tuple[str, ...], vectors: dict[str, C128]
 ) -> tuple[dict[str, Columns], Columns | None, dict[str, dict[str, B]]]:
+    """The chunk's primary columns; each method's normalized eigenvectors are written into
+    ``vectors[m]``, its (6, chunk) slice of the output, rather than gathered afterwards."""
     n = r.ts.shape[0]
     abs_lp = np.abs(r.lp)
     out: dict[str, Columns] = {}
@@ -255,9 +270,9 @@ def _solve_chunk(
             "lam2": pair.lam2,
             "oscillatory": pair.oscillatory,
             "evaluable": pair.ok,
-            "eigenvector": normalize_eigenvectors(v, vok),
             "within_validity": within,
         }
+        normalize_eigenvectors(v, vok, out=vectors[m])
         if m == "improved":
             values = (comp.R_Ds, comp.R_Dc, comp.R_Dp, comp.yaw, comp.coupling, comp.phase)
             for key, value in zip(COMPONENT_FIELDS, values, strict=True):
@@ -280,9 +295,10 @@ def _finish(
 ) -> tuple[dict[str, Columns], Columns | None]:
     """The mode-result columns of every method from the gathered primary ones."""
     out: dict[str, Columns] = {}
+    inv_ts = 1.0 / ts
     for m, p in primary.items():
         pair = Pair(lam=p["lam"], lam2=p["lam2"], oscillatory=p["oscillatory"], ok=p["evaluable"])
-        cols = _mode_columns(pair, ts)
+        cols = _mode_columns(pair, inv_ts)
         vn = p["eigenvector"]
         beta = np.abs(vn[0])
         cols["eigenvector"] = vn
@@ -305,7 +321,7 @@ def _finish(
         coupled=other["coupled"],
         lapack=other["ok"],
     )
-    return out, _other_modes(sol, ts)
+    return out, _other_modes(sol, ts, inv_ts)
 
 
 def _sub(r: Ratios, a: int, b: int) -> Ratios:
@@ -350,11 +366,14 @@ def solve(inp: Inputs, chosen: tuple[str, ...], ratios: Ratios | None = None) ->
     r = compute_ratios(inp) if ratios is None else ratios
     n = inp.n
     methods = {m: _Gather(n) for m in chosen}
+    vectors = {m: np.empty((len(STATES), n), dtype=np.complex128) for m in chosen}
     other = _Gather(n)
     flags = {code: _Gather(n) for code in WARNING_CODES}
     with np.errstate(all="ignore"):
         for a in range(0, n, CHUNK):
-            chunk, chunk_other, chunk_warnings = _solve_chunk(_sub(r, a, a + CHUNK), chosen)
+            b = min(a + CHUNK, n)
+            views = {m: vec[:, a:b] for m, vec in vectors.items()}
+            chunk, chunk_other, chunk_warnings = _solve_chunk(_sub(r, a, b), chosen, views)
             for m, cols in chunk.items():
                 methods[m].put(cols, a)
             if chunk_other is not None:
@@ -362,7 +381,8 @@ def solve(inp: Inputs, chosen: tuple[str, ...], ratios: Ratios | None = None) ->
             for code, per_method in chunk_warnings.items():
                 flags[code].put(per_method, a)
             del chunk, chunk_other, chunk_warnings
-        full, other_modes = _finish({m: g.out or {} for m, g in methods.items()}, other.out, r.ts)
+        primary = {m: {**(g.out or {}), "eigenvector": vectors[m]} for m, g in methods.items()}
+        full, other_modes = _finish(primary, other.out, r.ts)
     warnings: dict[str, dict[str, B]] = {}
     for code, gathered in flags.items():
         per_method = {m: w for m, w in (gathered.out or {}).items() if w.any()}
@@ -380,22 +400,31 @@ def solve(inp: Inputs, chosen: tuple[str, ...], ratios: Ratios | None = None) ->
 
 
 def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
+    """NaN to a mask over zeros, in place: the solution's columns are not used again."""
     missing = ~np.isfinite(x)
     if missing.any():
-        x = x.copy()
-        x[missing] = 0
+        np.copyto(x, 0, where=missing)
     return np.ma.MaskedArray(x, mask=missing)
 
 
 def masked_columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
-    """The public column form: NaN becomes a mask over zeros, warnings become ``warn_<code>``."""
+    """The public column form: NaN becomes a mask over zeros, warnings become ``warn_<code>``.
+
+    Consumes ``sol``: its arrays become those of the answer.
+    """
     out: dict[str, dict[str, NDArray[Any]]] = {}
     for m, cols in sol.methods.items():
         res: dict[str, NDArray[Any]] = {}
         for key, value in cols.items():
             if key == "eigenvector":
+                # normalize_eigenvectors leaves a column all finite or all NaN: one test serves
+                # the six components.
+                missing = ~np.isfinite(value[0].real)
+                gaps = bool(missing.any())
                 for i, s in enumerate(STATES):
-                    res[f"eigenvector_{s}"] = _masked(value[i])
+                    if gaps:
+                        np.copyto(value[i], 0, where=missing)
+                    res[f"eigenvector_{s}"] = np.ma.MaskedArray(value[i], mask=missing.copy())
             elif value.dtype == np.bool_:
                 res[key] = value
             else:

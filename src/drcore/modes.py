@@ -23,6 +23,7 @@ __all__ = [
     "Pair",
     "closed_form_eigenvector",
     "finish_eigenvectors",
+    "join_complex",
     "normalize_eigenvectors",
     "pair_from_quadratic",
 ]
@@ -57,17 +58,27 @@ class Pair:
     ok: B
 
 
+def join_complex(re: F64, im: F64) -> C128:
+    """re + i im, built in place (``re + 1j * im`` costs two more passes)."""
+    out = np.empty(re.shape, dtype=np.complex128)
+    out.real = re
+    out.imag = im
+    return out
+
+
 def pair_from_quadratic(center: F64, radicand: F64, ok: B) -> Pair:
     """Roots center +- i sqrt(radicand), or center +- sqrt(-radicand) when radicand < 0."""
     osc = radicand > 0.0
     root = np.sqrt(np.abs(radicand))
-    lam = center + 1j * root
-    lam2 = center - 1j * root
+    lam = join_complex(center, root)
     real = ~osc
     if real.any():
+        lam2 = np.conj(lam)
         lam[real] = center[real] + root[real]
         lam2[real] = center[real] - root[real]
-    bad = ~(ok & np.isfinite(lam) & np.isfinite(lam2))
+    else:
+        lam2 = np.conj(lam)
+    bad = ~(ok & np.isfinite(center) & np.isfinite(root))
     if bad.any():
         lam[bad] = 0.0
         lam2[bad] = 0.0
@@ -100,8 +111,7 @@ def closed_form_eigenvector(r: Ratios, lam: C128) -> tuple[C128, B]:
     scale = np.abs(a * c) + np.abs(coupling)
     ok = (np.abs(d) > SINGULAR_D * scale) & (np.abs(lam) > TINY)
     # beta = 1 is a poor anchor when the mode hardly moves beta: then the null vector is better.
-    ok &= (np.abs(v[3]) < ANCHOR) & (np.abs(v[4]) < ANCHOR) & (np.abs(v[5]) < ANCHOR)
-    ok &= (np.abs(rx) < ANCHOR) & (np.abs(rz) < ANCHOR)
+    ok &= np.abs(v[1:]).max(axis=0) < ANCHOR
     return v, ok
 
 
@@ -130,31 +140,54 @@ def finish_eigenvectors(r: Ratios, lam: C128, v: C128, ok: B, need: B) -> tuple[
     return v, ok & need
 
 
-def normalize_eigenvectors(v: C128, ok: B) -> C128:
+_SAFE = 1e150
+"""Columns whose largest component lies in [1 / _SAFE, _SAFE] sum plain squares: finite, normal."""
+
+# The lowest set bit of a 6-bit code: of the largest components, the first (as argmax would).
+_FIRST = np.array([0] + [(c & -c).bit_length() - 1 for c in range(1, 64)], dtype=np.intp)
+
+
+def normalize_eigenvectors(v: C128, ok: B, out: C128 | None = None) -> C128:
     """Unit 2-norm, then rotated so the largest-magnitude component is real and positive, as the
     paper prints them. ``v`` is (6, N); columns where ``ok`` is False, or that cannot be
-    normalized, come back as NaN.
+    normalized, come back as NaN. ``out``, if given, is a (6, N) array to write into.
     """
     n = v.shape[1]
     mag = np.abs(v)
     best = mag.max(axis=0)
-    top = mag == best
-    # Relative to the largest component, squares cannot overflow whatever the scale of v.
-    rel = mag / best
-    norm2 = (rel * rel).sum(axis=0)
-    # The index of the largest component, by arithmetic (argmax along a short axis is slow).
-    k = top[1] * 1
-    for j in range(2, 6):
-        k += top[j] * j
-    ties = top.sum(axis=0) > 1
-    if ties.any():  # equal magnitudes to the last bit: keep the first, as argmax would
-        cols = np.flatnonzero(ties)
-        k[cols] = np.argmax(top[:, cols], axis=0)
-    flat = k * n + np.arange(n)
-    big = v.ravel()[flat]
-    out: C128 = v * (big.conj() / (best * best * np.sqrt(norm2)))
-    out.ravel()[flat] = 1.0 / np.sqrt(norm2)  # the reference component, exactly real
-    good = ok & (best > 0.0) & (best < np.inf) & np.isfinite(norm2)
+    # Which components are largest, as bits of a code (an argmax along a short axis is slow).
+    top = (mag == best).view(np.uint8)
+    code = top[0].copy()
+    for j in range(1, 6):
+        code |= top[j] << j
+    k = _FIRST[code]
+    cols = np.arange(n)
+    # A flat gather is three times faster than a two-index one.
+    big = v.reshape(-1)[k * n + cols] if v.flags.c_contiguous else v[k, cols]
+    mag *= mag
+    norm = np.sqrt(mag.sum(axis=0))
+    g = 1.0 / (best * norm)  # conj(big) g has modulus 1 / |v|
+    if out is None:
+        out = np.empty_like(v)
+    np.multiply(v, join_complex(big.real * g, big.imag * -g), out=out)
+    out[k, cols] = best / norm  # the reference component, exactly real
+    odd = ok & ~((best >= 1.0 / _SAFE) & (best <= _SAFE))
+    if odd.any():  # huge, tiny or non-finite components: squares relative to the largest
+        idx = np.flatnonzero(odd)
+        out[:, idx] = _normalize_scaled(v[:, idx], k[idx], best[idx])
+    good = ok & (best > 0.0) & (best < np.inf)
     if not good.all():
         out[:, ~good] = np.nan
     return out
+
+
+def _normalize_scaled(v: C128, k: NDArray[np.intp], best: F64) -> C128:
+    """normalize_eigenvectors for columns of any finite scale: nothing squared overflows."""
+    cols = np.arange(v.shape[1])
+    vs = v / best  # the largest component of modulus 1; a division, as 1 / best may overflow
+    rel = np.abs(vs)
+    inv_q = 1.0 / np.sqrt((rel * rel).sum(axis=0))  # |v| = best q, 1 <= q <= sqrt(6)
+    unit = vs[k, cols]
+    out = vs * join_complex(unit.real * inv_q, unit.imag * -inv_q)
+    out[k, cols] = inv_q
+    return np.asarray(out, dtype=np.complex128)

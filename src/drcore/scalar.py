@@ -324,14 +324,13 @@ def _exact(r: _R, seed: complex) -> tuple[complex, float, float]:
         v = v + dv
     prod = -v
     omega2 = prod - 0.25 * u * u
-    size = math.sqrt(abs(prod))
+    size2 = abs(prod)
     b1 = a3 + u
     b0 = a0 / prod
     disc = b1 * b1 - 4.0 * b0
-    real = _REAL * size
-    if not (abs(du) <= _CONVERGED * size and abs(dv) <= _CONVERGED * prod):
+    if not (du * du <= _CONVERGED**2 * size2 and abs(dv) <= _CONVERGED * prod):
         raise _Delegate("exact: Newton not converged")
-    if not omega2 > real * real:
+    if not omega2 > _REAL**2 * size2:
         raise _Delegate("exact: Dutch-roll roots real")
     if not disc >= 0.0:
         raise _Delegate("exact: roll and spiral coupled")
@@ -429,9 +428,8 @@ def _mode(
     inv_ts = 1.0 / ts
     lr, li = lam.real, lam.imag
     re, wd = lr * inv_ts, li * inv_ts
-    ls2 = complex(lam2.real * inv_ts, lam2.imag * inv_ts)
     sigma = -re
-    wn = math.sqrt(abs((complex(re, wd) * ls2).real))
+    wn = abs(complex(re, wd))  # a conjugate pair: |ls|, by hypot as NumPy's abs
     if not (wd > 0.0 and 0.0 < wn < math.inf and sigma - sigma == 0.0):
         raise _Delegate("mode quantities")
     vec, pbr = _eigenvector(v)
@@ -446,7 +444,7 @@ def _mode(
             "damping_rate_per_s": sigma,
             "damped_frequency_rad_s": wd,
             "natural_frequency_rad_s": wn,
-            "damping_ratio": _finite(-0.5 * (re + ls2.real) / wn),
+            "damping_ratio": _finite(sigma / wn),
             "period_s": _finite(_TWO_PI / wd),
             "time_to_half_s": _finite(_LN2 / sigma) if sigma > 0.0 else None,
             "time_to_double_s": _finite(-_LN2 / sigma) if sigma < 0.0 else None,

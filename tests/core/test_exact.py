@@ -91,6 +91,25 @@ def test_fallback_gives_the_newton_answer() -> None:
     assert_allclose(forced.spiral[same], newton.spiral[same], rtol=1e-6, atol=1e-12)
 
 
+def test_rows_slow_to_converge_take_extra_steps_not_the_fallback(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Small |R_l,pbar| makes the closed-form seed poor: NEWTON_STEPS are not enough there, a
+    few more on those rows alone are, and give LAPACK's roots."""
+    cols = random_columns(3000, seed=3)
+    cols["Cl_pbar"] = cols["Cl_pbar"] * 0.15
+    r = compute_ratios(normalize_columns(cols, "imperial"))
+    est, _ = improved.roots(r)
+    sol = exact.solve(r, est)
+    monkeypatch.setattr(exact, "EXTRA_STEPS", 0)
+    without = exact.solve(r, est)
+    taken = without.lapack & ~sol.lapack  # rows the extra steps took from the fallback
+    assert taken.sum() > 20
+    assert_allclose(sol.dutch.lam[taken], without.dutch.lam[taken], rtol=1e-10)
+    assert_allclose(sol.roll[taken], without.roll[taken], rtol=1e-9)
+    assert not (sol.lapack & ~without.lapack).any()
+
+
 def test_a_seed_that_leads_newton_to_the_roll_root_falls_back() -> None:
     jet = drcore.examples()["jet-transport"]
     cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
