@@ -24,8 +24,8 @@ from drcore.ratios import Ratios, state_matrix
 
 __all__ = ["EXTRA_STEPS", "NEWTON_STEPS", "ExactSolution", "quartic", "solve"]
 
-NEWTON_STEPS = 4
-EXTRA_STEPS = 3
+NEWTON_STEPS = 3
+EXTRA_STEPS = 4
 """Further steps for the rows that have not converged in NEWTON_STEPS, before the fallback."""
 # The last Newton correction relative to the root; convergence is quadratic, so the error left is
 # of its square times a factor of order one for separated roots: ~1e-14.

@@ -86,10 +86,10 @@ def roots(r: Ratios) -> tuple[Pair, Components]:
 
 
 def eigenvector(
-    r: Ratios, lam: NDArray[np.complex128]
+    r: Ratios, lam: NDArray[np.complex128], mag: NDArray[np.float64] | None = None
 ) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
     """Eqs. 12-13 at the improved root.
 
     (1, Rx, Rz, (1 + Rz/lambda)/lambda, Rx/lambda, Rz/lambda), stacked as (N, 6), with a mask.
     """
-    return closed_form_eigenvector(r, lam)
+    return closed_form_eigenvector(r, lam, mag)

@@ -166,15 +166,19 @@ def _mode_columns(pair: Pair, inv_ts: F64) -> Columns:
     }
 
 
-def _errors(approx: Columns, exact: Columns) -> Columns:
-    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d."""
-    e = exact["eigenvalue"]
-    es = exact["damping_rate_per_s"]
-    ew = exact["damped_frequency_rad_s"]
+def _errors(approx: Columns, exact: Columns, scale: tuple[F64, F64, F64]) -> Columns:
+    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d.
+
+    ``scale`` holds |lambda|, |sigma| and |omega_d| of exact, shared by the approximations.
+    """
+    abs_e, abs_es, abs_ew = scale
     return {
-        "error_eigenvalue": np.abs(approx["eigenvalue"] - e) / np.abs(e),
-        "error_damping_rate": (approx["damping_rate_per_s"] - es) / np.abs(es),
-        "error_damped_frequency": (approx["damped_frequency_rad_s"] - ew) / np.abs(ew),
+        "error_eigenvalue": np.abs(approx["eigenvalue"] - exact["eigenvalue"]) / abs_e,
+        "error_damping_rate": (approx["damping_rate_per_s"] - exact["damping_rate_per_s"]) / abs_es,
+        "error_damped_frequency": (
+            approx["damped_frequency_rad_s"] - exact["damped_frequency_rad_s"]
+        )
+        / abs_ew,
     }
 
 
@@ -183,14 +187,16 @@ def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
     coupled = sol.coupled
     any_coupled = bool(coupled.any())
     ok = sol.dutch.ok.copy()
-    for root in (sol.roll, sol.spiral):
-        ok &= np.isfinite(root.real / ts)
+    per_s = {}
+    for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
+        per_s[name] = rs = root.real / ts
+        ok &= np.isfinite(rs)
         if any_coupled:
             ok &= np.isfinite(root.imag / ts)
     single = ok & ~coupled
     out: Columns = {"ok": ok, "coupled": coupled & ok}
     for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
-        rs = root.real / ts
+        rs = per_s[name]
         decays = single & (rs < 0.0)
         out[f"{name}_eigenvalue"] = _blank(root.real.copy(), single)
         out[f"{name}_eigenvalue_per_s"] = rs
@@ -238,6 +244,7 @@ def _solve_chunk(
     imp, comp = _improved.roots(r)
     solutions: dict[str, _exact.ExactSolution] = {}
     for m in chosen:
+        mag: F64 | None = None
         if m in ("exact", "full"):
             if m == "exact":
                 rr, estimate = eq1(r), _estimate(imp, trad)
@@ -247,8 +254,9 @@ def _solve_chunk(
             sol = _exact.solve(rr, estimate)
             solutions[m] = sol
             pair = sol.dutch
-            v, vok = closed_form_eigenvector(rr, pair.lam)
-            v, vok = finish_eigenvectors(rr, pair.lam, v, vok, pair.ok)
+            mag = np.empty((len(STATES), n))
+            v, vok = closed_form_eigenvector(rr, pair.lam, mag)
+            v, vok = finish_eigenvectors(rr, pair.lam, v, vok, pair.ok, mag)
             within = np.ones(n, dtype=bool)
             warnings["roll_spiral_coupled"][m] = sol.coupled
         elif m == "traditional":
@@ -259,7 +267,8 @@ def _solve_chunk(
             warnings["traditional_outside_validity"][m] = ~within
         else:
             pair = imp
-            v, vok = _improved.eigenvector(r, pair.lam)
+            mag = np.empty((len(STATES), n))
+            v, vok = _improved.eigenvector(r, pair.lam, mag)
             vok &= pair.ok
             within = abs_lp >= _improved.VALIDITY_LIMIT
             warnings["improved_outside_validity"][m] = ~within
@@ -272,7 +281,7 @@ def _solve_chunk(
             "evaluable": pair.ok,
             "within_validity": within,
         }
-        normalize_eigenvectors(v, vok, out=vectors[m])
+        normalize_eigenvectors(v, vok, out=vectors[m], mag=mag)
         if m == "improved":
             values = (comp.R_Ds, comp.R_Dc, comp.R_Dp, comp.yaw, comp.coupling, comp.phase)
             for key, value in zip(COMPONENT_FIELDS, values, strict=True):
@@ -308,10 +317,16 @@ def _finish(
             if key in p:
                 cols[key] = p[key]
         out[m] = cols
-    if "exact" in out:
+    if "exact" in out and any(m in out for m in APPROXIMATIONS):
+        ex = out["exact"]
+        scale = (
+            np.abs(ex["eigenvalue"]),
+            np.abs(ex["damping_rate_per_s"]),
+            np.abs(ex["damped_frequency_rad_s"]),
+        )
         for m in APPROXIMATIONS:
             if m in out:
-                out[m].update(_errors(out[m], out["exact"]))
+                out[m].update(_errors(out[m], ex, scale))
     if other is None:
         return out, None
     sol = _exact.ExactSolution(

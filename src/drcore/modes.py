@@ -85,18 +85,21 @@ def pair_from_quadratic(center: F64, radicand: F64, ok: B) -> Pair:
     return Pair(lam=lam, lam2=lam2, oscillatory=osc & ok, ok=ok)
 
 
-def closed_form_eigenvector(r: Ratios, lam: C128) -> tuple[C128, B]:
+def closed_form_eigenvector(r: Ratios, lam: C128, mag: F64 | None = None) -> tuple[C128, B]:
     """Eqs. 12-13: the eigenvector (beta = 1) of Eq. 1 for a root ``lam``, as a (6, N) array.
 
     Exact for an exact root, and the paper's approximation for an approximate one. With primed
     ratios (``ratios.primed``) it serves the full model too: R_Y,pbar only enters the sideslip
     equation, which Eqs. 12-13 do not use. Returns the vectors and a mask of rows where the
     formula holds (D and lambda not vanishing); elsewhere the caller takes a null vector.
+    ``mag``, if given, a (6, N) array, receives the components' moduli, which
+    :func:`normalize_eigenvectors` would otherwise compute again.
     """
     a = r.lp - lam
     c = r.nr - lam
     coupling = r.lr * r.np
-    d = a * c - coupling
+    ac = a * c
+    d = ac - coupling
     inv_d = 1.0 / d
     inv = 1.0 / lam
     v = np.empty((6, lam.shape[0]), dtype=np.complex128)
@@ -108,10 +111,13 @@ def closed_form_eigenvector(r: Ratios, lam: C128) -> tuple[C128, B]:
     np.multiply(rx, inv, out=v[4])  # phi = Rx / lambda
     np.multiply(rz, inv, out=v[5])  # psi = Rz / lambda
     np.multiply(1.0 + v[5], inv, out=v[3])  # xi = (1 + Rz/lambda) / lambda
-    scale = np.abs(a * c) + np.abs(coupling)
+    scale = np.abs(ac) + np.abs(coupling)
     ok = (np.abs(d) > SINGULAR_D * scale) & (np.abs(lam) > TINY)
     # beta = 1 is a poor anchor when the mode hardly moves beta: then the null vector is better.
-    ok &= np.abs(v[1:]).max(axis=0) < ANCHOR
+    if mag is None:
+        mag = np.empty(v.shape)
+    np.abs(v, out=mag)
+    ok &= mag[1:].max(axis=0) < ANCHOR
     return v, ok
 
 
@@ -123,8 +129,11 @@ def null_vectors(r: Ratios, lam: C128) -> C128:
     return np.asarray(vh[:, -1, :].conj().T, dtype=np.complex128)
 
 
-def finish_eigenvectors(r: Ratios, lam: C128, v: C128, ok: B, need: B) -> tuple[C128, B]:
-    """Fill the rows of ``v`` the closed form could not give (``need & ~ok``) with null vectors.
+def finish_eigenvectors(
+    r: Ratios, lam: C128, v: C128, ok: B, need: B, mag: F64 | None = None
+) -> tuple[C128, B]:
+    """Fill the rows of ``v`` the closed form could not give (``need & ~ok``) with null vectors
+    (and their moduli into ``mag``, if given).
 
     Returns the vectors and the mask of rows that have one.
     """
@@ -135,6 +144,8 @@ def finish_eigenvectors(r: Ratios, lam: C128, v: C128, ok: B, need: B) -> tuple[
         nv = null_vectors(sub, lam[idx])
         good = np.isfinite(nv).all(axis=0)
         v[:, idx[good]] = nv[:, good]
+        if mag is not None:
+            mag[:, idx] = np.abs(v[:, idx])
         ok = ok.copy()
         ok[idx[good]] = True
     return v, ok & need
@@ -147,13 +158,16 @@ _SAFE = 1e150
 _FIRST = np.array([0] + [(c & -c).bit_length() - 1 for c in range(1, 64)], dtype=np.intp)
 
 
-def normalize_eigenvectors(v: C128, ok: B, out: C128 | None = None) -> C128:
+def normalize_eigenvectors(
+    v: C128, ok: B, out: C128 | None = None, mag: F64 | None = None
+) -> C128:
     """Unit 2-norm, then rotated so the largest-magnitude component is real and positive, as the
     paper prints them. ``v`` is (6, N); columns where ``ok`` is False, or that cannot be
-    normalized, come back as NaN. ``out``, if given, is a (6, N) array to write into.
+    normalized, come back as NaN. ``out``, if given, is a (6, N) array to write into; ``mag``,
+    if given, holds ``abs(v)`` and is used up.
     """
     n = v.shape[1]
-    mag = np.abs(v)
+    mag = np.abs(v) if mag is None else mag
     best = mag.max(axis=0)
     # Which components are largest, as bits of a code (an argmax along a short axis is slow).
     top = (mag == best).view(np.uint8)

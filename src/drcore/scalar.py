@@ -61,7 +61,7 @@ import numpy as np
 from drcore.aircraft import _KNOWN, DERIVATIVES, GRAVITY, Aircraft
 from drcore.atmosphere import ALTITUDE_RANGE_M, FT, SLUG_PER_FT3
 from drcore.atmosphere import density as standard_density
-from drcore.exact import _CONVERGED, _REAL, NEWTON_STEPS
+from drcore.exact import _CONVERGED, _REAL, EXTRA_STEPS, NEWTON_STEPS
 from drcore.improved import VALIDITY_LIMIT as IMPROVED_LIMIT
 from drcore.kernel import _LN2, APPROXIMATIONS, COMPONENT_FIELDS, WARNING_CODES, check_methods
 from drcore.modes import ANCHOR, SINGULAR_D, TINY
@@ -309,7 +309,13 @@ def _exact(r: _R, seed: complex) -> tuple[complex, float, float]:
     u = 2.0 * sr
     v = -(sr * sr + si * si)
     du = dv = 0.0
-    for _ in range(NEWTON_STEPS):  # exact._bairstow
+    for step in range(NEWTON_STEPS + EXTRA_STEPS):  # exact._bairstow, and its extra steps
+        if (
+            step == NEWTON_STEPS
+            and du * du <= _CONVERGED**2 * abs(v)
+            and abs(dv) <= -_CONVERGED * v
+        ):
+            break
         b3 = a3 + u
         b2 = a2 + u * b3 + v
         b1 = a1 + u * b2 + v * b3

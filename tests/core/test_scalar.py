@@ -182,9 +182,24 @@ REAL_AFTER_NEWTON = {
     },
 }  # fmt: skip
 
+# Low roll damping: the seed is poor and NEWTON_STEPS + EXTRA_STEPS do not converge.
+NOT_CONVERGED = {
+    "units": "imperial", "wing_area": 3970.3645175545653, "span": 104.70386443103082,
+    "weight": 202519.26931324942, "ixx": 136371.00641091718, "izz": 3560803.97848469,
+    "airspeed": 757.5541184671404, "density": 0.0004735180483107961,
+    "derivatives": {
+        "CY_beta": -0.46928092360989204, "CY_pbar": 0.0, "CY_rbar": 0.3779070595754773,
+        "Cl_beta": -0.3405364104666999, "Cl_pbar": -0.034453320617305695,
+        "Cl_rbar": 0.049731214395259696, "Cn_beta": 0.10653150232138194,
+        "Cn_pbar": -0.043487521294685264, "Cn_rbar": -0.1543432219743036,
+    },
+}  # fmt: skip
+
 DELEGATED = {
-    "Newton does not converge (coupled, low roll damping)": (
-        with_derivs(LIGHT, **COUPLED), METHODS, "exact: Newton not converged"),
+    "Newton does not converge (low roll damping)": (
+        NOT_CONVERGED, METHODS, "exact: Newton not converged"),
+    "coupled roll-spiral, low roll damping": (
+        with_derivs(LIGHT, **COUPLED), METHODS, "exact: roll and spiral coupled"),
     "roll and spiral coupled after Newton": (
         COUPLED_AFTER_NEWTON, METHODS, "exact: roll and spiral coupled"),
     "exact Dutch roll two real roots": (
