@@ -219,7 +219,7 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
 
 
 def _results(
-    n: int, errors: dict[int, bytes], positions: list[int], blocks: Iterator[list[str]]
+    n: int, errors: dict[int, bytes], positions: list[int], blocks: Iterator[list[bytes]]
 ) -> Iterator[bytes]:
     """``{"results": [...]}`` a block at a time: reports in order, problems in their places.
 
@@ -229,23 +229,23 @@ def _results(
     yield b'{"results":['
     pos = 0  # next position of the request to write
     row = 0  # next report among positions
-    sep = ""
+    sep = b""
     for block in blocks:
-        pieces: list[str] = []
+        pieces: list[bytes] = []
         for text in block:
             target = positions[row]
             while pos < target:
-                pieces.append(errors[pos].decode())
+                pieces.append(errors[pos])
                 pos += 1
             pieces.append(text)
             pos += 1
             row += 1
         if pieces:
-            yield (sep + ",".join(pieces)).encode()
-            sep = ","
-    tail = [errors[i].decode() for i in range(pos, n)]
+            yield sep + b",".join(pieces)
+            sep = b","
+    tail = [errors[i] for i in range(pos, n)]
     if tail:
-        yield (sep + ",".join(tail)).encode()
+        yield sep + b",".join(tail)
     yield b"]}"
 
 

@@ -255,7 +255,7 @@ class BatchText:
     """A batch evaluated, its reports still to be written as JSON text.
 
     ``errors`` maps the position of each invalid aircraft to its InputError; ``blocks()`` yields
-    the JSON text of the other aircraft's reports, in order, a list per block of up to
+    the JSON text (UTF-8 bytes) of the other aircraft's reports, in order, a list per block of up to
     ``report_json.BLOCK`` of them. ``n`` is the number of aircraft sent.
     """
 
@@ -267,7 +267,7 @@ class BatchText:
     _units: list[str]
     _dumps: Dumps
 
-    def blocks(self) -> Iterator[list[str]]:
+    def blocks(self) -> Iterator[list[bytes]]:
         if self._solution is not None:
             yield from report_texts(self._solution, self._names, self._units, self._dumps)
 

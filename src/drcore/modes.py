@@ -158,9 +158,7 @@ _SAFE = 1e150
 _FIRST = np.array([0] + [(c & -c).bit_length() - 1 for c in range(1, 64)], dtype=np.intp)
 
 
-def normalize_eigenvectors(
-    v: C128, ok: B, out: C128 | None = None, mag: F64 | None = None
-) -> C128:
+def normalize_eigenvectors(v: C128, ok: B, out: C128 | None = None, mag: F64 | None = None) -> C128:
     """Unit 2-norm, then rotated so the largest-magnitude component is real and positive, as the
     paper prints them. ``v`` is (6, N); columns where ``ok`` is False, or that cannot be
     normalized, come back as NaN. ``out``, if given, is a (6, N) array to write into; ``mag``,

@@ -12,7 +12,6 @@ tests hold this module's output equal to theirs, key for key.
 from __future__ import annotations
 
 import json
-import operator
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
@@ -42,13 +41,15 @@ def stdlib_dumps(obj: Any) -> bytes:
 
 
 class _Template:
-    """Literal text with slots: floats (one matrix column each) and ready-made JSON tokens."""
+    """Literal text with slots: floats (one matrix column each), ready-made JSON tokens, and
+    booleans (one bool column each), which select among variants of the literal text."""
 
     def __init__(self) -> None:
-        self.parts: list[str] = []
+        self.parts: list[str | int] = []  # text, or the index of a bool slot
         self.floats: list[NDArray[np.float64]] = []
-        self.tokens: list[list[str]] = []
-        self.order: list[tuple[str, int]] = []
+        self.tokens: list[list[bytes]] = []
+        self.bools: list[NDArray[np.bool_]] = []
+        self.order: list[str] = []  # "f" or "t", slot by slot
 
     def lit(self, text: str) -> None:
         self.parts.append(text.replace("%", "%%"))
@@ -58,7 +59,7 @@ class _Template:
 
     def f(self, col: NDArray[Any]) -> None:
         self.parts.append("%s")
-        self.order.append(("f", len(self.floats)))
+        self.order.append("f")
         self.floats.append(col)
 
     def c(self, col: NDArray[Any]) -> None:
@@ -68,13 +69,14 @@ class _Template:
         self.f(col.imag)
         self.lit("}")
 
-    def t(self, tokens: list[str]) -> None:
+    def t(self, tokens: list[bytes]) -> None:
         self.parts.append("%s")
-        self.order.append(("t", len(self.tokens)))
+        self.order.append("t")
         self.tokens.append(tokens)
 
     def b(self, col: NDArray[np.bool_]) -> None:
-        self.t(np.where(col, "true", "false").tolist())
+        self.parts.append(len(self.bools))
+        self.bools.append(col)
 
     def floats_object(self, fields: Sequence[tuple[str, NDArray[Any]]]) -> None:
         self.lit("{")
@@ -82,6 +84,19 @@ class _Template:
             self.key(name, first=i == 0)
             self.f(col)
         self.lit("}")
+
+    def variant(self, code: int) -> bytes:
+        """The ``%`` template with bool slot ``i`` written as bit ``i`` of ``code``."""
+        return "".join(
+            p if isinstance(p, str) else ("true" if code >> p & 1 else "false") for p in self.parts
+        ).encode()
+
+    def codes(self) -> NDArray[np.int64]:
+        """Each row's bool slots as the bits of one integer."""
+        code = np.zeros(self.bools[0].shape if self.bools else (0,), dtype=np.int64)
+        for i, col in enumerate(self.bools):
+            code |= col.astype(np.int64) << i
+        return code
 
 
 def _mode(t: _Template, m: str, cols: dict[str, NDArray[Any]], has_exact: bool) -> None:
@@ -153,7 +168,9 @@ def _other(t: _Template, sol: Solution) -> None:
     t.lit(',"roll_spiral":null,"neutral":' + _NEUTRAL + "}")
 
 
-def _template(sol: Solution, names: list[str], units: list[str], warnings: list[str]) -> _Template:
+def _template(
+    sol: Solution, names: list[bytes], units: list[bytes], warnings: list[bytes]
+) -> _Template:
     """A report, as ``reporting._reports`` lays it out."""
     t = _Template()
     t.lit('{"name":')
@@ -207,7 +224,7 @@ def _rows(sol: Solution, idx: NDArray[np.intp]) -> Solution:
     )
 
 
-def _warning_tokens(sol: Solution) -> list[str]:
+def _warning_tokens(sol: Solution) -> list[bytes]:
     # Messages are plain ASCII without quotes or backslashes (a test holds them to it), so they
     # go into JSON strings as they are.
     methods_json: dict[tuple[str, ...], str] = {}
@@ -219,7 +236,7 @@ def _warning_tokens(sol: Solution) -> list[str]:
         return f'{{"code":"{code}","message":"{message}","methods":{ms}}}'
 
     return [
-        "[" + ",".join([one(*w) for w in row]) + "]" if row else "[]"
+        ("[" + ",".join([one(*w) for w in row]) + "]").encode() if row else b"[]"
         for row in warning_entries(sol)
     ]
 
@@ -229,41 +246,49 @@ def report_texts(
     names: Sequence[str | None],
     units: Sequence[str],
     dumps: Dumps = stdlib_dumps,
-) -> Iterator[list[str]]:
-    """The JSON text of each row's report, in blocks of :data:`BLOCK` rows.
+) -> Iterator[list[bytes]]:
+    """The JSON text (UTF-8 bytes) of each row's report, in blocks of :data:`BLOCK` rows.
 
     ``json.loads`` of each text equals the dict of :func:`drcore.reporting.reports` for that
-    row. ``dumps`` serializes a C-contiguous float matrix (NaN and infinity as null) and a dict;
+    row. Bytes throughout: splitting and formatting bytes is a third faster than str, and the
+    text is bound for a socket. ``dumps`` serializes a C-contiguous float matrix (NaN and infinity as null) and a dict;
     ``orjson.dumps`` with ``OPT_SERIALIZE_NUMPY`` is the fast choice, the default is the
     standard library's.
     """
     with gc_paused():
         n = sol.n
-        name_tokens = [dumps(x).decode() if x is not None else "null" for x in names]
-        unit_tokens = [dumps(u).decode() for u in units]
+        name_tokens = [dumps(x) if x is not None else b"null" for x in names]
+        unit_json = {u: dumps(u) for u in set(units)}
+        unit_tokens = [unit_json[u] for u in units]
         t = _template(sol, name_tokens, unit_tokens, _warning_tokens(sol))
-        template = "".join(t.parts)
+        # The floats, in order, lie between the first two tokens and the last: a row's text is
+        # ``variant % (name, units, *floats, warnings)``, with no per-row reordering.
+        if t.order != ["t", "t", *["f"] * len(t.floats), "t"]:
+            raise AssertionError("report template: tokens are not name, units, ..., warnings")
         k = len(t.floats)
-        gather = operator.itemgetter(*(i if kind == "f" else k + i for kind, i in t.order))
-        special: dict[int, str] = {}
+        codes = t.codes().tolist()
+        variants = {code: t.variant(code) for code in set(codes)}
+        special: dict[int, bytes] = {}
         odd = _irregular(sol)
         if odd.any():
             idx = np.flatnonzero(odd).tolist()
             sub = _reports(
                 _rows(sol, np.asarray(idx)), [names[i] for i in idx], [units[i] for i in idx]
             )
-            special = {i: dumps(rep).decode() for i, rep in zip(idx, sub, strict=True)}
+            special = {i: dumps(rep) for i, rep in zip(idx, sub, strict=True)}
+        names_b, units_b, warnings_b = t.tokens
     for a in range(0, n, BLOCK):
         b = min(n, a + BLOCK)
         with gc_paused():
             block = np.empty((b - a, k))
             for j, col in enumerate(t.floats):
                 block[:, j] = col[a:b]
-            rows = dumps(block).decode()[2:-2].split("],[")
-            extras = zip(*(tok[a:b] for tok in t.tokens), strict=True)
+            rows = dumps(block)[2:-2].split(b"],[")
             out = [
-                template % gather(row.split(",") + list(extra))
-                for row, extra in zip(rows, extras, strict=True)
+                variants[code] % (name, unit, *row.split(b","), warn)
+                for row, code, name, unit, warn in zip(
+                    rows, codes[a:b], names_b[a:b], units_b[a:b], warnings_b[a:b], strict=True
+                )
             ]
             for i, text in special.items():
                 if a <= i < b:

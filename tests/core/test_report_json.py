@@ -52,7 +52,7 @@ def test_texts_are_what_orjson_writes_for_the_dicts() -> None:
     names, units = [None] * sol.n, ["imperial"] * sol.n
     texts = [t for b in report_json.report_texts(sol, names, units, _orjson) for t in b]
     for text, rep in zip(texts, reporting.reports(sol, names, units), strict=True):
-        assert text == _orjson(rep).decode()
+        assert text == _orjson(rep)
 
 
 def test_messages_need_no_json_escaping() -> None:
