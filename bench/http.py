@@ -60,7 +60,7 @@ class Client:
 
     def request(
         self, method: str, path: str, body: bytes = b"", ctype: str = "application/json"
-    ) -> tuple[int, bytes]:
+    ) -> tuple[int, bytes | bytearray]:
         head = (
             f"{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: {ctype}\r\n"
             f"Content-Length: {len(body)}\r\n\r\n"
@@ -107,20 +107,24 @@ class Client:
         line, _, self.buf = self.buf.partition(b"\r\n")
         return line
 
-    def _read(self, n: int) -> bytes:
-        parts = [self.buf[:n]]
-        have = len(parts[0])
-        self.buf = self.buf[n:]
+    def _read(self, n: int) -> bytes | bytearray:
+        """The next ``n`` body bytes, received straight into their buffer (a 55 MB answer read
+        through fresh ``recv`` objects costs the client more than the server)."""
+        head = self.buf[:n]
+        if len(head) == n:
+            self.buf = self.buf[n:]
+            return head
+        out = bytearray(n)
+        out[: len(head)] = head
+        view = memoryview(out)
+        have = len(head)
         while have < n:
-            chunk = self.sock.recv(max(1 << 20, n - have))
-            if not chunk:
+            got = self.sock.recv_into(view[have:])
+            if not got:
                 raise ConnectionError("server closed the connection mid-body")
-            if have + len(chunk) > n:
-                self.buf = chunk[n - have :]
-                chunk = chunk[: n - have]
-            parts.append(chunk)
-            have += len(chunk)
-        return b"".join(parts)
+            have += got
+        self.buf = b""
+        return out
 
     def close(self) -> None:
         self.sock.close()

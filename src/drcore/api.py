@@ -5,6 +5,7 @@ from __future__ import annotations
 import operator
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import repeat
 from typing import Any
 
 import numpy as np
@@ -58,6 +59,15 @@ _TOP_AND_DERIVS = _TOP | {"derivatives"}
 
 def _flat(a: Aircraft | Mapping[str, Any], i: int) -> dict[str, Any]:
     """One aircraft's fields, flat, checked for shape only (values are checked in columns)."""
+    if type(a) is dict:  # the JSON case, without the cost of abstract-class checks
+        derivs = a.get("derivatives")
+        if (
+            type(derivs) is dict
+            and _TOP_AND_DERIVS.issuperset(a)
+            and _DERIVS.issuperset(derivs)
+            and type(a.get("name", "")) is str
+        ):
+            return {**a, **derivs}
     if isinstance(a, Aircraft):
         return {**a.columns(), "units": a.units, "name": a.name}
     if not isinstance(a, Mapping):
@@ -91,11 +101,13 @@ def _stack_rows(
     for k in _FIELDS:
         try:  # most fields are in every row: itemgetter over map runs in C
             cols[k] = list(map(operator.itemgetter(k), rows))
-        except KeyError:
-            values = [row.get(k) for row in rows]
-            if any(x is not None for x in values):
-                cols[k] = values
-    return cols, [row.get("units") for row in rows], [row.get("name") for row in rows]
+        except KeyError:  # an optional field: absent from some rows, perhaps from all
+            if any(map(operator.contains, rows, repeat(k))):
+                values = list(map(dict.get, rows, repeat(k)))
+                if any(x is not None for x in values):
+                    cols[k] = values
+    units = list(map(dict.get, rows, repeat("units")))
+    return cols, units, list(map(dict.get, rows, repeat("name")))
 
 
 def _check_units(units: list[Any]) -> None:

@@ -251,9 +251,9 @@ def report_texts(
 
     ``json.loads`` of each text equals the dict of :func:`drcore.reporting.reports` for that
     row. Bytes throughout: splitting and formatting bytes is a third faster than str, and the
-    text is bound for a socket. ``dumps`` serializes a C-contiguous float matrix (NaN and infinity as null) and a dict;
-    ``orjson.dumps`` with ``OPT_SERIALIZE_NUMPY`` is the fast choice, the default is the
-    standard library's.
+    text is bound for a socket. ``dumps`` serializes a C-contiguous float matrix (NaN and
+    infinity as null) and a dict; ``orjson.dumps`` with ``OPT_SERIALIZE_NUMPY`` is the fast
+    choice, the default is the standard library's.
     """
     with gc_paused():
         n = sol.n
