@@ -198,19 +198,22 @@ def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
     for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
         rs = per_s[name]
         decays = single & (rs < 0.0)
+        t = -1.0 / rs
+        half = _LN2 * t
         out[f"{name}_eigenvalue"] = _blank(root.real.copy(), single)
         out[f"{name}_eigenvalue_per_s"] = rs
-        out[f"{name}_time_constant_s"] = _blank(-1.0 / rs, decays)
-        out[f"{name}_time_to_half_s"] = _blank(-_LN2 / rs, decays)
-        out[f"{name}_time_to_double_s"] = _blank(_LN2 / rs, single & (rs > 0.0))
+        out[f"{name}_time_constant_s"] = _blank(t, decays)
+        out[f"{name}_time_to_half_s"] = half
+        out[f"{name}_time_to_double_s"] = _blank(-half, single & (rs > 0.0))
+        _blank(half, decays)
         _blank(rs, single)
     if any_coupled:
         c = out["coupled"]
         pair = Pair(lam=sol.roll.copy(), lam2=sol.spiral.copy(), oscillatory=c, ok=c)
         coupled_cols = _mode_columns(pair, inv_ts)
-    else:
-        nan_c = np.full(coupled.shape, complex(_NAN, _NAN))
-        nan_f = np.full(coupled.shape, _NAN)
+    else:  # read-only placeholders, which take no memory
+        nan_c = np.broadcast_to(np.complex128(complex(_NAN, _NAN)), coupled.shape)
+        nan_f = np.broadcast_to(np.float64(_NAN), coupled.shape)
         coupled_cols = {"eigenvalue": nan_c, "eigenvalue_per_s": nan_c}
         coupled_cols.update(dict.fromkeys(FLOAT_FIELDS, nan_f))
     for key in ("eigenvalue", "eigenvalue_per_s", *FLOAT_FIELDS):

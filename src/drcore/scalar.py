@@ -467,12 +467,14 @@ def _real_mode(root: float, ts: float) -> dict[str, Any]:
     rs = root / ts
     if not rs - rs == 0.0:
         raise _Delegate("roll or spiral not finite per second")
+    t = -1.0 / rs if rs else 0.0  # kernel._other_modes: one division, as there
+    half = _LN2 * t
     return {
         "eigenvalue": {"re": root, "im": 0.0},
         "eigenvalue_per_s": {"re": rs, "im": 0.0},
-        "time_constant_s": _finite(-1.0 / rs) if rs < 0.0 else None,
-        "time_to_half_s": _finite(-_LN2 / rs) if rs < 0.0 else None,
-        "time_to_double_s": _finite(_LN2 / rs) if rs > 0.0 else None,
+        "time_constant_s": _finite(t) if rs < 0.0 else None,
+        "time_to_half_s": _finite(half) if rs < 0.0 else None,
+        "time_to_double_s": _finite(-half) if rs > 0.0 else None,
     }
 
 
