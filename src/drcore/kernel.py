@@ -129,17 +129,20 @@ def _blank(x: NDArray[Any], valid: B) -> NDArray[Any]:
     return x
 
 
-def _mode_columns(pair: Pair, inv_ts: F64) -> Columns:
+def _mode_columns(pair: Pair, inv_ts: F64, arena: F64) -> Columns:
     """SPEC section 3: the dimensional quantities of a root pair (``inv_ts`` is 2 V0 / b).
 
-    Takes over ``pair``'s root arrays: they are blanked in place.
+    The float columns are rows of ``arena``, (len(FLOAT_FIELDS), N): one allocation large
+    enough for huge pages, where a dozen fresh columns would each fault their pages in. Takes
+    over ``pair``'s root arrays: they are blanked in place.
     """
     ok, osc = pair.ok, pair.oscillatory
+    sigma, wd, wn, zeta, period, half, double = arena
     ls = pair.lam * inv_ts
-    sigma = -ls.real
-    wd = ls.imag.copy()
-    wn = np.abs(ls)  # of a conjugate pair
-    zeta = sigma / wn
+    np.negative(ls.real, out=sigma)
+    np.copyto(wd, ls.imag)
+    np.abs(ls, out=wn)  # of a conjugate pair
+    np.divide(sigma, wn, out=zeta)
     has_wn = ok & (wn > 0.0)
     real = ok & ~osc
     if real.any():  # two real roots: omega_n = sqrt(l1 l2) where their product is positive
@@ -149,7 +152,9 @@ def _mode_columns(pair: Pair, inv_ts: F64) -> Columns:
         wn[idx] = np.sqrt(np.abs(prod))
         zeta[idx] = -0.5 * (l1.real + l2.real) / wn[idx]
         has_wn[idx] &= (prod > 0.0) & (wn[idx] > 0.0)
-    half = _LN2 / sigma
+    np.divide(2.0 * np.pi, wd, out=period)
+    np.divide(_LN2, sigma, out=half)
+    np.negative(half, out=double)
     return {
         "evaluable": ok,
         "oscillatory": osc,
@@ -160,26 +165,27 @@ def _mode_columns(pair: Pair, inv_ts: F64) -> Columns:
         "damped_frequency_rad_s": _blank(wd, osc),
         "natural_frequency_rad_s": _blank(wn, has_wn),
         "damping_ratio": _blank(zeta, has_wn),
-        "period_s": _blank((2.0 * np.pi) / wd, osc & (wd > 0.0)),
-        "time_to_half_s": _blank(half.copy(), ok & (sigma > 0.0)),
-        "time_to_double_s": _blank(np.negative(half, out=half), ok & (sigma < 0.0)),
+        "period_s": _blank(period, osc & (wd > 0.0)),
+        "time_to_half_s": _blank(half, ok & (sigma > 0.0)),
+        "time_to_double_s": _blank(double, ok & (sigma < 0.0)),
     }
 
 
-def _errors(approx: Columns, exact: Columns, scale: tuple[F64, F64, F64]) -> Columns:
-    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d.
+def _errors(approx: Columns, exact: Columns, scale: tuple[F64, F64, F64], arena: F64) -> Columns:
+    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d,
+    into the rows of ``arena`` (3, N).
 
     ``scale`` holds |lambda|, |sigma| and |omega_d| of exact, shared by the approximations.
     """
     abs_e, abs_es, abs_ew = scale
-    return {
-        "error_eigenvalue": np.abs(approx["eigenvalue"] - exact["eigenvalue"]) / abs_e,
-        "error_damping_rate": (approx["damping_rate_per_s"] - exact["damping_rate_per_s"]) / abs_es,
-        "error_damped_frequency": (
-            approx["damped_frequency_rad_s"] - exact["damped_frequency_rad_s"]
-        )
-        / abs_ew,
-    }
+    e_lam, e_sigma, e_wd = arena
+    np.abs(approx["eigenvalue"] - exact["eigenvalue"], out=e_lam)
+    e_lam /= abs_e
+    np.subtract(approx["damping_rate_per_s"], exact["damping_rate_per_s"], out=e_sigma)
+    e_sigma /= abs_es
+    np.subtract(approx["damped_frequency_rad_s"], exact["damped_frequency_rad_s"], out=e_wd)
+    e_wd /= abs_ew
+    return dict(zip(ERROR_FIELDS, (e_lam, e_sigma, e_wd), strict=True))
 
 
 def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
@@ -210,7 +216,7 @@ def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
     if any_coupled:
         c = out["coupled"]
         pair = Pair(lam=sol.roll.copy(), lam2=sol.spiral.copy(), oscillatory=c, ok=c)
-        coupled_cols = _mode_columns(pair, inv_ts)
+        coupled_cols = _mode_columns(pair, inv_ts, np.empty((len(FLOAT_FIELDS), c.shape[0])))
     else:  # read-only placeholders, which take no memory
         nan_c = np.broadcast_to(np.complex128(complex(_NAN, _NAN)), coupled.shape)
         nan_f = np.broadcast_to(np.float64(_NAN), coupled.shape)
@@ -308,19 +314,25 @@ def _finish(
     """The mode-result columns of every method from the gathered primary ones."""
     out: dict[str, Columns] = {}
     inv_ts = 1.0 / ts
+    with_errors = "exact" in primary
+    arenas: dict[str, F64] = {}
     for m, p in primary.items():
+        # The method's float columns: its mode quantities, |phi / beta| and its errors.
+        rows = len(FLOAT_FIELDS) + 1 + (len(ERROR_FIELDS) if m in APPROXIMATIONS else 0)
+        arenas[m] = arena = np.empty((rows, ts.shape[0]))
         pair = Pair(lam=p["lam"], lam2=p["lam2"], oscillatory=p["oscillatory"], ok=p["evaluable"])
-        cols = _mode_columns(pair, inv_ts)
+        cols = _mode_columns(pair, inv_ts, arena[: len(FLOAT_FIELDS)])
         vn = p["eigenvector"]
         beta = np.abs(vn[0])
         cols["eigenvector"] = vn
-        cols["phi_beta_ratio"] = _blank(np.abs(vn[4]) / beta, pair.ok & (beta > 0.0))
+        ratio = np.divide(np.abs(vn[4]), beta, out=arena[len(FLOAT_FIELDS)])
+        cols["phi_beta_ratio"] = _blank(ratio, pair.ok & (beta > 0.0))
         cols["within_validity"] = p["within_validity"]
         for key in COMPONENT_FIELDS:
             if key in p:
                 cols[key] = p[key]
         out[m] = cols
-    if "exact" in out and any(m in out for m in APPROXIMATIONS):
+    if with_errors and any(m in out for m in APPROXIMATIONS):
         ex = out["exact"]
         scale = (
             np.abs(ex["eigenvalue"]),
@@ -329,7 +341,7 @@ def _finish(
         )
         for m in APPROXIMATIONS:
             if m in out:
-                out[m].update(_errors(out[m], ex, scale))
+                out[m].update(_errors(out[m], ex, scale, arenas[m][len(FLOAT_FIELDS) + 1 :]))
     if other is None:
         return out, None
     sol = _exact.ExactSolution(
