@@ -79,27 +79,29 @@ def compute_ratios(inp: Inputs) -> Ratios:
     >>> round(float(r.lp[0]), 4)
     -0.8652
     """
+    # The thirteen columns are rows of one array: one allocation, large enough for huge pages.
+    out = np.empty((len(Ratios.__slots__), inp.n))
+    Yb, Yp, Yr, gy, lb, lp, lr, nb, np_, nr, ts, ex, ez = out
+    mul, div = np.multiply, np.divide
     with np.errstate(all="ignore"):
         side = inp.density * inp.wing_area * inp.span / (4.0 * inp.mass)
         lat = inp.density * inp.wing_area * inp.span**3 / 8.0
         roll = lat / inp.ixx
         yaw = lat / inp.izz
-        r = Ratios(
-            Yb=side * inp.CY_beta,
-            Yp=side * inp.CY_pbar,
-            Yr=side * inp.CY_rbar,
-            gy=inp.gravity * inp.span / (2.0 * inp.airspeed**2),
-            lb=roll * inp.Cl_beta,
-            lp=roll * inp.Cl_pbar,
-            lr=roll * inp.Cl_rbar,
-            nb=yaw * inp.Cn_beta,
-            np=yaw * inp.Cn_pbar,
-            nr=yaw * inp.Cn_rbar,
-            ts=inp.span / (2.0 * inp.airspeed),
-            ex=inp.ixz / inp.ixx,
-            ez=inp.ixz / inp.izz,
-        )
-    return r
+        mul(side, inp.CY_beta, out=Yb)
+        mul(side, inp.CY_pbar, out=Yp)
+        mul(side, inp.CY_rbar, out=Yr)
+        div(inp.gravity * inp.span, 2.0 * inp.airspeed**2, out=gy)
+        mul(roll, inp.Cl_beta, out=lb)
+        mul(roll, inp.Cl_pbar, out=lp)
+        mul(roll, inp.Cl_rbar, out=lr)
+        mul(yaw, inp.Cn_beta, out=nb)
+        mul(yaw, inp.Cn_pbar, out=np_)
+        mul(yaw, inp.Cn_rbar, out=nr)
+        div(inp.span, 2.0 * inp.airspeed, out=ts)
+        div(inp.ixz, inp.ixx, out=ex)
+        div(inp.ixz, inp.izz, out=ez)
+    return Ratios(Yb, Yp, Yr, gy, lb, lp, lr, nb, np_, nr, ts, ex, ez)
 
 
 def eq1(r: Ratios) -> Ratios:
