@@ -17,8 +17,9 @@ import time
 import numpy as np
 
 import drcore
+from drcore import exact, improved
 from drcore.aircraft import normalize_columns
-from drcore.ratios import compute_ratios, state_matrix
+from drcore.ratios import compute_ratios, eq1, state_matrix
 
 
 def random_fleet(n: int, seed: int = 0) -> dict[str, np.ndarray]:
@@ -39,7 +40,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
     cols = random_fleet(args.n)
-    a = state_matrix(compute_ratios(normalize_columns(cols, "imperial")))
+    r = compute_ratios(normalize_columns(cols, "imperial"))
+    a = state_matrix(r)
     methods = ("exact", "traditional", "improved")
     t_lapack: list[float] = []
     t_core: list[float] = []
@@ -53,7 +55,12 @@ def main() -> None:
         t_lapack.append(t1 - t0)
         t_core.append(t2 - t1)
     lapack, core = min(t_lapack), min(t_core)
-    exact = res["exact"]["eigenvalue"]
+    # How the exact roots were found: Newton alone, or LAPACK for the rows it could not serve.
+    fallback = int(exact.solve(eq1(r), improved.roots(r)[0]).lapack.sum())
+    # And what they are worth: against LAPACK's nearest root, on the first 10,000 aircraft.
+    lam = np.ma.getdata(res["exact"]["eigenvalue"])[:10_000]
+    w = np.linalg.eigvals(a[:10_000])
+    worst = float(np.max(np.min(np.abs(w - lam[:, None]), axis=1) / np.abs(lam)))
     print(
         json.dumps(
             {
@@ -64,7 +71,8 @@ def main() -> None:
                 "ratio": round(core / lapack, 3),
                 "target_core_issue": 1.0,
                 "target_performance_issue": 0.3,
-                "lapack_fallback_rows": int(np.ma.count_masked(exact)),
+                "lapack_fallback_rows": fallback,
+                "exact_vs_lapack_max_rel": float(f"{worst:.2g}"),
                 "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
                 "numpy": np.__version__,
             }
