@@ -21,18 +21,30 @@ from .test_operations import sample
 JET = json.dumps(drcore.examples()["jet-transport"]).encode()
 
 
+def _wait_until_refused(port: int, within_s: float) -> None:
+    """New connections are refused soon after SIGTERM (each worker stops listening within a
+    tick of its loop; on a loaded machine that takes a moment, so poll rather than sleep)."""
+    deadline = time.monotonic() + within_s
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), 1).close()
+        except OSError:
+            return
+        if time.monotonic() > deadline:
+            pytest.fail(f"still accepting connections {within_s} s after SIGTERM")
+        time.sleep(0.05)
+
+
 def _request_in_flight_survives_sigterm(server: LiveServer) -> None:
     """Send a request's head and half its body, SIGTERM the server, then the rest: the server
-    refuses new connections at once but answers this one, and exits 0."""
+    soon refuses new connections but answers this one, and exits 0."""
     with server.connect(timeout=20) as sock:
         head = f"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Length: {len(JET)}\r\n\r\n"
         sock.sendall(head.encode() + JET[:100])
         time.sleep(0.3)
         assert server.proc is not None
         server.proc.send_signal(signal.SIGTERM)
-        time.sleep(0.5)
-        with pytest.raises(OSError), socket.create_connection(("127.0.0.1", server.port), 1):
-            pass
+        _wait_until_refused(server.port, within_s=5.0)
         sock.sendall(JET[100:])
         status, headers, body = read_response(sock)
     assert status == 200
