@@ -164,6 +164,12 @@ def normalize_eigenvectors(v: C128, ok: B, out: C128 | None = None, mag: F64 | N
     normalized, come back as NaN. ``out``, if given, is a (6, N) array to write into; ``mag``,
     if given, holds ``abs(v)`` and is used up.
     """
+    # Columns that overflow or vanish are found and redone below, not warned about.
+    with np.errstate(all="ignore"):
+        return _normalize(v, ok, out, mag)
+
+
+def _normalize(v: C128, ok: B, out: C128 | None, mag: F64 | None) -> C128:
     n = v.shape[1]
     mag = np.abs(v) if mag is None else mag
     best = mag.max(axis=0)
@@ -196,7 +202,9 @@ def normalize_eigenvectors(v: C128, ok: B, out: C128 | None = None, mag: F64 | N
 def _normalize_scaled(v: C128, k: NDArray[np.intp], best: F64) -> C128:
     """normalize_eigenvectors for columns of any finite scale: nothing squared overflows."""
     cols = np.arange(v.shape[1])
-    vs = v / best  # the largest component of modulus 1; a division, as 1 / best may overflow
+    # The largest component of modulus 1: real divisions, part by part (NumPy divides a complex
+    # by a real through the reciprocal, which overflows for a subnormal ``best``).
+    vs = join_complex(v.real / best, v.imag / best)
     rel = np.abs(vs)
     inv_q = 1.0 / np.sqrt((rel * rel).sum(axis=0))  # |v| = best q, 1 <= q <= sqrt(6)
     unit = vs[k, cols]

@@ -1,0 +1,107 @@
+"""The eigenvector normalization the paper prints, against a direct numpy computation, at every
+scale a column can have; and the moduli the closed form hands to it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from drcore import improved
+from drcore.aircraft import normalize_columns
+from drcore.modes import closed_form_eigenvector, normalize_eigenvectors
+from drcore.ratios import compute_ratios
+
+from .reference import random_columns
+
+
+def reference(v: np.ndarray) -> np.ndarray:
+    """Unit 2-norm, the first largest-modulus component rotated onto the positive real axis,
+    column by column with numpy's own norm and argmax, after an exact scaling by a power of two
+    (``numpy.linalg.norm`` squares, and loses digits to underflow below 1e-154)."""
+    out = np.empty_like(v)
+    for j in range(v.shape[1]):
+        e = int(np.frexp(np.max(np.abs(v[:, j])))[1])
+        col = np.ldexp(v[:, j].real, -e) + 1j * np.ldexp(v[:, j].imag, -e)
+        k = int(np.argmax(np.abs(col)))
+        out[:, j] = col / np.linalg.norm(col) * (abs(col[k]) / col[k])
+    return out
+
+
+def columns(n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    v = rng.normal(size=(6, n)) + 1j * rng.normal(size=(6, n))
+    v[:, ::7] *= 1e-9  # some columns with a small overall scale
+    return np.asarray(v, dtype=np.complex128)
+
+
+@pytest.mark.parametrize(
+    "scale", [1.0, 1e-300, 1e-200, 1e-151, 1e-149, 1e149, 1e151, 1e200, 1e300, 1e307]
+)
+def test_normalization_equals_numpy_at_any_scale(scale: float) -> None:
+    """Scales beyond 1e+-150 take the path that squares nothing large or small."""
+    v = columns(500, seed=1) * scale
+    got = normalize_eigenvectors(v, np.ones(500, dtype=bool))
+    assert np.isfinite(got).all()
+    # Components are at most 1: agreement to a few units of double precision.
+    assert_allclose(got, reference(v), rtol=0, atol=4e-15)
+    assert_allclose(np.linalg.norm(got, axis=0), 1.0, rtol=1e-15)
+    k = np.argmax(np.abs(got), axis=0)
+    top = got[k, np.arange(500)]
+    assert (top.imag == 0).all() and (top.real > 0).all()  # exactly real, as printed
+
+
+def test_normalization_is_invariant_under_complex_scaling() -> None:
+    v = columns(300, seed=2)
+    ok = np.ones(300, dtype=bool)
+    base = normalize_eigenvectors(v, ok)
+    for factor in (2.5, -1.0, 1j, 3e-7 * np.exp(0.7j), 4e120 * np.exp(-2.1j)):
+        assert_allclose(normalize_eigenvectors(v * factor, ok), base, rtol=0, atol=2e-15)
+
+
+def test_tied_largest_components_take_the_first_as_argmax_would() -> None:
+    v = np.zeros((6, 3), dtype=np.complex128)
+    v[:, 0] = [0.5, 1j, 1.0, 0.2, -1.0, 0.0]  # |pbar| = |rbar| = |phi| = 1: pbar is the reference
+    v[:, 1] = [0.0, 0.0, 0.0, 0.0, 0.0, 2.0]  # one non-zero component
+    v[:, 2] = [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]  # all tied: beta
+    got = normalize_eigenvectors(v, np.ones(3, dtype=bool))
+    assert got[1, 0] == pytest.approx(1 / np.linalg.norm(v[:, 0])) and got[1, 0].imag == 0
+    assert_allclose(got[:, 1], [0, 0, 0, 0, 0, 1], atol=0)
+    assert_allclose(got[:, 2], np.full(6, 1 / np.sqrt(6)), rtol=1e-15)
+    assert_allclose(got, reference(v), atol=1e-15)
+
+
+def test_columns_that_cannot_be_normalized_are_nan_whole() -> None:
+    v = columns(6, seed=3)
+    v[:, 1] = 0.0  # nothing to normalize
+    v[2, 2] = np.nan
+    v[4, 3] = np.inf
+    ok = np.ones(6, dtype=bool)
+    ok[5] = False  # the caller says there is no vector
+    got = normalize_eigenvectors(v, ok)
+    bad = [1, 2, 3, 5]
+    assert np.isnan(got[:, bad]).all()
+    assert_allclose(got[:, [0, 4]], reference(v[:, [0, 4]]), atol=1e-15)
+
+
+def test_writes_into_a_given_output_with_given_moduli() -> None:
+    v = columns(40, seed=4)
+    ok = np.ones(40, dtype=bool)
+    dest = np.full((6, 100), 7.0 + 0j)
+    mag = np.abs(v)
+    out = normalize_eigenvectors(v, ok, out=dest[:, 30:70], mag=mag)
+    assert np.shares_memory(out, dest)
+    assert_allclose(dest[:, 30:70], reference(v), atol=1e-15)
+    assert (dest[:, :30] == 7.0).all() and (dest[:, 70:] == 7.0).all()
+
+
+def test_closed_form_hands_over_its_moduli() -> None:
+    r = compute_ratios(normalize_columns(random_columns(400, seed=5), "imperial"))
+    lam = improved.roots(r)[0].lam
+    mag = np.empty((6, 400))
+    v, ok = closed_form_eigenvector(r, lam, mag)
+    assert ok.sum() > 300
+    assert_allclose(mag, np.abs(v), rtol=0, atol=0)
+    v2, ok2 = closed_form_eigenvector(r, lam)
+    assert_allclose(v2, v, rtol=0, atol=0)
+    assert (ok2 == ok).all()
