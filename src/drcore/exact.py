@@ -186,6 +186,10 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
         & (np.abs(big) > 0.0)
     )
     lam = join_complex(0.5 * u, np.sqrt(np.abs(omega2)))
+    # The Dutch roll is the pair nearer the estimate, as the fallback decides it: Newton may
+    # converge on a complex pair that is the coupled roll-spiral mode (say C_n,beta < 0, where
+    # the Dutch roll is two real roots), and how far it wanders must not decide the answer.
+    good &= 2.0 * np.abs(lam - seed) <= np.abs(small - seed) + np.abs(big - seed)
     near = np.abs(small - r.lp) < np.abs(big - r.lp)  # roll is the root nearer R_l,pbar
     roll = np.zeros(lam.shape, dtype=np.complex128)
     spiral = np.zeros(lam.shape, dtype=np.complex128)

@@ -123,7 +123,7 @@ def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
 
 
 def _blank(x: NDArray[Any], valid: B) -> NDArray[Any]:
-    """``x`` with NaN where not ``valid`` (in place: ``x`` is always a fresh temporary here)."""
+    """``x`` with NaN where not ``valid``, in place: ``x`` is an array no other column holds."""
     if not valid.all():
         x[~valid] = _NAN
     return x

@@ -49,7 +49,8 @@ class Pair:
     ``lam`` is the reported root: the upper one (Im >= 0) of a complex pair, or, when the pair
     is two real roots (``oscillatory`` False), the one with the larger real part, which governs
     the motion. ``lam2`` is its partner. ``ok`` is False where the method could not be
-    evaluated; there the values are placeholders (zeros) and must not be read.
+    evaluated; there the values are placeholders (zeros, NaN once the kernel has blanked them)
+    and must not be read.
     """
 
     lam: C128

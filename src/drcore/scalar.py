@@ -345,6 +345,8 @@ def _exact(r: _R, seed: complex) -> tuple[complex, float, float]:
     if not (big - big == 0.0 and small - small == 0.0):
         raise _Delegate("exact: non-finite roll or spiral")
     lam = complex(0.5 * u, math.sqrt(omega2))
+    if not 2.0 * abs(lam - seed) <= abs(small - seed) + abs(big - seed):
+        raise _Delegate("exact: the real roots nearer the estimate")
     if abs(small - lp) < abs(big - lp):
         return lam, small, big
     return lam, big, small
@@ -435,7 +437,7 @@ def _mode(
     lr, li = lam.real, lam.imag
     re, wd = lr * inv_ts, li * inv_ts
     sigma = -re
-    wn = abs(complex(re, wd))  # a conjugate pair: |ls|, by hypot as NumPy's abs
+    wn = abs(complex(re, wd))  # |ls| of a conjugate pair (NumPy's abs may differ in the last bit)
     if not (wd > 0.0 and 0.0 < wn < math.inf and sigma - sigma == 0.0):
         raise _Delegate("mode quantities")
     vec, pbr = _eigenvector(v)

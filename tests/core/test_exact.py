@@ -110,6 +110,47 @@ def test_rows_slow_to_converge_take_extra_steps_not_the_fallback(
     assert not (sol.lapack & ~without.lapack).any()
 
 
+# Directionally unstable (C_n,beta < 0): roots -1.645 +- 1.516i, -0.1716 and 0.000676. The
+# estimate lies nearer the two real roots, which are the Dutch roll; the complex pair is the
+# coupled roll-spiral mode, although Newton, given enough steps, converges on it.
+UNSTABLE = {
+    "units": "imperial", "wing_area": 295.9745167272247, "span": 48.15415640040164,
+    "weight": 2462.8792455132334, "ixx": 540.4557048666423, "izz": 5050.323566396569,
+    "airspeed": 336.8681800879647, "density": 0.0035782106879354474,
+    "derivatives": {
+        "CY_beta": -1.1973289997569974, "CY_pbar": 0.0, "CY_rbar": 0.3875180889524107,
+        "Cl_beta": 0.010780399668888996, "Cl_pbar": -0.08263646783500822,
+        "Cl_rbar": 0.33890170505459194, "Cn_beta": -0.007749910054429987,
+        "Cn_pbar": -0.09854166030068995, "Cn_rbar": -0.3422030959210724,
+    },
+}  # fmt: skip
+
+
+def test_newton_accepts_only_the_pair_nearest_the_estimate() -> None:
+    for rep in (drcore.evaluate(UNSTABLE, ["exact"]), drcore.evaluate_batch([UNSTABLE])[0]):
+        ex, om = rep["methods"]["exact"], rep["other_modes"]
+        assert not ex["oscillatory"]
+        assert ex["eigenvalue"]["re"] == pytest.approx(0.000676152, rel=1e-6)
+        assert om["roll_spiral"]["eigenvalue"]["im"] == pytest.approx(1.515831, rel=1e-6)
+        codes = {w["code"] for w in rep["warnings"]}
+        assert {"non_oscillatory", "divergent", "roll_spiral_coupled"} <= codes
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.15])
+def test_identification_does_not_depend_on_the_solver(scale: float) -> None:
+    """Every row Newton serves names the Dutch roll LAPACK's identification names."""
+    cols = random_columns(4000, seed=7)
+    cols["Cl_pbar"] = cols["Cl_pbar"] * scale
+    r = compute_ratios(normalize_columns(cols, "imperial"))
+    est, _ = improved.roots(r)
+    newton = exact.solve(r, est)
+    forced = exact.solve(r, Pair(est.lam, est.lam2, np.zeros_like(est.oscillatory), est.ok))
+    served = ~newton.lapack
+    assert served.sum() > 1000
+    assert_allclose(newton.dutch.lam[served], forced.dutch.lam[served], rtol=1e-9)
+    assert (newton.coupled[served] == forced.coupled[served]).all()
+
+
 def test_a_seed_that_leads_newton_to_the_roll_root_falls_back() -> None:
     jet = drcore.examples()["jet-transport"]
     cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
