@@ -26,6 +26,7 @@ __all__ = [
     "join_complex",
     "normalize_eigenvectors",
     "pair_from_quadratic",
+    "phase_degrees",
 ]
 
 STATES = ("beta", "pbar", "rbar", "xi", "phi", "psi")
@@ -84,6 +85,18 @@ def pair_from_quadratic(center: F64, radicand: F64, ok: B) -> Pair:
         lam[bad] = 0.0
         lam2[bad] = 0.0
     return Pair(lam=lam, lam2=lam2, oscillatory=osc & ok, ok=ok)
+
+
+def phase_degrees(v: C128) -> F64:
+    """Phases in degrees, in (-180, 180]: a negative real component is at +180 whatever the sign
+    of its zero imaginary part, and a zero component (or a zero imaginary part of a positive
+    one) at +0, so that rounding's signed zeros never show."""
+    with np.errstate(invalid="ignore"):
+        ph = np.degrees(np.angle(v))
+    ph[ph == -180.0] = 180.0
+    ph[v == 0] = 0.0
+    ph += 0.0  # -0.0 to 0.0
+    return np.asarray(ph, dtype=np.float64)
 
 
 def closed_form_eigenvector(r: Ratios, lam: C128, mag: F64 | None = None) -> tuple[C128, B]:

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.kernel import APPROXIMATIONS, COMPONENT_FIELDS, ERROR_FIELDS, FLOAT_FIELDS, Solution
-from drcore.modes import STATES
+from drcore.modes import STATES, phase_degrees
 from drcore.ratios import Ratios
 from drcore.reporting import _reports, gc_paused, warning_entries
 
@@ -119,7 +119,7 @@ def _mode(t: _Template, m: str, cols: dict[str, NDArray[Any]], has_exact: bool) 
         t.f(cols[field])
     vec = cols["eigenvector"]
     mag = np.abs(vec)
-    phase = np.degrees(np.angle(vec))
+    phase = phase_degrees(vec)
     t.key("eigenvector")
     t.lit("{")
     for k, state in enumerate(STATES):

@@ -25,6 +25,7 @@ from drcore.kernel import (
     Columns,
     Solution,
 )
+from drcore.modes import phase_degrees
 from drcore.report import DutchRollReport
 
 __all__ = ["complexes", "floats", "gc_paused", "reports", "warning_entries", "warning_message"]
@@ -59,7 +60,7 @@ def _eigenvectors(v: NDArray[np.complex128]) -> list[dict[str, Any] | None]:
             row.real.tolist(),
             row.imag.tolist(),
             np.abs(row).tolist(),
-            np.degrees(np.angle(row)).tolist(),
+            phase_degrees(row).tolist(),
         )
         for row in v
     ]

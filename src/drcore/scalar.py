@@ -410,19 +410,21 @@ def _eigenvector(v: list[complex]) -> tuple[dict[str, dict[str, float]], float]:
     if not mb > 0.0:
         raise _Delegate("eigenvector: beta vanishes")
     deg = _DEGREES
+    # modes.phase_degrees: +0 for a zero component, never a signed zero (the 180-degree cut
+    # has delegated above).
     vec = {
         "beta": {"re": b.real, "im": b.imag, "magnitude": mb,
-                 "phase_deg": atan2(b.imag, b.real) * deg},
+                 "phase_deg": atan2(b.imag, b.real) * deg + 0.0 if mb else 0.0},
         "pbar": {"re": p.real, "im": p.imag, "magnitude": mp,
-                 "phase_deg": atan2(p.imag, p.real) * deg},
+                 "phase_deg": atan2(p.imag, p.real) * deg + 0.0 if mp else 0.0},
         "rbar": {"re": r.real, "im": r.imag, "magnitude": mr,
-                 "phase_deg": atan2(r.imag, r.real) * deg},
+                 "phase_deg": atan2(r.imag, r.real) * deg + 0.0 if mr else 0.0},
         "xi": {"re": x.real, "im": x.imag, "magnitude": mx,
-               "phase_deg": atan2(x.imag, x.real) * deg},
+               "phase_deg": atan2(x.imag, x.real) * deg + 0.0 if mx else 0.0},
         "phi": {"re": ph.real, "im": ph.imag, "magnitude": mph,
-                "phase_deg": atan2(ph.imag, ph.real) * deg},
+                "phase_deg": atan2(ph.imag, ph.real) * deg + 0.0 if mph else 0.0},
         "psi": {"re": ps.real, "im": ps.imag, "magnitude": mps,
-                "phase_deg": atan2(ps.imag, ps.real) * deg},
+                "phase_deg": atan2(ps.imag, ps.real) * deg + 0.0 if mps else 0.0},
     }  # fmt: skip
     return vec, mph / mb
 

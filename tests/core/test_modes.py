@@ -3,16 +3,19 @@ scale a column can have; and the moduli the closed form hands to it."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+import drcore
 from drcore import improved
 from drcore.aircraft import normalize_columns
-from drcore.modes import closed_form_eigenvector, normalize_eigenvectors
+from drcore.modes import closed_form_eigenvector, normalize_eigenvectors, phase_degrees
 from drcore.ratios import compute_ratios
 
-from .reference import random_columns
+from .reference import random_columns, row
 
 
 def reference(v: np.ndarray) -> np.ndarray:
@@ -105,3 +108,26 @@ def test_closed_form_hands_over_its_moduli() -> None:
     v2, ok2 = closed_form_eigenvector(r, lam)
     assert_allclose(v2, v, rtol=0, atol=0)
     assert (ok2 == ok).all()
+
+
+def test_phases_lie_in_the_half_open_range_without_signed_zeros() -> None:
+    z = np.array([-1 + 0j, complex(-1, -0.0), 0j, complex(-0.0, -0.0), complex(2, -0.0), 1j, -1j])
+    got = phase_degrees(z)
+    assert got.tolist() == [180.0, 180.0, 0.0, 0.0, 0.0, 90.0, -90.0]
+    assert all(np.copysign(1.0, x) == 1.0 for x in got[:5])
+
+
+def test_reported_phases_are_canonical_in_every_path() -> None:
+    """Batch reports, their JSON text and the single-aircraft path: phases in (-180, 180],
+    exactly +0 for a zero component (the traditional eigenvector's pbar and phi)."""
+    cols = random_columns(300, seed=6)
+    items = [row(cols, i) for i in range(300)]
+    singles = [drcore.evaluate(ac) for ac in items[:60]]
+    texts = [json.loads(t) for b in drcore.evaluate_batch_json(items).blocks() for t in b]
+    for rep in [*drcore.evaluate_batch(items), *texts, *singles]:
+        for result in rep["methods"].values():
+            for comp in (result.get("eigenvector") or {}).values():
+                assert -180.0 < comp["phase_deg"] <= 180.0
+                if comp["magnitude"] == 0.0:
+                    assert comp["phase_deg"] == 0.0
+                    assert np.copysign(1.0, comp["phase_deg"]) == 1.0
