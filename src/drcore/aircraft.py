@@ -251,11 +251,10 @@ def _normalize_quietly(
 
     g, has_g = _column(check, "gravity", columns.get("gravity"), True)
     check.fail("gravity", "a finite number > 0", has_g & ~(g > 0.0), g)
+    gravity = np.where(imperial, GRAVITY["imperial"], GRAVITY["si"])
     if has_g.any():
-        gravity = np.where(has_g, g, np.where(imperial, GRAVITY["imperial"], GRAVITY["si"]))
+        gravity = np.where(has_g, g, gravity)
         gravity = np.where(gravity > 0.0, gravity, 1.0)
-    else:
-        gravity = np.where(imperial, GRAVITY["imperial"], GRAVITY["si"])
 
     w, has_w = _column(check, "weight", columns.get("weight"), True)
     m, has_m = _column(check, "mass", columns.get("mass"), True)

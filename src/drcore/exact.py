@@ -13,6 +13,7 @@ estimate.
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -90,29 +91,16 @@ def _bairstow(
     In place in a few buffers, a third faster than fresh temporaries; the sums are associated
     as ``b2 = (a2 + r b3) + s`` and so on, as ``drcore.scalar`` computes them, bit for bit.
     """
-    a3, a2, a1, a0 = coef
     mul = np.multiply
-    b3, b2, b1, b0, c3, c2, c1, t, inv, dr, ds = np.zeros((11, *r.shape))
+    b, c = np.zeros((4, *r.shape)), np.zeros((3, *r.shape))
+    t, inv, dr, ds = np.zeros((4, *r.shape))
     r = r.copy()
     s = s.copy()
     for _ in range(steps):
-        np.add(a3, r, out=b3)
-        mul(r, b3, out=b2)
-        b2 += a2
-        b2 += s
-        mul(r, b2, out=b1)
-        b1 += a1
-        b1 += mul(s, b3, out=t)
-        mul(r, b1, out=b0)
-        b0 += a0
-        b0 += mul(s, b2, out=t)
-        np.add(b3, r, out=c3)
-        mul(r, c3, out=c2)
-        c2 += b2
-        c2 += s
-        mul(r, c2, out=c1)
-        c1 += b1
-        c1 += mul(s, c3, out=t)
+        _divide(coef, b, r, s, t)  # the quartic by the factor: remainder b1 x + b0
+        _divide(b[:3], c, r, s, t)  # and again, for the derivatives
+        b1, b0 = b[2], b[3]
+        c3, c2, c1 = c
         mul(c2, c2, out=inv)
         inv -= mul(c3, c1, out=t)
         np.divide(1.0, inv, out=inv)
@@ -125,6 +113,18 @@ def _bairstow(
         r += dr
         s += ds
     return r, s, dr, ds
+
+
+def _divide(coef: Sequence[F64] | F64, out: F64, r: F64, s: F64, t: F64) -> None:
+    """Synthetic division of the monic polynomial with coefficients ``coef`` (highest first,
+    the leading 1 left out) by x^2 - r x - s, into the rows of ``out``:
+    out[0] = coef[0] + r, out[1] = (coef[1] + r out[0]) + s,
+    out[j] = (coef[j] + r out[j-1]) + s out[j-2]. ``t`` is scratch."""
+    np.add(coef[0], r, out=out[0])
+    for j in range(1, len(out)):
+        np.multiply(r, out[j - 1], out=out[j])
+        out[j] += coef[j]
+        out[j] += s if j == 1 else np.multiply(s, out[j - 2], out=t)
 
 
 def _converged(u: F64, v: F64, du: F64, dv: F64) -> B:

@@ -314,7 +314,6 @@ def _finish(
     """The mode-result columns of every method from the gathered primary ones."""
     out: dict[str, Columns] = {}
     inv_ts = 1.0 / ts
-    with_errors = "exact" in primary
     arenas: dict[str, F64] = {}
     for m, p in primary.items():
         # The method's float columns: its mode quantities, |phi / beta| and its errors.
@@ -332,7 +331,7 @@ def _finish(
             if key in p:
                 cols[key] = p[key]
         out[m] = cols
-    if with_errors and any(m in out for m in APPROXIMATIONS):
+    if "exact" in out and any(m in out for m in APPROXIMATIONS):
         ex = out["exact"]
         scale = (
             np.abs(ex["eigenvalue"]),

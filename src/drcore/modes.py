@@ -73,13 +73,11 @@ def pair_from_quadratic(center: F64, radicand: F64, ok: B) -> Pair:
     osc = radicand > 0.0
     root = np.sqrt(np.abs(radicand))
     lam = join_complex(center, root)
+    lam2 = np.conj(lam)
     real = ~osc
     if real.any():
-        lam2 = np.conj(lam)
         lam[real] = center[real] + root[real]
         lam2[real] = center[real] - root[real]
-    else:
-        lam2 = np.conj(lam)
     bad = ~(ok & np.isfinite(center) & np.isfinite(root))
     if bad.any():
         lam[bad] = 0.0
@@ -183,16 +181,19 @@ def normalize_eigenvectors(v: C128, ok: B, out: C128 | None = None, mag: F64 | N
         return _normalize(v, ok, out, mag)
 
 
-def _normalize(v: C128, ok: B, out: C128 | None, mag: F64 | None) -> C128:
+def _normalize(
+    v: C128, ok: B, out: C128 | None, mag: F64 | None, k: NDArray[np.intp] | None = None
+) -> C128:
     n = v.shape[1]
     mag = np.abs(v) if mag is None else mag
     best = mag.max(axis=0)
-    # Which components are largest, as bits of a code (an argmax along a short axis is slow).
-    top = (mag == best).view(np.uint8)
-    code = top[0].copy()
-    for j in range(1, 6):
-        code |= top[j] << j
-    k = _FIRST[code]
+    if k is None:
+        # Which components are largest, as bits of a code (argmax along a short axis is slow).
+        top = (mag == best).view(np.uint8)
+        code = top[0].copy()
+        for j in range(1, 6):
+            code |= top[j] << j
+        k = _FIRST[code]
     cols = np.arange(n)
     # A flat gather is three times faster than a two-index one.
     big = v.reshape(-1)[k * n + cols] if v.flags.c_contiguous else v[k, cols]
@@ -203,25 +204,17 @@ def _normalize(v: C128, ok: B, out: C128 | None, mag: F64 | None) -> C128:
         out = np.empty_like(v)
     np.multiply(v, join_complex(big.real * g, big.imag * -g), out=out)
     out[k, cols] = best / norm  # the reference component, exactly real
-    odd = ok & ~((best >= 1.0 / _SAFE) & (best <= _SAFE))
-    if odd.any():  # huge, tiny or non-finite components: squares relative to the largest
-        idx = np.flatnonzero(odd)
-        out[:, idx] = _normalize_scaled(v[:, idx], k[idx], best[idx])
     good = ok & (best > 0.0) & (best < np.inf)
+    odd = good & ~((best >= 1.0 / _SAFE) & (best <= _SAFE))
+    if odd.any():
+        # Huge or tiny components, whose squares over- or underflow: the same normalization of
+        # the columns scaled to a largest component of modulus 1, by real divisions part by
+        # part (NumPy divides a complex by a real through the reciprocal, which overflows for
+        # a subnormal ``best``), with the reference components already chosen.
+        idx = np.flatnonzero(odd)
+        b = best[idx]
+        vs = join_complex(v.real[:, idx] / b, v.imag[:, idx] / b)
+        out[:, idx] = _normalize(vs, good[idx], None, None, k[idx])
     if not good.all():
         out[:, ~good] = np.nan
     return out
-
-
-def _normalize_scaled(v: C128, k: NDArray[np.intp], best: F64) -> C128:
-    """normalize_eigenvectors for columns of any finite scale: nothing squared overflows."""
-    cols = np.arange(v.shape[1])
-    # The largest component of modulus 1: real divisions, part by part (NumPy divides a complex
-    # by a real through the reciprocal, which overflows for a subnormal ``best``).
-    vs = join_complex(v.real / best, v.imag / best)
-    rel = np.abs(vs)
-    inv_q = 1.0 / np.sqrt((rel * rel).sum(axis=0))  # |v| = best q, 1 <= q <= sqrt(6)
-    unit = vs[k, cols]
-    out = vs * join_complex(unit.real * inv_q, unit.imag * -inv_q)
-    out[k, cols] = inv_q
-    return np.asarray(out, dtype=np.complex128)

@@ -309,12 +309,12 @@ def _exact(r: _R, seed: complex) -> tuple[complex, float, float]:
     u = 2.0 * sr
     v = -(sr * sr + si * si)
     du = dv = 0.0
+
+    def converged() -> bool:  # exact._converged
+        return du * du <= _CONVERGED**2 * abs(v) and abs(dv) <= -_CONVERGED * v
+
     for step in range(NEWTON_STEPS + EXTRA_STEPS):  # exact._bairstow, and its extra steps
-        if (
-            step == NEWTON_STEPS
-            and du * du <= _CONVERGED**2 * abs(v)
-            and abs(dv) <= -_CONVERGED * v
-        ):
+        if step == NEWTON_STEPS and converged():
             break
         b3 = a3 + u
         b2 = a2 + u * b3 + v
@@ -330,13 +330,12 @@ def _exact(r: _R, seed: complex) -> tuple[complex, float, float]:
         v = v + dv
     prod = -v
     omega2 = prod - 0.25 * u * u
-    size2 = abs(prod)
     b1 = a3 + u
     b0 = a0 / prod
     disc = b1 * b1 - 4.0 * b0
-    if not (du * du <= _CONVERGED**2 * size2 and abs(dv) <= _CONVERGED * prod):
+    if not converged():
         raise _Delegate("exact: Newton not converged")
-    if not omega2 > _REAL**2 * size2:
+    if not omega2 > _REAL**2 * abs(prod):
         raise _Delegate("exact: Dutch-roll roots real")
     if not disc >= 0.0:
         raise _Delegate("exact: roll and spiral coupled")
