@@ -8,13 +8,13 @@ PORT ?= 8000
 
 .PHONY: run test bench load audit openapi lint clean
 
-$(RUN_VENV)/.installed: pyproject.toml constraints.txt
+$(RUN_VENV)/.installed: pyproject.toml setup.py constraints.txt src/drcore/_splice.c
 	$(PYTHON) -m venv $(RUN_VENV)
 	$(RUN_VENV)/bin/pip install -q --upgrade pip
 	$(RUN_VENV)/bin/pip install -q -c constraints.txt -e '.[service]'
 	touch $@
 
-$(TEST_VENV)/.installed: pyproject.toml constraints.txt
+$(TEST_VENV)/.installed: pyproject.toml setup.py constraints.txt src/drcore/_splice.c
 	$(PYTHON) -m venv $(TEST_VENV)
 	$(TEST_VENV)/bin/pip install -q --upgrade pip
 	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test]'

@@ -23,6 +23,18 @@ from drcore.modes import STATES, phase_degrees
 from drcore.ratios import Ratios
 from drcore.reporting import _reports, gc_paused, warning_entries
 
+Splice = Callable[
+    [bytes, list[tuple[bytes, ...]], list[int], Sequence[list[bytes]], Sequence[list[bytes]]],
+    list[bytes],
+]
+
+_SPLICE: Splice | None
+"""The C row writer, or None for the pure-Python one (tests set it to compare the two)."""
+try:
+    from drcore._splice import splice as _SPLICE
+except ImportError:  # built without a compiler: the pure-Python path, the same bytes
+    _SPLICE = None
+
 __all__ = ["BLOCK", "Dumps", "report_texts", "stdlib_dumps"]
 
 BLOCK = 1000
@@ -45,20 +57,20 @@ class _Template:
     booleans (one bool column each), which select among variants of the literal text."""
 
     def __init__(self) -> None:
-        self.parts: list[str | int] = []  # text, or the index of a bool slot
+        self.parts: list[str | int | None] = []  # text, the index of a bool slot, or a slot
         self.floats: list[NDArray[np.float64]] = []
         self.tokens: list[list[bytes]] = []
         self.bools: list[NDArray[np.bool_]] = []
         self.order: list[str] = []  # "f" or "t", slot by slot
 
     def lit(self, text: str) -> None:
-        self.parts.append(text.replace("%", "%%"))
+        self.parts.append(text)
 
     def key(self, name: str, first: bool = False) -> None:
         self.lit(("" if first else ",") + json.dumps(name) + ":")
 
     def f(self, col: NDArray[Any]) -> None:
-        self.parts.append("%s")
+        self.parts.append(None)
         self.order.append("f")
         self.floats.append(col)
 
@@ -70,7 +82,7 @@ class _Template:
         self.lit("}")
 
     def t(self, tokens: list[bytes]) -> None:
-        self.parts.append("%s")
+        self.parts.append(None)
         self.order.append("t")
         self.tokens.append(tokens)
 
@@ -85,11 +97,21 @@ class _Template:
             self.f(col)
         self.lit("}")
 
-    def variant(self, code: int) -> bytes:
-        """The ``%`` template with bool slot ``i`` written as bit ``i`` of ``code``."""
-        return "".join(
-            p if isinstance(p, str) else ("true" if code >> p & 1 else "false") for p in self.parts
-        ).encode()
+    def variant(self, code: int) -> tuple[bytes, ...]:
+        """The literal pieces between the slots, bool slot ``i`` written as bit ``i`` of
+        ``code``."""
+        pieces: list[str] = []
+        text: list[str] = []
+        for p in self.parts:
+            if p is None:
+                pieces.append("".join(text))
+                text = []
+            elif isinstance(p, str):
+                text.append(p)
+            else:
+                text.append("true" if code >> p & 1 else "false")
+        pieces.append("".join(text))
+        return tuple(piece.encode() for piece in pieces)
 
     def codes(self) -> NDArray[np.int64]:
         """Each row's bool slots as the bits of one integer."""
@@ -266,8 +288,9 @@ def report_texts(
         if t.order != ["t", "t", *["f"] * len(t.floats), "t"]:
             raise AssertionError("report template: tokens are not name, units, ..., warnings")
         k = len(t.floats)
-        codes = t.codes().tolist()
-        variants = {code: t.variant(code) for code in set(codes)}
+        codes, choice_arr = np.unique(t.codes(), return_inverse=True)
+        templates = [t.variant(int(code)) for code in codes]
+        choice: list[int] = choice_arr.tolist()
         special: dict[int, bytes] = {}
         odd = _irregular(sol)
         if odd.any():
@@ -277,19 +300,36 @@ def report_texts(
             )
             special = {i: dumps(rep) for i, rep in zip(idx, sub, strict=True)}
         names_b, units_b, warnings_b = t.tokens
+        splice = _SPLICE
+        if splice is None:
+            formats = [b"%s".join(p.replace(b"%", b"%%") for p in tmpl) for tmpl in templates]
     for a in range(0, n, BLOCK):
         b = min(n, a + BLOCK)
         with gc_paused():
             block = np.empty((b - a, k))
             for j, col in enumerate(t.floats):
                 block[:, j] = col[a:b]
-            rows = dumps(block)[2:-2].split(b"],[")
-            out = [
-                variants[code] % (name, unit, *row.split(b","), warn)
-                for row, code, name, unit, warn in zip(
-                    rows, codes[a:b], names_b[a:b], units_b[a:b], warnings_b[a:b], strict=True
+            numbers = dumps(block)
+            if splice is not None:
+                out = splice(
+                    numbers,
+                    templates,
+                    choice[a:b],
+                    (names_b[a:b], units_b[a:b]),
+                    (warnings_b[a:b],),
                 )
-            ]
+            else:
+                out = [
+                    formats[c] % (name, unit, *row.split(b","), warn)
+                    for row, c, name, unit, warn in zip(
+                        numbers[2:-2].split(b"],["),
+                        choice[a:b],
+                        names_b[a:b],
+                        units_b[a:b],
+                        warnings_b[a:b],
+                        strict=True,
+                    )
+                ]
             for i, text in special.items():
                 if a <= i < b:
                     out[i - a] = text

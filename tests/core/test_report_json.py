@@ -8,6 +8,8 @@ from typing import Any
 import numpy as np
 import orjson
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import drcore
 from drcore import report_json, reporting
@@ -81,3 +83,116 @@ def test_evaluate_batch_json_places_errors() -> None:
             rtol=1e-12,
         )
     assert str(out.errors[3]) == str(ref[3])
+
+
+# The C row writer (drcore._splice) against the pure-Python one it replaces.
+
+
+def test_c_writer_is_built() -> None:
+    """The test environment must have the compiled writer, or the suite would only ever check
+    the fallback (and the batch benchmark would measure it)."""
+    from drcore import _splice
+
+    assert report_json._SPLICE is _splice.splice
+
+
+@pytest.mark.parametrize("methods", [("exact", "traditional", "improved"), ("full", "improved")])
+@pytest.mark.parametrize("dumps", [_orjson, report_json.stdlib_dumps], ids=["orjson", "stdlib"])
+def test_c_and_python_writers_write_the_same_bytes(
+    methods: tuple[str, ...], dumps: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    cols = random_columns(2300, seed=64, ixz=True)
+    sol = solve(normalize_columns(cols, "imperial"), methods)
+    names = [None if i % 4 else f'50% "{i}" %s ½\n' for i in range(sol.n)]
+    units = ["imperial" if i % 5 else "si" for i in range(sol.n)]
+    fast = [t for b in report_json.report_texts(sol, names, units, dumps) for t in b]
+    monkeypatch.setattr(report_json, "_SPLICE", None)
+    slow = [t for b in report_json.report_texts(sol, names, units, dumps) for t in b]
+    assert len(fast) == sol.n
+    assert fast == slow
+
+
+def _splice() -> Any:
+    from drcore._splice import splice
+
+    return splice
+
+
+def test_splice_fills_rows() -> None:
+    templates = [(b"<", b"|", b",", b",", b">"), (b"(", b"|", b";", b";", b")")]
+    out = _splice()(
+        b"[[1.5,null],[-2e-300,0.0]]", templates, [1, 0], ([b"a", b"bb"],), ([b"X", b""],)
+    )
+    assert out == [b"(a|1.5;null;X)", b"<bb|-2e-300,0.0,>"]
+    assert _splice()(b"[]", templates, [], ([],), ([],)) == []
+
+
+@pytest.mark.parametrize(
+    ("numbers", "choice", "message"),
+    [
+        (b"[[1,2],[3]]", [0, 0], "row 1 has 1 numbers; expected 2"),
+        (b"[[1,2,3]]", [0], "row 0 has 3 numbers; expected 2"),
+        (b"[[1,2]]", [0, 0], "departs from that at byte 6"),
+        (b"[[1,],[3,4]]", [0, 0], "departs from that at byte 4"),
+        (b"[[,2]]", [0], "departs from that at byte 2"),
+        (b"[[]]", [0], "row 0 has 1 numbers; expected 2"),
+        (b"[[1,2],[3,4]]", [0], "departs from that at byte 6"),
+        (b"[[1,2],[3,4]] ", [0, 0], "departs from that at byte 13"),
+        (b"[[1,2", [0], "departs from that at byte 1"),
+        (b"", [0], "departs from that at byte 0"),
+        (b"[[1,2]]", [2], "choice[0] is 2; there are 1 templates"),
+        (b"[[1,2]]", [-1], "choice[0] is -1"),
+    ],
+)
+def test_splice_refuses_malformed_input(numbers: bytes, choice: list[int], message: str) -> None:
+    with pytest.raises(ValueError, match=message.replace("[", r"\[")):
+        _splice()(numbers, [(b"", b"", b"")], choice, (), ())
+
+
+@pytest.mark.parametrize(
+    ("args", "error"),
+    [
+        ((b"[[1]]", [(b"", "x")], [0], (), ()), TypeError),
+        ((b"[[1]]", [[b"", b""]], [0], (), ()), TypeError),
+        ((b"[[1]]", [(b"", b"")], [0.0], (), ()), TypeError),
+        ((b"[[1]]", [(b"", b"")], [2**70], (), ()), OverflowError),
+        ((b"[[1]]", [(b"", b"", b"")], [0], ([1],), ()), TypeError),
+        ((b"[[1]]", [(b"", b"", b"")], [0], ([b"a", b"b"],), ()), ValueError),
+        ((b"[[1]]", [(b"", b"", b"")], [0], iter([[b"a"]]), ()), TypeError),
+        ((b"[[1]]", [(b"", b"")], [0], ([b"a"],), ()), ValueError),
+        ((b"[[1]]", [(b"", b""), (b"",)], [0], (), ()), ValueError),
+        ((b"[[1]]", [], [0], (), ()), ValueError),
+        (("[[1]]", [(b"", b"")], [0], (), ()), TypeError),
+    ],
+)
+def test_splice_refuses_wrong_types(args: tuple[Any, ...], error: type[Exception]) -> None:
+    with pytest.raises(error):
+        _splice()(*args)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    numbers=st.one_of(
+        st.binary(max_size=40),
+        st.lists(st.lists(st.sampled_from(["1", "-2.5e-7", "null", "", ",", "]", "["]),
+                          max_size=4), max_size=4).map(
+            lambda rows: ("[" + ",".join("[" + ",".join(r) + "]" for r in rows) + "]").encode()
+        ),
+    ),
+    m=st.integers(0, 4),
+    k=st.integers(1, 4),
+)  # fmt: skip
+def test_splice_never_crashes(numbers: bytes, m: int, k: int) -> None:
+    """Whatever the text, a ValueError or the rows the pure-Python path writes, never a crash.
+    (The numbers are trusted serializer output: only the structure around them is checked.)"""
+    templates = [tuple(b"<%d>" % i for i in range(k + 2))]
+    try:
+        out = _splice()(numbers, templates, [0] * m, ([b"T"] * m,), ())
+    except ValueError:
+        return
+    assert len(out) == m
+    if m:
+        fmt = b"%s".join(templates[0])
+        rows = numbers[2:-2].split(b"],[")
+        assert out == [fmt % (b"T", *r.split(b",")) for r in rows]
+        assert all(x for r in rows for x in r.split(b","))  # no empty number got through
