@@ -211,41 +211,20 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         exc = drcore.InputError(err.param, err.expected, err.got, index=i)
         errors[i] = dumps({"error": input_error_problem(exc, input_error_loc(exc, "batch"))})
     del items, data
-    positions = out.rows
     return StreamingResponse(
-        _results(n, errors, positions, out.blocks()),
+        _results(out, errors),
         media_type="application/json",
     )
 
 
-def _results(
-    n: int, errors: dict[int, bytes], positions: list[int], blocks: Iterator[list[bytes]]
-) -> Iterator[bytes]:
+def _results(out: drcore.BatchText, errors: dict[int, bytes]) -> Iterator[bytes]:
     """``{"results": [...]}`` a block at a time: reports in order, problems in their places.
 
     Streaming keeps a 10,000-aircraft answer (some 55 MB) from ever being held whole, and lets
     the first bytes leave while the rest is being written.
     """
     yield b'{"results":['
-    pos = 0  # next position of the request to write
-    row = 0  # next report among positions
-    sep = b""
-    for block in blocks:
-        pieces: list[bytes] = []
-        for text in block:
-            target = positions[row]
-            while pos < target:
-                pieces.append(errors[pos])
-                pos += 1
-            pieces.append(text)
-            pos += 1
-            row += 1
-        if pieces:
-            yield sep + b",".join(pieces)
-            sep = b","
-    tail = [errors[i] for i in range(pos, n)]
-    if tail:
-        yield sep + b",".join(tail)
+    yield from out.items_json(errors)
     yield b"]}"
 
 

@@ -6,7 +6,7 @@
  * per number (bytes.split) and a %-format per row, most of a large batch's time. Here each row
  * is measured, allocated once and copied into: no object per number.
  *
- * splice(numbers, templates, choice, before, after) -> list[bytes]
+ * splice(numbers, templates, choice, before, after, sep=None) -> list[bytes] | bytes
  *
  *   numbers    bytes: a JSON array of m arrays of k numbers (or of null), no whitespace, as
  *              a serializer wrote it: the structure is checked, the numbers are not parsed.
@@ -14,9 +14,13 @@
  *   choice     list of m ints: the template of each row.
  *   before     tuple (or list) of B lists of m bytes: tokens between the first B + 1 pieces.
  *   after      tuple (or list) of A lists of m bytes: tokens between the last A + 1 pieces.
+ *   sep        None: a list of the m rows; bytes: the rows joined by sep, as one bytes.
  *
  * Row r is  p[0] before[0][r] p[1] ... p[B] x[r,0] p[B+1] ... x[r,k-1] p[B+k] after[0][r]
  * ... p[P-1],  the same bytes as the pure-Python path in report_json produces.
+ *
+ * The input is checked and every row measured first, with the GIL; the copying is then done
+ * without it, so that the event loop can send the previous block meanwhile.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -78,46 +82,86 @@ token_columns(PyObject *seq, Py_ssize_t m, PyObject ***cols, Py_ssize_t *count, 
     return 0;
 }
 
+typedef struct {
+    Py_ssize_t start, end; /* the row's numbers: numbers[start:end] */
+    Py_ssize_t size;       /* the row's text */
+    Py_ssize_t tmpl;
+} row_plan;
+
+/* Pass 2, without the GIL: every object it reads is held by a reference taken in pass 1, and
+ * every object it writes is new and not yet seen by any other code. */
+static void
+write_row(char *w, const char *s, const row_plan *plan, const span *p, Py_ssize_t k,
+          const span *btok, Py_ssize_t B, const span *atok, Py_ssize_t A)
+{
+#define PUT(sp)                              \
+    do {                                     \
+        memcpy(w, (sp).ptr, (size_t)(sp).len); \
+        w += (sp).len;                       \
+    } while (0)
+    Py_ssize_t slot = 0;
+    for (Py_ssize_t i = 0; i < B; i++) {
+        PUT(p[slot]);
+        slot++;
+        PUT(btok[i]);
+    }
+    const char *x = s + plan->start, *end = s + plan->end;
+    for (Py_ssize_t j = 0; j < k; j++) {
+        PUT(p[slot]);
+        slot++;
+        const char *stop = j + 1 < k ? memchr(x, ',', (size_t)(end - x)) : end;
+        memcpy(w, x, (size_t)(stop - x));
+        w += stop - x;
+        x = stop + 1;
+    }
+    for (Py_ssize_t i = 0; i < A; i++) {
+        PUT(p[slot]);
+        slot++;
+        PUT(atok[i]);
+    }
+    PUT(p[slot]);
+#undef PUT
+}
+
 static PyObject *
 splice(PyObject *module, PyObject *args)
 {
     Py_buffer numbers;
-    PyObject *templates, *choice, *before, *after;
+    PyObject *templates, *choice, *before, *after, *sep = Py_None;
     PyObject **bcols = NULL, **acols = NULL;
-    Py_ssize_t B = 0, A = 0;
-    span *pieces = NULL;
+    Py_ssize_t B = 0, A = 0, P = -1;
+    span *pieces = NULL, *tokens = NULL;
     Py_ssize_t *literal = NULL;
+    row_plan *plan = NULL;
     PyObject *result = NULL;
 
-    if (!PyArg_ParseTuple(args, "y*O!O!OO:splice", &numbers, &PyList_Type, &templates,
-                          &PyList_Type, &choice, &before, &after)) {
+    if (!PyArg_ParseTuple(args, "y*O!O!OO|O:splice", &numbers, &PyList_Type, &templates,
+                          &PyList_Type, &choice, &before, &after, &sep)) {
         return NULL;
     }
     const char *s = numbers.buf;
     const Py_ssize_t n = numbers.len;
-    const Py_ssize_t m = PyList_GET_SIZE(choice);
+    Py_ssize_t m = PyList_GET_SIZE(choice);
     const Py_ssize_t T = PyList_GET_SIZE(templates);
-
-    /* Allocated first: after the checks below no Python code runs (no collection, no
-     * finalizer) that could change the lists they looked at. */
-    result = PyList_New(m);
-    if (result == NULL) {
+    if (sep != Py_None && !PyBytes_Check(sep)) {
+        PyErr_SetString(PyExc_TypeError, "splice: sep must be bytes or None");
         goto done;
     }
+    /* No Python code runs in pass 1 (no allocation of a container that could start a
+     * collection, no finalizer), so the lists checked below stay as they were checked. */
     if (token_columns(before, m, &bcols, &B, "before") < 0 ||
         token_columns(after, m, &acols, &A, "after") < 0) {
-        goto fail;
+        goto done;
     }
     if (T == 0) {
         PyErr_SetString(PyExc_ValueError, "splice: no templates");
-        goto fail;
+        goto done;
     }
-    Py_ssize_t P = -1;
     for (Py_ssize_t t = 0; t < T; t++) {
         PyObject *tmpl = PyList_GET_ITEM(templates, t);
         if (!PyTuple_Check(tmpl)) {
             PyErr_SetString(PyExc_TypeError, "splice: each template must be a tuple of bytes");
-            goto fail;
+            goto done;
         }
         if (P < 0) {
             P = PyTuple_GET_SIZE(tmpl);
@@ -125,132 +169,174 @@ splice(PyObject *module, PyObject *args)
                 PyErr_Format(PyExc_ValueError,
                              "splice: a template has %zd pieces; it needs at least %zd", P,
                              B + A + 2);
-                goto fail;
+                goto done;
             }
             pieces = PyMem_Malloc(T * P * sizeof(span));
             literal = PyMem_Malloc(T * sizeof(Py_ssize_t));
             if (pieces == NULL || literal == NULL) {
                 PyErr_NoMemory();
-                goto fail;
+                goto done;
             }
         }
         else if (PyTuple_GET_SIZE(tmpl) != P) {
             PyErr_SetString(PyExc_ValueError, "splice: templates differ in length");
-            goto fail;
+            goto done;
         }
         literal[t] = 0;
         for (Py_ssize_t i = 0; i < P; i++) {
             if (bytes_span(PyTuple_GET_ITEM(tmpl, i), &pieces[t * P + i], "a template piece") <
                 0) {
-                goto fail;
+                goto done;
             }
             literal[t] += pieces[t * P + i].len;
         }
     }
     const Py_ssize_t k = P - 1 - B - A;
-    Py_ssize_t pos = 0;
+    const Py_ssize_t BA = B + A;
+    plan = PyMem_Malloc((m ? m : 1) * sizeof(row_plan));
+    tokens = PyMem_Malloc((m * BA > 0 ? m * BA : 1) * sizeof(span));
+    if (plan == NULL || tokens == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+
+    /* Pass 1: check the structure and measure every row. */
+    Py_ssize_t pos = 0, total = 0;
     if (n < 2 || s[0] != '[') {
         goto malformed;
     }
     pos = 1;
-    if (m == 0) {
-        if (n != 2 || s[1] != ']') {
-            goto malformed;
-        }
-        goto done;
+    if (m == 0 && (n != 2 || s[1] != ']')) {
+        goto malformed;
     }
     for (Py_ssize_t r = 0; r < m; r++) {
         PyObject *c = PyList_GET_ITEM(choice, r);
         if (!PyLong_CheckExact(c)) {
             PyErr_SetString(PyExc_TypeError, "splice: choice must be a list of int");
-            goto fail;
+            goto done;
         }
         long t = PyLong_AsLong(c); /* an exact int: no Python code runs */
         if (t == -1 && PyErr_Occurred()) {
-            goto fail;
+            goto done;
         }
         if (t < 0 || t >= T) {
             PyErr_Format(PyExc_ValueError, "splice: choice[%zd] is %ld; there are %zd templates",
                          r, t, T);
-            goto fail;
+            goto done;
         }
         if (pos >= n || s[pos] != '[') {
             goto malformed;
         }
         const char *row = s + pos + 1;
-        const char *end = memchr(row, ']', n - pos - 1);
+        const char *end = memchr(row, ']', (size_t)(n - pos - 1));
         if (end == NULL) {
             goto malformed;
         }
-        /* A row's numbers hold no ',' or ']': k numbers are k - 1 commas. */
+        /* A row's numbers hold no ',' or ']': k numbers are k - 1 commas, none of them empty. */
         Py_ssize_t commas = 0;
-        for (const char *c = row; (c = memchr(c, ',', end - c)) != NULL; c++) {
+        const char *number = row;
+        for (const char *c = row; (c = memchr(c, ',', (size_t)(end - c))) != NULL; c++) {
+            if (c == number) {
+                pos = c - s;
+                goto malformed;
+            }
+            number = c + 1;
             commas++;
         }
         if (commas != k - 1) {
             PyErr_Format(PyExc_ValueError, "splice: row %zd has %zd numbers; expected %zd", r,
                          commas + 1, k);
-            goto fail;
+            goto done;
+        }
+        if (number == end) {
+            pos = end - s;
+            goto malformed;
         }
         Py_ssize_t size = literal[t] + (end - row) - commas;
-        span tok;
-        for (Py_ssize_t i = 0; i < B; i++) {
-            if (bytes_span(PyList_GET_ITEM(bcols[i], r), &tok, "a token") < 0) {
-                goto fail;
+        span *tok = tokens + r * BA;
+        for (Py_ssize_t i = 0; i < BA; i++) {
+            PyObject *col = i < B ? bcols[i] : acols[i - B];
+            if (bytes_span(PyList_GET_ITEM(col, r), &tok[i], "a token") < 0) {
+                goto done;
             }
-            size += tok.len;
+            size += tok[i].len;
         }
-        for (Py_ssize_t i = 0; i < A; i++) {
-            if (bytes_span(PyList_GET_ITEM(acols[i], r), &tok, "a token") < 0) {
-                goto fail;
-            }
-            size += tok.len;
-        }
-        PyObject *text = PyBytes_FromStringAndSize(NULL, size);
-        if (text == NULL) {
-            goto fail;
-        }
-        PyList_SET_ITEM(result, r, text);
-        char *w = PyBytes_AS_STRING(text);
-        const span *p = pieces + t * P;
-        Py_ssize_t slot = 0;
-#define PUT(ptr, len)            \
-    do {                         \
-        memcpy(w, (ptr), (len)); \
-        w += (len);              \
-    } while (0)
-        for (Py_ssize_t i = 0; i < B; i++, slot++) {
-            PUT(p[slot].ptr, p[slot].len);
-            PUT(PyBytes_AS_STRING(PyList_GET_ITEM(bcols[i], r)),
-                PyBytes_GET_SIZE(PyList_GET_ITEM(bcols[i], r)));
-        }
-        const char *x = row;
-        for (Py_ssize_t j = 0; j < k; j++, slot++) {
-            PUT(p[slot].ptr, p[slot].len);
-            const char *stop = j + 1 < k ? memchr(x, ',', end - x) : end;
-            if (stop == x) {
-                pos = x - s;
-                goto malformed; /* an empty number */
-            }
-            PUT(x, stop - x);
-            x = stop + 1;
-        }
-        for (Py_ssize_t i = 0; i < A; i++, slot++) {
-            PUT(p[slot].ptr, p[slot].len);
-            PUT(PyBytes_AS_STRING(PyList_GET_ITEM(acols[i], r)),
-                PyBytes_GET_SIZE(PyList_GET_ITEM(acols[i], r)));
-        }
-        PUT(p[slot].ptr, p[slot].len);
-#undef PUT
+        plan[r] = (row_plan){row - s, end - s, size, t};
+        total += size;
         pos = (end - s) + 1;
         if (pos >= n || s[pos] != (r + 1 < m ? ',' : ']')) {
             goto malformed;
         }
         pos++;
     }
-    if (pos != n) {
+    if (m > 0 && pos != n) {
         goto malformed;
     }
+
+    /* References to what pass 2 reads, taken before anything below can run Python code (a
+     * list's allocation can start a collection) and before the GIL is released: either could
+     * change the callers' lists and drop the last reference to a token or a template. */
+    PyObject **keep = PyMem_Malloc((T + m * BA) * sizeof(PyObject *));
+    char **dest = PyMem_Malloc((m ? m : 1) * sizeof(char *));
+    if (keep == NULL || dest == NULL) {
+        PyMem_Free(keep);
+        PyMem_Free(dest);
+        PyErr_NoMemory();
+        goto done;
+    }
+    Py_ssize_t held = 0;
+    for (Py_ssize_t t = 0; t < T; t++) {
+        keep[held++] = Py_NewRef(PyList_GET_ITEM(templates, t));
+    }
+    for (Py_ssize_t r = 0; r < m; r++) {
+        for (Py_ssize_t i = 0; i < BA; i++) {
+            keep[held++] = Py_NewRef(PyList_GET_ITEM(i < B ? bcols[i] : acols[i - B], r));
+        }
+    }
+    /* The outputs: a list of rows, or the rows joined by sep in one bytes. */
+    Py_ssize_t seplen = sep == Py_None ? 0 : PyBytes_GET_SIZE(sep);
+    if (sep == Py_None) {
+        result = PyList_New(m);
+        for (Py_ssize_t r = 0; result != NULL && r < m; r++) {
+            PyObject *text = PyBytes_FromStringAndSize(NULL, plan[r].size);
+            if (text == NULL) {
+                Py_CLEAR(result);
+                break;
+            }
+            PyList_SET_ITEM(result, r, text);
+            dest[r] = PyBytes_AS_STRING(text);
+        }
+    }
+    else {
+        result = PyBytes_FromStringAndSize(NULL, total + (m ? (m - 1) * seplen : 0));
+    }
+    if (result == NULL) {
+        m = 0; /* nothing to write: release what is held */
+    }
+    /* Pass 2: copy (sep is held by the call's arguments, numbers by its buffer). */
+    const char *sepbuf = sep == Py_None ? NULL : PyBytes_AS_STRING(sep);
+    char *w = sep == Py_None || result == NULL ? NULL : PyBytes_AS_STRING(result);
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t r = 0; r < m; r++) {
+        const span *tok = tokens + r * BA;
+        const span *p = pieces + plan[r].tmpl * P;
+        if (sepbuf == NULL) {
+            write_row(dest[r], s, &plan[r], p, k, tok, B, tok + B, A);
+            continue;
+        }
+        write_row(w, s, &plan[r], p, k, tok, B, tok + B, A);
+        w += plan[r].size;
+        if (r + 1 < m) {
+            memcpy(w, sepbuf, (size_t)seplen);
+            w += seplen;
+        }
+    }
+    Py_END_ALLOW_THREADS
+    for (Py_ssize_t i = 0; i < held; i++) {
+        Py_DECREF(keep[i]);
+    }
+    PyMem_Free(keep);
+    PyMem_Free(dest);
     goto done;
 
 malformed:
@@ -258,20 +344,20 @@ malformed:
                  "splice: numbers must be a JSON array of %zd arrays of numbers; the text "
                  "departs from that at byte %zd",
                  m, pos);
-fail:
-    Py_CLEAR(result);
 done:
     PyBuffer_Release(&numbers);
     PyMem_Free(bcols);
     PyMem_Free(acols);
     PyMem_Free(pieces);
     PyMem_Free(literal);
+    PyMem_Free(plan);
+    PyMem_Free(tokens);
     return result;
 }
 
 static PyMethodDef methods[] = {
     {"splice", splice, METH_VARARGS,
-     "splice(numbers, templates, choice, before, after) -> list[bytes]\n\n"
+     "splice(numbers, templates, choice, before, after, sep=None) -> list[bytes] | bytes\n\n"
      "Each row's template pieces with its tokens and its numbers (JSON text) between them."},
     {NULL, NULL, 0, NULL},
 };

@@ -23,7 +23,7 @@ from drcore.kernel import (
 )
 from drcore.ratios import Ratios, compute_ratios
 from drcore.report import DutchRollReport
-from drcore.report_json import Dumps, report_texts, stdlib_dumps
+from drcore.report_json import Dumps, report_blocks, report_texts, stdlib_dumps
 from drcore.reporting import complexes, floats, reports, warning_message
 from drcore.scalar import attempt
 
@@ -282,6 +282,41 @@ class BatchText:
     def blocks(self) -> Iterator[list[bytes]]:
         if self._solution is not None:
             yield from report_texts(self._solution, self._names, self._units, self._dumps)
+
+    def items_json(self, errors: Mapping[int, bytes]) -> Iterator[bytes]:
+        """The items of the batch's results array, comma-separated, in request order: the
+        reports, and ``errors[i]`` (JSON text, one for each position in ``self.errors``) in
+        their places. Joined, the chunks are the text between ``[`` and ``]``.
+
+        A block with no error among its rows is written as one text in one pass, which spares
+        a large answer a copy.
+        """
+        if missing := self.errors.keys() - errors.keys():
+            raise InputError("errors", "a text for every invalid aircraft", f"none for {missing}")
+        rows = self.rows
+        pos = 0  # next position of the request to write
+        lead = b""  # the separator before the next item
+        if self._solution is not None:
+            for block in report_blocks(self._solution, self._names, self._units, self._dumps):
+                lo, hi = rows[block.start], rows[block.stop - 1]
+                head = b"".join([lead, *(errors[p] + b"," for p in range(pos, lo))])
+                if hi - lo == block.stop - block.start - 1:  # no error among the block's rows
+                    if head:
+                        yield head
+                    yield block.joined(b",")
+                else:
+                    pieces: list[bytes] = []
+                    for row, text in zip(
+                        rows[block.start : block.stop], block.texts(), strict=True
+                    ):
+                        pieces.extend(errors[p] for p in range(lo, row))
+                        pieces.append(text)
+                        lo = row + 1
+                    yield head + b",".join(pieces)
+                pos, lead = hi + 1, b","
+        tail = [errors[p] for p in range(pos, self.n)]
+        if tail:
+            yield lead + b",".join(tail)
 
 
 def evaluate_batch_json(

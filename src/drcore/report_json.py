@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterator, Sequence
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Protocol, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,10 +24,33 @@ from drcore.modes import STATES, phase_degrees
 from drcore.ratios import Ratios
 from drcore.reporting import _reports, gc_paused, warning_entries
 
-Splice = Callable[
-    [bytes, list[tuple[bytes, ...]], list[int], Sequence[list[bytes]], Sequence[list[bytes]]],
-    list[bytes],
-]
+
+class Splice(Protocol):
+    """The C row writer's signature (``drcore/_splice.c`` says what it does)."""
+
+    @overload
+    def __call__(
+        self,
+        numbers: bytes,
+        templates: list[tuple[bytes, ...]],
+        choice: list[int],
+        before: Sequence[list[bytes]],
+        after: Sequence[list[bytes]],
+        sep: None = None,
+        /,
+    ) -> list[bytes]: ...
+    @overload
+    def __call__(
+        self,
+        numbers: bytes,
+        templates: list[tuple[bytes, ...]],
+        choice: list[int],
+        before: Sequence[list[bytes]],
+        after: Sequence[list[bytes]],
+        sep: bytes,
+        /,
+    ) -> bytes: ...
+
 
 _SPLICE: Splice | None
 """The C row writer, or None for the pure-Python one (tests set it to compare the two)."""
@@ -35,7 +59,7 @@ try:
 except ImportError:  # built without a compiler: the pure-Python path, the same bytes
     _SPLICE = None
 
-__all__ = ["BLOCK", "Dumps", "report_texts", "stdlib_dumps"]
+__all__ = ["BLOCK", "Dumps", "TextBlock", "report_blocks", "report_texts", "stdlib_dumps"]
 
 BLOCK = 1000
 """Aircraft per serialized block: bounds the text held at once."""
@@ -263,6 +287,27 @@ def _warning_tokens(sol: Solution) -> list[bytes]:
     ]
 
 
+@dataclass(frozen=True, slots=True)
+class TextBlock:
+    """Rows ``start`` to ``stop`` of a solution, ready to be written as JSON text."""
+
+    start: int
+    stop: int
+    _write: Callable[[bytes | None], list[bytes] | bytes]
+
+    def texts(self) -> list[bytes]:
+        """Each row's report as its own JSON text."""
+        out = self._write(None)
+        assert isinstance(out, list)
+        return out
+
+    def joined(self, sep: bytes) -> bytes:
+        """The rows' texts joined by ``sep``: one bytes, written in one pass."""
+        out = self._write(sep)
+        assert isinstance(out, bytes)
+        return out
+
+
 def report_texts(
     sol: Solution,
     names: Sequence[str | None],
@@ -272,11 +317,22 @@ def report_texts(
     """The JSON text (UTF-8 bytes) of each row's report, in blocks of :data:`BLOCK` rows.
 
     ``json.loads`` of each text equals the dict of :func:`drcore.reporting.reports` for that
-    row. Bytes throughout: splitting and formatting bytes is a third faster than str, and the
-    text is bound for a socket. ``dumps`` serializes a C-contiguous float matrix (NaN and
-    infinity as null) and a dict; ``orjson.dumps`` with ``OPT_SERIALIZE_NUMPY`` is the fast
-    choice, the default is the standard library's.
+    row. Bytes throughout: the text is bound for a socket. ``dumps`` serializes a C-contiguous
+    float matrix (NaN and infinity as null) and a dict; ``orjson.dumps`` with
+    ``OPT_SERIALIZE_NUMPY`` is the fast choice, the default is the standard library's.
     """
+    for block in report_blocks(sol, names, units, dumps):
+        yield block.texts()
+
+
+def report_blocks(
+    sol: Solution,
+    names: Sequence[str | None],
+    units: Sequence[str],
+    dumps: Dumps = stdlib_dumps,
+) -> Iterator[TextBlock]:
+    """As :func:`report_texts`, a :class:`TextBlock` per block: its texts are written when
+    asked for, as a list or joined (the joined form saves a copy of a large answer)."""
     with gc_paused():
         n = sol.n
         name_tokens = [dumps(x) if x is not None else b"null" for x in names]
@@ -284,7 +340,7 @@ def report_texts(
         unit_tokens = [unit_json[u] for u in units]
         t = _template(sol, name_tokens, unit_tokens, _warning_tokens(sol))
         # The floats, in order, lie between the first two tokens and the last: a row's text is
-        # ``variant % (name, units, *floats, warnings)``, with no per-row reordering.
+        # its template's pieces around (name, units, *floats, warnings), with no reordering.
         if t.order != ["t", "t", *["f"] * len(t.floats), "t"]:
             raise AssertionError("report template: tokens are not name, units, ..., warnings")
         k = len(t.floats)
@@ -301,36 +357,38 @@ def report_texts(
             special = {i: dumps(rep) for i, rep in zip(idx, sub, strict=True)}
         names_b, units_b, warnings_b = t.tokens
         splice = _SPLICE
-        if splice is None:
-            formats = [b"%s".join(p.replace(b"%", b"%%") for p in tmpl) for tmpl in templates]
+        formats = [b"%s".join(p.replace(b"%", b"%%") for p in tmpl) for tmpl in templates]
+
+    def writer(a: int, b: int) -> Callable[[bytes | None], list[bytes] | bytes]:
+        def write(sep: bytes | None) -> list[bytes] | bytes:
+            with gc_paused():
+                block = np.empty((b - a, k))
+                for j, col in enumerate(t.floats):
+                    block[:, j] = col[a:b]
+                numbers = dumps(block)
+                before, after = (names_b[a:b], units_b[a:b]), (warnings_b[a:b],)
+                mine = [i - a for i in special if a <= i < b]
+                if splice is not None and sep is not None and not mine:
+                    return splice(numbers, templates, choice[a:b], before, after, sep)
+                if splice is not None:
+                    out = splice(numbers, templates, choice[a:b], before, after)
+                else:
+                    out = [
+                        formats[c] % (name, unit, *row.split(b","), warn)
+                        for row, c, name, unit, warn in zip(
+                            numbers[2:-2].split(b"],["),
+                            choice[a:b],
+                            *before,
+                            *after,
+                            strict=True,
+                        )
+                    ]
+                for i in mine:
+                    out[i] = special[a + i]
+                return out if sep is None else sep.join(out)
+
+        return write
+
     for a in range(0, n, BLOCK):
         b = min(n, a + BLOCK)
-        with gc_paused():
-            block = np.empty((b - a, k))
-            for j, col in enumerate(t.floats):
-                block[:, j] = col[a:b]
-            numbers = dumps(block)
-            if splice is not None:
-                out = splice(
-                    numbers,
-                    templates,
-                    choice[a:b],
-                    (names_b[a:b], units_b[a:b]),
-                    (warnings_b[a:b],),
-                )
-            else:
-                out = [
-                    formats[c] % (name, unit, *row.split(b","), warn)
-                    for row, c, name, unit, warn in zip(
-                        numbers[2:-2].split(b"],["),
-                        choice[a:b],
-                        names_b[a:b],
-                        units_b[a:b],
-                        warnings_b[a:b],
-                        strict=True,
-                    )
-                ]
-            for i, text in special.items():
-                if a <= i < b:
-                    out[i - a] = text
-        yield out
+        yield TextBlock(a, b, writer(a, b))

@@ -196,3 +196,32 @@ def test_splice_never_crashes(numbers: bytes, m: int, k: int) -> None:
         rows = numbers[2:-2].split(b"],[")
         assert out == [fmt % (b"T", *r.split(b",")) for r in rows]
         assert all(x for r in rows for x in r.split(b","))  # no empty number got through
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [[], [0], [39], [3, 17], list(range(7)), [6, 7], [13, 14, 15, 16], list(range(40))],
+    ids=["none", "first", "last", "two", "first-block", "boundary", "across", "all"],
+)
+@pytest.mark.parametrize("writer", ["c", "python"])
+def test_items_json_places_errors_across_blocks(
+    bad: list[int], writer: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(report_json, "BLOCK", 7)
+    if writer == "python":
+        monkeypatch.setattr(report_json, "_SPLICE", None)
+    cols = random_columns(40, seed=65)
+    items: list[Any] = [row(cols, i) for i in range(40)]
+    for i in bad:
+        items[i] = {**items[i], "span": -1.0}
+    out = drcore.evaluate_batch_json(items, dumps=_orjson)
+    assert sorted(out.errors) == bad
+    errors = {i: b'{"error":%d}' % i for i in bad}
+    chunks = list(out.items_json(errors))
+    got = json.loads(b"[" + b"".join(chunks) + b"]")
+    ref = drcore.evaluate_batch(items, errors="collect")
+    want = [{"error": i} if i in errors else json.loads(_orjson(ref[i])) for i in range(40)]
+    assert got == want
+    if bad:
+        with pytest.raises(drcore.InputError, match="a text for every invalid aircraft"):
+            list(out.items_json({}))
