@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import operator
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import repeat
 from typing import Any
@@ -97,8 +97,19 @@ def _flat(a: Aircraft | Mapping[str, Any], i: int) -> dict[str, Any]:
 def _stack_rows(
     rows: list[dict[str, Any]],
 ) -> tuple[dict[str, list[Any]], list[Any], list[str | None]]:
+    cols = _columns_of(rows, _FIELDS)
+    units = list(map(dict.get, rows, repeat("units")))
+    return cols, units, list(map(dict.get, rows, repeat("name")))
+
+
+def _columns_of(
+    rows: list[dict[str, Any]], fields: Iterable[str], keys: set[str] | None = None
+) -> dict[str, list[Any]]:
+    """The fields as columns (``keys``, if given, holds every key that any row has)."""
     cols: dict[str, list[Any]] = {}
-    for k in _FIELDS:
+    for k in fields:
+        if keys is not None and k not in keys:
+            continue
         try:  # most fields are in every row: itemgetter over map runs in C
             cols[k] = list(map(operator.itemgetter(k), rows))
         except KeyError:  # an optional field: absent from some rows, perhaps from all
@@ -106,8 +117,37 @@ def _stack_rows(
                 values = list(map(dict.get, rows, repeat(k)))
                 if any(x is not None for x in values):
                     cols[k] = values
-    units = list(map(dict.get, rows, repeat("units")))
-    return cols, units, list(map(dict.get, rows, repeat("name")))
+    return cols
+
+
+_TOP_FIELDS = tuple(f for f in _FIELDS if f in _TOP)
+_UNITS = frozenset(("imperial", "si"))
+
+
+def _stack_json(
+    aircraft: Sequence[Any],
+) -> tuple[dict[str, list[Any]], list[Any], list[str | None]] | None:
+    """``_stack_rows`` of ``_flat`` of every aircraft, for a batch of JSON objects that are all
+    plainly the contract's shape; None if any is not (the row-by-row path then says which).
+    Every check is one pass in C over the whole batch rather than a few per aircraft."""
+    if not isinstance(aircraft, list) or set(map(type, aircraft)) != {dict}:
+        return None
+    derivs: list[Any] = list(map(dict.get, aircraft, repeat("derivatives")))
+    if set(map(type, derivs)) != {dict}:
+        return None
+    top_keys: set[str] = set().union(*aircraft)
+    deriv_keys: set[str] = set().union(*derivs)
+    if not (_TOP_AND_DERIVS.issuperset(top_keys) and _DERIVS.issuperset(deriv_keys)):
+        return None
+    names = list(map(dict.get, aircraft, repeat("name")))
+    if not {type(x) for x in names} <= {str, type(None)}:
+        return None
+    units = list(map(dict.get, aircraft, repeat("units")))
+    if set(map(type, units)) != {str} or not _UNITS.issuperset(units):
+        return None
+    cols = _columns_of(aircraft, _TOP_FIELDS, top_keys)
+    cols.update(_columns_of(derivs, DERIVATIVES, deriv_keys))
+    return {k: cols[k] for k in _FIELDS if k in cols}, units, names
 
 
 def _check_units(units: list[Any]) -> None:
@@ -231,7 +271,12 @@ def _prepare(aircraft: Sequence[Aircraft | Mapping[str, Any]]) -> _Prepared:
         return None if n == 1 else i
 
     errors: dict[int, InputError] = {}
-    good: list[int] = []
+    stacked = _stack_json(aircraft) if n > 1 else None
+    if stacked is not None:
+        good = list(range(n))
+        cols, units, names = stacked
+        return _checked(good, cols, units, names, errors, at)
+    good = []
     flat_rows: list[dict[str, Any]] = []
     for i, a in enumerate(aircraft):
         try:
@@ -246,6 +291,18 @@ def _prepare(aircraft: Sequence[Aircraft | Mapping[str, Any]]) -> _Prepared:
     if not flat_rows:
         return _Prepared(Inputs(*(np.zeros(0) for _ in Inputs.__slots__)), [], [], [], errors)
     cols, units, names = _stack_rows(flat_rows)
+    return _checked(good, cols, units, names, errors, at)
+
+
+def _checked(
+    good: list[int],
+    cols: dict[str, list[Any]],
+    units: list[Any],
+    names: list[str | None],
+    errors: dict[int, InputError],
+    at: Callable[[int], int | None],
+) -> _Prepared:
+    """The rows ``good`` of a batch (stacked as ``cols``), checked by value."""
     checked: Checked = check_columns(cols, units)
     for k, e in checked.errors.items():
         errors[good[k]] = InputError(e.param, e.expected, e.got, index=at(good[k]))

@@ -186,3 +186,45 @@ def test_no_nan_in_columns_over_a_wide_fleet() -> None:
         np.abs(np.stack([res["exact"][f"eigenvector_{s}"] for s in STATES], axis=-1)).sum(-1) > 0,
         True,
     )
+
+
+def _mixed_rows() -> list[Any]:
+    cols = random_columns(60, seed=43)
+    items: list[Any] = [row(cols, i) for i in range(60)]
+    jet = drcore.examples()["jet-transport"]
+    g = 32.174
+    items[5] = {k: v for k, v in items[5].items() if k != "density"} | {"altitude": 20000.0}
+    items[9] = {k: v for k, v in items[9].items() if k != "weight"} | {"mass": jet["weight"] / g}
+    items[11] = items[11] | {"name": "eleven", "units": "si"}
+    items[12] = items[12] | {"ixz": 1500.0, "gravity": 9.81}
+    return items
+
+
+@pytest.mark.parametrize(
+    "spoil",
+    [None, ("name", 7), ("units", ["si"]), ("units", None), ("extra", 1), ("derivatives", None),
+     ("derivatives", {"Cn_beta": 0.1, "Cx": 1.0}), ("span", "long")],
+)  # fmt: skip
+def test_json_fast_path_prepares_what_the_row_path_does(
+    spoil: tuple[str, Any] | None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``_stack_json`` (whole-batch checks) against the row-by-row path it short-cuts, on rows
+    with optional fields in some of them, and with one row spoilt (fast path declines, or the
+    value checks refuse it)."""
+    from drcore import api
+
+    items = _mixed_rows()
+    if spoil is not None:
+        items[30] = items[30] | {spoil[0]: spoil[1]}
+    fast = api._prepare(items)
+    if spoil is None or spoil[0] == "span":
+        assert api._stack_json(items) is not None  # the fast path served these
+    monkeypatch.setattr(api, "_stack_json", lambda aircraft: None)
+    slow = api._prepare(items)
+    assert fast.rows == slow.rows and fast.names == slow.names and fast.units == slow.units
+    assert {i: str(e) for i, e in fast.errors.items()} == {
+        i: str(e) for i, e in slow.errors.items()
+    }
+    assert (30 in fast.errors) == (spoil is not None)
+    for f in type(fast.inputs).__slots__:
+        np.testing.assert_array_equal(getattr(fast.inputs, f), getattr(slow.inputs, f))
