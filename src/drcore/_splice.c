@@ -24,7 +24,12 @@
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <stdint.h>
 #include <string.h>
+#if defined(__SSE2__) && defined(__GNUC__)
+#include <emmintrin.h>
+#define SPLICE_SSE2 1
+#endif
 
 typedef struct {
     const char *ptr;
@@ -83,44 +88,58 @@ token_columns(PyObject *seq, Py_ssize_t m, PyObject ***cols, Py_ssize_t *count, 
 }
 
 typedef struct {
-    Py_ssize_t start, end; /* the row's numbers: numbers[start:end] */
-    Py_ssize_t size;       /* the row's text */
+    Py_ssize_t start; /* the row's numbers begin at numbers[start] */
+    Py_ssize_t size;  /* the row's text */
     Py_ssize_t tmpl;
 } row_plan;
 
-/* Pass 2, without the GIL: every object it reads is held by a reference taken in pass 1, and
- * every object it writes is new and not yet seen by any other code. */
-static void
-write_row(char *w, const char *s, const row_plan *plan, const span *p, Py_ssize_t k,
-          const span *btok, Py_ssize_t B, const span *atok, Py_ssize_t A)
+/* The offsets (from row) of the commas in row[0:len], at most cap of them stored; the count
+ * of all of them returned. Sixteen bytes at a time where SSE2 is there: a report's row is some
+ * 2.6 kB of numbers with a comma every 17 bytes or so. */
+static Py_ssize_t
+find_commas(const char *row, Py_ssize_t len, int32_t *offs, Py_ssize_t cap)
 {
-#define PUT(sp)                              \
-    do {                                     \
-        memcpy(w, (sp).ptr, (size_t)(sp).len); \
-        w += (sp).len;                       \
-    } while (0)
-    Py_ssize_t slot = 0;
-    for (Py_ssize_t i = 0; i < B; i++) {
-        PUT(p[slot]);
-        slot++;
-        PUT(btok[i]);
+    Py_ssize_t count = 0, i = 0;
+#ifdef SPLICE_SSE2
+    const __m128i comma = _mm_set1_epi8(',');
+    for (; i + 16 <= len; i += 16) {
+        __m128i v = _mm_loadu_si128((const __m128i *)(row + i));
+        unsigned mask = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(v, comma));
+        while (mask) {
+            if (count < cap) {
+                offs[count] = (int32_t)(i + __builtin_ctz(mask));
+            }
+            count++;
+            mask &= mask - 1;
+        }
     }
-    const char *x = s + plan->start, *end = s + plan->end;
-    for (Py_ssize_t j = 0; j < k; j++) {
-        PUT(p[slot]);
-        slot++;
-        const char *stop = j + 1 < k ? memchr(x, ',', (size_t)(end - x)) : end;
-        memcpy(w, x, (size_t)(stop - x));
-        w += stop - x;
-        x = stop + 1;
+#endif
+    for (; i < len; i++) {
+        if (row[i] == ',') {
+            if (count < cap) {
+                offs[count] = (int32_t)i;
+            }
+            count++;
+        }
     }
-    for (Py_ssize_t i = 0; i < A; i++) {
-        PUT(p[slot]);
-        slot++;
-        PUT(atok[i]);
+    return count;
+}
+
+/* Copy n bytes. Where both sides have room to spare, a fixed 32-byte copy (two vector moves)
+ * rather than a call: most pieces and all numbers are shorter. Pass 2 writes strictly forward
+ * and fills its output to the last byte, so every overshoot is overwritten. Pass 2 runs
+ * without the GIL: what it reads is held (the tokens by references taken in pass 1, the
+ * pieces in an arena of ours) and what it writes is new, seen by no other code yet. */
+static inline char *
+put(char *w, const char *wend, const char *src, const char *send, Py_ssize_t n)
+{
+    if (n <= 32 && wend - w >= 32 && send - src >= 32) {
+        memcpy(w, src, 32);
     }
-    PUT(p[slot]);
-#undef PUT
+    else {
+        memcpy(w, src, (size_t)n);
+    }
+    return w + n;
 }
 
 static PyObject *
@@ -128,10 +147,12 @@ splice(PyObject *module, PyObject *args)
 {
     Py_buffer numbers;
     PyObject *templates, *choice, *before, *after, *sep = Py_None;
-    PyObject **bcols = NULL, **acols = NULL;
-    Py_ssize_t B = 0, A = 0, P = -1;
+    PyObject **bcols = NULL, **acols = NULL, **keep = NULL;
+    Py_ssize_t B = 0, A = 0, P = -1, held = 0;
     span *pieces = NULL, *tokens = NULL;
+    char *arena = NULL, **dest = NULL;
     Py_ssize_t *literal = NULL;
+    int32_t *offs = NULL;
     row_plan *plan = NULL;
     PyObject *result = NULL;
 
@@ -141,8 +162,9 @@ splice(PyObject *module, PyObject *args)
     }
     const char *s = numbers.buf;
     const Py_ssize_t n = numbers.len;
-    Py_ssize_t m = PyList_GET_SIZE(choice);
+    const Py_ssize_t m = PyList_GET_SIZE(choice);
     const Py_ssize_t T = PyList_GET_SIZE(templates);
+    Py_ssize_t pos = 0, total = 0;
     if (sep != Py_None && !PyBytes_Check(sep)) {
         PyErr_SetString(PyExc_TypeError, "splice: sep must be bytes or None");
         goto done;
@@ -157,6 +179,9 @@ splice(PyObject *module, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "splice: no templates");
         goto done;
     }
+
+    /* The templates' pieces, copied into one arena with room for put()'s overshoot. */
+    Py_ssize_t arena_size = 32;
     for (Py_ssize_t t = 0; t < T; t++) {
         PyObject *tmpl = PyList_GET_ITEM(templates, t);
         if (!PyTuple_Check(tmpl)) {
@@ -190,18 +215,33 @@ splice(PyObject *module, PyObject *args)
             }
             literal[t] += pieces[t * P + i].len;
         }
+        arena_size += literal[t];
     }
+    arena = PyMem_Malloc(arena_size);
+    if (arena == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    char *a = arena;
+    for (Py_ssize_t i = 0; i < T * P; i++) {
+        memcpy(a, pieces[i].ptr, (size_t)pieces[i].len);
+        pieces[i].ptr = a;
+        a += pieces[i].len;
+    }
+    memset(a, 0, 32);
+    const char *arena_end = arena + arena_size;
+
     const Py_ssize_t k = P - 1 - B - A;
     const Py_ssize_t BA = B + A;
     plan = PyMem_Malloc((m ? m : 1) * sizeof(row_plan));
     tokens = PyMem_Malloc((m * BA > 0 ? m * BA : 1) * sizeof(span));
-    if (plan == NULL || tokens == NULL) {
+    offs = PyMem_Malloc((m * k > 0 ? m * k : 1) * sizeof(int32_t));
+    if (plan == NULL || tokens == NULL || offs == NULL) {
         PyErr_NoMemory();
         goto done;
     }
 
-    /* Pass 1: check the structure and measure every row. */
-    Py_ssize_t pos = 0, total = 0;
+    /* Pass 1: check the structure, find the numbers and measure every row. */
     if (n < 2 || s[0] != '[') {
         goto malformed;
     }
@@ -232,27 +272,28 @@ splice(PyObject *module, PyObject *args)
         if (end == NULL) {
             goto malformed;
         }
-        /* A row's numbers hold no ',' or ']': k numbers are k - 1 commas, none of them empty. */
-        Py_ssize_t commas = 0;
-        const char *number = row;
-        for (const char *c = row; (c = memchr(c, ',', (size_t)(end - c))) != NULL; c++) {
-            if (c == number) {
-                pos = c - s;
-                goto malformed;
-            }
-            number = c + 1;
-            commas++;
+        const Py_ssize_t len = end - row;
+        if (len > INT32_MAX) {
+            PyErr_SetString(PyExc_ValueError, "splice: a row of numbers is too long");
+            goto done;
         }
+        /* A row's numbers hold no ',' or ']': k numbers are k - 1 commas, none of them
+         * empty. offs[j] is where number j ends (the last ends at len). */
+        int32_t *o = offs + r * k;
+        Py_ssize_t commas = find_commas(row, len, o, k - 1);
         if (commas != k - 1) {
             PyErr_Format(PyExc_ValueError, "splice: row %zd has %zd numbers; expected %zd", r,
                          commas + 1, k);
             goto done;
         }
-        if (number == end) {
-            pos = end - s;
-            goto malformed;
+        o[k - 1] = (int32_t)len;
+        for (Py_ssize_t j = 0, from = 0; j < k; from = o[j] + 1, j++) {
+            if (o[j] == from) {
+                pos = (row - s) + from;
+                goto malformed;
+            }
         }
-        Py_ssize_t size = literal[t] + (end - row) - commas;
+        Py_ssize_t size = literal[t] + len - commas;
         span *tok = tokens + r * BA;
         for (Py_ssize_t i = 0; i < BA; i++) {
             PyObject *col = i < B ? bcols[i] : acols[i - B];
@@ -261,7 +302,7 @@ splice(PyObject *module, PyObject *args)
             }
             size += tok[i].len;
         }
-        plan[r] = (row_plan){row - s, end - s, size, t};
+        plan[r] = (row_plan){row - s, size, t};
         total += size;
         pos = (end - s) + 1;
         if (pos >= n || s[pos] != (r + 1 < m ? ',' : ']')) {
@@ -273,20 +314,14 @@ splice(PyObject *module, PyObject *args)
         goto malformed;
     }
 
-    /* References to what pass 2 reads, taken before anything below can run Python code (a
-     * list's allocation can start a collection) and before the GIL is released: either could
-     * change the callers' lists and drop the last reference to a token or a template. */
-    PyObject **keep = PyMem_Malloc((T + m * BA) * sizeof(PyObject *));
-    char **dest = PyMem_Malloc((m ? m : 1) * sizeof(char *));
+    /* References to the tokens, taken before anything below can run Python code (a list's
+     * allocation can start a collection) and before the GIL is released: either could change
+     * the callers' lists and drop the last reference to a token. */
+    keep = PyMem_Malloc((m * BA > 0 ? m * BA : 1) * sizeof(PyObject *));
+    dest = PyMem_Malloc((m ? m : 1) * sizeof(char *));
     if (keep == NULL || dest == NULL) {
-        PyMem_Free(keep);
-        PyMem_Free(dest);
         PyErr_NoMemory();
         goto done;
-    }
-    Py_ssize_t held = 0;
-    for (Py_ssize_t t = 0; t < T; t++) {
-        keep[held++] = Py_NewRef(PyList_GET_ITEM(templates, t));
     }
     for (Py_ssize_t r = 0; r < m; r++) {
         for (Py_ssize_t i = 0; i < BA; i++) {
@@ -294,7 +329,7 @@ splice(PyObject *module, PyObject *args)
         }
     }
     /* The outputs: a list of rows, or the rows joined by sep in one bytes. */
-    Py_ssize_t seplen = sep == Py_None ? 0 : PyBytes_GET_SIZE(sep);
+    const Py_ssize_t seplen = sep == Py_None ? 0 : PyBytes_GET_SIZE(sep);
     if (sep == Py_None) {
         result = PyList_New(m);
         for (Py_ssize_t r = 0; result != NULL && r < m; r++) {
@@ -311,32 +346,45 @@ splice(PyObject *module, PyObject *args)
         result = PyBytes_FromStringAndSize(NULL, total + (m ? (m - 1) * seplen : 0));
     }
     if (result == NULL) {
-        m = 0; /* nothing to write: release what is held */
+        goto done;
     }
+
     /* Pass 2: copy (sep is held by the call's arguments, numbers by its buffer). */
     const char *sepbuf = sep == Py_None ? NULL : PyBytes_AS_STRING(sep);
-    char *w = sep == Py_None || result == NULL ? NULL : PyBytes_AS_STRING(result);
+    char *w = sepbuf == NULL ? NULL : PyBytes_AS_STRING(result);
+    const char *wend = sepbuf == NULL ? NULL : w + PyBytes_GET_SIZE(result);
+    const char *send = s + n;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t r = 0; r < m; r++) {
         const span *tok = tokens + r * BA;
         const span *p = pieces + plan[r].tmpl * P;
-        if (sepbuf == NULL) {
-            write_row(dest[r], s, &plan[r], p, k, tok, B, tok + B, A);
-            continue;
+        const char *row = s + plan[r].start;
+        const int32_t *o = offs + r * k;
+        char *x = sepbuf == NULL ? dest[r] : w;
+        const char *xend = sepbuf == NULL ? dest[r] + plan[r].size : wend;
+        Py_ssize_t slot = 0;
+        for (Py_ssize_t i = 0; i < B; i++, slot++) {
+            x = put(x, xend, p[slot].ptr, arena_end, p[slot].len);
+            x = put(x, xend, tok[i].ptr, tok[i].ptr + tok[i].len, tok[i].len);
         }
-        write_row(w, s, &plan[r], p, k, tok, B, tok + B, A);
-        w += plan[r].size;
-        if (r + 1 < m) {
-            memcpy(w, sepbuf, (size_t)seplen);
-            w += seplen;
+        for (Py_ssize_t j = 0, from = 0; j < k; from = o[j] + 1, j++, slot++) {
+            x = put(x, xend, p[slot].ptr, arena_end, p[slot].len);
+            x = put(x, xend, row + from, send, o[j] - from);
+        }
+        for (Py_ssize_t i = 0; i < A; i++, slot++) {
+            x = put(x, xend, p[slot].ptr, arena_end, p[slot].len);
+            x = put(x, xend, tok[B + i].ptr, tok[B + i].ptr + tok[B + i].len, tok[B + i].len);
+        }
+        x = put(x, xend, p[slot].ptr, arena_end, p[slot].len);
+        if (sepbuf != NULL) {
+            if (r + 1 < m) {
+                memcpy(x, sepbuf, (size_t)seplen);
+                x += seplen;
+            }
+            w = x;
         }
     }
     Py_END_ALLOW_THREADS
-    for (Py_ssize_t i = 0; i < held; i++) {
-        Py_DECREF(keep[i]);
-    }
-    PyMem_Free(keep);
-    PyMem_Free(dest);
     goto done;
 
 malformed:
@@ -345,11 +393,18 @@ malformed:
                  "departs from that at byte %zd",
                  m, pos);
 done:
+    for (Py_ssize_t i = 0; i < held; i++) {
+        Py_DECREF(keep[i]);
+    }
     PyBuffer_Release(&numbers);
     PyMem_Free(bcols);
     PyMem_Free(acols);
+    PyMem_Free(keep);
+    PyMem_Free(dest);
     PyMem_Free(pieces);
+    PyMem_Free(arena);
     PyMem_Free(literal);
+    PyMem_Free(offs);
     PyMem_Free(plan);
     PyMem_Free(tokens);
     return result;
