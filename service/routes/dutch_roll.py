@@ -22,6 +22,7 @@ from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
 
 import drcore
+from drcore.report import DutchRollReport
 from drcore.reporting import gc_paused
 from service import schemas
 from service.compute import evaluate_bounded
@@ -98,10 +99,33 @@ class _DirectRoute(APIRoute):
 async def evaluate_dutch_roll(request: Request) -> Response:
     """The Dutch-roll mode of one aircraft by each requested method, with the other lateral
     modes and the warnings that apply."""
-    data = _parse(_REQUEST, await request.body())
-    methods = data.pop("methods")
-    report = drcore.evaluate(data, methods)
+    body = await request.body()
+    report = _plain(body)
+    if report is None:
+        data = _parse(_REQUEST, body)
+        methods = data.pop("methods")
+        report = drcore.evaluate(data, methods)
     return JSONResponse(report)
+
+
+def _plain(body: bytes) -> DutchRollReport | None:
+    """The report of a plainly valid request, parsed by orjson and checked by drcore's fast
+    path (stricter than the schema: it takes only what the schema takes); else None, and the
+    schema's validation and messages decide. Schema validation is a fifth of a request."""
+    try:
+        data = orjson.loads(body)
+    except orjson.JSONDecodeError:
+        return None
+    if type(data) is not dict:
+        return None
+    methods = data.get("methods")
+    if methods is None and "methods" not in data:
+        methods = schemas.DEFAULT_METHODS
+    elif type(methods) is not list or not methods:
+        return None
+    if not all(type(m) is str and m in drcore.METHODS for m in methods):
+        return None
+    return drcore.evaluate_plain(data, methods)
 
 
 router.add_api_route(

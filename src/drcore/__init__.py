@@ -21,6 +21,7 @@ from drcore.api import (
     evaluate_batch,
     evaluate_batch_json,
     evaluate_columns,
+    evaluate_plain,
     sweep,
 )
 from drcore.errors import DrcoreError, InputError
@@ -40,6 +41,7 @@ __all__ = [
     "evaluate_batch",
     "evaluate_batch_json",
     "evaluate_columns",
+    "evaluate_plain",
     "examples",
     "sweep",
 ]

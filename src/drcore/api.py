@@ -34,6 +34,7 @@ __all__ = [
     "evaluate_batch",
     "evaluate_batch_json",
     "evaluate_columns",
+    "evaluate_plain",
     "inputs_of",
     "sweep",
 ]
@@ -462,6 +463,32 @@ def evaluate(
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
     result: DutchRollReport = evaluate_batch([ac], fast.methods)[0]
     return result
+
+
+def evaluate_plain(
+    aircraft: Aircraft | Mapping[str, Any],
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+) -> DutchRollReport | None:
+    """:func:`evaluate`'s report for a plainly valid aircraft, or None.
+
+    None where :func:`evaluate` would go on to the kernel (anything unusual in the aircraft or
+    its roots) or raise (a bad aircraft or bad ``methods``): the caller then asks
+    :func:`evaluate`, or a validator of its own for the message. For a service this is the
+    cheap first try on a request parsed by a plain JSON parser.
+
+    Examples
+    --------
+    >>> from drcore import evaluate_plain, examples
+    >>> jet = examples()["jet-transport"]
+    >>> evaluate_plain(jet) == evaluate(jet)
+    True
+    >>> evaluate_plain({**jet, "span": "wide"}) is None
+    True
+    """
+    try:
+        return attempt(aircraft, methods).report
+    except InputError:
+        return None
 
 
 def _solution_of_columns(

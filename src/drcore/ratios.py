@@ -85,7 +85,8 @@ def compute_ratios(inp: Inputs) -> Ratios:
     mul, div = np.multiply, np.divide
     with np.errstate(all="ignore"):
         side = inp.density * inp.wing_area * inp.span / (4.0 * inp.mass)
-        lat = inp.density * inp.wing_area * inp.span**3 / 8.0
+        # b^3 as two products, not NumPy's power: plain floats give the same bits (drcore.scalar).
+        lat = inp.density * inp.wing_area * (inp.span * inp.span * inp.span) / 8.0
         roll = lat / inp.ixx
         yaw = lat / inp.izz
         mul(side, inp.CY_beta, out=Yb)

@@ -225,9 +225,10 @@ def _ratios(inp: tuple[float, ...]) -> _R:
     if not span < 1e100:  # the cube would overflow (NumPy warns): the kernel's checks decide
         raise _Delegate("input")
     side = rho * area * span / (4.0 * mass)
-    # NumPy's power (SIMD on most machines) is not libm's pow to the last bit; one call keeps the
-    # ratios, and with them the roots and every threshold decision, the kernel's exactly.
-    lat = rho * area * float((np.array((span,)) ** 3)[0]) / 8.0
+    # b^3 as ratios.compute_ratios forms it, two products (IEEE products are the same bits in
+    # NumPy and here; its power and libm's pow are not): the ratios, and with them the roots and
+    # every threshold decision, are the kernel's exactly.
+    lat = rho * area * (span * span * span) / 8.0
     roll = lat / ixx
     yaw = lat / izz
     r = (
