@@ -1,7 +1,9 @@
 # syntax=docker/dockerfile:1
 
 # --- build: a virtual environment with the dependencies, then the package -------------------
-FROM python:3.11-slim AS build
+# The full image, for its C compiler: drcore's batch writer has a small C helper
+# (src/drcore/_splice.c). Same Python and Debian release as the runtime image below.
+FROM python:3.11-bookworm AS build
 
 ENV PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
@@ -17,12 +19,14 @@ COPY pyproject.toml constraints.txt ./
 RUN python -c "import tomllib; p = tomllib.load(open('pyproject.toml', 'rb'))['project']; print('\n'.join(p['dependencies'] + p['optional-dependencies']['service']))" > requirements.txt \
     && pip install --no-cache-dir -c constraints.txt -r requirements.txt
 
+COPY setup.py ./
 COPY src ./src
 COPY service ./service
-RUN pip install --no-cache-dir --no-deps .
+RUN pip install --no-cache-dir --no-deps . \
+    && python -c "import drcore._splice"
 
 # --- runtime: the environment only, run as an unprivileged user -------------------------------
-FROM python:3.11-slim
+FROM python:3.11-slim-bookworm
 
 ENV PATH=/opt/venv/bin:$PATH \
     PYTHONDONTWRITEBYTECODE=1 \

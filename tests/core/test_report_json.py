@@ -225,3 +225,37 @@ def test_items_json_places_errors_across_blocks(
     if bad:
         with pytest.raises(drcore.InputError, match="a text for every invalid aircraft"):
             list(out.items_json({}))
+
+
+def test_splice_is_safe_while_other_threads_change_its_inputs() -> None:
+    """The copying runs without the GIL: tokens the caller's lists drop meanwhile must stay
+    alive (splice holds them), and every row reads whole tokens, old or new."""
+    import threading
+
+    m, k = 400, 30
+    numbers = orjson.dumps(
+        np.arange(m * k, dtype=float).reshape(m, k), option=orjson.OPT_SERIALIZE_NUMPY
+    )
+    templates = [tuple(b"<%d>" % i for i in range(k + 2))]
+    names = [b"n" * 2000 + b"%d" % i for i in range(m)]
+    stop = threading.Event()
+
+    def churn() -> None:
+        while not stop.is_set():
+            for i in range(m):
+                names[i] = bytes(names[i][:-1]) + b"x"  # a new object; the old one is dropped
+            for i in range(m):
+                names[i] = b"n" * 2000 + b"%d" % i
+
+    thread = threading.Thread(target=churn)
+    thread.start()
+    try:
+        for _ in range(200):
+            out = _splice()(numbers, templates, [0] * m, (names,), (), b"\n").split(b"\n")
+            assert len(out) == m
+            for i, text in enumerate(out):
+                token = text[3 : text.index(b"<1>")]
+                assert token in (b"n" * 2000 + b"%d" % i, (b"n" * 2000 + b"%d" % i)[:-1] + b"x")
+    finally:
+        stop.set()
+        thread.join()
