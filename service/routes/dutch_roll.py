@@ -47,6 +47,9 @@ except ImportError:  # pragma: no cover - then the direct route is never taken
 
 router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
 
+STREAM_ABOVE = 1000
+"""Batches of more aircraft than this are streamed a block at a time; smaller ones sent whole."""
+
 _REQUEST = TypeAdapter(schemas.ValidDutchRollRequest)
 _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
 _AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
@@ -235,6 +238,10 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         exc = drcore.InputError(err.param, err.expected, err.got, index=i)
         errors[i] = dumps({"error": input_error_problem(exc, input_error_loc(exc, "batch"))})
     del items, data
+    if n <= STREAM_ABOVE:
+        # Written here, in the worker thread, and sent whole: streaming costs a thread hop
+        # per chunk, which under load is most of a small batch's latency.
+        return JSONResponse(b"".join(_results(out, errors)))
     return StreamingResponse(
         _results(out, errors),
         media_type="application/json",

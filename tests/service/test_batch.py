@@ -226,3 +226,30 @@ async def test_columns_with_nan_and_without_units(
         "/v1/dutch-roll/batch", content=content.replace(b"0.125", b"Infinity")
     )
     assert locs(assert_problem(response, 422)) == [["body", "columns", "span", 1]]
+
+
+@pytest.mark.parametrize("n", [20, 1000, 1001, 2300])
+async def test_large_batches_stream_small_ones_are_sent_whole(
+    client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any], n: int
+) -> None:
+    """Above ``STREAM_ABOVE`` aircraft the answer is streamed a block at a time (no
+    Content-Length); either way the same results, errors in their places."""
+    from service.routes.dutch_roll import STREAM_ABOVE
+
+    rows: list[Any] = [
+        {**(jet if i % 2 else light), "ixx": (jet if i % 2 else light)["ixx"] * (1 + i / n)}
+        for i in range(n)
+    ]
+    bad = sorted({0, n // 2, n // 2 + 1, n - 1})
+    for i in bad:
+        rows[i] = {**rows[i], "span": -1}
+    response = await client.post("/v1/dutch-roll/batch", json={"aircraft": rows})
+    assert response.status_code == 200
+    assert ("content-length" in response.headers) == (n <= STREAM_ABOVE)
+    results = response.json()["results"]
+    assert len(results) == n
+    assert [i for i, r in enumerate(results) if "error" in r] == bad
+    ref = drcore.evaluate_batch([r for i, r in enumerate(rows) if i not in bad])
+    good = [r for i, r in enumerate(results) if i not in bad]
+    for got, want in zip(good[:: max(1, n // 50)], ref[:: max(1, n // 50)], strict=True):
+        assert_close(got, want)
