@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol, overload
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,45 +24,19 @@ from drcore.modes import STATES, phase_degrees
 from drcore.ratios import Ratios
 from drcore.reporting import _reports, gc_paused, warning_entries
 
-
-class Splice(Protocol):
-    """The C row writer's signature (``drcore/_splice.c`` says what it does)."""
-
-    @overload
-    def __call__(
-        self,
-        numbers: bytes,
-        templates: list[tuple[bytes, ...]],
-        choice: list[int],
-        before: Sequence[list[bytes]],
-        after: Sequence[list[bytes]],
-        sep: None = None,
-        /,
-    ) -> list[bytes]: ...
-    @overload
-    def __call__(
-        self,
-        numbers: bytes,
-        templates: list[tuple[bytes, ...]],
-        choice: list[int],
-        before: Sequence[list[bytes]],
-        after: Sequence[list[bytes]],
-        sep: bytes,
-        /,
-    ) -> bytes: ...
-
-
-_SPLICE: Splice | None
-"""The C row writer, or None for the pure-Python one (tests set it to compare the two)."""
-try:
-    from drcore._splice import splice as _SPLICE
-except ImportError:  # built without a compiler: the pure-Python path, the same bytes
-    _SPLICE = None
-
 __all__ = ["BLOCK", "Dumps", "TextBlock", "report_blocks", "report_texts", "stdlib_dumps"]
 
 BLOCK = 1000
 """Aircraft per serialized block: bounds the text held at once."""
+
+try:
+    from drcore import _splice
+except ImportError:  # built without a compiler: the pure-Python path, the same bytes
+    _splice = None  # type: ignore[assignment]
+
+_SPLICE = None if _splice is None else _splice.splice
+"""The C row writer (``drcore/_splice.c``; its signature in ``_splice.pyi``), or None for the
+pure-Python one (tests set it to compare the two)."""
 
 Dumps = Callable[[Any], bytes]
 
