@@ -129,7 +129,9 @@ find_commas(const char *row, Py_ssize_t len, int32_t *offs, Py_ssize_t cap)
  * rather than a call: most pieces and all numbers are shorter. Pass 2 writes strictly forward
  * and fills its output to the last byte, so every overshoot is overwritten. Pass 2 runs
  * without the GIL: what it reads is held (the tokens by references taken in pass 1, the
- * pieces in an arena of ours) and what it writes is new, seen by no other code yet. */
+ * pieces in an arena of ours, numbers and sep by the call's arguments) and what it writes is
+ * new bytes that no other code can reach yet (no list holds them, not even for the
+ * collector, until pass 2 is done). */
 static inline char *
 put(char *w, const char *wend, const char *src, const char *send, Py_ssize_t n)
 {
@@ -145,23 +147,26 @@ put(char *w, const char *wend, const char *src, const char *send, Py_ssize_t n)
 static PyObject *
 splice(PyObject *module, PyObject *args)
 {
-    Py_buffer numbers;
+    PyObject *numbers;
     PyObject *templates, *choice, *before, *after, *sep = Py_None;
     PyObject **bcols = NULL, **acols = NULL, **keep = NULL;
     Py_ssize_t B = 0, A = 0, P = -1, held = 0;
     span *pieces = NULL, *tokens = NULL;
-    char *arena = NULL, **dest = NULL;
+    char *arena = NULL;
+    PyObject **texts = NULL;
+    Py_ssize_t made = 0; /* texts made, not yet in the result */
     Py_ssize_t *literal = NULL;
     int32_t *offs = NULL;
     row_plan *plan = NULL;
     PyObject *result = NULL;
 
-    if (!PyArg_ParseTuple(args, "y*O!O!OO|O:splice", &numbers, &PyList_Type, &templates,
+    /* numbers must be bytes, immutable: pass 2 reads it without the GIL. */
+    if (!PyArg_ParseTuple(args, "SO!O!OO|O:splice", &numbers, &PyList_Type, &templates,
                           &PyList_Type, &choice, &before, &after, &sep)) {
         return NULL;
     }
-    const char *s = numbers.buf;
-    const Py_ssize_t n = numbers.len;
+    const char *s = PyBytes_AS_STRING(numbers);
+    const Py_ssize_t n = PyBytes_GET_SIZE(numbers);
     const Py_ssize_t m = PyList_GET_SIZE(choice);
     const Py_ssize_t T = PyList_GET_SIZE(templates);
     Py_ssize_t pos = 0, total = 0;
@@ -273,7 +278,7 @@ splice(PyObject *module, PyObject *args)
             goto malformed;
         }
         const Py_ssize_t len = end - row;
-        if (len > INT32_MAX) {
+        if (len >= INT32_MAX) { /* offsets, and one past them, fit in int32 */
             PyErr_SetString(PyExc_ValueError, "splice: a row of numbers is too long");
             goto done;
         }
@@ -318,8 +323,8 @@ splice(PyObject *module, PyObject *args)
      * allocation can start a collection) and before the GIL is released: either could change
      * the callers' lists and drop the last reference to a token. */
     keep = PyMem_Malloc((m * BA > 0 ? m * BA : 1) * sizeof(PyObject *));
-    dest = PyMem_Malloc((m ? m : 1) * sizeof(char *));
-    if (keep == NULL || dest == NULL) {
+    texts = PyMem_Malloc((m ? m : 1) * sizeof(PyObject *));
+    if (keep == NULL || texts == NULL) {
         PyErr_NoMemory();
         goto done;
     }
@@ -328,31 +333,30 @@ splice(PyObject *module, PyObject *args)
             keep[held++] = Py_NewRef(PyList_GET_ITEM(i < B ? bcols[i] : acols[i - B], r));
         }
     }
-    /* The outputs: a list of rows, or the rows joined by sep in one bytes. */
+    /* The outputs: the rows, each its own bytes, or the rows joined by sep in one bytes.
+     * Bytes only until pass 2 is done: a list is tracked by the collector, and another thread
+     * could reach it through the gc module and free its items while they are being written. */
     const Py_ssize_t seplen = sep == Py_None ? 0 : PyBytes_GET_SIZE(sep);
+    PyObject *joined = NULL;
     if (sep == Py_None) {
-        result = PyList_New(m);
-        for (Py_ssize_t r = 0; result != NULL && r < m; r++) {
-            PyObject *text = PyBytes_FromStringAndSize(NULL, plan[r].size);
-            if (text == NULL) {
-                Py_CLEAR(result);
-                break;
+        for (; made < m; made++) {
+            texts[made] = PyBytes_FromStringAndSize(NULL, plan[made].size);
+            if (texts[made] == NULL) {
+                goto done;
             }
-            PyList_SET_ITEM(result, r, text);
-            dest[r] = PyBytes_AS_STRING(text);
         }
     }
     else {
-        result = PyBytes_FromStringAndSize(NULL, total + (m ? (m - 1) * seplen : 0));
-    }
-    if (result == NULL) {
-        goto done;
+        joined = PyBytes_FromStringAndSize(NULL, total + (m ? (m - 1) * seplen : 0));
+        if (joined == NULL) {
+            goto done;
+        }
     }
 
-    /* Pass 2: copy (sep is held by the call's arguments, numbers by its buffer). */
+    /* Pass 2: copy (numbers and sep are held by the call's arguments). */
     const char *sepbuf = sep == Py_None ? NULL : PyBytes_AS_STRING(sep);
-    char *w = sepbuf == NULL ? NULL : PyBytes_AS_STRING(result);
-    const char *wend = sepbuf == NULL ? NULL : w + PyBytes_GET_SIZE(result);
+    char *w = joined == NULL ? NULL : PyBytes_AS_STRING(joined);
+    const char *wend = joined == NULL ? NULL : w + PyBytes_GET_SIZE(joined);
     const char *send = s + n;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t r = 0; r < m; r++) {
@@ -360,8 +364,8 @@ splice(PyObject *module, PyObject *args)
         const span *p = pieces + plan[r].tmpl * P;
         const char *row = s + plan[r].start;
         const int32_t *o = offs + r * k;
-        char *x = sepbuf == NULL ? dest[r] : w;
-        const char *xend = sepbuf == NULL ? dest[r] + plan[r].size : wend;
+        char *x = joined == NULL ? PyBytes_AS_STRING(texts[r]) : w;
+        const char *xend = joined == NULL ? x + plan[r].size : wend;
         Py_ssize_t slot = 0;
         for (Py_ssize_t i = 0; i < B; i++, slot++) {
             x = put(x, xend, p[slot].ptr, arena_end, p[slot].len);
@@ -376,7 +380,7 @@ splice(PyObject *module, PyObject *args)
             x = put(x, xend, tok[B + i].ptr, tok[B + i].ptr + tok[B + i].len, tok[B + i].len);
         }
         x = put(x, xend, p[slot].ptr, arena_end, p[slot].len);
-        if (sepbuf != NULL) {
+        if (joined != NULL) {
             if (r + 1 < m) {
                 memcpy(x, sepbuf, (size_t)seplen);
                 x += seplen;
@@ -385,6 +389,17 @@ splice(PyObject *module, PyObject *args)
         }
     }
     Py_END_ALLOW_THREADS
+    if (joined != NULL) {
+        result = joined;
+        goto done;
+    }
+    result = PyList_New(m);
+    if (result != NULL) {
+        for (Py_ssize_t r = 0; r < m; r++) {
+            PyList_SET_ITEM(result, r, texts[r]); /* the list takes the reference */
+        }
+        made = 0;
+    }
     goto done;
 
 malformed:
@@ -393,14 +408,16 @@ malformed:
                  "departs from that at byte %zd",
                  m, pos);
 done:
+    for (Py_ssize_t i = 0; i < made; i++) {
+        Py_DECREF(texts[i]);
+    }
     for (Py_ssize_t i = 0; i < held; i++) {
         Py_DECREF(keep[i]);
     }
-    PyBuffer_Release(&numbers);
     PyMem_Free(bcols);
     PyMem_Free(acols);
     PyMem_Free(keep);
-    PyMem_Free(dest);
+    PyMem_Free(texts);
     PyMem_Free(pieces);
     PyMem_Free(arena);
     PyMem_Free(literal);

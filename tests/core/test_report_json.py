@@ -259,3 +259,43 @@ def test_splice_is_safe_while_other_threads_change_its_inputs() -> None:
     finally:
         stop.set()
         thread.join()
+
+
+def test_splice_rows_are_never_seen_half_written() -> None:
+    """No list of rows exists while the rows are written without the GIL: a thread walking
+    the collector's objects (as a profiler does) must never find one half-written. (A build
+    that made the list first showed torn lists here.)"""
+    import gc
+    import threading
+
+    m, k = 3000, 40
+    numbers = orjson.dumps(np.ones((m, k)), option=orjson.OPT_SERIALIZE_NUMPY)
+    templates = [tuple(b"<%d>" % i for i in range(k + 2))]
+    stop = threading.Event()
+    torn: list[int] = []
+
+    def spy() -> None:
+        while not stop.is_set():
+            for obj in gc.get_objects():
+                rows = type(obj) is list and len(obj) == m and type(obj[0]) is bytes
+                if rows and obj[0][:3] == b"<0>" and len({row[3:10] for row in obj}) != 1:
+                    torn.append(1)
+
+    thread = threading.Thread(target=spy)
+    thread.start()
+    try:
+        for call in range(150):
+            out = _splice()(numbers, templates, [0] * m, ([b"c%06d" % call] * m,), ())
+            assert len(out) == m and out[-1].startswith(b"<0>c%06d" % call)
+    finally:
+        stop.set()
+        thread.join()
+    assert torn == []
+
+
+def test_splice_takes_immutable_numbers_only() -> None:
+    """The numbers are read without the GIL: a mutable buffer is refused."""
+    with pytest.raises(TypeError):
+        _splice()(bytearray(b"[[1]]"), [(b"", b"")], [0], (), ())
+    with pytest.raises(TypeError):
+        _splice()(memoryview(b"[[1]]"), [(b"", b"")], [0], (), ())
