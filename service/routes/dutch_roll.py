@@ -10,7 +10,7 @@ the time limit is answered 503.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Coroutine, Iterator
+from collections.abc import Callable, Coroutine, Iterator, Sequence
 from typing import Any, cast
 
 import numpy as np
@@ -115,20 +115,28 @@ def _plain(body: bytes) -> DutchRollReport | None:
     """The report of a plainly valid request, parsed by orjson and checked by drcore's fast
     path (stricter than the schema: it takes only what the schema takes); else None, and the
     schema's validation and messages decide. Schema validation is a fifth of a request."""
+    plain = _plain_json(body)
+    if plain is None:
+        return None
+    data, methods = plain
+    return drcore.evaluate_plain(data, methods)
+
+
+def _plain_json(body: bytes) -> tuple[dict[str, Any], Sequence[str]] | None:
+    """An object parsed by orjson, and its methods (the default where it has none), when the
+    body is plainly an object with valid methods; else None, for the schema to answer."""
     try:
         data = orjson.loads(body)
     except orjson.JSONDecodeError:
         return None
-    if type(data) is not dict:
+    if not isinstance(data, dict):
         return None
-    methods = data.get("methods")
-    if methods is None and "methods" not in data:
-        methods = schemas.DEFAULT_METHODS
-    elif type(methods) is not list or not methods:
+    methods = data.get("methods", schemas.DEFAULT_METHODS)
+    if not isinstance(methods, list | tuple) or not methods:
         return None
-    if not all(type(m) is str and m in drcore.METHODS for m in methods):
+    if not all(isinstance(m, str) and m in drcore.METHODS for m in methods):
         return None
-    return drcore.evaluate_plain(data, methods)
+    return data, methods
 
 
 router.add_api_route(
@@ -186,19 +194,12 @@ def _rows_envelope(body: bytes) -> dict[str, Any] | None:
     """``{"aircraft": [...], "methods": [...]}`` parsed by orjson when it is plainly that shape,
     else None (and the full schema validation answers, with its messages). The aircraft
     themselves are checked by drcore, all at once."""
-    try:
-        with gc_paused():
-            data = orjson.loads(body)
-    except orjson.JSONDecodeError:
+    with gc_paused():
+        plain = _plain_json(body)
+    if plain is None:
         return None
-    if not isinstance(data, dict) or not isinstance(data.get("aircraft"), list):
-        return None
-    if not data.keys() <= {"aircraft", "methods"}:
-        return None
-    methods = data.get("methods", schemas.DEFAULT_METHODS)
-    if not isinstance(methods, list | tuple) or not methods:
-        return None
-    if not all(isinstance(m, str) and m in drcore.METHODS for m in methods):
+    data, _ = plain
+    if not isinstance(data.get("aircraft"), list) or not data.keys() <= {"aircraft", "methods"}:
         return None
     return data
 
