@@ -3,6 +3,7 @@ it may answer only what the schema accepts, and then exactly what the schema pat
 
 from __future__ import annotations
 
+import copy
 import json
 from typing import Any
 
@@ -43,18 +44,21 @@ def schema_report(body: bytes) -> Any:
 
 
 def mutate(base: dict[str, Any], top: dict[str, Any], derivs: dict[str, Any]) -> dict[str, Any]:
+    # Values are copied: the strategy's [] and {} are shared between examples, and setting a
+    # derivative inside a "derivatives" that is one of them would change it, or nest it in
+    # itself.
     out = {**base, "derivatives": dict(base["derivatives"])}
     for key, value in top.items():
         if value == "delete":
             out.pop(key, None)
         else:
-            out[key] = value
+            out[key] = copy.deepcopy(value)
     if isinstance(out.get("derivatives"), dict):
         for key, value in derivs.items():
             if value == "delete":
                 out["derivatives"].pop(key, None)
             else:
-                out["derivatives"][key] = value
+                out["derivatives"][key] = copy.deepcopy(value)
     return out
 
 
