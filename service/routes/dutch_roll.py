@@ -190,36 +190,42 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
     return await evaluate_bounded(request, _batch, body, limit, request.state)
 
 
-def _rows_envelope(body: bytes) -> dict[str, Any] | None:
-    """``{"aircraft": [...], "methods": [...]}`` parsed by orjson when it is plainly that shape,
-    else None (and the full schema validation answers, with its messages). The aircraft
-    themselves are checked by drcore, all at once."""
+_COLUMN_FIELDS = frozenset(schemas.Columns.__annotations__)
+
+
+def _plain_envelope(body: bytes) -> dict[str, Any] | None:
+    """The batch parsed by orjson when it is plainly one of the two shapes, else None (and the
+    full schema validation answers, with its messages): ``{"aircraft": [...], "methods"}``, or
+    ``{"columns": {field: [...]}, "units", "methods"}`` with known fields in lists of one length.
+    The values themselves are checked by drcore, all at once."""
     with gc_paused():
         plain = _plain_json(body)
     if plain is None:
         return None
     data, _ = plain
-    if not isinstance(data.get("aircraft"), list) or not data.keys() <= {"aircraft", "methods"}:
-        return None
-    return data
+    if isinstance(data.get("aircraft"), list) and data.keys() <= {"aircraft", "methods"}:
+        return data
+    columns = data.get("columns")
+    if (
+        type(columns) is dict
+        and data.keys() <= {"columns", "units", "methods"}
+        and data.get("units") in ("imperial", "si")
+        and columns.keys() <= _COLUMN_FIELDS
+        and set(map(type, columns.values())) == {list}
+        and len(set(map(len, columns.values()))) == 1
+    ):
+        return data
+    return None
 
 
 def _batch(body: bytes, limit: int, state: State) -> Response:
-    data = _rows_envelope(body)
+    data = _plain_envelope(body)
+    plain = data is not None
     if data is None:
         data = _parse(_BATCH, body)
-    methods = data.get("methods", schemas.DEFAULT_METHODS)
     if "columns" in data:
-        state.input_shape = "columns"
-        columns = data["columns"]
-        n = len(next(iter(columns.values())))
-        if n > limit:
-            detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
-            raise ProblemException(too_large_problem(["body", "columns"], detail))
-        observe_batch("columns", n)
-        result = drcore.evaluate_columns(columns, data["units"], methods)
-        return JSONResponse({"columns": _encode_columns(result)})
-
+        return _columns(data, limit, state, body if plain else None)
+    methods = data.get("methods", schemas.DEFAULT_METHODS)
     items = data["aircraft"]
     if len(items) > limit:
         detail = f"A batch takes at most {limit} aircraft; got {len(items)}."
@@ -247,6 +253,30 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         _results(out, errors),
         media_type="application/json",
     )
+
+
+def _columns(data: dict[str, Any], limit: int, state: State, body: bytes | None) -> Response:
+    """The columnar form: drcore's columns, encoded as JSON columns. ``body`` is given when
+    ``data`` is its plain parse, which the schema has not seen."""
+    columns = data["columns"]
+    n = len(next(iter(columns.values())))
+    if n > limit:
+        detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
+        raise ProblemException(too_large_problem(["body", "columns"], detail))
+    state.input_shape = "columns"
+    observe_batch("columns", n)
+    methods = data.get("methods", schemas.DEFAULT_METHODS)
+    try:
+        result = drcore.evaluate_columns(columns, data["units"], methods)
+    except drcore.InputError:
+        if body is None:
+            raise
+        # A value drcore refuses: the schema's message where it has one, as for any other
+        # body; else drcore's own, raised again.
+        data = _parse(_BATCH, body)
+        methods = data.get("methods", schemas.DEFAULT_METHODS)
+        result = drcore.evaluate_columns(data["columns"], data["units"], methods)
+    return JSONResponse({"columns": _encode_columns(result)})
 
 
 def _results(out: drcore.BatchText, errors: dict[int, bytes]) -> Iterator[bytes]:

@@ -1,4 +1,6 @@
-/* Fill report templates with numbers that are already JSON text.
+/* drcore's two C helpers: the batch row writer (splice) and the column reader (floats).
+ *
+ * splice: fill report templates with numbers that are already JSON text.
  *
  * drcore.report_json serializes a block of reports' numbers as one matrix (orjson, or the
  * standard library: "[[a,b,...],[c,d,...]]") and then writes each row as its template's literal
@@ -427,17 +429,92 @@ done:
     return result;
 }
 
+/* floats(items, out) -> bool
+ *
+ * A parsed JSON column into doubles: when every item of the list is an exact float, or an exact
+ * int within int64 (which NumPy would also hold as int64 before converting), write them to
+ * ``out`` (a writable C-contiguous buffer of len(items) doubles) and return True. Anything else
+ * (a bool, None, a string, a float subclass, a larger int) returns False, ``out`` partly
+ * written: the caller's Python path then decides, with its messages. One pass, no object
+ * made; NumPy's asarray after a type scan costs some 40 ns an item, this about 2.
+ */
+static int
+native_double(const char *format)
+{
+    if (format == NULL) {
+        return 0;
+    }
+    if (*format == '@' || *format == '=' || (PY_LITTLE_ENDIAN && *format == '<') ||
+        (!PY_LITTLE_ENDIAN && *format == '>')) {
+        format++;
+    }
+    return format[0] == 'd' && format[1] == '\0';
+}
+
+static PyObject *
+floats(PyObject *module, PyObject *args)
+{
+    PyObject *items, *target;
+    if (!PyArg_ParseTuple(args, "O!O:floats", &PyList_Type, &items, &target)) {
+        return NULL;
+    }
+    Py_buffer view;
+    if (PyObject_GetBuffer(target, &view, PyBUF_WRITABLE | PyBUF_FORMAT | PyBUF_C_CONTIGUOUS)) {
+        return NULL;
+    }
+    PyObject *result = NULL;
+    Py_ssize_t n = PyList_GET_SIZE(items);
+    if (!native_double(view.format) || view.len != n * (Py_ssize_t)sizeof(double)) {
+        PyErr_Format(PyExc_ValueError,
+                     "floats: out must be a contiguous buffer of %zd doubles, got %zd bytes of "
+                     "format '%.20s'",
+                     n, view.len, view.format ? view.format : "B");
+        goto done;
+    }
+    double *out = (double *)view.buf;
+    int plain = 1;
+    /* No Python code runs in this loop (exact types only), so the list cannot change under it. */
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *x = PyList_GET_ITEM(items, i);
+        if (PyFloat_CheckExact(x)) {
+            out[i] = PyFloat_AS_DOUBLE(x);
+        }
+        else if (PyLong_CheckExact(x)) {
+            int overflow = 0;
+            long long v = PyLong_AsLongLongAndOverflow(x, &overflow);
+            if (overflow) {
+                plain = 0;
+                break;
+            }
+            out[i] = (double)v;
+        }
+        else {
+            plain = 0;
+            break;
+        }
+    }
+    result = PyBool_FromLong(plain);
+done:
+    PyBuffer_Release(&view);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"splice", splice, METH_VARARGS,
      "splice(numbers, templates, choice, before, after, sep=None) -> list[bytes] | bytes\n\n"
      "Each row's template pieces with its tokens and its numbers (JSON text) between them."},
+    {"floats", floats, METH_VARARGS,
+     "floats(items, out) -> bool\n\n"
+     "A list of exact floats and int64-range ints written into out as doubles; False, and "
+     "out partly written, if any item is anything else."},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT,
     .m_name = "drcore._splice",
-    .m_doc = "Report templates filled with JSON numbers, without an object per number.",
+    .m_doc = "Report templates filled with JSON numbers, and JSON columns read as doubles, "
+              "without an object per number.",
     .m_size = -1,
     .m_methods = methods,
 };

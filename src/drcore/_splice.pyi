@@ -1,5 +1,5 @@
 from collections.abc import Sequence
-from typing import overload
+from typing import Any, overload
 
 @overload
 def splice(
@@ -21,3 +21,4 @@ def splice(
     sep: bytes,
     /,
 ) -> bytes: ...
+def floats(items: list[Any], out: Any, /) -> bool: ...

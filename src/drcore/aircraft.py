@@ -17,6 +17,15 @@ from drcore.atmosphere import ALTITUDE_RANGE_M, FT, SLUG_PER_FT3
 from drcore.atmosphere import density as standard_density
 from drcore.errors import InputError
 
+try:
+    from drcore import _splice
+except ImportError:  # built without a compiler: NumPy reads the lists, the same values
+    _splice = None  # type: ignore[assignment]
+
+_FLOATS = None if _splice is None else _splice.floats
+"""The C reader of a list of plain numbers (``drcore/_splice.c``), or None (tests set it to
+compare the two paths)."""
+
 __all__ = [
     "DERIVATIVES",
     "GRAVITY",
@@ -143,6 +152,12 @@ def _column(
     n = check.n
     if value is None:
         return np.zeros(n), np.zeros(n, dtype=bool)
+    if type(value) is list and len(value) == n and _FLOATS is not None:
+        # A JSON column of plain numbers, the common case: read in one pass in C (a type scan
+        # and NumPy's asarray cost some 20 times more), then checked like any array below.
+        arr = np.empty(n)
+        if _FLOATS(value, arr):
+            value = arr
     kinds = set(map(type, value)) if isinstance(value, list | tuple) else None
     if kinds is not None and optional and type(None) in kinds:
         present = np.array([v is not None for v in value], dtype=bool)
@@ -204,7 +219,11 @@ def _units_column(units: str | Sequence[str] | NDArray[Any], n: int) -> NDArray[
 
 def _length(columns: Mapping[str, Any]) -> int:
     for key, value in columns.items():
-        if key in ("units", "name") or value is None or np.ndim(value) == 0:
+        if key in ("units", "name") or value is None:
+            continue
+        if isinstance(value, list | tuple):  # even a ragged one, which np.ndim cannot shape
+            return len(value)
+        if np.ndim(value) == 0:
             continue
         try:
             return len(value)

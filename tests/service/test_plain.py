@@ -94,3 +94,122 @@ def test_plain_serves_the_examples() -> None:
         fast = dutch_roll._plain(body)
         assert fast is not None, name
         assert orjson.dumps(fast) == orjson.dumps(schema_report(body))
+
+
+# The batch: orjson's parse of a plainly shaped envelope (``_plain_envelope``) against the
+# schema's, over mutated columnar and row bodies. The answer must be the same: the same bytes,
+# or the same problem, or the same drcore error.
+
+JET = EXAMPLES["jet-transport"]
+COLUMN_FIELDS = sorted(dutch_roll._COLUMN_FIELDS)
+
+
+def _columns_body(n: int) -> dict[str, Any]:
+    flat = {k: v for k, v in JET.items() if k not in ("name", "units", "derivatives")}
+    flat |= JET["derivatives"]
+    cols = {k: [v] * n for k, v in flat.items()}
+    cols["span"] = [JET["span"] * (1.0 + 0.1 * i) for i in range(n)]
+    return {"columns": cols, "units": "imperial"}
+
+
+ENVELOPE = ["columns", "units", "methods", "aircraft", "extra"]
+ENTRY = st.tuples(st.integers(0, 3), VALUES)  # one entry of the column
+# Mostly single entries, which keep the envelope plain; the other changes mostly decline it.
+_OTHER_CHANGES = (st.just("delete"), VALUES, st.lists(VALUES, max_size=4))
+COLUMN_CHANGE = st.integers(0, 8).flatmap(lambda k: ENTRY if k < 6 else _OTHER_CHANGES[k - 6])
+# The envelope mostly left alone, so that most bodies reach drcore by one path or the other.
+_ENVELOPE_CHANGES = st.dictionaries(st.sampled_from(ENVELOPE), CHANGE, max_size=2)
+ENVELOPE_CHANGE = st.integers(0, 3).flatmap(lambda k: st.just({}) if k < 3 else _ENVELOPE_CHANGES)
+
+
+def _mutate_columns(
+    body: dict[str, Any], top: dict[str, Any], cols: dict[str, Any]
+) -> dict[str, Any]:
+    out = {**body, "columns": dict(body["columns"])}
+    for key, value in top.items():
+        if value == "delete":
+            out.pop(key, None)
+        else:
+            out[key] = copy.deepcopy(value)
+    if isinstance(out.get("columns"), dict):
+        for key, value in cols.items():
+            column = out["columns"].get(key)
+            if isinstance(value, str) and value == "delete":
+                out["columns"].pop(key, None)
+            elif isinstance(value, tuple):
+                if isinstance(column, list) and value[0] < len(column):
+                    column = list(column)
+                    column[value[0]] = copy.deepcopy(value[1])
+                    out["columns"][key] = column
+            else:
+                out["columns"][key] = copy.deepcopy(value)
+    return out
+
+
+def batch_answer(body: bytes, plain: bool) -> Any:
+    """What ``_batch`` answers: the response's bytes, the problem, or drcore's error."""
+    from starlette.datastructures import State
+
+    from service.errors import ProblemException
+
+    with pytest.MonkeyPatch.context() as mp:
+        if not plain:
+            mp.setattr(dutch_roll, "_plain_envelope", lambda body: None)
+        try:
+            response = dutch_roll._batch(body, 100, State())
+        except ProblemException as exc:
+            return ("problem", exc.problem)
+        except drcore.InputError as exc:
+            return ("input", str(exc), exc.param, exc.index)
+    return ("ok", bytes(response.body))
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    n=st.integers(1, 3),
+    top=ENVELOPE_CHANGE,
+    cols=st.dictionaries(st.sampled_from([*COLUMN_FIELDS, "colour"]), COLUMN_CHANGE, max_size=3),
+)
+def test_plain_columns_answer_as_the_schema_does(
+    n: int, top: dict[str, Any], cols: dict[str, Any]
+) -> None:
+    body = json.dumps(_mutate_columns(_columns_body(n), top, cols)).encode()
+    assert batch_answer(body, plain=True) == batch_answer(body, plain=False), body
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    top=ENVELOPE_CHANGE,
+    change=st.dictionaries(st.sampled_from(TOP), CHANGE, max_size=2),
+    derivs=st.dictionaries(st.sampled_from(DERIVS), CHANGE, max_size=1),
+)
+def test_plain_rows_answer_as_the_schema_does(
+    top: dict[str, Any], change: dict[str, Any], derivs: dict[str, Any]
+) -> None:
+    rows = [JET, mutate(JET, change, derivs), EXAMPLES["light-airplane"]]
+    envelope: dict[str, Any] = {"aircraft": rows}
+    for key, value in top.items():
+        if value == "delete":
+            envelope.pop(key, None)
+        else:
+            envelope[key] = copy.deepcopy(value)
+    body = json.dumps(envelope).encode()
+    assert batch_answer(body, plain=True) == batch_answer(body, plain=False), body
+
+
+def test_plain_columns_skip_the_schema(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A valid columnar body is answered without the schema's parse (which was a fifth of its
+    time); one with a bad value is answered by the schema, with its message."""
+    body = json.dumps(_columns_body(3)).encode()
+    want = batch_answer(body, plain=False)
+    assert want[0] == "ok"
+
+    def no_schema(adapter: Any, body: bytes) -> Any:
+        raise AssertionError("the schema parsed a plain body")
+
+    monkeypatch.setattr(dutch_roll, "_parse", no_schema)
+    assert batch_answer(body, plain=True) == want
+    bad = _columns_body(3)
+    bad["columns"]["span"][1] = True
+    with pytest.raises(AssertionError, match="the schema parsed"):
+        batch_answer(json.dumps(bad).encode(), plain=True)
