@@ -6,6 +6,7 @@ through :func:`normalize_columns`, so a value is checked the same way whichever 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, fields
 from typing import Any
@@ -193,7 +194,9 @@ def _column(
         arr = np.broadcast_to(arr, (n,))
     if present is None:
         present = np.ones(n, dtype=bool)
-        if np.isfinite(arr).all():  # the usual column: nothing to set aside
+        # The usual column, nothing to set aside: a finite sum settles it in one pass (NaN or
+        # infinity makes the sum so; one that overflows takes the element test).
+        if math.isfinite(arr.sum()) or np.isfinite(arr).all():
             return arr, present
     bad = present & ~np.isfinite(arr)
     check.fail(name, "a finite number", bad, arr)
@@ -260,12 +263,14 @@ def _normalize_quietly(
     for name in (*_POSITIVE, *DERIVATIVES, "ixz"):
         optional = name in _OPTIONAL_DEFAULTS
         value, present = _column(check, name, columns.get(name), optional)
-        if optional and not present.all():
+        given = bool(present.all())
+        if optional and not given:
             value = np.where(present, value, _OPTIONAL_DEFAULTS[name])
-        else:
+        elif not given:
             check.fail(name, "present (a finite number)", ~present, _Said("nothing"))
         out[name] = value
-        if name in _POSITIVE:
+        # One reduction settles the usual column (NaN fails it and takes the row test).
+        if name in _POSITIVE and not value.min() > 0.0:
             check.fail(name, "a finite number > 0", present & ~(value > 0.0), value)
 
     g, has_g = _column(check, "gravity", columns.get("gravity"), True)

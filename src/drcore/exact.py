@@ -27,7 +27,8 @@ __all__ = ["EXTRA_STEPS", "NEWTON_STEPS", "ExactSolution", "quartic", "solve"]
 
 NEWTON_STEPS = 3
 EXTRA_STEPS = 4
-"""Further steps for the rows that have not converged in NEWTON_STEPS, before the fallback."""
+"""Further steps, at most, for the rows that have not converged in NEWTON_STEPS, each taken
+while a row has not converged, before the fallback."""
 # The last Newton correction relative to the root; convergence is quadratic, so the error left is
 # of its square times a factor of order one for separated roots: ~1e-14.
 _CONVERGED = 1e-7
@@ -158,14 +159,18 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     seed = estimate.lam
     # The Dutch-roll factor x^2 - 2 Re(lam) x + |lam|^2.
     u, v, du, dv = _bairstow(coef, 2.0 * seed.real, -(seed.real**2 + seed.imag**2), NEWTON_STEPS)
-    # A poor seed (small |R_l,pbar|) needs a step or two more: taken on those rows alone, it
-    # spares them the fallback's cost.
+    # A poor seed (small |R_l,pbar|) needs a step or two more: taken on those rows alone, one
+    # at a time while they have not converged (about one row in eight needs one, one in 300 a
+    # second), it spares them the fallback's cost.
     slow = np.flatnonzero(~_converged(u, v, du, dv))
-    if slow.size and EXTRA_STEPS > 0:
-        a3, a2, a1, a0 = coef
+    a3, a2, a1, a0 = coef
+    for _ in range(EXTRA_STEPS):
+        if not slow.size:
+            break
         sub = (a3[slow], a2[slow], a1[slow], a0[slow])
-        u[slow], v[slow], du[slow], dv[slow] = _bairstow(sub, u[slow], v[slow], EXTRA_STEPS)
-    a3, _, _, a0 = coef
+        su, sv, sdu, sdv = _bairstow(sub, u[slow], v[slow], 1)
+        u[slow], v[slow], du[slow], dv[slow] = su, sv, sdu, sdv
+        slow = slow[~_converged(su, sv, sdu, sdv)]
     prod = -v
     omega2 = prod - 0.25 * u * u
     size2 = np.abs(prod)  # |lambda|^2: squares compared, not roots (sqrt is the costly pass)

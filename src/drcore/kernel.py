@@ -201,16 +201,22 @@ def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
             ok &= np.isfinite(root.imag / ts)
     single = ok & ~coupled
     out: Columns = {"ok": ok, "coupled": coupled & ok}
-    for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
+    # Each mode's four other columns are rows of one arena (see _mode_columns).
+    arena = np.empty((8, coupled.shape[0]))
+    for (name, root), (lam, t, half, double) in zip(
+        (("roll", sol.roll), ("spiral", sol.spiral)), (arena[:4], arena[4:]), strict=True
+    ):
         rs = per_s[name]
         decays = single & (rs < 0.0)
-        t = -1.0 / rs
-        half = _LN2 * t
-        out[f"{name}_eigenvalue"] = _blank(root.real.copy(), single)
+        np.divide(-1.0, rs, out=t)
+        np.multiply(_LN2, t, out=half)
+        np.negative(half, out=double)
+        np.copyto(lam, root.real)
+        out[f"{name}_eigenvalue"] = _blank(lam, single)
         out[f"{name}_eigenvalue_per_s"] = rs
         out[f"{name}_time_constant_s"] = _blank(t, decays)
         out[f"{name}_time_to_half_s"] = half
-        out[f"{name}_time_to_double_s"] = _blank(-half, single & (rs > 0.0))
+        out[f"{name}_time_to_double_s"] = _blank(double, single & (rs > 0.0))
         _blank(half, decays)
         _blank(rs, single)
     if any_coupled:
@@ -253,7 +259,7 @@ def _solve_chunk(
     imp, comp = _improved.roots(r)
     solutions: dict[str, _exact.ExactSolution] = {}
     for m in chosen:
-        mag: F64 | None = None
+        mag: F64
         if m in ("exact", "full"):
             if m == "exact":
                 rr, estimate = eq1(r), _estimate(imp, trad)
@@ -270,7 +276,8 @@ def _solve_chunk(
             warnings["roll_spiral_coupled"][m] = sol.coupled
         elif m == "traditional":
             pair = trad
-            v, vok = _traditional.eigenvector(r, pair.lam)
+            mag = np.empty((len(STATES), n))
+            v, vok = _traditional.eigenvector(r, pair.lam, mag)
             vok &= pair.ok
             within = abs_lp >= _traditional.VALIDITY_LIMIT
             warnings["traditional_outside_validity"][m] = ~within
@@ -290,11 +297,16 @@ def _solve_chunk(
             "evaluable": pair.ok,
             "within_validity": within,
         }
+        # |phi / beta| from the moduli before normalization (which scales both alike, and uses
+        # the moduli up); where normalization gives no vector (a column of NaN), no ratio.
+        ratio = _blank(np.divide(mag[4], mag[0]), mag[0] > 0.0)
         normalize_eigenvectors(v, vok, out=vectors[m], mag=mag)
+        cols["phi_beta_ratio"] = _blank(ratio, pair.ok & np.isfinite(vectors[m][0].real))
         if m == "improved":
             values = (comp.R_Ds, comp.R_Dc, comp.R_Dp, comp.yaw, comp.coupling, comp.phase)
             for key, value in zip(COMPONENT_FIELDS, values, strict=True):
-                cols[key] = _blank(value.copy(), pair.ok)
+                # The chunk's own arrays, which nothing else reads: blanked in place.
+                cols[key] = _blank(value, pair.ok)
         warnings["not_evaluable"][m] = ~pair.ok
         warnings["non_oscillatory"][m] = pair.ok & ~pair.oscillatory
         warnings["divergent"][m] = pair.ok & (pair.lam.real > 0.0)
@@ -316,16 +328,13 @@ def _finish(
     inv_ts = 1.0 / ts
     arenas: dict[str, F64] = {}
     for m, p in primary.items():
-        # The method's float columns: its mode quantities, |phi / beta| and its errors.
-        rows = len(FLOAT_FIELDS) + 1 + (len(ERROR_FIELDS) if m in APPROXIMATIONS else 0)
+        # The method's float columns: its mode quantities and its errors.
+        rows = len(FLOAT_FIELDS) + (len(ERROR_FIELDS) if m in APPROXIMATIONS else 0)
         arenas[m] = arena = np.empty((rows, ts.shape[0]))
         pair = Pair(lam=p["lam"], lam2=p["lam2"], oscillatory=p["oscillatory"], ok=p["evaluable"])
         cols = _mode_columns(pair, inv_ts, arena[: len(FLOAT_FIELDS)])
-        vn = p["eigenvector"]
-        beta = np.abs(vn[0])
-        cols["eigenvector"] = vn
-        ratio = np.divide(np.abs(vn[4]), beta, out=arena[len(FLOAT_FIELDS)])
-        cols["phi_beta_ratio"] = _blank(ratio, pair.ok & (beta > 0.0))
+        cols["eigenvector"] = p["eigenvector"]
+        cols["phi_beta_ratio"] = p["phi_beta_ratio"]
         cols["within_validity"] = p["within_validity"]
         for key in COMPONENT_FIELDS:
             if key in p:
@@ -340,7 +349,7 @@ def _finish(
         )
         for m in APPROXIMATIONS:
             if m in out:
-                out[m].update(_errors(out[m], ex, scale, arenas[m][len(FLOAT_FIELDS) + 1 :]))
+                out[m].update(_errors(out[m], ex, scale, arenas[m][len(FLOAT_FIELDS) :]))
     if other is None:
         return out, None
     sol = _exact.ExactSolution(

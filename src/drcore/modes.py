@@ -128,7 +128,8 @@ def closed_form_eigenvector(r: Ratios, lam: C128, mag: F64 | None = None) -> tup
     # beta = 1 is a poor anchor when the mode hardly moves beta: then the null vector is better.
     if mag is None:
         mag = np.empty(v.shape)
-    np.abs(v, out=mag)
+    mag[0] = 1.0  # |beta|
+    np.abs(v[1:], out=mag[1:])
     ok &= mag[1:].max(axis=0) < ANCHOR
     return v, ok
 

@@ -315,7 +315,7 @@ def _exact(r: _R, seed: complex) -> tuple[complex, float, float]:
         return du * du <= _CONVERGED**2 * abs(v) and abs(dv) <= -_CONVERGED * v
 
     for step in range(NEWTON_STEPS + EXTRA_STEPS):  # exact._bairstow, and its extra steps
-        if step == NEWTON_STEPS and converged():
+        if step >= NEWTON_STEPS and converged():
             break
         b3 = a3 + u
         b2 = a2 + u * b3 + v

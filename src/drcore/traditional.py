@@ -34,10 +34,11 @@ def roots(r: Ratios) -> Pair:
 
 
 def eigenvector(
-    r: Ratios, lam: NDArray[np.complex128]
+    r: Ratios, lam: NDArray[np.complex128], mag: NDArray[np.float64] | None = None
 ) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
     """Eq. 7: (beta, pbar, rbar, xi, phi, psi) = (1, 0, Rz, 1/lambda + Rz/lambda^2, 0, Rz/lambda),
     Rz = R_nb / (lambda - R_nr), as a (6, N) array, with the mask of rows where it exists.
+    ``mag``, if given, a (6, N) array, receives the components' moduli.
     """
     inv = 1.0 / lam
     v = np.zeros((6, lam.shape[0]), dtype=np.complex128)
@@ -47,4 +48,9 @@ def eigenvector(
     np.multiply(1.0 + v[5], inv, out=v[3])
     ok = (np.abs(lam - r.nr) > TINY) & (np.abs(lam) > TINY)
     ok &= np.isfinite(v[2]) & np.isfinite(v[3])
+    if mag is not None:  # pbar and phi are exactly zero: no modulus to take
+        mag[0] = 1.0
+        mag[1] = mag[4] = 0.0
+        for i in (2, 3, 5):
+            np.abs(v[i], out=mag[i])
     return v, ok
