@@ -266,8 +266,8 @@ def _columns(data: dict[str, Any], limit: int, state: State, body: bytes | None)
     state.input_shape = "columns"
     observe_batch("columns", n)
     methods = data.get("methods", schemas.DEFAULT_METHODS)
-    try:
-        result = drcore.evaluate_columns(columns, data["units"], methods)
+    try:  # the contract's columns hold numbers only: no null for a value not given
+        result = drcore.evaluate_columns(columns, data["units"], methods, nulls=False)
     except drcore.InputError:
         if body is None:
             raise
@@ -275,7 +275,7 @@ def _columns(data: dict[str, Any], limit: int, state: State, body: bytes | None)
         # body; else drcore's own, raised again.
         data = _parse(_BATCH, body)
         methods = data.get("methods", schemas.DEFAULT_METHODS)
-        result = drcore.evaluate_columns(data["columns"], data["units"], methods)
+        result = drcore.evaluate_columns(data["columns"], data["units"], methods, nulls=False)
     return JSONResponse({"columns": _encode_columns(result)})
 
 

@@ -115,9 +115,10 @@ class Checked:
 class _Checker:
     """Collects failures row by row; in raise mode the first failure raises at once."""
 
-    def __init__(self, n: int, collect: bool) -> None:
+    def __init__(self, n: int, collect: bool, nulls: bool = True) -> None:
         self.n = n
         self.collect = collect
+        self.nulls = nulls  # whether None in a list of an optional field means "not given"
         self.errors: dict[int, InputError] = {}
 
     def fail(self, param: str, expected: str, bad: NDArray[np.bool_], values: Any) -> None:
@@ -160,7 +161,7 @@ def _column(
         if _FLOATS(value, arr):
             value = arr
     kinds = set(map(type, value)) if isinstance(value, list | tuple) else None
-    if kinds is not None and optional and type(None) in kinds:
+    if kinds is not None and optional and check.nulls and type(None) in kinds:
         present = np.array([v is not None for v in value], dtype=bool)
         value = [0.0 if v is None else v for v in value]
         kinds = set(map(type, value))
@@ -239,17 +240,19 @@ def _normalize(
     columns: Mapping[str, ArrayLike | None],
     units: str | Sequence[str] | NDArray[Any],
     collect: bool,
+    nulls: bool = True,
 ) -> Checked:
     # Extreme finite inputs may overflow on the way (weight / g, ixz^2); every such row is then
     # caught by a check below, so the warnings themselves say nothing new.
     with np.errstate(all="ignore"):
-        return _normalize_quietly(columns, units, collect)
+        return _normalize_quietly(columns, units, collect, nulls)
 
 
 def _normalize_quietly(
     columns: Mapping[str, ArrayLike | None],
     units: str | Sequence[str] | NDArray[Any],
     collect: bool,
+    nulls: bool,
 ) -> Checked:
     unknown = sorted(set(columns) - _KNOWN)
     if unknown:
@@ -257,7 +260,7 @@ def _normalize_quietly(
     n = _length(columns)
     if n == 0:
         raise InputError("columns", "at least one aircraft", "empty columns")
-    check = _Checker(n, collect)
+    check = _Checker(n, collect, nulls)
     imperial = _units_column(units, n)
     out: dict[str, F64] = {}
     for name in (*_POSITIVE, *DERIVATIVES, "ixz"):
@@ -336,6 +339,8 @@ def _normalize_quietly(
 def normalize_columns(
     columns: Mapping[str, ArrayLike | None],
     units: str | Sequence[str] | NDArray[Any],
+    *,
+    nulls: bool = True,
 ) -> Inputs:
     """Check and normalize the inputs of one or many aircraft; raise on the first problem.
 
@@ -348,6 +353,9 @@ def normalize_columns(
         ``ixz``, ``CY_pbar`` default to 0 and ``gravity`` to the units' standard g.
     units : str or sequence of str
         ``"imperial"`` or ``"si"``, for all rows or one per row.
+    nulls : bool
+        Whether a list may hold None for a row that does not give that field (the default);
+        False refuses None as a value, as the HTTP contract's columns do.
 
     Returns
     -------
@@ -371,7 +379,7 @@ def normalize_columns(
     ...
     drcore.errors.InputError: Parameter 'span' must be a finite number > 0; got -1.0 at index 1...
     """
-    return _normalize(columns, units, collect=False).inputs
+    return _normalize(columns, units, collect=False, nulls=nulls).inputs
 
 
 def check_columns(

@@ -495,9 +495,10 @@ def _solution_of_columns(
     columns: Mapping[str, ArrayLike | None],
     units: str | Sequence[str] | NDArray[Any],
     methods: Iterable[str] | str,
+    nulls: bool = True,
 ) -> Solution:
     chosen = check_methods(methods)
-    inp = normalize_columns(columns, units)
+    inp = normalize_columns(columns, units, nulls=nulls)
     bad, r = _checked_ratios(inp)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -509,6 +510,8 @@ def evaluate_columns(
     columns: Mapping[str, ArrayLike | None],
     units: str | Sequence[str] | NDArray[Any] = "imperial",
     methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    nulls: bool = True,
 ) -> dict[str, dict[str, NDArray[Any]]]:
     """Evaluate many aircraft given as columns; answer in columns.
 
@@ -523,6 +526,10 @@ def evaluate_columns(
         ``"imperial"`` or ``"si"``, for all rows or per row.
     methods : iterable of str
         Default ``("exact", "traditional", "improved")``.
+    nulls : bool
+        Whether a list may hold None for a row that does not give that field (the default:
+        ``weight`` or ``mass``, ``density`` or ``altitude``, the defaults of ``ixz``, ``CY_pbar``
+        and ``gravity``); False refuses None as a value, as the HTTP contract's columns do.
 
     Returns
     -------
@@ -546,7 +553,7 @@ def evaluate_columns(
     >>> res["improved"]["within_validity"]
     array([False,  True,  True])
     """
-    return masked_columns(_solution_of_columns(columns, units, methods))
+    return masked_columns(_solution_of_columns(columns, units, methods, nulls))
 
 
 SWEEP_PARAMETERS = _FIELDS

@@ -231,3 +231,20 @@ def test_c_reader_and_numpy_read_columns_alike(name: str, entries: dict[int, Any
         m.setattr(aircraft, "_FLOATS", None)
         slow = _outcome(cols)
     assert fast == slow
+
+
+@pytest.mark.parametrize("name", ["ixz", "CY_pbar", "gravity", "weight", "density"])
+def test_nulls_false_refuses_none_in_an_optional_column(name: str) -> None:
+    cols = _columns(2)
+    if name == "weight":  # the other row gives its mass
+        cols["mass"] = [None, 4000.0]
+    if name == "density":
+        cols["altitude"] = [None, 10000.0]
+    given = cols[name][0] if name in cols else {"ixz": 0.0, "CY_pbar": 0.0, "gravity": 32.2}[name]
+    cols[name] = [given, None]
+    inp = normalize_columns(cols, "imperial")  # None: that row does not give it
+    assert inp.n == 2
+    with pytest.raises(InputError, match=f"Parameter '{name}' must be a finite number; got None"):
+        normalize_columns(cols, "imperial", nulls=False)
+    with pytest.raises(InputError, match=f"'{name}'"):
+        drcore.evaluate_columns(cols, "imperial", nulls=False)

@@ -213,3 +213,25 @@ def test_plain_columns_skip_the_schema(monkeypatch: pytest.MonkeyPatch) -> None:
     bad["columns"]["span"][1] = True
     with pytest.raises(AssertionError, match="the schema parsed"):
         batch_answer(json.dumps(bad).encode(), plain=True)
+
+
+def _with_nulls(change: str) -> dict[str, Any]:
+    body = _columns_body(2)
+    cols = body["columns"]
+    if change == "weight/mass":  # each row gives one of the two, the other null
+        cols["mass"] = [None, cols["weight"][1] / 32.174]
+        cols["weight"] = [cols["weight"][0], None]
+    else:
+        cols[change] = [None, cols.get(change, [0.0, 0.0])[1] if change != "gravity" else 32.2]
+    return body
+
+
+@pytest.mark.parametrize("change", ["ixz", "CY_pbar", "gravity", "weight/mass", "span"])
+def test_plain_columns_refuse_nulls_as_the_schema_does(change: str) -> None:
+    """drcore reads None in a list as "not given"; the contract's columns hold numbers only,
+    and the plain path must not answer what the schema refuses (found in review)."""
+    body = json.dumps(_with_nulls(change)).encode()
+    assert dutch_roll._plain_envelope(body) is not None
+    want = batch_answer(body, plain=False)
+    assert want[0] == "problem" and want[1]["status"] == 422
+    assert batch_answer(body, plain=True) == want
