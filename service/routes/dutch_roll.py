@@ -3,9 +3,12 @@
 These routes read the raw body and validate it with a ``TypeAdapter`` in one pass from JSON,
 and send drcore's dicts serialized by orjson with no response validation: the request and
 report of a single aircraft cost a fraction of what FastAPI's default body parsing and
-response-model round trip would. The work of a batch or a sweep runs in the thread pool of the
-compute bound (``service.compute``), so a large one does not stall the event loop and one over
-the time limit is answered 503.
+response-model round trip would. A body plainly of the contract's shape (one aircraft, a batch
+of rows or of columns) is parsed by orjson instead and its values checked by drcore, all at
+once; the schema reads any other body, and any whose values drcore refuses, so that a problem
+reads the same whichever way the body came. The work of a batch or a sweep runs in the thread
+pool of the compute bound (``service.compute``), so a large one does not stall the event loop
+and one over the time limit is answered 503.
 """
 
 from __future__ import annotations

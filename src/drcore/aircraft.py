@@ -6,7 +6,6 @@ through :func:`normalize_columns`, so a value is checked the same way whichever 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, fields
 from typing import Any
@@ -195,9 +194,7 @@ def _column(
         arr = np.broadcast_to(arr, (n,))
     if present is None:
         present = np.ones(n, dtype=bool)
-        # The usual column, nothing to set aside: a finite sum settles it in one pass (NaN or
-        # infinity makes the sum so; one that overflows takes the element test).
-        if math.isfinite(arr.sum()) or np.isfinite(arr).all():
+        if np.isfinite(arr).all():  # the usual column: nothing to set aside
             return arr, present
     bad = present & ~np.isfinite(arr)
     check.fail(name, "a finite number", bad, arr)
