@@ -162,7 +162,9 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     # A poor seed (small |R_l,pbar|) needs a step or two more: taken on those rows alone, one
     # at a time while they have not converged (about one row in eight needs one, one in 300 a
     # second), it spares them the fallback's cost.
-    slow = np.flatnonzero(~_converged(u, v, du, dv))
+    converged = _converged(u, v, du, dv)
+    slow = np.flatnonzero(~converged)
+    converged[slow] = True  # until their last step's test says otherwise, below
     a3, a2, a1, a0 = coef
     for _ in range(EXTRA_STEPS):
         if not slow.size:
@@ -171,6 +173,7 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
         su, sv, sdu, sdv = _bairstow(sub, u[slow], v[slow], 1)
         u[slow], v[slow], du[slow], dv[slow] = su, sv, sdu, sdv
         slow = slow[~_converged(su, sv, sdu, sdv)]
+    converged[slow] = False
     prod = -v
     omega2 = prod - 0.25 * u * u
     size2 = np.abs(prod)  # |lambda|^2: squares compared, not roots (sqrt is the costly pass)
@@ -183,7 +186,7 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     small = b0 / big
     good = (
         estimate.oscillatory
-        & _converged(u, v, du, dv)
+        & converged
         & (omega2 > _REAL**2 * size2)
         & (disc >= 0.0)
         & np.isfinite(big)

@@ -138,7 +138,11 @@ def _mode_columns(pair: Pair, inv_ts: F64, arena: F64) -> Columns:
     """
     ok, osc = pair.ok, pair.oscillatory
     sigma, wd, wn, zeta, period, half, double = arena
-    ls = pair.lam * inv_ts
+    # lambda V0 / (b/2) part by part: the same values as the complex product, without the cast
+    # of inv_ts to complex and the products with its zero imaginary part.
+    ls = np.empty_like(pair.lam)
+    np.multiply(pair.lam.real, inv_ts, out=ls.real)
+    np.multiply(pair.lam.imag, inv_ts, out=ls.imag)
     np.negative(ls.real, out=sigma)
     np.copyto(wd, ls.imag)
     np.abs(ls, out=wn)  # of a conjugate pair

@@ -124,12 +124,15 @@ def closed_form_eigenvector(r: Ratios, lam: C128, mag: F64 | None = None) -> tup
     np.multiply(rz, inv, out=v[5])  # psi = Rz / lambda
     np.multiply(1.0 + v[5], inv, out=v[3])  # xi = (1 + Rz/lambda) / lambda
     scale = np.abs(ac) + np.abs(coupling)
-    ok = (np.abs(d) > SINGULAR_D * scale) & (np.abs(lam) > TINY)
+    abs_lam = np.abs(lam)
+    ok = (np.abs(d) > SINGULAR_D * scale) & (abs_lam > TINY)
     # beta = 1 is a poor anchor when the mode hardly moves beta: then the null vector is better.
     if mag is None:
         mag = np.empty(v.shape)
     mag[0] = 1.0  # |beta|
-    np.abs(v[1:], out=mag[1:])
+    np.abs(v[1:4], out=mag[1:4])
+    np.divide(mag[1], abs_lam, out=mag[4])  # |phi| = |Rx| / |lambda|, a modulus fewer to take
+    np.divide(mag[2], abs_lam, out=mag[5])
     ok &= mag[1:].max(axis=0) < ANCHOR
     return v, ok
 

@@ -41,16 +41,19 @@ def eigenvector(
     ``mag``, if given, a (6, N) array, receives the components' moduli.
     """
     inv = 1.0 / lam
-    v = np.zeros((6, lam.shape[0]), dtype=np.complex128)
+    den = lam - r.nr
+    v = np.empty((6, lam.shape[0]), dtype=np.complex128)
     v[0] = 1.0
-    np.divide(r.nb, lam - r.nr, out=v[2])
+    v[1] = v[4] = 0.0
+    np.divide(r.nb, den, out=v[2])
     np.multiply(v[2], inv, out=v[5])
     np.multiply(1.0 + v[5], inv, out=v[3])
-    ok = (np.abs(lam - r.nr) > TINY) & (np.abs(lam) > TINY)
-    ok &= np.isfinite(v[2]) & np.isfinite(v[3])
-    if mag is not None:  # pbar and phi are exactly zero: no modulus to take
-        mag[0] = 1.0
-        mag[1] = mag[4] = 0.0
-        for i in (2, 3, 5):
-            np.abs(v[i], out=mag[i])
+    ok = (np.abs(den) > TINY) & (np.abs(lam) > TINY)
+    if mag is None:
+        mag = np.empty(v.shape)
+    mag[0] = 1.0
+    mag[1] = mag[4] = 0.0  # pbar and phi are exactly zero: no modulus to take
+    for i in (2, 3, 5):
+        np.abs(v[i], out=mag[i])
+    ok &= np.isfinite(mag[2]) & np.isfinite(mag[3])  # a modulus is finite where its number is
     return v, ok

@@ -104,7 +104,9 @@ def test_closed_form_hands_over_its_moduli() -> None:
     mag = np.empty((6, 400))
     v, ok = closed_form_eigenvector(r, lam, mag)
     assert ok.sum() > 300
-    assert_allclose(mag, np.abs(v), rtol=0, atol=0)
+    assert_allclose(mag[:4], np.abs(v[:4]), rtol=0, atol=0)
+    # |phi| and |psi| as |Rx| / |lambda| and |Rz| / |lambda|: to a few units in the last place.
+    assert_allclose(mag[4:], np.abs(v[4:]), rtol=1e-15, atol=0)
     v2, ok2 = closed_form_eigenvector(r, lam)
     assert_allclose(v2, v, rtol=0, atol=0)
     assert (ok2 == ok).all()
