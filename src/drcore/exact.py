@@ -160,7 +160,7 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     # The Dutch-roll factor x^2 - 2 Re(lam) x + |lam|^2.
     u, v, du, dv = _bairstow(coef, 2.0 * seed.real, -(seed.real**2 + seed.imag**2), NEWTON_STEPS)
     # A poor seed (small |R_l,pbar|) needs a step or two more: taken on those rows alone, one
-    # at a time while they have not converged (about one row in eight needs one, one in 300 a
+    # at a time while they have not converged (about one row in eight needs one, one in 270 a
     # second), it spares them the fallback's cost.
     converged = _converged(u, v, du, dv)
     slow = np.flatnonzero(~converged)
