@@ -268,17 +268,20 @@ def _columns(data: dict[str, Any], limit: int, state: State, body: bytes | None)
         raise ProblemException(too_large_problem(["body", "columns"], detail))
     state.input_shape = "columns"
     observe_batch("columns", n)
-    methods = data.get("methods", schemas.DEFAULT_METHODS)
-    try:  # the contract's columns hold numbers only: no null for a value not given
-        result = drcore.evaluate_columns(columns, data["units"], methods, nulls=False)
+
+    def evaluate(data: dict[str, Any]) -> dict[str, dict[str, Any]]:
+        # The contract's columns hold numbers only: no null for a value not given.
+        methods = data.get("methods", schemas.DEFAULT_METHODS)
+        return drcore.evaluate_columns(data["columns"], data["units"], methods, nulls=False)
+
+    try:
+        result = evaluate(data)
     except drcore.InputError:
         if body is None:
             raise
         # A value drcore refuses: the schema's message where it has one, as for any other
         # body; else drcore's own, raised again.
-        data = _parse(_BATCH, body)
-        methods = data.get("methods", schemas.DEFAULT_METHODS)
-        result = drcore.evaluate_columns(data["columns"], data["units"], methods, nulls=False)
+        result = evaluate(_parse(_BATCH, body))
     return JSONResponse({"columns": _encode_columns(result)})
 
 

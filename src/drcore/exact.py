@@ -162,9 +162,7 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
     # A poor seed (small |R_l,pbar|) needs a step or two more: taken on those rows alone, one
     # at a time while they have not converged (about one row in eight needs one, one in 270 a
     # second), it spares them the fallback's cost.
-    converged = _converged(u, v, du, dv)
-    slow = np.flatnonzero(~converged)
-    converged[slow] = True  # until their last step's test says otherwise, below
+    slow = np.flatnonzero(~_converged(u, v, du, dv))
     a3, a2, a1, a0 = coef
     for _ in range(EXTRA_STEPS):
         if not slow.size:
@@ -173,6 +171,7 @@ def solve(r: Ratios, estimate: Pair) -> ExactSolution:
         su, sv, sdu, sdv = _bairstow(sub, u[slow], v[slow], 1)
         u[slow], v[slow], du[slow], dv[slow] = su, sv, sdu, sdv
         slow = slow[~_converged(su, sv, sdu, sdv)]
+    converged = np.ones(u.shape, dtype=bool)  # every row but those left failing their last test
     converged[slow] = False
     prod = -v
     omega2 = prod - 0.25 * u * u
