@@ -43,22 +43,22 @@ def schema_report(body: bytes) -> Any:
         return "refused"
 
 
-def mutate(base: dict[str, Any], top: dict[str, Any], derivs: dict[str, Any]) -> dict[str, Any]:
-    # Values are copied: the strategy's [] and {} are shared between examples, and setting a
-    # derivative inside a "derivatives" that is one of them would change it, or nest it in
-    # itself.
-    out = {**base, "derivatives": dict(base["derivatives"])}
-    for key, value in top.items():
-        if value == "delete":
-            out.pop(key, None)
+def apply(target: dict[str, Any], changes: dict[str, Any]) -> None:
+    """Each change deletes its key ("delete") or sets a copy of its value: the strategy's []
+    and {} are shared between examples, and setting a key inside one of them would change it,
+    or nest it in itself."""
+    for key, value in changes.items():
+        if isinstance(value, str) and value == "delete":
+            target.pop(key, None)
         else:
-            out[key] = copy.deepcopy(value)
+            target[key] = copy.deepcopy(value)
+
+
+def mutate(base: dict[str, Any], top: dict[str, Any], derivs: dict[str, Any]) -> dict[str, Any]:
+    out = {**base, "derivatives": dict(base["derivatives"])}
+    apply(out, top)
     if isinstance(out.get("derivatives"), dict):
-        for key, value in derivs.items():
-            if value == "delete":
-                out["derivatives"].pop(key, None)
-            else:
-                out["derivatives"][key] = copy.deepcopy(value)
+        apply(out["derivatives"], derivs)
     return out
 
 
@@ -126,23 +126,16 @@ def _mutate_columns(
     body: dict[str, Any], top: dict[str, Any], cols: dict[str, Any]
 ) -> dict[str, Any]:
     out = {**body, "columns": dict(body["columns"])}
-    for key, value in top.items():
-        if value == "delete":
-            out.pop(key, None)
-        else:
-            out[key] = copy.deepcopy(value)
+    apply(out, top)
     if isinstance(out.get("columns"), dict):
-        for key, value in cols.items():
-            column = out["columns"].get(key)
-            if isinstance(value, str) and value == "delete":
-                out["columns"].pop(key, None)
-            elif isinstance(value, tuple):
-                if isinstance(column, list) and value[0] < len(column):
-                    column = list(column)
-                    column[value[0]] = copy.deepcopy(value[1])
-                    out["columns"][key] = column
-            else:
-                out["columns"][key] = copy.deepcopy(value)
+        columns = out["columns"]
+        for key, change in cols.items():
+            if isinstance(change, tuple):  # one entry of the column, where it has that entry
+                i, value = change
+                column = columns.get(key)
+                if isinstance(column, list) and i < len(column):
+                    columns[key] = [*column[:i], copy.deepcopy(value), *column[i + 1 :]]
+        apply(columns, {k: v for k, v in cols.items() if not isinstance(v, tuple)})
     return out
 
 
@@ -188,11 +181,7 @@ def test_plain_rows_answer_as_the_schema_does(
 ) -> None:
     rows = [JET, mutate(JET, change, derivs), EXAMPLES["light-airplane"]]
     envelope: dict[str, Any] = {"aircraft": rows}
-    for key, value in top.items():
-        if value == "delete":
-            envelope.pop(key, None)
-        else:
-            envelope[key] = copy.deepcopy(value)
+    apply(envelope, top)
     body = json.dumps(envelope).encode()
     assert batch_answer(body, plain=True) == batch_answer(body, plain=False), body
 
