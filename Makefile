@@ -8,13 +8,13 @@ PORT ?= 8000
 
 .PHONY: run test bench load audit openapi lint clean
 
-$(RUN_VENV)/.installed: pyproject.toml setup.py constraints.txt src/drcore/_splice.c
+$(RUN_VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(RUN_VENV)
 	$(RUN_VENV)/bin/pip install -q --upgrade pip
 	$(RUN_VENV)/bin/pip install -q -c constraints.txt -e '.[service]'
 	touch $@
 
-$(TEST_VENV)/.installed: pyproject.toml setup.py constraints.txt src/drcore/_splice.c
+$(TEST_VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(TEST_VENV)
 	$(TEST_VENV)/bin/pip install -q --upgrade pip
 	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test]'
@@ -49,3 +49,4 @@ openapi: $(TEST_VENV)/.installed
 
 clean:
 	rm -rf $(RUN_VENV) $(TEST_VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis
+	find src -name '*.nbi' -o -name '*.nbc' | xargs rm -f

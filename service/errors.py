@@ -19,7 +19,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import Response
 
 from drcore import InputError
-from drcore.aircraft import DERIVATIVES
+from drcore.inputs import DERIVATIVES
 from service.responses import ProblemResponse
 
 __all__ = [

@@ -13,6 +13,7 @@ Labels are bounded: ``route`` is the route's template (``/v1/examples/{id}``) or
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 from prometheus_client import (
@@ -23,7 +24,6 @@ from prometheus_client import (
     Histogram,
     generate_latest,
     multiprocess,
-    values,
 )
 
 __all__ = [
@@ -35,8 +35,9 @@ __all__ = [
     "render",
 ]
 
-MULTIPROCESS = values.ValueClass is not values.MutexValue
-"""Whether prometheus_client writes its values to ``PROMETHEUS_MULTIPROC_DIR``."""
+MULTIPROCESS = bool(os.environ.get("PROMETHEUS_MULTIPROC_DIR"))
+"""Whether prometheus_client writes its values to ``PROMETHEUS_MULTIPROC_DIR`` (its documented
+switch, read when the library is first imported, as here)."""
 CONTENT_TYPE = CONTENT_TYPE_LATEST
 
 _REQUESTS = Counter(

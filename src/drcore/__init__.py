@@ -13,20 +13,17 @@ Examples
 (-0.00963, 0.11127)
 """
 
-from drcore.aircraft import Aircraft
-from drcore.api import (
+from drcore.errors import DrcoreError, InputError
+from drcore.evaluate import (
     SWEEP_PARAMETERS,
-    BatchText,
     evaluate,
     evaluate_batch,
-    evaluate_batch_json,
     evaluate_columns,
-    evaluate_plain,
     sweep,
 )
-from drcore.errors import DrcoreError, InputError
 from drcore.examples import examples
-from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES
+from drcore.inputs import Aircraft
+from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES, warmup
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -34,16 +31,14 @@ __all__ = [
     "SWEEP_PARAMETERS",
     "WARNING_CODES",
     "Aircraft",
-    "BatchText",
     "DrcoreError",
     "InputError",
     "evaluate",
     "evaluate_batch",
-    "evaluate_batch_json",
     "evaluate_columns",
-    "evaluate_plain",
     "examples",
     "sweep",
+    "warmup",
 ]
 
-__version__ = "1.0.0"
+__version__ = "1.1.0"

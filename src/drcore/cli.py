@@ -8,10 +8,10 @@ import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from drcore.api import evaluate
+from drcore.evaluate import evaluate
 from drcore.errors import DrcoreError
 from drcore.kernel import DEFAULT_METHODS, METHODS
-from drcore.report import DutchRollReport
+from drcore.report.types import DutchRollReport
 
 __all__ = ["format_table", "main"]
 

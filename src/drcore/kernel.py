@@ -1,75 +1,70 @@
-"""The columnar kernel: every requested method for N aircraft at once.
+"""The one loop: every requested method for N aircraft, row by row, in parallel.
 
-Everything is array expressions and stacked solves over N. Long inputs are taken in chunks of
-:data:`CHUNK` rows so that the temporaries stay in cache: the chunk loop is the only Python loop,
-and it runs N / CHUNK times, never once per aircraft.
+:func:`solve` runs the per-aircraft physics of :mod:`drcore.physics` over the input columns with
+numba's ``prange`` (every core by default; ``NUMBA_NUM_THREADS`` sets how many). One aircraft and
+ten million take the same compiled code. The few aircraft whose exact roots Newton-Bairstow does
+not settle are gathered, solved by LAPACK (``numpy.linalg.eigvals``) in one stacked call, and
+passed through the same per-aircraft function again with those roots.
 
-Inside the kernel a quantity that does not exist is NaN; nothing here is public, and the public
-wrappers turn NaN into a mask (:func:`masked_columns`) or into None (``drcore.reporting``).
+The results are columns of one float matrix, a row per aircraft and a column per output named
+in :data:`OUTPUTS` (NaN where a
+quantity does not exist, 0/1 for booleans, a bit per warning code); ``slots`` says which outputs
+a caller wants and where each goes, so that a caller that wants two fields of a million aircraft
+holds two columns, not two hundred.
+
+Compiled functions are cached on disk (numba's ``cache=True``; ``NUMBA_CACHE_DIR`` moves the
+cache). numba checks only the file of the function it caches: after editing a module of
+``drcore.physics`` in a source checkout, delete ``src/drcore/__pycache__`` (``make clean``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
+import threading
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+from numba import njit, prange
 from numpy.typing import NDArray
 
-from drcore import exact as _exact
-from drcore import improved as _improved
-from drcore import traditional as _traditional
-from drcore.aircraft import Inputs
 from drcore.errors import InputError
-from drcore.modes import (
+from drcore.physics import exact, improved, traditional
+from drcore.physics.checks import RAW, resolve
+from drcore.physics.modes import (
+    LN2,
+    NAN,
     STATES,
     Pair,
     closed_form_eigenvector,
-    finish_eigenvectors,
-    normalize_eigenvectors,
+    normalize,
+    null_vector,
+    phase_degrees,
+    quantities,
 )
-from drcore.ratios import Ratios, compute_ratios, eq1, primed
+from drcore.physics.ratios import RATIO_NAMES, Ratios, eq1, primed, state4
 
 __all__ = [
     "APPROXIMATIONS",
-    "CHUNK",
-    "COMPONENT_FIELDS",
     "DEFAULT_METHODS",
-    "ERROR_FIELDS",
-    "FLOAT_FIELDS",
     "METHODS",
+    "MODE_OUTPUTS",
+    "OTHER_OUTPUTS",
+    "OUTPUTS",
+    "RATIO_OUTPUTS",
     "WARNING_CODES",
     "Solution",
     "check_methods",
-    "masked_columns",
+    "offset",
     "solve",
+    "warmup",
+    "written",
 ]
 
 METHODS = ("exact", "traditional", "improved", "full")
 DEFAULT_METHODS = ("exact", "traditional", "improved")
 APPROXIMATIONS = ("traditional", "improved")
-CHUNK = 16384
-
-FLOAT_FIELDS = (
-    "damping_rate_per_s",
-    "damped_frequency_rad_s",
-    "natural_frequency_rad_s",
-    "damping_ratio",
-    "period_s",
-    "time_to_half_s",
-    "time_to_double_s",
-)
-ERROR_FIELDS = ("error_eigenvalue", "error_damping_rate", "error_damped_frequency")
-COMPONENT_FIELDS = (
-    "R_Ds",
-    "R_Dc",
-    "R_Dp",
-    "yaw_damping_per_s",
-    "coupling_damping_per_s",
-    "phase_damping_per_s",
-)
 WARNING_CODES = (
     "traditional_outside_validity",
     "improved_outside_validity",
@@ -80,30 +75,407 @@ WARNING_CODES = (
     "eigenvector_unavailable",
 )
 
-C128 = NDArray[np.complex128]
-F64 = NDArray[np.float64]
-B = NDArray[np.bool_]
-Columns = dict[str, NDArray[Any]]
+MODE_OUTPUTS = (
+    "evaluable",
+    "oscillatory",
+    "eigenvalue.re",
+    "eigenvalue.im",
+    "other_root.re",
+    "other_root.im",
+    "eigenvalue_per_s.re",
+    "eigenvalue_per_s.im",
+    "damping_rate_per_s",
+    "damped_frequency_rad_s",
+    "natural_frequency_rad_s",
+    "damping_ratio",
+    "period_s",
+    "time_to_half_s",
+    "time_to_double_s",
+    "phi_beta_ratio",
+    "within_validity",
+    *(f"eigenvector.{s}.{part}" for s in STATES for part in ("re", "im", "magnitude", "phase_deg")),
+    "error_vs_exact.eigenvalue",
+    "error_vs_exact.damping_rate",
+    "error_vs_exact.damped_frequency",
+    "components.R_Ds",
+    "components.R_Dc",
+    "components.R_Dp",
+    "components.yaw_damping_per_s",
+    "components.coupling_damping_per_s",
+    "components.phase_damping_per_s",
+    "warnings",
+)
+"""A method's outputs; ``warnings`` holds a bit per :data:`WARNING_CODES` entry."""
+_SINGLE = ("eigenvalue", "eigenvalue_per_s", "time_constant_s", "time_to_half_s", "time_to_double_s")
+OTHER_OUTPUTS = (
+    "ok",
+    "coupled",
+    *(f"{mode}.{key}" for mode in ("roll", "spiral") for key in _SINGLE),
+    "roll_spiral.eigenvalue.re",
+    "roll_spiral.eigenvalue.im",
+    "roll_spiral.eigenvalue_per_s.re",
+    "roll_spiral.eigenvalue_per_s.im",
+    "roll_spiral.damping_rate_per_s",
+    "roll_spiral.damped_frequency_rad_s",
+    "roll_spiral.natural_frequency_rad_s",
+    "roll_spiral.damping_ratio",
+    "roll_spiral.period_s",
+    "roll_spiral.time_to_half_s",
+    "roll_spiral.time_to_double_s",
+)
+"""The other lateral modes, from the exact solver (or the full one without it)."""
+RATIO_OUTPUTS = (*RATIO_NAMES, "time_scale_s")
 
-_LN2 = math.log(2.0)
-_NAN = float("nan")
+_NM = len(MODE_OUTPUTS)
+OUTPUTS = (
+    *(f"{m}.{name}" for m in METHODS for name in MODE_OUTPUTS),
+    *(f"other.{name}" for name in OTHER_OUTPUTS),
+    *(f"ratios.{name}" for name in RATIO_OUTPUTS),
+)
+"""Every output the kernel can write, in slot order: method blocks, other modes, ratios."""
+
+_M = {name: i for i, name in enumerate(MODE_OUTPUTS)}
+EVALUABLE = _M["evaluable"]
+OSCILLATORY = _M["oscillatory"]
+LAM = _M["eigenvalue.re"]
+LAM2 = _M["other_root.re"]
+PER_S = _M["eigenvalue_per_s.re"]
+SIGMA = _M["damping_rate_per_s"]
+PHI_BETA = _M["phi_beta_ratio"]
+WITHIN = _M["within_validity"]
+VECTOR = _M["eigenvector.beta.re"]
+ERRORS = _M["error_vs_exact.eigenvalue"]
+COMPONENTS = _M["components.R_Ds"]
+WARNINGS = _M["warnings"]
+_O = {name: i + len(METHODS) * _NM for i, name in enumerate(OTHER_OUTPUTS)}
+OTHER_OK = _O["ok"]
+OTHER_COUPLED = _O["coupled"]
+ROLL = _O["roll.eigenvalue"]
+SPIRAL = _O["spiral.eigenvalue"]
+ROLL_SPIRAL = _O["roll_spiral.eigenvalue.re"]
+RATIO_BASE = len(METHODS) * _NM + len(OTHER_OUTPUTS)
+EXACT, TRADITIONAL, IMPROVED, FULL = range(4)
+(W_TRAD, W_IMP, W_NONOSC, W_DIVERGENT, W_NOT_EVALUABLE, W_COUPLED, W_VECTOR) = (
+    1 << j for j in range(len(WARNING_CODES))
+)
+NRAW = len(RAW)
+
+
+def offset(method: str) -> int:
+    """Where ``method``'s block of :data:`MODE_OUTPUTS` starts among :data:`OUTPUTS`."""
+    return METHODS.index(method) * _NM
+
+
+@njit(cache=True, error_model="numpy")
+def _put(out: np.ndarray, slots: np.ndarray, k: int, i: int, value: float) -> None:
+    s = slots[k]
+    if s >= 0:
+        out[i, s] = value
+
+
+@njit(cache=True, error_model="numpy")
+def _put_complex(out: np.ndarray, slots: np.ndarray, k: int, i: int, z: complex) -> None:
+    _put(out, slots, k, i, z.real)
+    _put(out, slots, k + 1, i, z.imag)
+
+
+@njit(cache=True, error_model="numpy")
+def _estimate(imp: Pair, trad: Pair) -> Pair:
+    """The Newton seed and identification yardstick: the improved root where it exists and
+    oscillates, else the traditional one."""
+    if imp.ok and imp.oscillatory:
+        return imp
+    return trad
+
+
+@njit(cache=True, error_model="numpy")
+def _exact_roots(
+    r: Ratios, use_w: bool, w: np.ndarray
+) -> tuple[exact.Exact, bool]:
+    """The exact (or, with primed ratios, full) roots: Newton, or LAPACK's ``w`` identified."""
+    c = improved.components(r)
+    estimate = _estimate(improved.roots(r, c), traditional.roots(r))
+    if use_w:
+        return exact.identify(r, estimate, w), True
+    return exact.newton(r, estimate)
+
+
+@njit(cache=True, error_model="numpy")
+def _mode(
+    out: np.ndarray,
+    slots: np.ndarray,
+    i: int,
+    base: int,
+    r: Ratios,
+    p: Pair,
+    within: bool,
+    kind: int,
+    flags: int,
+) -> None:
+    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own)."""
+    inv_ts = 1.0 / r.ts
+    q = quantities(p, inv_ts)
+    _put(out, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
+    _put(out, slots, base + OSCILLATORY, i, (1.0 if p.oscillatory else 0.0) if p.ok else NAN)
+    _put_complex(out, slots, base + LAM, i, p.lam if p.ok else complex(NAN, NAN))
+    _put_complex(out, slots, base + LAM2, i, p.lam2 if p.ok else complex(NAN, NAN))
+    _put_complex(out, slots, base + PER_S, i, q.per_s)
+    _put(out, slots, base + SIGMA, i, q.damping_rate)
+    _put(out, slots, base + SIGMA + 1, i, q.damped_frequency)
+    _put(out, slots, base + SIGMA + 2, i, q.natural_frequency)
+    _put(out, slots, base + SIGMA + 3, i, q.damping_ratio)
+    _put(out, slots, base + SIGMA + 4, i, q.period)
+    _put(out, slots, base + SIGMA + 5, i, q.time_to_half)
+    _put(out, slots, base + SIGMA + 6, i, q.time_to_double)
+    _put(out, slots, base + WITHIN, i, 1.0 if within else 0.0)
+    bits = flags
+    if not p.ok:
+        bits |= W_NOT_EVALUABLE
+    else:
+        if not p.oscillatory:
+            bits |= W_NONOSC
+        if p.lam.real > 0.0:
+            bits |= W_DIVERGENT
+    # The eigenvector: Eq. 7 (traditional), Eqs. 12-13 (improved), and for the exact roots
+    # Eqs. 12-13 or, where beta is a poor anchor, the null vector.
+    vok = False
+    ratio = NAN
+    vec = (0j, 0j, 0j, 0j, 0j, 0j)
+    if p.ok:
+        if kind == TRADITIONAL:
+            v, vok = traditional.eigenvector(r, p.lam)
+        else:
+            v, vok = closed_form_eigenvector(r, p.lam)
+            if not vok and (kind == EXACT or kind == FULL):
+                v, vok = null_vector(r, p.lam)
+        if vok:
+            b = abs(v[0])
+            # |phi / beta| before normalization, which scales both alike.
+            ratio = abs(v[4]) / b if b > 0.0 else NAN
+            vec, vok = normalize(v)
+        if not vok:
+            bits |= W_VECTOR
+            ratio = NAN
+    _put(out, slots, base + PHI_BETA, i, ratio)
+    _put(out, slots, base + WARNINGS, i, float(bits))
+    for s in range(6):
+        k = base + VECTOR + 4 * s
+        z = vec[s]
+        if vok:
+            _put_complex(out, slots, k, i, z)
+            _put(out, slots, k + 2, i, abs(z))
+            _put(out, slots, k + 3, i, phase_degrees(z))
+        else:
+            _put_complex(out, slots, k, i, complex(NAN, NAN))
+            _put(out, slots, k + 2, i, NAN)
+            _put(out, slots, k + 3, i, NAN)
+
+
+@njit(cache=True, error_model="numpy")
+def _errors(
+    out: np.ndarray, slots: np.ndarray, i: int, base: int, r: Ratios, p: Pair, e: Pair
+) -> None:  # fmt: skip
+    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d."""
+    if not (p.ok and e.ok):
+        for j in range(3):
+            _put(out, slots, base + ERRORS + j, i, NAN)
+        return
+    inv_ts = 1.0 / r.ts
+    qa = quantities(p, inv_ts)
+    qe = quantities(e, inv_ts)
+    _put(out, slots, base + ERRORS, i, abs(p.lam - e.lam) / abs(e.lam))
+    _put(
+        out, slots, base + ERRORS + 1, i,
+        (qa.damping_rate - qe.damping_rate) / abs(qe.damping_rate),
+    )  # fmt: skip
+    _put(
+        out, slots, base + ERRORS + 2, i,
+        (qa.damped_frequency - qe.damped_frequency) / abs(qe.damped_frequency),
+    )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def _other(out: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exact) -> None:
+    """Roll, spiral and a coupled roll-spiral pair; a mode is reported whole or not at all."""
+    rs_roll = sol.roll.real / r.ts
+    rs_spiral = sol.spiral.real / r.ts
+    ok = (
+        sol.dutch.ok
+        and math.isfinite(rs_roll)
+        and math.isfinite(rs_spiral)
+        and math.isfinite(sol.roll.imag / r.ts)
+        and math.isfinite(sol.spiral.imag / r.ts)
+    )
+    coupled = ok and sol.coupled
+    single = ok and not sol.coupled
+    _put(out, slots, OTHER_OK, i, 1.0 if ok else 0.0)
+    _put(out, slots, OTHER_COUPLED, i, 1.0 if coupled else 0.0)
+    for k, root, rs in ((ROLL, sol.roll, rs_roll), (SPIRAL, sol.spiral, rs_spiral)):
+        t = -1.0 / rs
+        decays = single and rs < 0.0
+        _put(out, slots, k, i, root.real if single else NAN)
+        _put(out, slots, k + 1, i, rs if single else NAN)
+        _put(out, slots, k + 2, i, t if decays else NAN)
+        _put(out, slots, k + 3, i, LN2 * t if decays else NAN)
+        _put(out, slots, k + 4, i, -LN2 * t if single and rs > 0.0 else NAN)
+    pair = Pair(sol.roll, sol.spiral, coupled, coupled)
+    q = quantities(pair, 1.0 / r.ts)
+    _put_complex(out, slots, ROLL_SPIRAL, i, sol.roll if coupled else complex(NAN, NAN))
+    _put_complex(out, slots, ROLL_SPIRAL + 2, i, q.per_s)
+    _put(out, slots, ROLL_SPIRAL + 4, i, q.damping_rate)
+    _put(out, slots, ROLL_SPIRAL + 5, i, q.damped_frequency)
+    _put(out, slots, ROLL_SPIRAL + 6, i, q.natural_frequency)
+    _put(out, slots, ROLL_SPIRAL + 7, i, q.damping_ratio)
+    _put(out, slots, ROLL_SPIRAL + 8, i, q.period)
+    _put(out, slots, ROLL_SPIRAL + 9, i, q.time_to_half)
+    _put(out, slots, ROLL_SPIRAL + 10, i, q.time_to_double)
+
+
+@njit(cache=True, error_model="numpy")
+def _row(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    status: np.ndarray,
+    i: int,
+    use_w: bool,
+    w: np.ndarray,
+) -> int:
+    """Everything for aircraft ``i``. Returns 0, or (without writing a result) the bits of the
+    exact (1) and full (2) solutions that need LAPACK's roots ``w`` (2, 4)."""
+    code, r = resolve(raw[:, i], given[:, i], imperial[i])
+    status[i] = code
+    if code != 0:
+        return 0
+    need = 0
+    none = exact.Exact(Pair(0j, 0j, False, False), 0j, 0j, False)
+    sol_e = none
+    sol_f = none
+    r1 = eq1(r)
+    rp = primed(r)
+    if methods & 1:
+        sol_e, good = _exact_roots(r1, use_w, w[0])
+        if not good:
+            need |= 1
+    if methods & 8:
+        sol_f, good = _exact_roots(rp, use_w, w[1])
+        if not good:
+            need |= 2
+    if need != 0:
+        return need
+    for j in range(10):
+        _put(out, slots, RATIO_BASE + j, i, (r.Yb, r.Yp, r.Yr, r.gy, r.lb, r.lp, r.lr, r.nb,
+                                             r.np, r.nr)[j])  # fmt: skip
+    _put(out, slots, RATIO_BASE + 10, i, r.ts)
+    abs_lp = abs(r.lp)
+    if methods & 1:
+        _mode(out, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
+              W_COUPLED if sol_e.coupled else 0)  # fmt: skip
+    if methods & 2:
+        within = abs_lp >= traditional.VALIDITY_LIMIT
+        p = traditional.roots(r)
+        _mode(out, slots, i, TRADITIONAL * _NM, r, p, within, TRADITIONAL,
+              0 if within else W_TRAD)  # fmt: skip
+        if methods & 1:
+            _errors(out, slots, i, TRADITIONAL * _NM, r, p, sol_e.dutch)
+    if methods & 4:
+        within = abs_lp >= improved.VALIDITY_LIMIT
+        c = improved.components(r)
+        p = improved.roots(r, c)
+        _mode(out, slots, i, IMPROVED * _NM, r, p, within, IMPROVED,
+              0 if within else W_IMP)  # fmt: skip
+        base = IMPROVED * _NM + COMPONENTS
+        for j in range(6):
+            _put(out, slots, base + j, i, c[j] if p.ok else NAN)
+        if methods & 1:
+            _errors(out, slots, i, IMPROVED * _NM, r, p, sol_e.dutch)
+    if methods & 8:
+        _mode(out, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
+              W_COUPLED if sol_f.coupled else 0)  # fmt: skip
+    if methods & 1:
+        _other(out, slots, i, r1, sol_e)
+    elif methods & 8:
+        _other(out, slots, i, rp, sol_f)
+    return 0
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _all_rows(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    status: np.ndarray,
+    need: np.ndarray,
+) -> None:
+    w = np.zeros((2, 4), dtype=np.complex128)
+    for i in prange(raw.shape[1]):
+        need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _some_rows(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    status: np.ndarray,
+    rows: np.ndarray,
+    w: np.ndarray,
+) -> None:
+    for t in prange(rows.shape[0]):
+        _row(raw, given, imperial, methods, slots, out, status, rows[t], True, w[t])
+
+
+@njit(cache=True, error_model="numpy")
+def _matrices(
+    raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, rows: np.ndarray, a: np.ndarray
+) -> None:
+    """The (beta, pbar, rbar, phi) blocks of Eq. 1 (a[t, 0]) and of the full model (a[t, 1])
+    for the aircraft ``rows``."""
+    for t in range(rows.shape[0]):
+        i = rows[t]
+        _, r = resolve(raw[:, i], given[:, i], imperial[i])
+        state4(eq1(r), a[t, 0])
+        state4(primed(r), a[t, 1])
+
+
+_LOCK = threading.Lock()
+"""One evaluation at a time: numba's fallback threading layer (workqueue) is not safe for
+parallel regions launched from several threads at once, and the kernel uses every core anyway."""
 
 
 @dataclass(frozen=True, slots=True)
 class Solution:
-    """What the kernel computed for N aircraft (NaN where a quantity does not exist).
+    """The kernel's answer for N aircraft.
 
-    ``methods[m]`` holds the mode-result columns of method ``m`` (``eigenvector`` as (N, 6));
-    ``other_modes`` the roll, spiral and coupled roll-spiral columns of the exact solver (or of
-    the full one without it); ``warnings[code][method]`` a bool column per warning.
+    ``out[:, slots[k]]`` is output ``OUTPUTS[k]`` for every k with ``slots[k] >= 0``; ``status`` is
+    0 for an aircraft that was evaluated and the code of its failed input check otherwise (its
+    outputs are then unset). ``methods`` are the methods evaluated.
     """
 
     n: int
-    ratios: Ratios
-    methods: dict[str, Columns]
-    other_modes: Columns | None
-    other_modes_source: str | None
-    warnings: dict[str, dict[str, B]]
+    methods: tuple[str, ...]
+    out: NDArray[np.float64]
+    slots: NDArray[np.int64]
+    status: NDArray[np.int64]
+
+    def column(self, name: str) -> NDArray[np.float64]:
+        """Output ``name`` (one of :data:`OUTPUTS`), a column of ``out``."""
+        s = int(self.slots[_INDEX[name]])
+        if s < 0:
+            raise KeyError(name)
+        return self.out[:, s]
+
+
+_INDEX = {name: k for k, name in enumerate(OUTPUTS)}
 
 
 def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
@@ -114,7 +486,7 @@ def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
     for m in methods:
         if not isinstance(m, str) or m not in METHODS:
             allowed = ", ".join(f"'{x}'" for x in METHODS)
-            raise InputError("methods", f"a list of {allowed}", repr(m))
+            raise InputError("methods", f"a list of {allowed}", repr(m)[:60])
         if m not in out:
             out.append(m)
     if not out:
@@ -122,357 +494,117 @@ def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _blank(x: NDArray[Any], valid: B) -> NDArray[Any]:
-    """``x`` with NaN where not ``valid``, in place: ``x`` is an array no other column holds."""
-    if not valid.all():
-        x[~valid] = _NAN
-    return x
+def solve(
+    raw: NDArray[np.float64],
+    given: NDArray[np.bool_],
+    imperial: NDArray[np.bool_],
+    methods: tuple[str, ...],
+    wanted: Iterable[str] | None = None,
+) -> Solution:
+    """Evaluate ``methods`` for the aircraft whose inputs are the columns of ``raw``.
 
-
-def _mode_columns(pair: Pair, inv_ts: F64, arena: F64) -> Columns:
-    """SPEC section 3: the dimensional quantities of a root pair (``inv_ts`` is 2 V0 / b).
-
-    The float columns are rows of ``arena``, (len(FLOAT_FIELDS), N): one allocation large
-    enough for huge pages, where a dozen fresh columns would each fault their pages in. Takes
-    over ``pair``'s root arrays: they are blanked in place.
-    """
-    ok, osc = pair.ok, pair.oscillatory
-    sigma, wd, wn, zeta, period, half, double = arena
-    # lambda V0 / (b/2) part by part: the same values as the complex product, without the cast
-    # of inv_ts to complex and the products with its zero imaginary part.
-    ls = np.empty_like(pair.lam)
-    np.multiply(pair.lam.real, inv_ts, out=ls.real)
-    np.multiply(pair.lam.imag, inv_ts, out=ls.imag)
-    np.negative(ls.real, out=sigma)
-    np.copyto(wd, ls.imag)
-    np.abs(ls, out=wn)  # of a conjugate pair
-    np.divide(sigma, wn, out=zeta)
-    has_wn = ok & (wn > 0.0)
-    real = ok & ~osc
-    if real.any():  # two real roots: omega_n = sqrt(l1 l2) where their product is positive
-        idx = np.flatnonzero(real)
-        l1, l2 = ls[idx], pair.lam2[idx] * inv_ts[idx]
-        prod = (l1 * l2).real
-        wn[idx] = np.sqrt(np.abs(prod))
-        zeta[idx] = -0.5 * (l1.real + l2.real) / wn[idx]
-        has_wn[idx] &= (prod > 0.0) & (wn[idx] > 0.0)
-    np.divide(2.0 * np.pi, wd, out=period)
-    np.divide(_LN2, sigma, out=half)
-    np.negative(half, out=double)
-    return {
-        "evaluable": ok,
-        "oscillatory": osc,
-        "eigenvalue": _blank(pair.lam, ok),
-        "other_root": _blank(pair.lam2, ok),
-        "eigenvalue_per_s": _blank(ls, ok),
-        "damping_rate_per_s": _blank(sigma, ok),
-        "damped_frequency_rad_s": _blank(wd, osc),
-        "natural_frequency_rad_s": _blank(wn, has_wn),
-        "damping_ratio": _blank(zeta, has_wn),
-        "period_s": _blank(period, osc & (wd > 0.0)),
-        "time_to_half_s": _blank(half, ok & (sigma > 0.0)),
-        "time_to_double_s": _blank(double, ok & (sigma < 0.0)),
-    }
-
-
-def _errors(approx: Columns, exact: Columns, scale: tuple[F64, F64, F64], arena: F64) -> Columns:
-    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d,
-    into the rows of ``arena`` (3, N).
-
-    ``scale`` holds |lambda|, |sigma| and |omega_d| of exact, shared by the approximations.
-    """
-    abs_e, abs_es, abs_ew = scale
-    e_lam, e_sigma, e_wd = arena
-    np.abs(approx["eigenvalue"] - exact["eigenvalue"], out=e_lam)
-    e_lam /= abs_e
-    np.subtract(approx["damping_rate_per_s"], exact["damping_rate_per_s"], out=e_sigma)
-    e_sigma /= abs_es
-    np.subtract(approx["damped_frequency_rad_s"], exact["damped_frequency_rad_s"], out=e_wd)
-    e_wd /= abs_ew
-    return dict(zip(ERROR_FIELDS, (e_lam, e_sigma, e_wd), strict=True))
-
-
-def _other_modes(sol: _exact.ExactSolution, ts: F64, inv_ts: F64) -> Columns:
-    # A mode is reported whole or not at all: never a complex with a null part.
-    coupled = sol.coupled
-    any_coupled = bool(coupled.any())
-    ok = sol.dutch.ok.copy()
-    per_s = {}
-    for name, root in (("roll", sol.roll), ("spiral", sol.spiral)):
-        per_s[name] = rs = root.real / ts
-        ok &= np.isfinite(rs)
-        if any_coupled:
-            ok &= np.isfinite(root.imag / ts)
-    single = ok & ~coupled
-    out: Columns = {"ok": ok, "coupled": coupled & ok}
-    # Each mode's four other columns are rows of one arena (see _mode_columns).
-    arena = np.empty((8, coupled.shape[0]))
-    for (name, root), (lam, t, half, double) in zip(
-        (("roll", sol.roll), ("spiral", sol.spiral)), (arena[:4], arena[4:]), strict=True
-    ):
-        rs = per_s[name]
-        decays = single & (rs < 0.0)
-        np.divide(-1.0, rs, out=t)
-        np.multiply(_LN2, t, out=half)
-        np.negative(half, out=double)
-        np.copyto(lam, root.real)
-        out[f"{name}_eigenvalue"] = _blank(lam, single)
-        out[f"{name}_eigenvalue_per_s"] = rs
-        out[f"{name}_time_constant_s"] = _blank(t, decays)
-        out[f"{name}_time_to_half_s"] = half
-        out[f"{name}_time_to_double_s"] = _blank(double, single & (rs > 0.0))
-        _blank(half, decays)
-        _blank(rs, single)
-    if any_coupled:
-        c = out["coupled"]
-        pair = Pair(lam=sol.roll.copy(), lam2=sol.spiral.copy(), oscillatory=c, ok=c)
-        coupled_cols = _mode_columns(pair, inv_ts, np.empty((len(FLOAT_FIELDS), c.shape[0])))
-    else:  # read-only placeholders, which take no memory
-        nan_c = np.broadcast_to(np.complex128(complex(_NAN, _NAN)), coupled.shape)
-        nan_f = np.broadcast_to(np.float64(_NAN), coupled.shape)
-        coupled_cols = {"eigenvalue": nan_c, "eigenvalue_per_s": nan_c}
-        coupled_cols.update(dict.fromkeys(FLOAT_FIELDS, nan_f))
-    for key in ("eigenvalue", "eigenvalue_per_s", *FLOAT_FIELDS):
-        out[f"roll_spiral_{key}"] = coupled_cols[key]
-    return out
-
-
-def _estimate(e_imp: Pair, e_trad: Pair) -> Pair:
-    """The Newton seed: the improved root where it exists and oscillates, else the traditional."""
-    pick = e_imp.ok & e_imp.oscillatory
-    if pick.all():
-        return e_imp
-    return Pair(
-        lam=np.where(pick, e_imp.lam, e_trad.lam),
-        lam2=np.where(pick, e_imp.lam2, e_trad.lam2),
-        oscillatory=np.where(pick, True, e_trad.oscillatory),
-        ok=np.where(pick, True, e_trad.ok),
-    )
-
-
-def _solve_chunk(
-    r: Ratios, chosen: tuple[str, ...], vectors: dict[str, C128]
-) -> tuple[dict[str, Columns], Columns | None, dict[str, dict[str, B]]]:
-    """The chunk's primary columns; each method's normalized eigenvectors are written into
-    ``vectors[m]``, its (6, chunk) slice of the output, rather than gathered afterwards."""
-    n = r.ts.shape[0]
-    abs_lp = np.abs(r.lp)
-    out: dict[str, Columns] = {}
-    warnings: dict[str, dict[str, B]] = {code: {} for code in WARNING_CODES}
-    trad = _traditional.roots(r)
-    imp, comp = _improved.roots(r)
-    solutions: dict[str, _exact.ExactSolution] = {}
-    for m in chosen:
-        mag: F64
-        if m in ("exact", "full"):
-            if m == "exact":
-                rr, estimate = eq1(r), _estimate(imp, trad)
-            else:
-                rr = primed(r)
-                estimate = _estimate(_improved.roots(rr)[0], _traditional.roots(rr))
-            sol = _exact.solve(rr, estimate)
-            solutions[m] = sol
-            pair = sol.dutch
-            mag = np.empty((len(STATES), n))
-            v, vok = closed_form_eigenvector(rr, pair.lam, mag)
-            v, vok = finish_eigenvectors(rr, pair.lam, v, vok, pair.ok, mag)
-            within = np.ones(n, dtype=bool)
-            warnings["roll_spiral_coupled"][m] = sol.coupled
-        elif m == "traditional":
-            pair = trad
-            mag = np.empty((len(STATES), n))
-            v, vok = _traditional.eigenvector(r, pair.lam, mag)
-            vok &= pair.ok
-            within = abs_lp >= _traditional.VALIDITY_LIMIT
-            warnings["traditional_outside_validity"][m] = ~within
-        else:
-            pair = imp
-            mag = np.empty((len(STATES), n))
-            v, vok = _improved.eigenvector(r, pair.lam, mag)
-            vok &= pair.ok
-            within = abs_lp >= _improved.VALIDITY_LIMIT
-            warnings["improved_outside_validity"][m] = ~within
-        # Only what needs the chunk's intermediates; the dimensional quantities, which follow
-        # from these elementwise, are formed once on the whole batch (``solve``).
-        cols: Columns = {
-            "lam": pair.lam,
-            "lam2": pair.lam2,
-            "oscillatory": pair.oscillatory,
-            "evaluable": pair.ok,
-            "within_validity": within,
-        }
-        # |phi / beta| from the moduli before normalization (which scales both alike, and uses
-        # the moduli up); where normalization gives no vector (a column of NaN), no ratio.
-        ratio = _blank(np.divide(mag[4], mag[0]), mag[0] > 0.0)
-        normalize_eigenvectors(v, vok, out=vectors[m], mag=mag)
-        cols["phi_beta_ratio"] = _blank(ratio, pair.ok & np.isfinite(vectors[m][0].real))
-        if m == "improved":
-            values = (comp.R_Ds, comp.R_Dc, comp.R_Dp, comp.yaw, comp.coupling, comp.phase)
-            for key, value in zip(COMPONENT_FIELDS, values, strict=True):
-                # The chunk's own arrays, which nothing else reads: blanked in place.
-                cols[key] = _blank(value, pair.ok)
-        warnings["not_evaluable"][m] = ~pair.ok
-        warnings["non_oscillatory"][m] = pair.ok & ~pair.oscillatory
-        warnings["divergent"][m] = pair.ok & (pair.lam.real > 0.0)
-        warnings["eigenvector_unavailable"][m] = pair.ok & ~vok
-        out[m] = cols
-    source = next((m for m in ("exact", "full") if m in solutions), None)
-    other = None
-    if source:
-        sol = solutions[source]
-        other = {"ok": sol.dutch.ok, "coupled": sol.coupled, "roll": sol.roll, "spiral": sol.spiral}
-    return out, other, warnings
-
-
-def _finish(
-    primary: dict[str, Columns], other: Columns | None, ts: F64
-) -> tuple[dict[str, Columns], Columns | None]:
-    """The mode-result columns of every method from the gathered primary ones."""
-    out: dict[str, Columns] = {}
-    inv_ts = 1.0 / ts
-    arenas: dict[str, F64] = {}
-    for m, p in primary.items():
-        # The method's float columns: its mode quantities and its errors.
-        rows = len(FLOAT_FIELDS) + (len(ERROR_FIELDS) if m in APPROXIMATIONS else 0)
-        arenas[m] = arena = np.empty((rows, ts.shape[0]))
-        pair = Pair(lam=p["lam"], lam2=p["lam2"], oscillatory=p["oscillatory"], ok=p["evaluable"])
-        cols = _mode_columns(pair, inv_ts, arena[: len(FLOAT_FIELDS)])
-        cols["eigenvector"] = p["eigenvector"]
-        cols["phi_beta_ratio"] = p["phi_beta_ratio"]
-        cols["within_validity"] = p["within_validity"]
-        for key in COMPONENT_FIELDS:
-            if key in p:
-                cols[key] = p[key]
-        out[m] = cols
-    if "exact" in out and any(m in out for m in APPROXIMATIONS):
-        ex = out["exact"]
-        scale = (
-            np.abs(ex["eigenvalue"]),
-            np.abs(ex["damping_rate_per_s"]),
-            np.abs(ex["damped_frequency_rad_s"]),
-        )
-        for m in APPROXIMATIONS:
-            if m in out:
-                out[m].update(_errors(out[m], ex, scale, arenas[m][len(FLOAT_FIELDS) :]))
-    if other is None:
-        return out, None
-    sol = _exact.ExactSolution(
-        dutch=Pair(lam=other["roll"], lam2=other["roll"], oscillatory=other["ok"], ok=other["ok"]),
-        roll=other["roll"],
-        spiral=other["spiral"],
-        coupled=other["coupled"],
-        lapack=other["ok"],
-    )
-    return out, _other_modes(sol, ts, inv_ts)
-
-
-def _sub(r: Ratios, a: int, b: int) -> Ratios:
-    return Ratios(*(getattr(r, f)[a:b] for f in Ratios.__slots__))
-
-
-class _Gather:
-    """Full-length outputs filled chunk by chunk, along the aircraft axis (the last one).
-
-    Copying each chunk's columns out at once (rather than keeping every chunk and joining them
-    at the end) lets the allocator reuse the chunk's memory for the next: an order of magnitude
-    fewer fresh pages, which was a third of the kernel's time.
-    """
-
-    def __init__(self, n: int) -> None:
-        self.n = n
-        self.out: dict[str, NDArray[Any]] | None = None
-
-    def put(self, cols: dict[str, NDArray[Any]], a: int) -> None:
-        if self.out is None:
-            if not cols or self.n == next(iter(cols.values())).shape[-1]:
-                self.out = cols
-                return
-            self.out = {k: np.empty((*v.shape[:-1], self.n), v.dtype) for k, v in cols.items()}
-        for k, v in cols.items():
-            self.out[k][..., a : a + v.shape[-1]] = v
-
-
-def solve(inp: Inputs, chosen: tuple[str, ...], ratios: Ratios | None = None) -> Solution:
-    """Evaluate ``chosen`` methods for the checked inputs ``inp``.
+    Parameters
+    ----------
+    raw : ndarray, (len(RAW), N)
+        The inputs by :data:`drcore.physics.checks.RAW` order, NaN where not given.
+    given : ndarray of bool, (len(RAW), N)
+        Which fields each aircraft gave.
+    imperial : ndarray of bool, (N,)
+        Imperial (True) or SI units, per aircraft.
+    methods : tuple of str
+        Checked methods (:func:`check_methods`).
+    wanted : iterable of str, optional
+        The :data:`OUTPUTS` to keep; default every output of the methods, the other modes and
+        the ratios.
 
     Examples
     --------
     >>> import numpy as np
     >>> from drcore import examples
-    >>> from drcore.aircraft import Aircraft
-    >>> from drcore.api import inputs_of
-    >>> sol = solve(inputs_of([Aircraft.from_dict(examples()["jet-transport"])]), ("exact",))
-    >>> np.round(sol.methods["exact"]["eigenvalue"], 5)
-    array([-0.00963+0.11127j])
+    >>> from drcore.inputs import normalize
+    >>> batch = normalize([examples()["jet-transport"]])
+    >>> sol = solve(batch.raw, batch.given, batch.imperial, ("exact",))
+    >>> z = sol.column("exact.eigenvalue.re")[0], sol.column("exact.eigenvalue.im")[0]
+    >>> np.round(z, 5)
+    array([-0.00963,  0.11127])
     """
-    r = compute_ratios(inp) if ratios is None else ratios
-    n = inp.n
-    methods = {m: _Gather(n) for m in chosen}
-    vectors = {m: np.empty((len(STATES), n), dtype=np.complex128) for m in chosen}
-    other = _Gather(n)
-    flags = {code: _Gather(n) for code in WARNING_CODES}
+    n = raw.shape[1]
+    names = wanted if wanted is not None else default_outputs(methods)
+    slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
+    for s, name in enumerate(names):
+        slots[_INDEX[name]] = s
+    nslots = int((slots >= 0).sum())
+    out = np.empty((n, nslots))
+    status = np.empty(n, dtype=np.int64)
+    need = np.empty(n, dtype=np.int64)
+    mask = sum(1 << METHODS.index(m) for m in methods)
+    raw = np.ascontiguousarray(raw, dtype=np.float64)
+    given = np.ascontiguousarray(given, dtype=np.bool_)
+    imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
+    with _LOCK:
+        _all_rows(raw, given, imperial, mask, slots, out, status, need)
+        rows = np.flatnonzero(need)
+        if rows.size:
+            w = _lapack_roots(raw, given, imperial, rows)
+            _some_rows(raw, given, imperial, mask, slots, out, status, rows, w)
+    return Solution(n=n, methods=methods, out=out, slots=slots, status=status)
+
+
+def _lapack_roots(
+    raw: NDArray[np.float64], given: NDArray[np.bool_], imperial: NDArray[np.bool_],
+    rows: NDArray[np.intp],
+) -> NDArray[np.complex128]:  # fmt: skip
+    """The four non-zero roots of both models for the aircraft ``rows``, (k, 2, 4), by LAPACK;
+    NaN for a matrix LAPACK fails on."""
+    a = np.empty((rows.size, 2, 4, 4))
+    _matrices(raw, given, imperial, rows.astype(np.int64), a)
     with np.errstate(all="ignore"):
-        for a in range(0, n, CHUNK):
-            b = min(a + CHUNK, n)
-            views = {m: vec[:, a:b] for m, vec in vectors.items()}
-            chunk, chunk_other, chunk_warnings = _solve_chunk(_sub(r, a, b), chosen, views)
-            for m, cols in chunk.items():
-                methods[m].put(cols, a)
-            if chunk_other is not None:
-                other.put(chunk_other, a)
-            for code, per_method in chunk_warnings.items():
-                flags[code].put(per_method, a)
-            del chunk, chunk_other, chunk_warnings
-        primary = {m: {**(g.out or {}), "eigenvector": vectors[m]} for m, g in methods.items()}
-        full, other_modes = _finish(primary, other.out, r.ts)
-    warnings: dict[str, dict[str, B]] = {}
-    for code, gathered in flags.items():
-        per_method = {m: w for m, w in (gathered.out or {}).items() if w.any()}
-        if per_method:
-            warnings[code] = per_method
-    source = next((m for m in ("exact", "full") if m in chosen), None)
-    return Solution(
-        n=n,
-        ratios=r,
-        methods=full,
-        other_modes=other_modes,
-        other_modes_source=source,
-        warnings=warnings,
+        finite = np.isfinite(a).all(axis=(2, 3))
+        a[~finite] = np.eye(4)
+        try:
+            w = np.linalg.eigvals(a)
+        except np.linalg.LinAlgError:
+            w = np.full((rows.size, 2, 4), np.nan + 0j)
+            for t, m in np.ndindex(rows.size, 2):  # only when LAPACK failed on some matrix
+                with contextlib.suppress(np.linalg.LinAlgError):
+                    w[t, m] = np.linalg.eigvals(a[t, m])
+    w = np.asarray(w, dtype=np.complex128)
+    w[~finite] = np.nan
+    return w
+
+
+def written(method: str, methods: tuple[str, ...]) -> tuple[str, ...]:
+    """The :data:`MODE_OUTPUTS` the kernel writes for ``method`` when ``methods`` run: errors
+    against exact only for an approximation beside exact, components only for improved."""
+    errors = method in APPROXIMATIONS and "exact" in methods
+    return tuple(
+        name
+        for name in MODE_OUTPUTS
+        if (errors or not name.startswith("error_vs_exact."))
+        and (method == "improved" or not name.startswith("components."))
     )
 
 
-def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
-    """NaN to a mask over zeros, in place: the solution's columns are not used again."""
-    missing = ~np.isfinite(x)
-    if missing.any():
-        np.copyto(x, 0, where=missing)
-    return np.ma.MaskedArray(x, mask=missing)
+def default_outputs(methods: Iterable[str]) -> list[str]:
+    """Every output of ``methods``, of the other modes when exact or full is among them, and
+    the ratios."""
+    chosen = tuple(methods)
+    names = [f"{m}.{name}" for m in chosen for name in written(m, chosen)]
+    if "exact" in chosen or "full" in chosen:
+        names += [f"other.{name}" for name in OTHER_OUTPUTS]
+    names += [f"ratios.{name}" for name in RATIO_OUTPUTS]
+    return names
 
 
-def masked_columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
-    """The public column form: NaN becomes a mask over zeros, warnings become ``warn_<code>``.
+def warmup() -> None:
+    """Compile (or load from the cache) every kernel function: one tiny evaluation of every
+    method, LAPACK's rows included."""
+    x = np.zeros((NRAW, 2))
+    for k, v in enumerate((185.0, 33.0, 2800.0, np.nan, 1000.0, 3500.0, 0.0, 180.0, 0.0023769,
+                           np.nan, np.nan, -0.56, 0.0, 0.24, -0.075, -0.41, 0.105, 0.07,
+                           -0.0575, -0.125)):  # fmt: skip
+        x[k] = v
+    x[15, 1] = -1e-6  # almost no roll damping: the estimate is poor, LAPACK decides
+    given = np.isfinite(x)
+    solve(x, given, np.ones(2, dtype=bool), METHODS)
 
-    Consumes ``sol``: its arrays become those of the answer.
-    """
-    out: dict[str, dict[str, NDArray[Any]]] = {}
-    for m, cols in sol.methods.items():
-        res: dict[str, NDArray[Any]] = {}
-        for key, value in cols.items():
-            if key == "eigenvector":
-                # normalize_eigenvectors leaves a column all finite or all NaN: one test serves
-                # the six components.
-                missing = ~np.isfinite(value[0].real)
-                gaps = bool(missing.any())
-                for i, s in enumerate(STATES):
-                    if gaps:
-                        np.copyto(value[i], 0, where=missing)
-                    res[f"eigenvector_{s}"] = np.ma.MaskedArray(value[i], mask=missing.copy())
-            elif value.dtype == np.bool_:
-                res[key] = value
-            else:
-                res[key] = _masked(value)
-        for code, per_method in sol.warnings.items():
-            if m in per_method:
-                res[f"warn_{code}"] = per_method[m]
-        out[m] = res
-    return out

@@ -8,10 +8,11 @@ import pytest
 from numpy.testing import assert_allclose
 
 import drcore
-from drcore import exact, improved, traditional
-from drcore.aircraft import normalize_columns
-from drcore.modes import Pair
-from drcore.ratios import compute_ratios
+from drcore import kernel
+from drcore.inputs import normalize
+from drcore.physics import checks, exact, improved, traditional
+from drcore.physics.modes import Pair
+from drcore.physics.ratios import Ratios, eq1, primed, state4
 
 from .reference import random_columns, reference_matrices, reference_roots, row, with_derivs
 
@@ -45,69 +46,94 @@ def test_dutch_roll_equals_lapack_within_1e_10(fleet) -> None:  # type: ignore[n
     assert worst < 1e-10
 
 
+def _ratios(cols: dict[str, np.ndarray]) -> list[Ratios]:
+    """Eq. 1's ratios of each row, by the kernel's own resolve."""
+    batch = normalize(cols, "imperial")
+    out = []
+    for i in range(batch.n):
+        code, r = checks.resolve(batch.raw[:, i], batch.given[:, i], bool(batch.imperial[i]))
+        assert code == 0
+        out.append(eq1(r))
+    return out
+
+
+def _estimate(r: Ratios) -> Pair:
+    return kernel._estimate(improved.roots(r, improved.components(r)), traditional.roots(r))
+
+
+def _lapack(r: Ratios, est: Pair) -> exact.Exact:
+    a = np.empty((4, 4))
+    state4(r, a)
+    return exact.identify(r, est, np.linalg.eigvals(a).astype(np.complex128))
+
+
+def _solve(r: Ratios) -> tuple[exact.Exact, bool]:
+    """The kernel's way: Newton, else LAPACK; and whether LAPACK decided."""
+    est = _estimate(r)
+    sol, ok = exact.newton(r, est)
+    return (sol, False) if ok else (_lapack(r, est), True)
+
+
 def test_the_fleet_exercises_every_identification_path(fleet) -> None:  # type: ignore[no-untyped-def]
     cols, res = fleet
     ex = res["exact"]
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    estimate, _ = improved.roots(r)
-    sol = exact.solve(r, estimate)
-    assert sol.lapack.mean() < 0.5  # Newton serves most rows
-    assert sol.lapack.any()
+    lapack = np.array([_solve(r)[1] for r in _ratios(cols)])
+    assert lapack.mean() < 0.5  # Newton serves most rows
+    assert lapack.any()
     assert ex["warn_roll_spiral_coupled"].sum() > 10
     assert (~ex["oscillatory"]).sum() > 10
 
 
 def test_roll_spiral_and_coupled_pair_match_lapack(fleet) -> None:  # type: ignore[no-untyped-def]
     cols, _ = fleet
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    estimate, _ = improved.roots(r)
-    sol = exact.solve(r, estimate)
+    rs = _ratios(cols)
     for i in range(0, N, 7):
+        sol, _ = _solve(rs[i])
         roots = _nonzero(reference_roots(row(cols, i)))
-        got = np.array([sol.dutch.lam[i], sol.dutch.lam2[i], sol.roll[i], sol.spiral[i]])
+        got = np.array([sol.dutch.lam, sol.dutch.lam2, sol.roll, sol.spiral])
         scale = 1.0 + np.max(np.abs(roots))
         # Every LAPACK root is matched by exactly one of ours.
         for z in roots:
             assert np.min(np.abs(got - z)) < 1e-9 * scale
-        if sol.coupled[i]:
-            assert abs(sol.roll[i].imag) > 0 and sol.roll[i] == np.conj(sol.spiral[i])
+        if sol.coupled:
+            assert abs(sol.roll.imag) > 0 and sol.roll == np.conj(sol.spiral)
         else:
-            assert sol.roll[i].imag == 0 and sol.spiral[i].imag == 0
-            assert abs(sol.roll[i] - r.lp[i]) <= abs(sol.spiral[i] - r.lp[i])
+            assert sol.roll.imag == 0 and sol.spiral.imag == 0
+            assert abs(sol.roll - rs[i].lp) <= abs(sol.spiral - rs[i].lp)
 
 
-def test_fallback_gives_the_newton_answer() -> None:
-    """Forcing every row through LAPACK changes nothing but the last digits."""
-    cols = random_columns(500, seed=2)
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    est, _ = improved.roots(r)
-    newton = exact.solve(r, est)
-    forced = exact.solve(r, Pair(est.lam, est.lam2, np.zeros_like(est.oscillatory), est.ok))
-    assert forced.lapack.all()
-    same = newton.dutch.ok & ~newton.lapack
-    assert same.sum() > 100
-    assert_allclose(forced.dutch.lam[same], newton.dutch.lam[same], rtol=1e-10)
-    assert_allclose(forced.roll[same], newton.roll[same], rtol=1e-9)
-    assert_allclose(forced.spiral[same], newton.spiral[same], rtol=1e-6, atol=1e-12)
+@pytest.mark.parametrize("scale", [1.0, 0.15])
+def test_newton_and_lapack_name_the_same_roots(scale: float) -> None:
+    """Every row Newton serves names the Dutch roll, roll and spiral that LAPACK's roots, through
+    the identification, name; at small |R_l,pbar| (poor seeds) too."""
+    cols = random_columns(2000, seed=7)
+    cols["Cl_pbar"] = cols["Cl_pbar"] * scale
+    served = 0
+    for r in _ratios(cols):
+        est = _estimate(r)
+        newton, ok = exact.newton(r, est)
+        if not ok:
+            continue
+        served += 1
+        forced = _lapack(r, est)
+        assert forced.dutch.ok and forced.coupled == newton.coupled
+        assert_allclose(newton.dutch.lam, forced.dutch.lam, rtol=1e-9)
+        assert_allclose(newton.roll, forced.roll, rtol=1e-9)
+        assert_allclose(newton.spiral, forced.spiral, rtol=1e-6, atol=1e-12)
+    assert served > 500
 
 
-def test_rows_slow_to_converge_take_extra_steps_not_the_fallback(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    """Small |R_l,pbar| makes the closed-form seed poor: NEWTON_STEPS are not enough there, a
-    few more on those rows alone are, and give LAPACK's roots."""
-    cols = random_columns(3000, seed=3)
-    cols["Cl_pbar"] = cols["Cl_pbar"] * 0.15
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    est, _ = improved.roots(r)
-    sol = exact.solve(r, est)
-    monkeypatch.setattr(exact, "EXTRA_STEPS", 0)
-    without = exact.solve(r, est)
-    taken = without.lapack & ~sol.lapack  # rows the extra steps took from the fallback
-    assert taken.sum() > 20
-    assert_allclose(sol.dutch.lam[taken], without.dutch.lam[taken], rtol=1e-10)
-    assert_allclose(sol.roll[taken], without.roll[taken], rtol=1e-9)
-    assert not (sol.lapack & ~without.lapack).any()
+def test_a_seed_that_leads_newton_to_the_roll_root_falls_back() -> None:
+    jet = drcore.examples()["jet-transport"]
+    cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    (r,) = _ratios({**cols, **jet["derivatives"]})
+    # A seed beside the roll root: Newton converges to that real root, which is refused.
+    seed = complex(r.lp, 1e-3)
+    _, ok = exact.newton(r, Pair(seed, seed.conjugate(), True, True))
+    assert not ok
+    # Identification in the fallback is by nearness to the estimate, so give it the real one.
+    sol = _lapack(r, traditional.roots(r))
+    assert_allclose(sol.dutch.lam, -0.009633510023 + 0.111268901182j, rtol=1e-9)
 
 
 # Directionally unstable (C_n,beta < 0): roots -1.645 +- 1.516i, -0.1716 and 0.000676. The
@@ -134,36 +160,6 @@ def test_newton_accepts_only_the_pair_nearest_the_estimate() -> None:
         assert om["roll_spiral"]["eigenvalue"]["im"] == pytest.approx(1.515831, rel=1e-6)
         codes = {w["code"] for w in rep["warnings"]}
         assert {"non_oscillatory", "divergent", "roll_spiral_coupled"} <= codes
-
-
-@pytest.mark.parametrize("scale", [1.0, 0.15])
-def test_identification_does_not_depend_on_the_solver(scale: float) -> None:
-    """Every row Newton serves names the Dutch roll LAPACK's identification names."""
-    cols = random_columns(4000, seed=7)
-    cols["Cl_pbar"] = cols["Cl_pbar"] * scale
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    est, _ = improved.roots(r)
-    newton = exact.solve(r, est)
-    forced = exact.solve(r, Pair(est.lam, est.lam2, np.zeros_like(est.oscillatory), est.ok))
-    served = ~newton.lapack
-    assert served.sum() > 1000
-    assert_allclose(newton.dutch.lam[served], forced.dutch.lam[served], rtol=1e-9)
-    assert (newton.coupled[served] == forced.coupled[served]).all()
-
-
-def test_a_seed_that_leads_newton_to_the_roll_root_falls_back() -> None:
-    jet = drcore.examples()["jet-transport"]
-    cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
-    r = compute_ratios(normalize_columns({**cols, **jet["derivatives"]}, "imperial"))
-    # A seed beside the roll root: Newton converges to that real root, which is refused.
-    seed = r.lp + 1e-3j
-    est = traditional.roots(r)
-    pair = Pair(lam=seed, lam2=np.conj(seed), oscillatory=est.oscillatory, ok=est.ok)
-    sol = exact.solve(r, pair)
-    assert sol.lapack[0]
-    # Identification in the fallback is by nearness to the estimate, so give it the real one.
-    sol = exact.solve(r, est)
-    assert_allclose(sol.dutch.lam, [-0.009633510023 + 0.111268901182j], rtol=1e-9)
 
 
 COUPLED = {"Cl_beta": -0.1222, "Cl_pbar": -0.0564, "Cl_rbar": 0.0051, "Cn_beta": 0.0564,
@@ -225,9 +221,10 @@ def test_exact_eigenvectors_have_small_residual(seed: int) -> None:
 
 def test_quartic_is_the_characteristic_polynomial() -> None:
     cols = random_columns(50, seed=5, ixz=True)
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    from drcore.ratios import state_matrix
-
-    coef = np.stack(exact.quartic(r), axis=-1)
+    batch = normalize(cols, "imperial")
+    a = np.empty((4, 4))
     for i in range(50):
-        assert_allclose(np.poly(state_matrix(r, 4)[i])[1:], coef[i], rtol=1e-10, atol=1e-14)
+        _, r = checks.resolve(batch.raw[:, i], batch.given[:, i], True)
+        r = primed(r)
+        state4(r, a)
+        assert_allclose(np.poly(a)[1:], exact.quartic(r), rtol=1e-10, atol=1e-14)

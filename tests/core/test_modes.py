@@ -10,10 +10,21 @@ import pytest
 from numpy.testing import assert_allclose
 
 import drcore
-from drcore import improved
-from drcore.aircraft import normalize_columns
-from drcore.modes import closed_form_eigenvector, normalize_eigenvectors, phase_degrees
-from drcore.ratios import compute_ratios
+from drcore.physics import modes
+
+
+def normalize_eigenvectors(v: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """The kernel's normalization, column by column; NaN where it gives no vector."""
+    out = np.full(v.shape, np.nan + 0j)
+    for j in range(v.shape[1]):
+        vec, good = modes.normalize(tuple(complex(x) for x in v[:, j]))
+        if ok[j] and good:
+            out[:, j] = vec
+    return out
+
+
+def phase_degrees(z: np.ndarray) -> np.ndarray:
+    return np.array([modes.phase_degrees(complex(x)) for x in z])
 
 from .reference import random_columns, row
 
@@ -87,31 +98,6 @@ def test_columns_that_cannot_be_normalized_are_nan_whole() -> None:
     assert_allclose(got[:, [0, 4]], reference(v[:, [0, 4]]), atol=1e-15)
 
 
-def test_writes_into_a_given_output_with_given_moduli() -> None:
-    v = columns(40, seed=4)
-    ok = np.ones(40, dtype=bool)
-    dest = np.full((6, 100), 7.0 + 0j)
-    mag = np.abs(v)
-    out = normalize_eigenvectors(v, ok, out=dest[:, 30:70], mag=mag)
-    assert np.shares_memory(out, dest)
-    assert_allclose(dest[:, 30:70], reference(v), atol=1e-15)
-    assert (dest[:, :30] == 7.0).all() and (dest[:, 70:] == 7.0).all()
-
-
-def test_closed_form_hands_over_its_moduli() -> None:
-    r = compute_ratios(normalize_columns(random_columns(400, seed=5), "imperial"))
-    lam = improved.roots(r)[0].lam
-    mag = np.empty((6, 400))
-    v, ok = closed_form_eigenvector(r, lam, mag)
-    assert ok.sum() > 300
-    assert_allclose(mag[:4], np.abs(v[:4]), rtol=0, atol=0)
-    # |phi| and |psi| as |Rx| / |lambda| and |Rz| / |lambda|: to a few units in the last place.
-    assert_allclose(mag[4:], np.abs(v[4:]), rtol=1e-15, atol=0)
-    v2, ok2 = closed_form_eigenvector(r, lam)
-    assert_allclose(v2, v, rtol=0, atol=0)
-    assert (ok2 == ok).all()
-
-
 def test_phases_lie_in_the_half_open_range_without_signed_zeros() -> None:
     z = np.array([-1 + 0j, complex(-1, -0.0), 0j, complex(-0.0, -0.0), complex(2, -0.0), 1j, -1j])
     got = phase_degrees(z)
@@ -125,7 +111,7 @@ def test_reported_phases_are_canonical_in_every_path() -> None:
     cols = random_columns(300, seed=6)
     items = [row(cols, i) for i in range(300)]
     singles = [drcore.evaluate(ac) for ac in items[:60]]
-    texts = [json.loads(t) for b in drcore.evaluate_batch_json(items).blocks() for t in b]
+    texts = [json.loads(json.dumps(r)) for r in drcore.evaluate_batch(items)]
     for rep in [*drcore.evaluate_batch(items), *texts, *singles]:
         for result in rep["methods"].values():
             for comp in (result.get("eigenvector") or {}).values():

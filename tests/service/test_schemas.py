@@ -9,8 +9,9 @@ import pytest
 from pydantic import TypeAdapter
 
 import drcore
-import drcore.report
-from drcore.aircraft import DERIVATIVES
+import drcore.report.types
+from drcore.inputs import DERIVATIVES
+from drcore.report import table
 from service import schemas
 
 
@@ -47,7 +48,7 @@ def test_aircraft_fields() -> None:
 )
 def test_report_parts_match_drcore(name: str) -> None:
     ours = getattr(schemas, name).__annotations__
-    theirs = getattr(drcore.report, name).__annotations__
+    theirs = getattr(drcore.report.types, name).__annotations__
     assert list(ours) == list(theirs)
 
 
@@ -85,3 +86,16 @@ def test_examples_are_valid_requests() -> None:
     adapter = TypeAdapter(schemas.ValidAircraft)
     for example in drcore.examples().values():
         adapter.validate_python(example)
+
+
+@pytest.mark.parametrize("types", [drcore.report.types, schemas], ids=["drcore", "service"])
+def test_the_layout_table_defines_the_mode_result(types: Any) -> None:
+    """The report's field table, drcore's TypedDicts and the service's response schemas name
+    the same fields: adding one to the table and not to the types fails here."""
+    assert tuple(types.ModeResult.__annotations__) == tuple(f.key for f in table.MODE_FIELDS)
+    for group in (f for f in table.MODE_FIELDS if f.kind == "group"):
+        cls = {"error_vs_exact": types.ErrorVsExact, "components": types.Components}[group.key]
+        assert tuple(cls.__annotations__) == tuple(c.key for c in group.children)
+    single = [f.key for f in table.SINGLE_MODE_FIELDS]
+    coupled = [f.key for f in table.OTHER_MODE_FIELDS]
+    assert set(types.OtherMode.__annotations__) == set(single) | set(coupled)

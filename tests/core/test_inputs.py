@@ -11,8 +11,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import drcore
-from drcore import Aircraft, InputError, aircraft
-from drcore.aircraft import check_columns, normalize_columns
+import drcore.inputs
+from drcore import Aircraft, InputError
+
+
+def normalize_columns(cols: dict[str, Any], units: Any, **kw: Any) -> drcore.inputs.Batch:
+    return drcore.inputs.normalize(cols, units, **kw)
+
+
+def check_columns(cols: dict[str, Any], units: Any) -> drcore.inputs.Batch:
+    return drcore.inputs.normalize(cols, units, collect=True)
 
 
 def _jet(**over: Any) -> dict[str, Any]:
@@ -102,7 +110,7 @@ def test_columns_errors_carry_the_row_index() -> None:
         normalize_columns(cols, "imperial")
     assert info.value.index == 2 and "at index 2" in str(info.value)
     checked = check_columns(cols, "imperial")
-    assert list(checked.rows) == [0, 1] and list(checked.errors) == [2]
+    assert list(checked.errors) == [2]
     cols["span"] = np.array([120.0, 120.0])
     with pytest.raises(InputError, match="length 2 like the other columns; got length 3"):
         normalize_columns({**cols, "ixx": np.ones(3)}, "imperial")
@@ -131,8 +139,8 @@ def _columns(n: int) -> dict[str, Any]:
 
 @pytest.mark.parametrize(
     "value",
-    [[[], 1.0], [[1.0], [2.0]], [1.0, [2.0, 3.0]], ([1.0], 2.0), [{}, 1.0], [1.0, 2**70]],
-    ids=["ragged", "nested", "ragged-late", "tuple", "dict", "big-int"],
+    [[[], 1.0], [[1.0], [2.0]], [1.0, [2.0, 3.0]], ([1.0], 2.0), [{}, 1.0], [1.0, 10**400]],
+    ids=["ragged", "nested", "ragged-late", "tuple", "dict", "huge-int"],
 )
 @pytest.mark.parametrize("name", ["wing_area", "CY_pbar"])
 def test_a_column_that_is_not_numbers_is_an_input_error(name: str, value: Any) -> None:
@@ -142,63 +150,6 @@ def test_a_column_that_is_not_numbers_is_an_input_error(name: str, value: Any) -
         normalize_columns(cols, "imperial")
 
 
-def test_c_reader_is_built() -> None:
-    """The test environment must have the compiled column reader, or the suite would only
-    check NumPy's path (and the columnar benchmark would measure it)."""
-    from drcore import _splice
-
-    assert aircraft._FLOATS is _splice.floats
-
-
-@pytest.mark.parametrize(
-    ("items", "plain"),
-    [
-        ([], True),
-        ([1.5, -0.0, 5e-324, 1.7976931348623157e308], True),
-        ([1, -(2**63), 2**63 - 1, 2**53 + 1, 0.5], True),
-        ([1.0, True], False),
-        ([1.0, None], False),
-        ([1.0, "1.0"], False),
-        ([1.0, np.float64(2.0)], False),
-        ([1.0, 2**63], False),
-        ([1.0, -(2**63) - 1], False),
-        ([1.0, [2.0]], False),
-    ],
-)
-def test_c_reader_reads_plain_numbers_only(items: list[Any], plain: bool) -> None:
-    from drcore import _splice
-
-    out = np.full(len(items), np.nan)
-    assert _splice.floats(items, out) is plain
-    if plain:  # as NumPy converts them, ints by way of int64
-        want = np.asarray(items, dtype=np.int64 if all(type(x) is int for x in items) else None)
-        np.testing.assert_array_equal(out, want.astype(np.float64), strict=True)
-
-
-@pytest.mark.parametrize(
-    "out",
-    [np.empty(3), np.empty(2, dtype=np.int64), np.empty(2, dtype=np.float32), bytearray(16),
-     np.empty(4)[::2], np.empty(2).astype(">f8")],
-    ids=["length", "int64", "float32", "bytes", "strided", "big-endian"],
-)  # fmt: skip
-def test_c_reader_refuses_a_buffer_that_is_not_the_doubles(out: Any) -> None:
-    from drcore import _splice
-
-    with pytest.raises(ValueError, match="contiguous"):  # NumPy's words for the strided one
-        _splice.floats([1.0, 2.0], out)
-
-
-def test_c_reader_refuses_what_is_not_a_list_or_not_writable() -> None:
-    from drcore import _splice
-
-    with pytest.raises(TypeError, match="must be list"):
-        _splice.floats((1.0, 2.0), np.empty(2))
-    frozen = np.empty(2)
-    frozen.flags.writeable = False
-    with pytest.raises(ValueError, match="read-only"):
-        _splice.floats([1.0, 2.0], frozen)
-
-
 ITEMS = st.one_of(
     st.floats(width=64),
     st.integers(-(2**64), 2**64),
@@ -206,31 +157,39 @@ ITEMS = st.one_of(
 )
 
 
-def _outcome(cols: dict[str, Any]) -> Any:
-    try:
-        inp = normalize_columns(cols, "imperial")
-    except InputError as exc:
-        return str(exc)
-    return {f: getattr(inp, f).tolist() for f in inp.__slots__}
-
-
 @settings(max_examples=300, deadline=None)
 @given(
     name=st.sampled_from(["span", "ixz", "CY_pbar", "Cl_pbar", "weight", "gravity"]),
     entries=st.dictionaries(st.integers(0, 2), ITEMS, max_size=2),
 )
-def test_c_reader_and_numpy_read_columns_alike(name: str, entries: dict[int, Any]) -> None:
-    """With and without the C reader, the same inputs or the same error, whatever the list."""
+def test_columns_and_rows_read_any_list_alike(name: str, entries: dict[int, Any]) -> None:
+    """Whatever a column holds, the columns and the rows of the same aircraft give the same
+    inputs or an InputError (never another exception), the rows naming the same parameter."""
     cols = _columns(3)
     if name not in cols:  # the optional ones the jet leaves out
         cols[name] = [{"ixz": 0.0, "gravity": 32.2}[name]] * 3
     for i, v in entries.items():
         cols[name][i] = v
-    fast = _outcome(cols)
-    with pytest.MonkeyPatch.context() as m:
-        m.setattr(aircraft, "_FLOATS", None)
-        slow = _outcome(cols)
-    assert fast == slow
+    try:
+        outcome: Any = normalize_columns(cols, "imperial")
+    except InputError as exc:
+        outcome = exc
+    rows = [
+        {"units": "imperial", **{k: v[i] for k, v in cols.items() if not k.startswith("C")},
+         "derivatives": {k: v[i] for k, v in cols.items() if k.startswith("C")}}
+        for i in range(3)
+    ]  # fmt: skip
+    try:
+        batch = drcore.inputs.normalize(rows)
+    except InputError as exc:
+        assert isinstance(outcome, InputError), outcome
+        # Columns refuse a column of the wrong kind before any row's values are checked.
+        if exc.index == outcome.index:
+            assert exc.param == outcome.param
+    else:
+        assert not isinstance(outcome, InputError), outcome
+        np.testing.assert_array_equal(batch.given, outcome.given)
+        np.testing.assert_array_equal(batch.raw, outcome.raw)
 
 
 @pytest.mark.parametrize("name", ["ixz", "CY_pbar", "gravity", "weight", "density"])

@@ -10,7 +10,6 @@ from numpy.testing import assert_allclose
 
 import drcore
 from drcore import InputError
-from drcore.kernel import CHUNK
 
 from .reference import assert_finite_report, random_columns, row
 
@@ -53,6 +52,9 @@ def test_columns_equal_single_evaluations_element_by_element() -> None:
                         complex(c["re"], c["im"]), abs=1e-13
                     )
             assert bool(got["within_validity"][i]) is mode["within_validity"]
+
+
+CHUNK = 16384  # numba's parallel loop splits rows among threads: rows far apart
 
 
 def test_batch_equals_singles_and_spans_chunks() -> None:
@@ -198,33 +200,3 @@ def _mixed_rows() -> list[Any]:
     items[11] = items[11] | {"name": "eleven", "units": "si"}
     items[12] = items[12] | {"ixz": 1500.0, "gravity": 9.81}
     return items
-
-
-@pytest.mark.parametrize(
-    "spoil",
-    [None, ("name", 7), ("units", ["si"]), ("units", None), ("extra", 1), ("derivatives", None),
-     ("derivatives", {"Cn_beta": 0.1, "Cx": 1.0}), ("span", "long")],
-)  # fmt: skip
-def test_json_fast_path_prepares_what_the_row_path_does(
-    spoil: tuple[str, Any] | None, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """``_stack_json`` (whole-batch checks) against the row-by-row path it short-cuts, on rows
-    with optional fields in some of them, and with one row spoilt (fast path declines, or the
-    value checks refuse it)."""
-    from drcore import api
-
-    items = _mixed_rows()
-    if spoil is not None:
-        items[30] = items[30] | {spoil[0]: spoil[1]}
-    fast = api._prepare(items)
-    if spoil is None or spoil[0] == "span":
-        assert api._stack_json(items) is not None  # the fast path served these
-    monkeypatch.setattr(api, "_stack_json", lambda aircraft: None)
-    slow = api._prepare(items)
-    assert fast.rows == slow.rows and fast.names == slow.names and fast.units == slow.units
-    assert {i: str(e) for i, e in fast.errors.items()} == {
-        i: str(e) for i, e in slow.errors.items()
-    }
-    assert (30 in fast.errors) == (spoil is not None)
-    for f in type(fast.inputs).__slots__:
-        np.testing.assert_array_equal(getattr(fast.inputs, f), getattr(slow.inputs, f))

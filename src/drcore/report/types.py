@@ -1,4 +1,4 @@
-"""The shape of drcore's reports: plain JSON-ready dicts named as in the HTTP contract (API.md).
+"""The types of drcore's reports: plain JSON-ready dicts named as in the HTTP contract (API.md).
 
 Every float in a report is finite; a quantity that does not exist is ``None``.
 """

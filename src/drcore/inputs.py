@@ -1,0 +1,472 @@
+"""Every input form, normalized and checked by one function: :func:`normalize`.
+
+An :class:`Aircraft`, a mapping in the HTTP contract's request shape, a sequence of either, or
+columns of a batch (a mapping of field name to numbers or 1-D arrays, derivatives at top level)
+become one :class:`Batch`: a float matrix with a column per aircraft in the order of
+:data:`~drcore.physics.checks.RAW`, which fields each gave, and the units. The shape and types are
+checked here; the values (finite, positive, exactly one of weight or mass...) by the compiled
+:func:`drcore.physics.checks.resolve`, the same function the kernel resolves them with.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any
+
+import numpy as np
+from numba import njit
+from numpy.typing import ArrayLike, NDArray
+
+from drcore.errors import InputError
+from drcore.physics import checks
+from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
+from drcore.physics.checks import GRAVITY, RAW, resolve
+
+__all__ = [
+    "DERIVATIVES",
+    "GRAVITY",
+    "RAW",
+    "UNITS",
+    "Aircraft",
+    "Batch",
+    "input_error",
+    "normalize",
+]
+
+UNITS = ("imperial", "si")
+DERIVATIVES = RAW[11:]
+TOP_FIELDS = RAW[:11]
+_TOP = frozenset((*TOP_FIELDS, "units", "name"))
+_TOP_AND_DERIVATIVES = _TOP | {"derivatives"}
+_DERIVATIVES = frozenset(DERIVATIVES)
+_COLUMNS = frozenset(RAW)
+_NUMBERS = frozenset((float, int))
+_NUMPY_NUMBERS = (np.floating, np.integer)
+_INDEX = {name: k for k, name in enumerate(RAW)}
+F64 = NDArray[np.float64]
+B = NDArray[np.bool_]
+
+
+def _got(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+@dataclass(frozen=True, slots=True)
+class Batch:
+    """N aircraft's inputs, normalized.
+
+    ``raw[k, i]`` is field ``RAW[k]`` of aircraft i (NaN where not given, ``given[k, i]`` then
+    False); ``imperial[i]`` its units. ``names`` and ``units`` are as given. ``errors`` maps the
+    position of each aircraft that failed a check to its :class:`InputError` (collected with
+    ``collect=True``; otherwise the first one raised).
+    """
+
+    raw: F64
+    given: B
+    imperial: B
+    names: list[str | None]
+    units: list[str]
+    errors: dict[int, InputError] = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return int(self.raw.shape[1])
+
+
+_ALT_LO, _ALT_HI = ALTITUDE_RANGE_M
+_EXPECTED = {
+    checks.MISSING: "present (a finite number)",
+    checks.NOT_FINITE: "a finite number",
+    checks.NOT_POSITIVE: "a finite number > 0",
+    checks.BOTH_WEIGHT_MASS: "exactly one of 'weight' or 'mass'",
+    checks.NEITHER_WEIGHT_MASS: "exactly one of 'weight' or 'mass'",
+    checks.BOTH_DENSITY_ALTITUDE: "exactly one of 'density' or 'altitude'",
+    checks.NEITHER_DENSITY_ALTITUDE: "exactly one of 'density' or 'altitude'",
+    checks.ALTITUDE_RANGE: (
+        f"within the standard atmosphere's range {_ALT_LO:.0f} .. {_ALT_HI:.0f} m "
+        f"({_ALT_LO / FT:.0f} .. {_ALT_HI / FT:.0f} ft)"
+    ),
+    checks.IXZ_BOUND: "smaller in magnitude than sqrt(ixx * izz)",
+    checks.MASS_OVERFLOW: "a value giving a finite mass (weight / gravity)",
+    checks.RATIO_RANGE: (
+        "inputs whose dimensionless ratios and time scale b/(2 V0) are representable "
+        f"(|R| <= {checks.RANGE:g} and {1 / checks.RANGE:g} <= b/(2 V0) <= {checks.RANGE:g})"
+    ),
+}
+_SAID = {
+    checks.MISSING: "nothing",
+    checks.BOTH_WEIGHT_MASS: "both",
+    checks.NEITHER_WEIGHT_MASS: "neither",
+    checks.BOTH_DENSITY_ALTITUDE: "both",
+    checks.NEITHER_DENSITY_ALTITUDE: "neither",
+    checks.RATIO_RANGE: "values that overflow them",
+}
+_PAIRS = {
+    checks.BOTH_WEIGHT_MASS: "weight/mass",
+    checks.NEITHER_WEIGHT_MASS: "weight/mass",
+    checks.BOTH_DENSITY_ALTITUDE: "density/altitude",
+    checks.NEITHER_DENSITY_ALTITUDE: "density/altitude",
+    checks.RATIO_RANGE: "aircraft",
+}
+
+
+def input_error(code: int, raw: F64, i: int, index: int | None) -> InputError:
+    """The :class:`InputError` for the failed-check ``code`` of aircraft ``i``."""
+    kind, f = divmod(int(code), 32)
+    param = _PAIRS.get(kind, RAW[f])
+    got = _SAID.get(kind)
+    if got is None:
+        got = _got(float(raw[f, i]))
+    return InputError(param, _EXPECTED[kind], got, index=index)
+
+
+@njit(cache=True, error_model="numpy")
+def _check(raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray) -> None:
+    for i in range(raw.shape[1]):
+        status[i] = resolve(raw[:, i], given[:, i], imperial[i])[0]
+
+
+def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
+    """One aircraft's fields, flat, with its units and name; its shape checked."""
+    if isinstance(a, Aircraft):
+        return a.columns(), a.units, a.name
+    if not isinstance(a, Mapping):
+        raise InputError("aircraft", "an object", _got(type(a).__name__), index=i)
+    derivs = a.get("derivatives")
+    if derivs is None:
+        raise InputError("derivatives", "an object of the nine derivatives", "nothing", index=i)
+    if not isinstance(derivs, Mapping):
+        raise InputError("derivatives", "an object", _got(derivs), index=i)
+    if not (_TOP_AND_DERIVATIVES.issuperset(a) and _DERIVATIVES.issuperset(derivs)):
+        unknown = sorted(set(derivs) - _DERIVATIVES, key=str)
+        if unknown:
+            expected = "one of " + ", ".join(DERIVATIVES)
+            raise InputError(f"derivatives.{unknown[0]}", expected, "an unknown field", index=i)
+        extra = sorted(set(a) - _TOP_AND_DERIVATIVES, key=str)
+        if extra[0] in _DERIVATIVES:
+            raise InputError(extra[0], "inside 'derivatives'", "it at top level", index=i)
+        raise InputError(str(extra[0]), "one of the aircraft's fields", "an unknown field", index=i)
+    units = a.get("units")
+    if units not in UNITS:
+        got = "nothing" if units is None else _got(units)
+        raise InputError("units", "'imperial' or 'si'", got, index=i)
+    name = a.get("name")
+    if name is not None and not isinstance(name, str):
+        raise InputError("name", "a string", _got(name), index=i)
+    return {**a, **derivs}, units, name
+
+
+def _number(value: Any) -> bool:
+    return (type(value) in _NUMBERS) or (
+        isinstance(value, _NUMPY_NUMBERS) and not isinstance(value, np.bool_)
+    )
+
+
+def _bad_value(flat: Mapping[str, Any], i: int | None) -> InputError | None:
+    """The first field of one aircraft that is not a number (nor absent), if any."""
+    for f in RAW:
+        value = flat.get(f)
+        if value is None:
+            continue
+        if not _number(value):
+            return InputError(f, "a finite number", _got(value), index=i)
+        try:
+            float(value)
+        except OverflowError:
+            return InputError(f, "a finite number", "a number too large to represent", index=i)
+    return None
+
+
+def _from_rows(items: Sequence[Any]) -> Batch:
+    n = len(items)
+    multi = n > 1
+    flats: list[dict[str, Any]] = []
+    units: list[str] = []
+    names: list[str | None] = []
+    errors: dict[int, InputError] = {}
+    keep: list[int] = []
+    for i, a in enumerate(items):
+        try:
+            flat, unit, name = _flatten(a, i if multi else None)
+        except InputError as exc:
+            errors[i] = exc
+            flat, unit, name = {}, "imperial", None
+        else:
+            keep.append(i)
+        flats.append(flat)
+        units.append(unit)
+        names.append(name)
+    values = [[flat.get(f) for f in RAW] for flat in flats]
+    kinds = set(map(type, itertools.chain.from_iterable(values)))
+    try:
+        if not kinds <= _NUMBERS | {type(None)}:
+            raise TypeError
+        raw = np.array(values, dtype=np.float64).reshape(n, len(RAW)).T
+    except (TypeError, ValueError, OverflowError):
+        # A value that is not a plain number somewhere: find it, aircraft by aircraft.
+        for i in keep:
+            bad = _bad_value(flats[i], i if multi else None)
+            if bad is not None:
+                errors[i] = bad
+                values[i] = [None] * len(RAW)
+            else:
+                values[i] = [None if v is None else float(v) for v in values[i]]
+        raw = np.array(values, dtype=np.float64).reshape(n, len(RAW)).T
+    given = (np.array(values, dtype=object).reshape(n, len(RAW)) != None).T  # noqa: E711
+    imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
+    return Batch(np.ascontiguousarray(raw), np.ascontiguousarray(given), imperial, names,
+                 units, errors)  # fmt: skip
+
+
+def _length(columns: Mapping[str, Any]) -> int:
+    for value in columns.values():
+        if value is None:
+            continue
+        if isinstance(value, list | tuple):
+            return len(value)
+        if np.ndim(value) == 0:
+            continue
+        try:
+            return len(value)
+        except TypeError:
+            continue
+    return 1
+
+
+def _column(name: str, value: Any, n: int, nulls: bool) -> tuple[F64, B]:
+    """A column as floats of length ``n`` (NaN where not given) and the mask of rows giving it."""
+    if value is None:
+        return np.full(n, np.nan), np.zeros(n, dtype=bool)
+    if isinstance(value, bool | str | bytes):
+        raise InputError(name, "a finite number", _got(value))
+    if isinstance(value, list | tuple):
+        kinds = set(map(type, value))
+        if not kinds <= _NUMBERS:
+            if nulls and type(None) in kinds:
+                present = np.array([v is not None for v in value], dtype=bool)
+            else:
+                present = None
+            for j, v in enumerate(value):
+                if not (v is None and present is not None) and not _number(v):
+                    where = None if n == 1 else j
+                    raise InputError(name, "a finite number", _got(v), index=where)
+            values = [0.0 if v is None else v for v in value]
+        else:
+            present, values = None, value
+        try:
+            arr = np.array(values, dtype=np.float64)
+        except OverflowError:
+            raise InputError(name, "a finite number", "a number too large to represent") from None
+        if present is not None:
+            arr[~present] = np.nan
+    else:
+        try:
+            arr = np.asarray(value)
+            if arr.dtype == np.bool_ or arr.dtype.kind not in "iuf":
+                raise TypeError(arr.dtype)
+            arr = arr.astype(np.float64, copy=False)
+        except (TypeError, ValueError) as exc:
+            expected = "a finite number or a 1-D array of them"
+            raise InputError(name, expected, _got(value)) from exc
+        present = None
+    arr = np.atleast_1d(arr)
+    if arr.ndim != 1:
+        raise InputError(name, "a number or a 1-D array", f"shape {arr.shape}")
+    if arr.shape[0] != n:
+        if arr.shape[0] != 1:
+            expected = f"of length {n} like the other columns"
+            raise InputError(name, expected, f"length {arr.shape[0]}")
+        arr = np.broadcast_to(arr, (n,))
+        present = None if present is None else np.broadcast_to(present, (n,))
+    return arr, (np.ones(n, dtype=bool) if present is None else present)
+
+
+def _units(units: str | Sequence[str] | NDArray[Any], n: int) -> tuple[B, list[str]]:
+    if isinstance(units, str):
+        if units not in UNITS:
+            raise InputError("units", "'imperial' or 'si'", _got(units))
+        return np.full(n, units == "imperial"), [units] * n
+    arr = np.asarray(units, dtype=object)
+    if arr.shape != (n,):
+        raise InputError("units", f"a string or {n} strings", f"shape {arr.shape}")
+    imperial = arr == "imperial"
+    bad = ~(imperial | (arr == "si"))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError("units", "'imperial' or 'si'", _got(arr[i]), index=None if n == 1 else i)
+    return np.asarray(imperial, dtype=np.bool_), [str(u) for u in arr]
+
+
+def _from_columns(
+    columns: Mapping[str, ArrayLike | None], units: str | Sequence[str] | NDArray[Any], nulls: bool
+) -> Batch:
+    if not isinstance(columns, Mapping):
+        raise InputError("columns", "a mapping of field names to columns", _got(columns))
+    unknown = sorted(set(columns) - _COLUMNS, key=str)
+    if unknown:
+        raise InputError(str(unknown[0]), "one of the aircraft's fields", "an unknown field")
+    n = _length(columns)
+    if n == 0:
+        raise InputError("columns", "at least one aircraft", "empty columns")
+    imperial, unit_list = _units(units, n)
+    raw = np.empty((len(RAW), n))
+    given = np.empty((len(RAW), n), dtype=bool)
+    for k, name in enumerate(RAW):
+        raw[k], given[k] = _column(name, columns.get(name), n, nulls)
+    return Batch(raw, given, imperial, [None] * n, unit_list)
+
+
+def normalize(
+    data: Any,
+    units: str | Sequence[str] | NDArray[Any] | None = None,
+    *,
+    collect: bool = False,
+    nulls: bool = True,
+) -> Batch:
+    """Normalize and check one or many aircraft, in any of drcore's input forms.
+
+    Parameters
+    ----------
+    data : Aircraft, mapping, sequence of them, or columns
+        Without ``units``: an :class:`Aircraft`, a mapping in the contract's request shape
+        (derivatives nested under ``derivatives``, ``units`` inside), or a sequence of them.
+        With ``units``: columns, a mapping of field name (derivatives at top level) to a number
+        or a 1-D sequence; scalars broadcast.
+    units : str or sequence of str, optional
+        The columns' units, ``"imperial"`` or ``"si"``, for all rows or one per row.
+    collect : bool
+        False: the first bad aircraft raises. True: each bad aircraft's error is kept in
+        ``Batch.errors`` and the others are still checked (problems of a whole column, such as
+        an unknown field, still raise).
+    nulls : bool
+        For columns: whether a list may hold None where a row does not give that field.
+
+    Returns
+    -------
+    Batch
+
+    Raises
+    ------
+    InputError
+        Naming the parameter that is missing, unknown, of the wrong kind or out of range, what
+        was expected, what was got, and the row index when there are several rows.
+
+    Examples
+    --------
+    >>> from drcore import examples
+    >>> jet = examples()["jet-transport"]
+    >>> normalize([jet, jet]).n
+    2
+    >>> cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    >>> cols.update(jet["derivatives"], span=[120.0, -1.0])
+    >>> normalize(cols, "imperial")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    drcore.errors.InputError: Parameter 'span' must be a finite number > 0; got -1.0 at index 1...
+    """
+    if units is not None:
+        batch = _from_columns(data, units, nulls)
+    elif isinstance(data, Aircraft | Mapping):
+        batch = _from_rows([data])
+    elif isinstance(data, Sequence) and not isinstance(data, str | bytes):
+        batch = _from_rows(data)
+    else:
+        raise InputError("aircraft", "an aircraft or a list of them", _got(type(data).__name__))
+    status = np.empty(batch.n, dtype=np.int64)
+    _check(batch.raw, batch.given, batch.imperial, status)
+    multi = batch.n > 1
+    for i in np.flatnonzero(status).tolist():
+        if i not in batch.errors:
+            batch.errors[i] = input_error(int(status[i]), batch.raw, i, i if multi else None)
+    if batch.errors and not collect:
+        raise batch.errors[min(batch.errors)]
+    return batch
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Aircraft:
+    """One aircraft at one flight condition, with its lateral stability derivatives.
+
+    Units are those of ``units``: imperial (ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3) or SI
+    (m, m^2, N, kg, kg m^2, m/s, kg/m^3). Give exactly one of ``weight``/``mass`` and one of
+    ``density``/``altitude`` (geometric, standard atmosphere). Rate derivatives are per
+    p b/2V0 and r b/2V0, angles in radians. Checked on construction.
+
+    Examples
+    --------
+    >>> from drcore import Aircraft
+    >>> ac = Aircraft(units="imperial", wing_area=185, span=33, weight=2800, ixx=1000,
+    ...               izz=3500, airspeed=180, density=0.0023769, CY_beta=-0.56, CY_rbar=0.24,
+    ...               Cl_beta=-0.075, Cl_pbar=-0.41, Cl_rbar=0.105, Cn_beta=0.07,
+    ...               Cn_pbar=-0.0575, Cn_rbar=-0.125)
+    >>> ac.span
+    33
+    """
+
+    units: str
+    wing_area: float
+    span: float
+    ixx: float
+    izz: float
+    airspeed: float
+    CY_beta: float
+    CY_rbar: float
+    Cl_beta: float
+    Cl_pbar: float
+    Cl_rbar: float
+    Cn_beta: float
+    Cn_pbar: float
+    Cn_rbar: float
+    CY_pbar: float = 0.0
+    ixz: float = 0.0
+    weight: float | None = None
+    mass: float | None = None
+    density: float | None = None
+    altitude: float | None = None
+    gravity: float | None = None
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.name is not None and not isinstance(self.name, str):
+            raise InputError("name", "a string", _got(self.name))
+        if self.units not in UNITS:
+            raise InputError("units", "'imperial' or 'si'", _got(self.units))
+        normalize(self)
+
+    def columns(self) -> dict[str, Any]:
+        """The aircraft's numeric fields, by contract name, None where not given."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name in _COLUMNS}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Aircraft:
+        """Build from the HTTP contract's request shape (derivatives nested under
+        ``derivatives``).
+
+        Examples
+        --------
+        >>> from drcore import Aircraft, examples
+        >>> Aircraft.from_dict(examples()["jet-transport"]).span
+        120.0
+        """
+        flat, units, name = _flatten(data, None)
+        bad = _bad_value(flat, None)
+        if bad is not None:
+            raise bad
+        for d in DERIVATIVES:
+            if d not in flat and d != "CY_pbar":
+                raise InputError(d, "present (a finite number)", "nothing")
+        for f in ("wing_area", "span", "ixx", "izz", "airspeed"):
+            if f not in flat:
+                raise InputError(f, "present (a finite number)", "nothing")
+        values = {k: v for k, v in flat.items() if k in _COLUMNS and v is not None}
+        return cls(units=units, name=name, **values)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The contract's request shape, fields that were not given left out."""
+        raw = asdict(self)
+        out = {k: v for k, v in raw.items() if k not in DERIVATIVES and v is not None}
+        out["derivatives"] = {d: raw[d] for d in DERIVATIVES}
+        return out

@@ -1,0 +1,68 @@
+"""U.S. Standard Atmosphere 1976 (identical to the ICAO standard below 32 km): density by
+geometric altitude, by the published layer formulas (NOAA-S/T 76-1562, Table 4) up to 86 km,
+where the 1976 model changes its molecular-weight treatment; below -5 km it is not defined."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["ALTITUDE_RANGE_M", "FT", "SLUG_PER_FT3", "density_si", "density_many"]
+
+FT = 0.3048
+"""Metres per foot (exact)."""
+SLUG_PER_FT3 = 515.378818
+"""kg/m^3 per slug/ft^3."""
+ALTITUDE_RANGE_M = (-5000.0, 86000.0)
+
+G0 = 9.80665
+R_AIR = 8.31432 / 0.0289644  # R* / M0 of the 1976 standard, J/(kg K)
+R_EARTH = 6356766.0  # effective Earth radius for geopotential altitude, m
+# Layer bases: geopotential altitude (m), lapse rate (K/m).
+H_BASE = (0.0, 11000.0, 20000.0, 32000.0, 47000.0, 51000.0, 71000.0)
+LAPSE = (-0.0065, 0.0, 0.001, 0.0028, 0.0, -0.0028, -0.002)
+
+
+def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    t = [288.15]
+    p = [101325.0]
+    for i in range(len(H_BASE) - 1):
+        dh = H_BASE[i + 1] - H_BASE[i]
+        t1 = t[i] + LAPSE[i] * dh
+        if LAPSE[i] == 0.0:
+            p1 = p[i] * math.exp(-G0 * dh / (R_AIR * t[i]))
+        else:
+            p1 = p[i] * (t1 / t[i]) ** (-G0 / (R_AIR * LAPSE[i]))
+        t.append(t1)
+        p.append(p1)
+    return tuple(t), tuple(p)
+
+
+T_BASE, P_BASE = _layer_bases()
+
+
+@njit(cache=True, error_model="numpy")
+def density_si(z: float) -> float:
+    """Density (kg/m^3) at geometric altitude ``z`` (m), inside :data:`ALTITUDE_RANGE_M`."""
+    h = R_EARTH * z / (R_EARTH + z)
+    k = 0
+    for j in range(len(H_BASE)):
+        if h >= H_BASE[j]:
+            k = j
+    lapse = LAPSE[k]
+    dh = h - H_BASE[k]
+    t = T_BASE[k] + lapse * dh
+    if lapse == 0.0:
+        p = P_BASE[k] * math.exp(-G0 * dh / (R_AIR * T_BASE[k]))
+    else:
+        p = P_BASE[k] * (t / T_BASE[k]) ** (-G0 / (R_AIR * lapse))
+    return p / (R_AIR * t)
+
+
+@njit(cache=True, error_model="numpy")
+def density_many(z: np.ndarray, out: np.ndarray) -> None:
+    """:func:`density_si` of each altitude of ``z`` into ``out``."""
+    for i in range(z.shape[0]):
+        out[i] = density_si(z[i])

@@ -1,0 +1,239 @@
+"""What every solver shares: a root pair, its eigenvector (Eqs. 12-13, or the null vector of
+the state matrix), the normalization the paper prints, and the dimensional quantities of a root
+(SPEC section 3)."""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+from numba import njit
+
+from drcore.physics.ratios import Ratios
+
+__all__ = [
+    "ANCHOR",
+    "NAN",
+    "SINGULAR_D",
+    "STATES",
+    "TINY",
+    "Pair",
+    "Quantities",
+    "Vector",
+    "closed_form_eigenvector",
+    "normalize",
+    "null_vector",
+    "pair_from_quadratic",
+    "phase_degrees",
+    "quantities",
+]
+
+STATES = ("beta", "pbar", "rbar", "xi", "phi", "psi")
+
+SINGULAR_D = 1e-12
+"""|D| of Eqs. 12-13 below this fraction of its terms: the closed form does not hold."""
+TINY = 1e-300
+"""A root or denominator this small is zero."""
+ANCHOR = 1e8
+"""A closed-form component (beta = 1) this large: beta hardly moves, use the null vector."""
+NAN = math.nan
+LN2 = math.log(2.0)
+
+Vector = tuple[complex, complex, complex, complex, complex, complex]
+"""(beta, pbar, rbar, xi, phi, psi)."""
+
+
+class Pair(NamedTuple):
+    """A Dutch-roll root pair.
+
+    ``lam`` is the reported root: the upper one (Im >= 0) of a complex pair, or, when the pair
+    is two real roots (``oscillatory`` False), the one with the larger real part, which governs
+    the motion. ``lam2`` is its partner. Where ``ok`` is False the method could not be evaluated
+    and both are zero.
+    """
+
+    lam: complex
+    lam2: complex
+    oscillatory: bool
+    ok: bool
+
+
+@njit(cache=True, error_model="numpy")
+def pair_from_quadratic(center: float, radicand: float, ok: bool) -> Pair:
+    """Roots center +- i sqrt(radicand), or center +- sqrt(-radicand) when radicand < 0."""
+    root = math.sqrt(abs(radicand))
+    ok = ok and math.isfinite(center) and math.isfinite(root)
+    if not ok:
+        return Pair(0j, 0j, False, False)
+    if radicand > 0.0:
+        return Pair(complex(center, root), complex(center, -root), True, True)
+    return Pair(complex(center + root, 0.0), complex(center - root, 0.0), False, True)
+
+
+@njit(cache=True, error_model="numpy")
+def _kinematics(beta: complex, pbar: complex, rbar: complex, lam: complex) -> Vector:
+    """The whole eigenvector from its rates: phi = pbar / lambda, psi = rbar / lambda,
+    xi = (beta + psi) / lambda (the last three rows of Eq. 1)."""
+    inv = 1.0 / lam
+    psi = rbar * inv
+    return (beta, pbar, rbar, (beta + psi) * inv, pbar * inv, psi)
+
+
+@njit(cache=True, error_model="numpy")
+def closed_form_eigenvector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
+    """Eqs. 12-13: the eigenvector (beta = 1) for a root ``lam``, and whether the formula holds
+    (D and lambda not vanishing, beta a fair anchor).
+
+    D  = (R_lp - lambda)(R_nr - lambda) - R_lr R_np
+    Rx = (R_nb R_lr - R_lb (R_nr - lambda)) / D,  Rz = (R_lb R_np - R_nb (R_lp - lambda)) / D
+
+    Exact for an exact root, and the paper's approximation for an approximate one. With primed
+    ratios it serves the full model too: R_Y,pbar enters only the sideslip equation.
+    """
+    a = r.lp - lam
+    c = r.nr - lam
+    coupling = r.lr * r.np
+    ac = a * c
+    d = ac - coupling
+    if not (abs(d) > SINGULAR_D * (abs(ac) + abs(coupling)) and abs(lam) > TINY):
+        return (0j, 0j, 0j, 0j, 0j, 0j), False
+    rx = (r.nb * r.lr - r.lb * c) / d
+    rz = (r.lb * r.np - r.nb * a) / d
+    v = _kinematics(1.0 + 0j, rx, rz, lam)
+    big = max(abs(v[1]), abs(v[2]), abs(v[3]), abs(v[4]), abs(v[5]))
+    return v, big < ANCHOR
+
+
+@njit(cache=True, error_model="numpy")
+def _cross(
+    a0: complex, a1: complex, a2: complex, b0: complex, b1: complex, b2: complex
+) -> tuple[complex, complex, complex, float]:
+    """a x b and its size relative to |a| |b| (the sine of the rows' angle)."""
+    c0 = a1 * b2 - a2 * b1
+    c1 = a2 * b0 - a0 * b2
+    c2 = a0 * b1 - a1 * b0
+    na = abs(a0) ** 2 + abs(a1) ** 2 + abs(a2) ** 2
+    nb = abs(b0) ** 2 + abs(b1) ** 2 + abs(b2) ** 2
+    nc = abs(c0) ** 2 + abs(c1) ** 2 + abs(c2) ** 2
+    return c0, c1, c2, math.sqrt(nc / (na * nb)) if na * nb > 0.0 else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def null_vector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
+    """The eigenvector of the state matrix at an exact root ``lam``, when beta = 1 is a poor
+    anchor: with phi = pbar/lambda the sideslip, roll and yaw rows of (A - lambda I) act on
+    (beta, pbar, rbar) alone; their null vector is the cross product of the two rows that are
+    farthest from parallel (that of the roll and yaw rows is Eqs. 12-13 times D)."""
+    if not abs(lam) > TINY:
+        return (0j, 0j, 0j, 0j, 0j, 0j), False
+    y0, y1, y2 = r.Yb - lam, r.Yp + r.gy / lam, complex(r.Yr - 1.0, 0.0)
+    l0, l1, l2 = complex(r.lb, 0.0), r.lp - lam, complex(r.lr, 0.0)
+    n0, n1, n2 = complex(r.nb, 0.0), complex(r.np, 0.0), r.nr - lam
+    best = _cross(l0, l1, l2, n0, n1, n2)
+    for cand in (_cross(y0, y1, y2, n0, n1, n2), _cross(y0, y1, y2, l0, l1, l2)):
+        if cand[3] > best[3]:
+            best = cand
+    if not best[3] > 0.0:
+        return (0j, 0j, 0j, 0j, 0j, 0j), False
+    return _kinematics(best[0], best[1], best[2], lam), True
+
+
+@njit(cache=True, error_model="numpy")
+def phase_degrees(z: complex) -> float:
+    """The phase in degrees, in (-180, 180]: a negative real component is at +180 whatever the
+    sign of its zero imaginary part, and a zero component at +0 (no signed zeros)."""
+    if z == 0:
+        return 0.0
+    ph = math.degrees(math.atan2(z.imag, z.real))
+    if ph == -180.0:
+        return 180.0
+    return ph + 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def normalize(v: Vector) -> tuple[Vector, bool]:
+    """Unit 2-norm, then rotated so that the largest-magnitude component (the first, on a tie)
+    is real and positive, as the paper prints them; and whether that was possible.
+
+    The components are first divided by the largest modulus, part by part, so that no square
+    over- or underflows at any scale.
+    """
+    best = 0.0
+    k = 0
+    for j in range(6):
+        m = abs(v[j])
+        if m > best:
+            best = m
+            k = j
+    if not (best > 0.0 and best < math.inf):
+        return (0j, 0j, 0j, 0j, 0j, 0j), False
+    w0 = complex(v[0].real / best, v[0].imag / best)
+    w1 = complex(v[1].real / best, v[1].imag / best)
+    w2 = complex(v[2].real / best, v[2].imag / best)
+    w3 = complex(v[3].real / best, v[3].imag / best)
+    w4 = complex(v[4].real / best, v[4].imag / best)
+    w5 = complex(v[5].real / best, v[5].imag / best)
+    w = (w0, w1, w2, w3, w4, w5)
+    total = 0.0
+    for j in range(6):
+        total += w[j].real * w[j].real + w[j].imag * w[j].imag
+    norm = math.sqrt(total)
+    ref = w[k]
+    size = abs(ref)
+    g = 1.0 / (size * norm)  # conj(ref) g has modulus 1 / |w|
+    rot = complex(ref.real * g, -ref.imag * g)
+    top = complex(size / norm, 0.0)  # the reference component, exactly real
+    out = (
+        top if k == 0 else w0 * rot,
+        top if k == 1 else w1 * rot,
+        top if k == 2 else w2 * rot,
+        top if k == 3 else w3 * rot,
+        top if k == 4 else w4 * rot,
+        top if k == 5 else w5 * rot,
+    )
+    return out, True
+
+
+class Quantities(NamedTuple):
+    """SPEC section 3 for one root pair; NaN where a quantity does not exist."""
+
+    per_s: complex
+    damping_rate: float
+    damped_frequency: float
+    natural_frequency: float
+    damping_ratio: float
+    period: float
+    time_to_half: float
+    time_to_double: float
+
+
+@njit(cache=True, error_model="numpy")
+def quantities(p: Pair, inv_ts: float) -> Quantities:
+    """lambda_s = (2 V0 / b) lambda; sigma = -Re lambda_s; omega_d = Im lambda_s;
+    omega_n = |lambda_s| (sqrt(l1 l2) for two real roots, when positive); zeta = sigma / omega_n;
+    period 2 pi / omega_d; time to half ln 2 / sigma (sigma > 0), to double ln 2 / -sigma."""
+    if not p.ok:
+        return Quantities(complex(NAN, NAN), NAN, NAN, NAN, NAN, NAN, NAN, NAN)
+    ls = complex(p.lam.real * inv_ts, p.lam.imag * inv_ts)
+    sigma = -ls.real
+    if p.oscillatory:
+        wd = ls.imag
+        wn = abs(ls)
+        zeta = sigma / wn if wn > 0.0 else NAN
+        if not wn > 0.0:
+            wn = NAN
+        period = 2.0 * math.pi / wd if wd > 0.0 else NAN
+    else:
+        wd = NAN
+        l2 = p.lam2.real * inv_ts
+        prod = ls.real * l2
+        if prod > 0.0:
+            wn = math.sqrt(prod)
+            zeta = -0.5 * (ls.real + l2) / wn
+        else:
+            wn = NAN
+            zeta = NAN
+        period = NAN
+    half = LN2 / sigma if sigma > 0.0 else NAN
+    double = LN2 / -sigma if sigma < 0.0 else NAN
+    return Quantities(ls, sigma, wd, wn, zeta, period, half, double)

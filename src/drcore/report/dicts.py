@@ -1,0 +1,185 @@
+"""Report dicts from the kernel's solution, laid out by :mod:`drcore.report.table`.
+
+For each combination of methods the table is turned once into the source of a function that
+builds one report from one row of the solution (``v``, the row's outputs as Python floats, None
+where a quantity does not exist), as :mod:`dataclasses` writes its ``__init__``: the per-row work
+is then only the dict literals, with no walk over the table per aircraft.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drcore.kernel import OTHER_OUTPUTS, RATIO_OUTPUTS, WARNING_CODES, Solution
+from drcore.physics.modes import STATES
+from drcore.physics.ratios import RATIO_NAMES
+from drcore.report.table import (
+    EIGEN_PARTS,
+    OTHER_MODE_FIELDS,
+    SINGLE_MODE_FIELDS,
+    Field,
+    mode_fields,
+    warning_message,
+)
+
+__all__ = ["python_rows", "reports"]
+
+Builder = Callable[[list[Any], str | None, str], dict[str, Any]]
+
+
+def python_rows(out: NDArray[np.float64]) -> list[list[Any]]:
+    """The rows of ``out`` as lists of Python floats, None where not finite."""
+    obj = out.astype(object)
+    bad = ~np.isfinite(out)
+    if bad.any():
+        obj[bad] = None
+    rows: list[list[Any]] = obj.tolist()
+    return rows
+
+
+class _Source:
+    """Expressions over ``v`` for the outputs at ``positions`` (output name to row position)."""
+
+    def __init__(self, positions: dict[str, int]) -> None:
+        self.positions = positions
+
+    def at(self, name: str) -> str | None:
+        i = self.positions.get(name)
+        return None if i is None else f"v[{i}]"
+
+    def complex(self, path: str) -> str:
+        re, im = self.at(f"{path}.re"), self.at(f"{path}.im")
+        if re is None or im is None:
+            return "None"
+        return f"(None if {re} is None or {im} is None else {{'re': {re}, 'im': {im}}})"
+
+    def field(self, f: Field, prefix: str) -> str:
+        path = prefix + f.key
+        if f.kind == "bool":
+            x = self.at(path)
+            if x is None:
+                return "None"
+            return f"(None if {x} is None else {x} == 1.0)" if f.nullable else f"({x} == 1.0)"
+        if f.kind == "float":
+            return self.at(path) or "None"
+        if f.kind == "complex":
+            return self.complex(path)
+        if f.kind == "roots":
+            ok = self.at(prefix + "evaluable")
+            pair = f"[{self.complex(prefix + 'eigenvalue')}, {self.complex(prefix + 'other_root')}]"
+            return f"({pair} if {ok} == 1.0 else None)"
+        if f.kind == "eigenvector":
+            first = self.at(f"{path}.{STATES[0]}.re")
+            if first is None:
+                return "None"
+            comps = ", ".join(
+                f"{s!r}: {{"
+                + ", ".join(f"{p!r}: {self.at(f'{path}.{s}.{p}')}" for p in EIGEN_PARTS)
+                + "}"
+                for s in STATES
+            )
+            return f"(None if {first} is None else {{{comps}}})"
+        assert f.kind == "group", f.kind
+        cond = self.at(prefix + (f.null_unless or ""))
+        if cond is None:
+            return "None"
+        body = "{" + ", ".join(f"{c.key!r}: {self.field(c, path + '.')}" for c in f.children) + "}"
+        if f.null_unless == "evaluable":
+            return f"({body} if {cond} == 1.0 else None)"
+        return f"(None if {cond} is None else {body})"
+
+    def mode(self, method: str) -> str:
+        prefix = f"{method}."
+        items = ", ".join(f"{f.key!r}: {self.field(f, prefix)}" for f in mode_fields(method))
+        return "{" + items + "}"
+
+    def single(self, mode: str) -> str:
+        items = []
+        for f in SINGLE_MODE_FIELDS:
+            x = self.at(f"other.{mode}.{f.key}")
+            items.append(f"{f.key!r}: " + (f"{{'re': {x}, 'im': 0.0}}" if f.key.startswith(
+                "eigenvalue") else f"{x}"))  # fmt: skip
+        return "{" + ", ".join(items) + "}"
+
+    def other(self, source: str) -> str:
+        ok, coupled = self.at("other.ok"), self.at("other.coupled")
+        single = f"{ok} == 1.0 and {coupled} == 0.0"
+        rs = ", ".join(
+            f"{f.key!r}: "
+            + (self.complex(f"other.roll_spiral.{f.key}") if f.kind == "complex"
+               else str(self.at(f"other.roll_spiral.{f.key}")))
+            for f in OTHER_MODE_FIELDS
+        )  # fmt: skip
+        neutral = "{'eigenvalues': [{'re': 0.0, 'im': 0.0}, {'re': 0.0, 'im': 0.0}], " \
+            "'states': ['xi', 'psi']}"  # fmt: skip
+        return (
+            f"{{'source': {source!r}, "
+            f"'roll': ({self.single('roll')} if {single} else None), "
+            f"'spiral': ({self.single('spiral')} if {single} else None), "
+            f"'roll_spiral': ({{{rs}}} if {coupled} == 1.0 else None), "
+            f"'neutral': {neutral}}}"
+        )
+
+
+def _warnings(lp: float, *bits: tuple[str, float]) -> list[dict[str, Any]]:
+    out = []
+    for j, code in enumerate(WARNING_CODES):
+        methods = [m for m, b in bits if int(b) >> j & 1]
+        if methods:
+            out.append({"code": code, "message": warning_message(code, lp), "methods": methods})
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _builder(methods: tuple[str, ...], positions: tuple[tuple[str, int], ...]) -> Builder:
+    src = _Source(dict(positions))
+    ratios = ", ".join(f"{k!r}: {src.at(f'ratios.{k}')}" for k in RATIO_NAMES)
+    modes = ", ".join(f"{m!r}: {src.mode(m)}" for m in methods)
+    source = next((m for m in ("exact", "full") if m in methods), None)
+    other = src.other(source) if source else "{}"
+    bits = [(m, src.at(f"{m}.warnings")) for m in methods]
+    any_bits = " or ".join(str(b) for _, b in bits)
+    pairs = ", ".join(f"({m!r}, {b})" for m, b in bits)
+    lp = src.at("ratios.R_l_pbar")
+    code = (
+        "def build(v, name, unit):\n"
+        f"    return {{'name': name, 'units': unit, 'ratios': {{{ratios}}}, "
+        f"'roll_damping_ratio': {lp}, 'time_scale_s': {src.at('ratios.time_scale_s')}, "
+        f"'methods': {{{modes}}}, 'other_modes': {other}, "
+        f"'warnings': (_warnings({lp}, {pairs}) if {any_bits} else [])}}\n"
+    )
+    namespace: dict[str, Any] = {"_warnings": _warnings}
+    exec(compile(code, f"<drcore.report.dicts {','.join(methods)}>", "exec"), namespace)
+    builder: Builder = namespace["build"]
+    return builder
+
+
+def builder(sol: Solution) -> Builder:
+    """The function that builds a report from one row of ``sol`` (:func:`python_rows`)."""
+    from drcore.kernel import OUTPUTS
+
+    positions = tuple(
+        (name, int(s)) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0
+    )
+    return _builder(sol.methods, positions)
+
+
+def reports(
+    sol: Solution,
+    names: Sequence[str | None],
+    units: Sequence[str],
+    rows: Sequence[int] | None = None,
+) -> list[dict[str, Any]]:
+    """The reports of the aircraft ``rows`` of ``sol`` (default all), in order."""
+    build = builder(sol)
+    idx = range(sol.n) if rows is None else rows
+    values = python_rows(sol.out if rows is None else sol.out[np.asarray(idx, dtype=np.intp)])
+    return [build(v, names[i], units[i]) for v, i in zip(values, idx, strict=True)]
+
+
+_ = (OTHER_OUTPUTS, RATIO_OUTPUTS)

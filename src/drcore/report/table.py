@@ -1,0 +1,168 @@
+"""The report's layout, declared once: every field of a mode result and of the other modes, its
+kind, unit, meaning and the methods that carry it.
+
+The dict reports (:mod:`drcore.report.dicts`), the columnar answer
+(:mod:`drcore.report.columns`), the TypedDicts of :mod:`drcore.report.types` and the service's
+response schemas follow this table (tests hold the last two to it). A leaf's value is the kernel
+output of the same dotted path (:data:`drcore.kernel.MODE_OUTPUTS`); a complex leaf is the pair
+``path.re``, ``path.im``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from drcore.kernel import APPROXIMATIONS, METHODS, WARNING_CODES
+from drcore.physics import improved, traditional
+
+__all__ = [
+    "EIGEN_PARTS",
+    "MODE_FIELDS",
+    "OTHER_MODE_FIELDS",
+    "SINGLE_MODE_FIELDS",
+    "WARNING_COLUMNS",
+    "Field",
+    "mode_fields",
+    "warning_message",
+]
+
+EIGEN_PARTS = ("re", "im", "magnitude", "phase_deg")
+
+
+@dataclass(frozen=True, slots=True)
+class Field:
+    """One field of a report.
+
+    ``kind`` is ``bool``, ``float``, ``complex``, ``roots`` (the pair as a list),
+    ``eigenvector`` (a component per state, each re, im, magnitude and phase) or ``group`` (an
+    object of ``children``). ``nullable``: the field can be null (for a group: null where its
+    ``null_unless`` output is null or false). ``column``: its name in the columnar answer (None:
+    not a column).
+    """
+
+    key: str
+    kind: str
+    unit: str
+    meaning: str
+    methods: tuple[str, ...] = METHODS
+    nullable: bool = True
+    children: tuple[Field, ...] = ()
+    null_unless: str | None = None
+    column: str | None = ""
+
+    @property
+    def column_key(self) -> str | None:
+        return self.key if self.column == "" else self.column
+
+
+def _float(key: str, unit: str, meaning: str, **kw: object) -> Field:
+    return Field(key, "float", unit, meaning, **kw)  # type: ignore[arg-type]
+
+
+MODE_FIELDS: tuple[Field, ...] = (
+    Field("evaluable", "bool", "", "The method could be evaluated for this aircraft.",
+          nullable=False),
+    Field("eigenvalue", "complex", "", "Dimensionless upper root (Im >= 0), per unit of "
+          "tau = 2 V0 t / b; of two real roots, the one with the larger real part."),
+    Field("eigenvalue_per_s", "complex", "1/s", "The root in 1/s: (2 V0 / b) times eigenvalue."),
+    Field("roots", "roots", "", "Both roots of the pair, eigenvalue first.", column=None),
+    Field("oscillatory", "bool", "", "False when the pair is two real roots."),
+    _float("damping_rate_per_s", "1/s", "sigma = -Re(eigenvalue_per_s); positive is damped."),
+    _float("damped_frequency_rad_s", "rad/s", "omega_d = Im(eigenvalue_per_s)."),
+    _float("natural_frequency_rad_s", "rad/s", "omega_n = |eigenvalue_per_s|."),
+    _float("damping_ratio", "", "zeta = sigma / omega_n."),
+    _float("period_s", "s", "2 pi / omega_d."),
+    _float("time_to_half_s", "s", "ln 2 / sigma, for a damped mode."),
+    _float("time_to_double_s", "s", "ln 2 / -sigma, for a divergent mode."),
+    Field("eigenvector", "eigenvector", "", "(beta, pbar, rbar, xi, phi, psi), unit 2-norm, "
+          "the largest component real and positive, as the paper prints them."),
+    _float("phi_beta_ratio", "", "|phi / beta| of the eigenvector."),
+    Field("within_validity", "bool", "", "The method's range of validity holds (always for "
+          "exact and full).", nullable=False),
+    Field(
+        "error_vs_exact", "group", "", "Relative errors against the exact solver, when it ran.",
+        methods=APPROXIMATIONS, null_unless="error_vs_exact.eigenvalue",
+        children=(
+            _float("eigenvalue", "", "|lambda - lambda_exact| / |lambda_exact|.",
+                   column="error_eigenvalue"),
+            _float("damping_rate", "", "(sigma - sigma_exact) / |sigma_exact|.",
+                   column="error_damping_rate"),
+            _float("damped_frequency", "", "(omega_d - omega_d,exact) / |omega_d,exact|.",
+                   column="error_damped_frequency"),
+        ),
+    ),
+    Field(
+        "components", "group", "", "Phillips' ratios and damping components (Eqs. 29-35).",
+        methods=("improved",), null_unless="evaluable",
+        children=(
+            _float("R_Ds", "", "Dutch-roll stability ratio (Eq. 29).", column="R_Ds"),
+            _float("R_Dc", "", "Dutch-roll coupling ratio (Eq. 30).", column="R_Dc"),
+            _float("R_Dp", "", "Dutch-roll phase-divergence ratio (Eq. 31).", column="R_Dp"),
+            _float("yaw_damping_per_s", "1/s", "-(V0/b)(R_Yb + R_nr) (Eq. 33).",
+                   column="yaw_damping_per_s"),
+            _float("coupling_damping_per_s", "1/s", "(V0/b) R_Dc (Eq. 35).",
+                   column="coupling_damping_per_s"),
+            _float("phase_damping_per_s", "1/s", "-(V0/b) R_Dp (Eq. 35).",
+                   column="phase_damping_per_s"),
+        ),
+    ),
+)  # fmt: skip
+"""The fields of a mode result, in report order."""
+
+SINGLE_MODE_FIELDS: tuple[Field, ...] = (
+    _float("eigenvalue", "", "Dimensionless real root."),
+    _float("eigenvalue_per_s", "1/s", "The root in 1/s."),
+    _float("time_constant_s", "s", "-1 / root, for a convergent mode."),
+    _float("time_to_half_s", "s", "ln 2 times the time constant, for a convergent mode."),
+    _float("time_to_double_s", "s", "ln 2 / root, for a divergent mode."),
+)
+"""The fields of the roll or the spiral mode (real roots, reported as complex with Im 0)."""
+
+OTHER_MODE_FIELDS: tuple[Field, ...] = (
+    Field("eigenvalue", "complex", "", "Dimensionless upper root of the coupled pair."),
+    Field("eigenvalue_per_s", "complex", "1/s", "The root in 1/s."),
+    *(f for f in MODE_FIELDS if f.key in (
+        "damping_rate_per_s", "damped_frequency_rad_s", "natural_frequency_rad_s",
+        "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s",
+    )),
+)  # fmt: skip
+"""The fields of the coupled roll-spiral oscillation, when roll and spiral merge."""
+
+
+def mode_fields(method: str) -> tuple[Field, ...]:
+    """The fields of ``method``'s mode result."""
+    return tuple(f for f in MODE_FIELDS if method in f.methods)
+
+
+WARNING_COLUMNS = tuple(f"warn_{code}" for code in WARNING_CODES)
+"""A boolean column per warning code, in every method's columns."""
+
+
+def warning_message(code: str, lp: float) -> str:
+    """The human sentence for a warning code; ``lp`` is the aircraft's R_l,pbar."""
+    a = abs(lp)
+    if code == "traditional_outside_validity":
+        return (
+            f"|R_l,pbar| = {a:.4g} < {traditional.VALIDITY_LIMIT}: roll is not damped enough "
+            "for the sideslip-yaw approximation to hold"
+        )
+    if code == "improved_outside_validity":
+        return (
+            f"|R_l,pbar| = {a:.4g} < {improved.VALIDITY_LIMIT}: the expansion in 1/R_l,pbar "
+            "fails here; the improved damping may even have the wrong sign"
+        )
+    return _MESSAGES[code]
+
+
+_MESSAGES = {
+    "non_oscillatory": "the Dutch-roll roots are two real roots: the mode does not oscillate",
+    "divergent": "the Dutch-roll root has a positive real part: the motion grows",
+    "not_evaluable": (
+        "the method cannot be evaluated for this aircraft (the improved formulas divide by "
+        "R_l,pbar and by R_n,beta + R_Y,beta R_n,rbar); its quantities are null"
+    ),
+    "roll_spiral_coupled": (
+        "the roll and spiral roots have merged into a coupled roll-spiral oscillation"
+    ),
+    "eigenvector_unavailable": "no eigenvector could be formed for this root",
+}
