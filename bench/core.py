@@ -15,11 +15,11 @@ import platform
 import time
 
 import numpy as np
+from drcore.aircraft import normalize_columns
+from drcore.ratios import compute_ratios, eq1, state_matrix
 
 import drcore
 from drcore import exact, improved
-from drcore.aircraft import normalize_columns
-from drcore.ratios import compute_ratios, eq1, state_matrix
 
 
 def random_fleet(n: int, seed: int = 0) -> dict[str, np.ndarray]:

@@ -8,8 +8,8 @@ import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from drcore.evaluate import evaluate
 from drcore.errors import DrcoreError
+from drcore.evaluate import evaluate
 from drcore.kernel import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
 

@@ -282,4 +282,3 @@ def sweep(
         "methods": series,
         "warnings": warnings,
     }
-

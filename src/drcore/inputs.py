@@ -2,7 +2,7 @@
 
 An :class:`Aircraft`, a mapping in the HTTP contract's request shape, a sequence of either, or
 columns of a batch (a mapping of field name to numbers or 1-D arrays, derivatives at top level)
-become one :class:`Batch`: a float matrix with a column per aircraft in the order of
+become one :class:`Batch`: a float matrix with a row per aircraft, its fields in the order of
 :data:`~drcore.physics.checks.RAW`, which fields each gave, and the units. The shape and types are
 checked here; the values (finite, positive, exactly one of weight or mass...) by the compiled
 :func:`drcore.physics.checks.resolve`, the same function the kernel resolves them with.
@@ -58,7 +58,7 @@ def _got(value: Any) -> str:
 class Batch:
     """N aircraft's inputs, normalized.
 
-    ``raw[k, i]`` is field ``RAW[k]`` of aircraft i (NaN where not given, ``given[k, i]`` then
+    ``raw[i, k]`` is field ``RAW[k]`` of aircraft i (NaN where not given, ``given[i, k]`` then
     False); ``imperial[i]`` its units. ``names`` and ``units`` are as given. ``errors`` maps the
     position of each aircraft that failed a check to its :class:`InputError` (collected with
     ``collect=True``; otherwise the first one raised).
@@ -73,7 +73,7 @@ class Batch:
 
     @property
     def n(self) -> int:
-        return int(self.raw.shape[1])
+        return int(self.raw.shape[0])
 
 
 _ALT_LO, _ALT_HI = ALTITUDE_RANGE_M
@@ -119,14 +119,14 @@ def input_error(code: int, raw: F64, i: int, index: int | None) -> InputError:
     param = _PAIRS.get(kind, RAW[f])
     got = _SAID.get(kind)
     if got is None:
-        got = _got(float(raw[f, i]))
+        got = _got(float(raw[i, f]))
     return InputError(param, _EXPECTED[kind], got, index=index)
 
 
 @njit(cache=True, error_model="numpy")
 def _check(raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray) -> None:
-    for i in range(raw.shape[1]):
-        status[i] = resolve(raw[:, i], given[:, i], imperial[i])[0]
+    for i in range(raw.shape[0]):
+        status[i] = resolve(raw[i], given[i], imperial[i])[0]
 
 
 def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
@@ -204,7 +204,7 @@ def _from_rows(items: Sequence[Any]) -> Batch:
     try:
         if not kinds <= _NUMBERS | {type(None)}:
             raise TypeError
-        raw = np.array(values, dtype=np.float64).reshape(n, len(RAW)).T
+        raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
     except (TypeError, ValueError, OverflowError):
         # A value that is not a plain number somewhere: find it, aircraft by aircraft.
         for i in keep:
@@ -214,8 +214,8 @@ def _from_rows(items: Sequence[Any]) -> Batch:
                 values[i] = [None] * len(RAW)
             else:
                 values[i] = [None if v is None else float(v) for v in values[i]]
-        raw = np.array(values, dtype=np.float64).reshape(n, len(RAW)).T
-    given = (np.array(values, dtype=object).reshape(n, len(RAW)) != None).T  # noqa: E711
+        raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
+    given = np.array(values, dtype=object).reshape(n, len(RAW)) != None  # noqa: E711
     imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
     return Batch(np.ascontiguousarray(raw), np.ascontiguousarray(given), imperial, names,
                  units, errors)  # fmt: skip
@@ -253,7 +253,7 @@ def _column(name: str, value: Any, n: int, nulls: bool) -> tuple[F64, B]:
                 if not (v is None and present is not None) and not _number(v):
                     where = None if n == 1 else j
                     raise InputError(name, "a finite number", _got(v), index=where)
-            values = [0.0 if v is None else v for v in value]
+            values: Sequence[Any] = [0.0 if v is None else v for v in value]
         else:
             present, values = None, value
         try:
@@ -312,10 +312,10 @@ def _from_columns(
     if n == 0:
         raise InputError("columns", "at least one aircraft", "empty columns")
     imperial, unit_list = _units(units, n)
-    raw = np.empty((len(RAW), n))
-    given = np.empty((len(RAW), n), dtype=bool)
+    raw = np.empty((n, len(RAW)))
+    given = np.empty((n, len(RAW)), dtype=bool)
     for k, name in enumerate(RAW):
-        raw[k], given[k] = _column(name, columns.get(name), n, nulls)
+        raw[:, k], given[:, k] = _column(name, columns.get(name), n, nulls)
     return Batch(raw, given, imperial, [None] * n, unit_list)
 
 

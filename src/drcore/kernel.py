@@ -20,11 +20,13 @@ cache). numba checks only the file of the function it caches: after editing a mo
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import threading
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
@@ -106,7 +108,13 @@ MODE_OUTPUTS = (
     "warnings",
 )
 """A method's outputs; ``warnings`` holds a bit per :data:`WARNING_CODES` entry."""
-_SINGLE = ("eigenvalue", "eigenvalue_per_s", "time_constant_s", "time_to_half_s", "time_to_double_s")
+_SINGLE = (
+    "eigenvalue",
+    "eigenvalue_per_s",
+    "time_constant_s",
+    "time_to_half_s",
+    "time_to_double_s",
+)
 OTHER_OUTPUTS = (
     "ok",
     "coupled",
@@ -189,9 +197,7 @@ def _estimate(imp: Pair, trad: Pair) -> Pair:
 
 
 @njit(cache=True, error_model="numpy")
-def _exact_roots(
-    r: Ratios, use_w: bool, w: np.ndarray
-) -> tuple[exact.Exact, bool]:
+def _exact_roots(r: Ratios, use_w: bool, w: np.ndarray) -> tuple[exact.Exact, bool]:
     """The exact (or, with primed ratios, full) roots: Newton, or LAPACK's ``w`` identified."""
     c = improved.components(r)
     estimate = _estimate(improved.roots(r, c), traditional.roots(r))
@@ -246,7 +252,7 @@ def _mode(
             v, vok = traditional.eigenvector(r, p.lam)
         else:
             v, vok = closed_form_eigenvector(r, p.lam)
-            if not vok and (kind == EXACT or kind == FULL):
+            if not vok and (kind in (EXACT, FULL)):
                 v, vok = null_vector(r, p.lam)
         if vok:
             b = abs(v[0])
@@ -346,7 +352,7 @@ def _row(
 ) -> int:
     """Everything for aircraft ``i``. Returns 0, or (without writing a result) the bits of the
     exact (1) and full (2) solutions that need LAPACK's roots ``w`` (2, 4)."""
-    code, r = resolve(raw[:, i], given[:, i], imperial[i])
+    code, r = resolve(raw[i], given[i], imperial[i])
     status[i] = code
     if code != 0:
         return 0
@@ -414,7 +420,7 @@ def _all_rows(
     need: np.ndarray,
 ) -> None:
     w = np.zeros((2, 4), dtype=np.complex128)
-    for i in prange(raw.shape[1]):
+    for i in prange(raw.shape[0]):
         need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w)
 
 
@@ -442,7 +448,7 @@ def _matrices(
     for the aircraft ``rows``."""
     for t in range(rows.shape[0]):
         i = rows[t]
-        _, r = resolve(raw[:, i], given[:, i], imperial[i])
+        _, r = resolve(raw[i], given[i], imperial[i])
         state4(eq1(r), a[t, 0])
         state4(primed(r), a[t, 1])
 
@@ -501,13 +507,13 @@ def solve(
     methods: tuple[str, ...],
     wanted: Iterable[str] | None = None,
 ) -> Solution:
-    """Evaluate ``methods`` for the aircraft whose inputs are the columns of ``raw``.
+    """Evaluate ``methods`` for the aircraft whose inputs are the rows of ``raw``.
 
     Parameters
     ----------
-    raw : ndarray, (len(RAW), N)
+    raw : ndarray, (N, len(RAW))
         The inputs by :data:`drcore.physics.checks.RAW` order, NaN where not given.
-    given : ndarray of bool, (len(RAW), N)
+    given : ndarray of bool, (N, len(RAW))
         Which fields each aircraft gave.
     imperial : ndarray of bool, (N,)
         Imperial (True) or SI units, per aircraft.
@@ -528,12 +534,8 @@ def solve(
     >>> np.round(z, 5)
     array([-0.00963,  0.11127])
     """
-    n = raw.shape[1]
-    names = wanted if wanted is not None else default_outputs(methods)
-    slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
-    for s, name in enumerate(names):
-        slots[_INDEX[name]] = s
-    nslots = int((slots >= 0).sum())
+    n = raw.shape[0]
+    slots, nslots = _slots(methods, None if wanted is None else tuple(wanted))
     out = np.empty((n, nslots))
     status = np.empty(n, dtype=np.int64)
     need = np.empty(n, dtype=np.int64)
@@ -542,12 +544,33 @@ def solve(
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
     with _LOCK:
-        _all_rows(raw, given, imperial, mask, slots, out, status, need)
-        rows = np.flatnonzero(need)
-        if rows.size:
-            w = _lapack_roots(raw, given, imperial, rows)
-            _some_rows(raw, given, imperial, mask, slots, out, status, rows, w)
+        # A small batch on fewer threads: waking an idle thread costs more than its rows.
+        threads = numba.get_num_threads()
+        numba.set_num_threads(max(1, min(threads, n // ROWS_PER_THREAD)))
+        try:
+            _all_rows(raw, given, imperial, mask, slots, out, status, need)
+            rows = np.flatnonzero(need)
+            if rows.size:
+                w = _lapack_roots(raw, given, imperial, rows)
+                _some_rows(raw, given, imperial, mask, slots, out, status, rows, w)
+        finally:
+            numba.set_num_threads(threads)
     return Solution(n=n, methods=methods, out=out, slots=slots, status=status)
+
+
+ROWS_PER_THREAD = 2000
+"""Aircraft per thread at the least: a batch of fewer than twice this runs on one thread."""
+
+
+@functools.lru_cache(maxsize=256)
+def _slots(
+    methods: tuple[str, ...], wanted: tuple[str, ...] | None
+) -> tuple[NDArray[np.int64], int]:
+    names = default_outputs(methods) if wanted is None else wanted
+    slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
+    for s, name in enumerate(names):
+        slots[_INDEX[name]] = s
+    return slots, int((slots >= 0).sum())
 
 
 def _lapack_roots(
@@ -599,12 +622,11 @@ def default_outputs(methods: Iterable[str]) -> list[str]:
 def warmup() -> None:
     """Compile (or load from the cache) every kernel function: one tiny evaluation of every
     method, LAPACK's rows included."""
-    x = np.zeros((NRAW, 2))
+    x = np.zeros((2, NRAW))
     for k, v in enumerate((185.0, 33.0, 2800.0, np.nan, 1000.0, 3500.0, 0.0, 180.0, 0.0023769,
                            np.nan, np.nan, -0.56, 0.0, 0.24, -0.075, -0.41, 0.105, 0.07,
                            -0.0575, -0.125)):  # fmt: skip
-        x[k] = v
-    x[15, 1] = -1e-6  # almost no roll damping: the estimate is poor, LAPACK decides
+        x[:, k] = v
+    x[1, 15] = -1e-6  # almost no roll damping: the estimate is poor, LAPACK decides
     given = np.isfinite(x)
     solve(x, given, np.ones(2, dtype=bool), METHODS)
-

@@ -51,7 +51,7 @@ def _ratios(cols: dict[str, np.ndarray]) -> list[Ratios]:
     batch = normalize(cols, "imperial")
     out = []
     for i in range(batch.n):
-        code, r = checks.resolve(batch.raw[:, i], batch.given[:, i], bool(batch.imperial[i]))
+        code, r = checks.resolve(batch.raw[i], batch.given[i], bool(batch.imperial[i]))
         assert code == 0
         out.append(eq1(r))
     return out
@@ -224,7 +224,7 @@ def test_quartic_is_the_characteristic_polynomial() -> None:
     batch = normalize(cols, "imperial")
     a = np.empty((4, 4))
     for i in range(50):
-        _, r = checks.resolve(batch.raw[:, i], batch.given[:, i], True)
+        _, r = checks.resolve(batch.raw[i], batch.given[i], True)
         r = primed(r)
         state4(r, a)
         assert_allclose(np.poly(a)[1:], exact.quartic(r), rtol=1e-10, atol=1e-14)

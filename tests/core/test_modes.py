@@ -12,6 +12,8 @@ from numpy.testing import assert_allclose
 import drcore
 from drcore.physics import modes
 
+from .reference import random_columns, row
+
 
 def normalize_eigenvectors(v: np.ndarray, ok: np.ndarray) -> np.ndarray:
     """The kernel's normalization, column by column; NaN where it gives no vector."""
@@ -25,8 +27,6 @@ def normalize_eigenvectors(v: np.ndarray, ok: np.ndarray) -> np.ndarray:
 
 def phase_degrees(z: np.ndarray) -> np.ndarray:
     return np.array([modes.phase_degrees(complex(x)) for x in z])
-
-from .reference import random_columns, row
 
 
 def reference(v: np.ndarray) -> np.ndarray:

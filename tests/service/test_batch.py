@@ -82,7 +82,7 @@ async def test_valid_items_go_through_one_vectorized_call(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     calls: list[int] = []
-    real = drcore.evaluate_batch_json
+    real = drcore.evaluate_batch
 
     def counting(aircraft: Any, *args: Any, **kwargs: Any) -> Any:
         calls.append(len(aircraft))
@@ -91,12 +91,11 @@ async def test_valid_items_go_through_one_vectorized_call(
     def forbidden(*args: Any, **kwargs: Any) -> Any:
         raise AssertionError("the batch route must not loop over single evaluations")
 
-    monkeypatch.setattr(drcore, "evaluate_batch_json", counting)
+    monkeypatch.setattr(drcore, "evaluate_batch", counting)
     monkeypatch.setattr(drcore, "evaluate", forbidden)
-    monkeypatch.setattr(drcore, "evaluate_batch", forbidden)
     rows = [jet, light, {**jet, "span": 0}] * 5
     results = (await batch(client, {"aircraft": rows}))["results"]
-    assert calls == [15]  # drcore checks every item, all at once, and solves the good ones
+    assert calls == [10]  # the schema refuses the five, drcore solves the rest at once
     assert ["error" in r for r in results] == [False, False, True] * 5
 
 
@@ -232,9 +231,9 @@ async def test_columns_with_nan_and_without_units(
 async def test_large_batches_stream_small_ones_are_sent_whole(
     client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any], n: int
 ) -> None:
-    """Above ``STREAM_ABOVE`` aircraft the answer is streamed a block at a time (no
+    """Above ``BLOCK`` aircraft the answer is streamed a block at a time (no
     Content-Length); either way the same results, errors in their places."""
-    from service.routes.dutch_roll import STREAM_ABOVE
+    from service.routes.dutch_roll import BLOCK
 
     rows: list[Any] = [
         {**(jet if i % 2 else light), "ixx": (jet if i % 2 else light)["ixx"] * (1 + i / n)}
@@ -245,7 +244,7 @@ async def test_large_batches_stream_small_ones_are_sent_whole(
         rows[i] = {**rows[i], "span": -1}
     response = await client.post("/v1/dutch-roll/batch", json={"aircraft": rows})
     assert response.status_code == 200
-    assert ("content-length" in response.headers) == (n <= STREAM_ABOVE)
+    assert ("content-length" in response.headers) == (n <= BLOCK)
     results = response.json()["results"]
     assert len(results) == n
     assert [i for i, r in enumerate(results) if "error" in r] == bad

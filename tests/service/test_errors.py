@@ -270,7 +270,6 @@ async def test_an_unexpected_failure_is_a_bare_logged_500(
         raise RuntimeError("secret detail at /srv/drcore/kernel.py")
 
     monkeypatch.setattr(drcore, "evaluate", broken)
-    monkeypatch.setattr(drcore, "evaluate_plain", broken)
     with caplog.at_level(logging.ERROR, logger="service"):
         response = await post(client, jet)
     problem = assert_problem(response, 500)

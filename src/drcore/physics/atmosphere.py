@@ -9,7 +9,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["ALTITUDE_RANGE_M", "FT", "SLUG_PER_FT3", "density_si", "density_many"]
+__all__ = ["ALTITUDE_RANGE_M", "FT", "SLUG_PER_FT3", "density_many", "density_si"]
 
 FT = 0.3048
 """Metres per foot (exact)."""

@@ -127,7 +127,13 @@ def _resolve(
         if given[f] and not math.isfinite(x[f]):
             return NOT_FINITE * 32 + f, mass, rho, g, ixz
     if given[WEIGHT] == given[MASS]:
-        return (BOTH_WEIGHT_MASS if given[WEIGHT] else NEITHER_WEIGHT_MASS) * 32 + WEIGHT, mass, rho, g, ixz
+        return (
+            (BOTH_WEIGHT_MASS if given[WEIGHT] else NEITHER_WEIGHT_MASS) * 32 + WEIGHT,
+            mass,
+            rho,
+            g,
+            ixz,
+        )
     if given[WEIGHT]:
         if not x[WEIGHT] > 0.0:
             return NOT_POSITIVE * 32 + WEIGHT, mass, rho, g, ixz

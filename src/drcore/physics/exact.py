@@ -191,10 +191,7 @@ def identify(r: Ratios, estimate: Pair, w: np.ndarray) -> Exact:
     else:
         lam, lam2 = complex(lam.real, 0.0), complex(lam2.real, 0.0)
     coupled = abs(kk.imag) > tol
-    if coupled:
-        k_first = kk.imag >= mm.imag
-    else:
-        k_first = abs(kk - r.lp) <= abs(mm - r.lp)
+    k_first = kk.imag >= mm.imag if coupled else abs(kk - r.lp) <= abs(mm - r.lp)
     roll, spiral = (kk, mm) if k_first else (mm, kk)
     if coupled:
         roll = complex(roll.real, abs(roll.imag))

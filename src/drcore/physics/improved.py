@@ -59,9 +59,9 @@ def roots(r: Ratios, c: Components) -> Pair:
 
     Examples
     --------
-    >>> from drcore.physics.ratios import Ratios
-    >>> r = Ratios(-0.00918, 0.0, 0.0, 0.00762, -0.4908, -0.8652, 0.4242, 0.01153, -0.000983,
-    ...            -0.01475, 0.07707, 0.0, 0.0)
+    >>> from drcore.physics.ratios import ratios
+    >>> r = ratios(2000.0, 120.0, 126000.0 / 32.174, 1.15e5, 4.07e6, 0.0, 778.5, 0.0007382,
+    ...            32.174, -0.812, 0.0, 0.0, -0.177, -0.312, 0.153, 0.129, -0.011, -0.165)
     >>> lam = roots(r, components(r)).lam  # the jet; the paper prints -0.00957 + 0.11140i
     >>> round(lam.real, 4), round(lam.imag, 4)
     (-0.0096, 0.1114)

@@ -9,13 +9,14 @@ is then only the dict literals, with no walk over the table per aircraft.
 from __future__ import annotations
 
 import functools
+import gc
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.kernel import OTHER_OUTPUTS, RATIO_OUTPUTS, WARNING_CODES, Solution
+from drcore.kernel import OUTPUTS, WARNING_CODES, Solution
 from drcore.physics.modes import STATES
 from drcore.physics.ratios import RATIO_NAMES
 from drcore.report.table import (
@@ -161,8 +162,6 @@ def _builder(methods: tuple[str, ...], positions: tuple[tuple[str, int], ...]) -
 
 def builder(sol: Solution) -> Builder:
     """The function that builds a report from one row of ``sol`` (:func:`python_rows`)."""
-    from drcore.kernel import OUTPUTS
-
     positions = tuple(
         (name, int(s)) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0
     )
@@ -179,7 +178,12 @@ def reports(
     build = builder(sol)
     idx = range(sol.n) if rows is None else rows
     values = python_rows(sol.out if rows is None else sol.out[np.asarray(idx, dtype=np.intp)])
-    return [build(v, names[i], units[i]) for v, i in zip(values, idx, strict=True)]
-
-
-_ = (OTHER_OUTPUTS, RATIO_OUTPUTS)
+    # Hundreds of small acyclic dicts per report: the cyclic collector would only rescan the
+    # growing heap again and again (most of the time of a large batch).
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return [build(v, names[i], units[i]) for v, i in zip(values, idx, strict=True)]
+    finally:
+        if enabled:
+            gc.enable()
