@@ -1,10 +1,17 @@
-"""Time ``evaluate_columns`` on 100,000 aircraft (exact, traditional, improved, eigenvectors
-included) as a ratio to ``numpy.linalg.eigvals`` alone on the same (100000, 6, 6) stack.
+"""The core's figures, each a ratio against a baseline timed in the same run (best of several
+repeats, interleaved, so that the machine's drift cancels). Prints one JSON line.
 
-Both are timed in the same run, interleaved, best of several repeats, so the machine's drift
-cancels. Targets: <= 1.0 (core issue) and <= 0.3 (performance issue). Prints one JSON line.
+- ``columns_vs_eigvals``: ``evaluate_columns`` on 100,000 aircraft (exact, traditional, improved,
+  eigenvectors included) on one thread, against ``numpy.linalg.eigvals`` on the same
+  (100000, 6, 6) stack. Target <= 0.15.
+- ``batch_one_vs_evaluate``: ``evaluate_batch([a])`` against ``evaluate(a)``. Target <= 1.2.
+- ``threads_2_vs_1``: ``evaluate_columns`` on 1,000,000 aircraft on two threads against one.
+  Target <= 0.65.
+- ``peak_vs_result``: peak memory (tracemalloc: NumPy's allocations are traced) of
+  ``evaluate_columns`` on 1,000,000 aircraft against the bytes of the arrays it returns.
+  Target <= 1.5.
 
-    python bench/core.py [--n 100000] [--repeat 7]
+    python bench/core.py [--n 100000] [--big 1000000] [--repeat 7]
 """
 
 from __future__ import annotations
@@ -13,17 +20,21 @@ import argparse
 import json
 import platform
 import time
+import tracemalloc
+from collections.abc import Callable
+from typing import Any
 
+import numba
 import numpy as np
-from drcore.aircraft import normalize_columns
-from drcore.ratios import compute_ratios, eq1, state_matrix
 
 import drcore
-from drcore import exact, improved
+from drcore.inputs import normalize
+from drcore.physics.checks import resolve
+from drcore.physics.ratios import eq1, state4
 
 
 def random_fleet(n: int, seed: int = 0) -> dict[str, np.ndarray]:
-    """Realistic aircraft around the paper's two examples: log-uniform scale factors."""
+    """Realistic aircraft around the paper's jet transport: log-uniform scale factors."""
     rng = np.random.default_rng(seed)
     base = drcore.examples()["jet-transport"]
     cols: dict[str, np.ndarray] = {}
@@ -34,47 +45,115 @@ def random_fleet(n: int, seed: int = 0) -> dict[str, np.ndarray]:
     return cols
 
 
+def matrices(cols: dict[str, np.ndarray]) -> np.ndarray:
+    """The (n, 6, 6) matrices of Eq. 1 of the fleet, for LAPACK."""
+    batch = normalize(cols, "imperial")
+    a = np.zeros((batch.n, 6, 6))
+    block = np.empty((4, 4))
+    for i in range(batch.n):
+        _, r = resolve(batch.raw[i], batch.given[i], bool(batch.imperial[i]))
+        state4(eq1(r), block)
+        a[i, :3, :3] = block[:3, :3]
+        a[i, :3, 4] = block[:3, 3]
+    a[:, 3, 0] = a[:, 3, 5] = a[:, 4, 1] = a[:, 5, 2] = 1.0
+    return a
+
+
+def best(calls: list[Callable[[], Any]], repeat: int) -> list[float]:
+    """The best time of each call over ``repeat`` interleaved rounds."""
+    times = [[] for _ in calls]  # type: list[list[float]]
+    for _ in range(repeat):
+        for t, call in zip(times, calls, strict=True):
+            t0 = time.perf_counter()
+            call()
+            t.append(time.perf_counter() - t0)
+    return [min(t) for t in times]
+
+
+def result_bytes(res: dict[str, dict[str, Any]]) -> int:
+    """The bytes of the distinct buffers behind the answer's arrays (data and masks)."""
+    seen: dict[int, int] = {}
+    for cols in res.values():
+        for col in cols.values():
+            for arr in (np.ma.getdata(col), np.ma.getmaskarray(col)):
+                base = arr
+                while base.base is not None and isinstance(base.base, np.ndarray):
+                    base = base.base
+                seen[id(base)] = base.nbytes
+    return sum(seen.values())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--n", type=int, default=100_000)
+    parser.add_argument("--big", type=int, default=1_000_000)
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
-    cols = random_fleet(args.n)
-    r = compute_ratios(normalize_columns(cols, "imperial"))
-    a = state_matrix(r)
     methods = ("exact", "traditional", "improved")
-    t_lapack: list[float] = []
-    t_core: list[float] = []
-    drcore.evaluate_columns(cols, "imperial", methods)  # warm caches and imports
-    for _ in range(args.repeat):
-        t0 = time.perf_counter()
-        np.linalg.eigvals(a)
-        t1 = time.perf_counter()
-        res = drcore.evaluate_columns(cols, "imperial", methods)
-        t2 = time.perf_counter()
-        t_lapack.append(t1 - t0)
-        t_core.append(t2 - t1)
-    lapack, core = min(t_lapack), min(t_core)
-    # How the exact roots were found: Newton alone, or LAPACK for the rows it could not serve.
-    fallback = int(exact.solve(eq1(r), improved.roots(r)[0]).lapack.sum())
-    # And what they are worth: against LAPACK's nearest root, on the first 10,000 aircraft.
+    threads = numba.get_num_threads()
+    cols = random_fleet(args.n)
+    a = matrices(cols)
+    drcore.evaluate_columns(cols, "imperial", methods)  # compile or load, warm caches
+
+    numba.set_num_threads(1)
+    t_core, t_lapack = best(
+        [lambda: drcore.evaluate_columns(cols, "imperial", methods), lambda: np.linalg.eigvals(a)],
+        args.repeat,
+    )
+    res = drcore.evaluate_columns(cols, "imperial", methods)
     lam = np.ma.getdata(res["exact"]["eigenvalue"])[:10_000]
     w = np.linalg.eigvals(a[:10_000])
     worst = float(np.max(np.min(np.abs(w - lam[:, None]), axis=1) / np.abs(lam)))
+
+    jet = drcore.examples()["jet-transport"]
+    one = [jet]
+    t_batch, t_single = best(
+        [
+            lambda: [drcore.evaluate_batch(one) for _ in range(200)],
+            lambda: [drcore.evaluate(jet) for _ in range(200)],
+        ],
+        args.repeat,
+    )
+    numba.set_num_threads(threads)
+
+    big = random_fleet(args.big, seed=1)
+    if threads >= 2:
+        numba.set_num_threads(2)
+        t2 = best([lambda: drcore.evaluate_columns(big, "imperial", methods)], 3)[0]
+        numba.set_num_threads(1)
+        t1 = best([lambda: drcore.evaluate_columns(big, "imperial", methods)], 3)[0]
+        numba.set_num_threads(threads)
+    else:
+        t1 = t2 = float("nan")
+
+    tracemalloc.start()
+    tracemalloc.reset_peak()
+    before = tracemalloc.get_traced_memory()[0]
+    res = drcore.evaluate_columns(big, "imperial", methods)
+    peak = tracemalloc.get_traced_memory()[1] - before
+    tracemalloc.stop()
+    kept = result_bytes(res)
+
     print(
         json.dumps(
             {
-                "benchmark": "core.evaluate_columns vs numpy.linalg.eigvals",
+                "benchmark": "drcore core",
+                "columns_vs_eigvals": round(t_core / t_lapack, 3),
+                "columns_s": round(t_core, 4),
+                "eigvals_s": round(t_lapack, 4),
                 "n": args.n,
-                "eigvals_s": round(lapack, 4),
-                "evaluate_columns_s": round(core, 4),
-                "ratio": round(core / lapack, 3),
-                "target_core_issue": 1.0,
-                "target_performance_issue": 0.3,
-                "lapack_fallback_rows": fallback,
                 "exact_vs_lapack_max_rel": float(f"{worst:.2g}"),
-                "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
+                "batch_one_vs_evaluate": round(t_batch / t_single, 3),
+                "evaluate_us": round(t_single / 200 * 1e6, 1),
+                "threads_2_vs_1": round(t2 / t1, 3),
+                "big_n": args.big,
+                "big_1_thread_s": round(t1, 3),
+                "peak_vs_result": round(peak / kept, 3),
+                "peak_mb": round(peak / 1e6, 1),
+                "result_mb": round(kept / 1e6, 1),
+                "machine": f"{platform.machine()}, {numba.config.NUMBA_NUM_THREADS} threads",
                 "numpy": np.__version__,
+                "numba": numba.__version__,
             }
         )
     )

@@ -197,10 +197,8 @@ def _estimate(imp: Pair, trad: Pair) -> Pair:
 
 
 @njit(cache=True, error_model="numpy")
-def _exact_roots(r: Ratios, use_w: bool, w: np.ndarray) -> tuple[exact.Exact, bool]:
+def _exact_roots(r: Ratios, estimate: Pair, use_w: bool, w: np.ndarray) -> tuple[exact.Exact, bool]:
     """The exact (or, with primed ratios, full) roots: Newton, or LAPACK's ``w`` identified."""
-    c = improved.components(r)
-    estimate = _estimate(improved.roots(r, c), traditional.roots(r))
     if use_w:
         return exact.identify(r, estimate, w), True
     return exact.newton(r, estimate)
@@ -264,17 +262,27 @@ def _mode(
             ratio = NAN
     _put(out, slots, base + PHI_BETA, i, ratio)
     _put(out, slots, base + WARNINGS, i, float(bits))
-    for s in range(6):
-        k = base + VECTOR + 4 * s
-        z = vec[s]
-        if vok:
-            _put_complex(out, slots, k, i, z)
-            _put(out, slots, k + 2, i, abs(z))
-            _put(out, slots, k + 3, i, phase_degrees(z))
-        else:
-            _put_complex(out, slots, k, i, complex(NAN, NAN))
-            _put(out, slots, k + 2, i, NAN)
-            _put(out, slots, k + 3, i, NAN)
+    k = base + VECTOR
+    polar = slots[k + 2] >= 0  # magnitudes and phases wanted (the report's, not the columns')
+    _component(out, slots, k, i, vec[0], vok, polar)
+    _component(out, slots, k + 4, i, vec[1], vok, polar)
+    _component(out, slots, k + 8, i, vec[2], vok, polar)
+    _component(out, slots, k + 12, i, vec[3], vok, polar)
+    _component(out, slots, k + 16, i, vec[4], vok, polar)
+    _component(out, slots, k + 20, i, vec[5], vok, polar)
+
+
+@njit(cache=True, error_model="numpy")
+def _component(
+    out: np.ndarray, slots: np.ndarray, k: int, i: int, z: complex, ok: bool, polar: bool
+) -> None:
+    """One eigenvector component: re, im and, if ``polar``, magnitude and phase."""
+    if not ok:
+        z = complex(NAN, NAN)
+    _put_complex(out, slots, k, i, z)
+    if polar:
+        _put(out, slots, k + 2, i, abs(z) if ok else NAN)
+        _put(out, slots, k + 3, i, phase_degrees(z) if ok else NAN)
 
 
 @njit(cache=True, error_model="numpy")
@@ -362,19 +370,32 @@ def _row(
     sol_f = none
     r1 = eq1(r)
     rp = primed(r)
+    # The closed forms, once: the approximations, and the estimate that seeds exact (neither
+    # uses R_Y,pbar or I_xz, so Eq. 1's ratios give the same).
+    trad = traditional.roots(r)
+    c = improved.components(r)
+    imp = improved.roots(r, c)
     if methods & 1:
-        sol_e, good = _exact_roots(r1, use_w, w[0])
+        sol_e, good = _exact_roots(r1, _estimate(imp, trad), use_w, w[0])
         if not good:
             need |= 1
     if methods & 8:
-        sol_f, good = _exact_roots(rp, use_w, w[1])
+        estimate = _estimate(improved.roots(rp, improved.components(rp)), traditional.roots(rp))
+        sol_f, good = _exact_roots(rp, estimate, use_w, w[1])
         if not good:
             need |= 2
     if need != 0:
         return need
-    for j in range(10):
-        _put(out, slots, RATIO_BASE + j, i, (r.Yb, r.Yp, r.Yr, r.gy, r.lb, r.lp, r.lr, r.nb,
-                                             r.np, r.nr)[j])  # fmt: skip
+    _put(out, slots, RATIO_BASE, i, r.Yb)
+    _put(out, slots, RATIO_BASE + 1, i, r.Yp)
+    _put(out, slots, RATIO_BASE + 2, i, r.Yr)
+    _put(out, slots, RATIO_BASE + 3, i, r.gy)
+    _put(out, slots, RATIO_BASE + 4, i, r.lb)
+    _put(out, slots, RATIO_BASE + 5, i, r.lp)
+    _put(out, slots, RATIO_BASE + 6, i, r.lr)
+    _put(out, slots, RATIO_BASE + 7, i, r.nb)
+    _put(out, slots, RATIO_BASE + 8, i, r.np)
+    _put(out, slots, RATIO_BASE + 9, i, r.nr)
     _put(out, slots, RATIO_BASE + 10, i, r.ts)
     abs_lp = abs(r.lp)
     if methods & 1:
@@ -382,22 +403,23 @@ def _row(
               W_COUPLED if sol_e.coupled else 0)  # fmt: skip
     if methods & 2:
         within = abs_lp >= traditional.VALIDITY_LIMIT
-        p = traditional.roots(r)
-        _mode(out, slots, i, TRADITIONAL * _NM, r, p, within, TRADITIONAL,
+        _mode(out, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
               0 if within else W_TRAD)  # fmt: skip
         if methods & 1:
-            _errors(out, slots, i, TRADITIONAL * _NM, r, p, sol_e.dutch)
+            _errors(out, slots, i, TRADITIONAL * _NM, r, trad, sol_e.dutch)
     if methods & 4:
         within = abs_lp >= improved.VALIDITY_LIMIT
-        c = improved.components(r)
-        p = improved.roots(r, c)
-        _mode(out, slots, i, IMPROVED * _NM, r, p, within, IMPROVED,
+        _mode(out, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
               0 if within else W_IMP)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
-        for j in range(6):
-            _put(out, slots, base + j, i, c[j] if p.ok else NAN)
+        _put(out, slots, base, i, c.R_Ds if imp.ok else NAN)
+        _put(out, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
+        _put(out, slots, base + 2, i, c.R_Dp if imp.ok else NAN)
+        _put(out, slots, base + 3, i, c.yaw if imp.ok else NAN)
+        _put(out, slots, base + 4, i, c.coupling if imp.ok else NAN)
+        _put(out, slots, base + 5, i, c.phase if imp.ok else NAN)
         if methods & 1:
-            _errors(out, slots, i, IMPROVED * _NM, r, p, sol_e.dutch)
+            _errors(out, slots, i, IMPROVED * _NM, r, imp, sol_e.dutch)
     if methods & 8:
         _mode(out, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
               W_COUPLED if sol_f.coupled else 0)  # fmt: skip

@@ -100,8 +100,8 @@ def closed_form_eigenvector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     rx = (r.nb * r.lr - r.lb * c) / d
     rz = (r.lb * r.np - r.nb * a) / d
     v = _kinematics(1.0 + 0j, rx, rz, lam)
-    big = max(abs(v[1]), abs(v[2]), abs(v[3]), abs(v[4]), abs(v[5]))
-    return v, big < ANCHOR
+    big = max(_square(v[1]), _square(v[2]), _square(v[3]), _square(v[4]), _square(v[5]))
+    return v, big < ANCHOR * ANCHOR
 
 
 @njit(cache=True, error_model="numpy")
@@ -151,47 +151,73 @@ def phase_degrees(z: complex) -> float:
 
 
 @njit(cache=True, error_model="numpy")
+def _square(z: complex) -> float:
+    return z.real * z.real + z.imag * z.imag
+
+
+@njit(cache=True, error_model="numpy")
+def _scaled(z: complex, a: float, b: float) -> complex:
+    return complex(z.real * a * b, z.imag * a * b)
+
+
+@njit(cache=True, error_model="numpy")
 def normalize(v: Vector) -> tuple[Vector, bool]:
     """Unit 2-norm, then rotated so that the largest-magnitude component (the first, on a tie)
     is real and positive, as the paper prints them; and whether that was possible.
 
-    The components are first divided by the largest modulus, part by part, so that no square
-    over- or underflows at any scale.
+    The components are first scaled by a power of two that brings the largest modulus into
+    [0.5, 1), exactly, so that no square over- or underflows at any scale.
     """
-    best = 0.0
-    k = 0
-    for j in range(6):
-        m = abs(v[j])
-        if m > best:
-            best = m
-            k = j
+    # The largest component by squared modulus (no square root: hypot is the costly part);
+    # where squares could over- or underflow, by modulus.
+    q0, q1, q2, q3 = _square(v[0]), _square(v[1]), _square(v[2]), _square(v[3])
+    q4, q5 = _square(v[4]), _square(v[5])
+    top2 = max(q0, q1, q2, q3, q4, q5)
+    if not (top2 > 1e-290 and top2 < 1e290):
+        q0, q1, q2, q3 = abs(v[0]), abs(v[1]), abs(v[2]), abs(v[3])
+        q4, q5 = abs(v[4]), abs(v[5])
+    best, k = q0, 0
+    if q1 > best:
+        best, k = q1, 1
+    if q2 > best:
+        best, k = q2, 2
+    if q3 > best:
+        best, k = q3, 3
+    if q4 > best:
+        best, k = q4, 4
+    if q5 > best:
+        best, k = q5, 5
+    best = abs(v[k])
     if not (best > 0.0 and best < math.inf):
         return (0j, 0j, 0j, 0j, 0j, 0j), False
-    w0 = complex(v[0].real / best, v[0].imag / best)
-    w1 = complex(v[1].real / best, v[1].imag / best)
-    w2 = complex(v[2].real / best, v[2].imag / best)
-    w3 = complex(v[3].real / best, v[3].imag / best)
-    w4 = complex(v[4].real / best, v[4].imag / best)
-    w5 = complex(v[5].real / best, v[5].imag / best)
-    w = (w0, w1, w2, w3, w4, w5)
-    total = 0.0
-    for j in range(6):
-        total += w[j].real * w[j].real + w[j].imag * w[j].imag
+    # Two factors, each representable even where 2^-e alone is not (a subnormal best).
+    e = -math.frexp(best)[1]
+    a = math.ldexp(1.0, e // 2)
+    b = math.ldexp(1.0, e - e // 2)
+    w0, w1, w2 = _scaled(v[0], a, b), _scaled(v[1], a, b), _scaled(v[2], a, b)
+    w3, w4, w5 = _scaled(v[3], a, b), _scaled(v[4], a, b), _scaled(v[5], a, b)
+    total = (
+        (w0.real * w0.real + w0.imag * w0.imag)
+        + (w1.real * w1.real + w1.imag * w1.imag)
+        + (w2.real * w2.real + w2.imag * w2.imag)
+        + (w3.real * w3.real + w3.imag * w3.imag)
+        + (w4.real * w4.real + w4.imag * w4.imag)
+        + (w5.real * w5.real + w5.imag * w5.imag)
+    )
     norm = math.sqrt(total)
-    ref = w[k]
+    ref = (w0, w1, w2, w3, w4, w5)[k]
     size = abs(ref)
     g = 1.0 / (size * norm)  # conj(ref) g has modulus 1 / |w|
     rot = complex(ref.real * g, -ref.imag * g)
     top = complex(size / norm, 0.0)  # the reference component, exactly real
-    out = (
+    return (
         top if k == 0 else w0 * rot,
         top if k == 1 else w1 * rot,
         top if k == 2 else w2 * rot,
         top if k == 3 else w3 * rot,
         top if k == 4 else w4 * rot,
         top if k == 5 else w5 * rot,
-    )
-    return out, True
+    ), True
 
 
 class Quantities(NamedTuple):

@@ -137,8 +137,9 @@ def _warnings(lp: float, *bits: tuple[str, float]) -> list[dict[str, Any]]:
 
 
 @functools.lru_cache(maxsize=64)
-def _builder(methods: tuple[str, ...], positions: tuple[tuple[str, int], ...]) -> Builder:
-    src = _Source(dict(positions))
+def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
+    layout = np.frombuffer(slots, dtype=np.int64).tolist()
+    src = _Source({name: s for name, s in zip(OUTPUTS, layout, strict=True) if s >= 0})
     ratios = ", ".join(f"{k!r}: {src.at(f'ratios.{k}')}" for k in RATIO_NAMES)
     modes = ", ".join(f"{m!r}: {src.mode(m)}" for m in methods)
     source = next((m for m in ("exact", "full") if m in methods), None)
@@ -162,10 +163,7 @@ def _builder(methods: tuple[str, ...], positions: tuple[tuple[str, int], ...]) -
 
 def builder(sol: Solution) -> Builder:
     """The function that builds a report from one row of ``sol`` (:func:`python_rows`)."""
-    positions = tuple(
-        (name, int(s)) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0
-    )
-    return _builder(sol.methods, positions)
+    return _builder(sol.methods, sol.slots.tobytes())
 
 
 def reports(
