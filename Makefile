@@ -17,7 +17,7 @@ $(RUN_VENV)/.installed: pyproject.toml setup.py constraints.txt src/drcore/_spli
 $(TEST_VENV)/.installed: pyproject.toml setup.py constraints.txt src/drcore/_splice.c
 	$(PYTHON) -m venv $(TEST_VENV)
 	$(TEST_VENV)/bin/pip install -q --upgrade pip
-	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test]'
+	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test,client,dask]'
 	touch $@
 
 run: $(RUN_VENV)/.installed
