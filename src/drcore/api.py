@@ -553,6 +553,10 @@ def evaluate_columns(
     >>> res["improved"]["within_validity"]
     array([False,  True,  True])
     """
+    if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
+        from drcore import dask
+
+        return dask.evaluate_columns(columns, units, methods, nulls=nulls)
     return masked_columns(_solution_of_columns(columns, units, methods, nulls))
 
 
