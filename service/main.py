@@ -18,7 +18,7 @@ from service.errors import install_handlers
 from service.middleware import AccessMiddleware, BodyLimitMiddleware, UnexpectedErrorMiddleware
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
-from service.routes import dutch_roll, examples, health, metrics
+from service.routes import docs, dutch_roll, examples, health, metrics
 from service.security import ApiKeyMiddleware, document_security
 
 __all__ = ["app", "create_app"]
@@ -105,6 +105,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         openapi_tags=_TAGS,
         default_response_class=JSONResponse,
         middleware=middleware,
+        docs_url=None,  # service.routes.docs: Swagger UI from the files shipped with the service
         redoc_url=None,
         lifespan=lifespan,
     )
@@ -112,7 +113,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.compute = compute
     app.state.ready = None  # not yet checked: /readyz checks on first call without a lifespan
     install_handlers(app)
-    for module in (dutch_roll, examples, health, metrics):
+    for module in (dutch_roll, examples, health, metrics, docs):
         app.include_router(module.router)
 
     def openapi() -> dict[str, Any]:
