@@ -28,6 +28,8 @@ test: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/ruff format --check .
 	$(TEST_VENV)/bin/mypy
 	$(TEST_VENV)/bin/python scripts/hadolint.py
+	$(TEST_VENV)/bin/yamllint --strict deploy .yamllint.yaml
+	$(TEST_VENV)/bin/kubernetes-validate --strict --quiet deploy/k8s/*.yaml
 	$(TEST_VENV)/bin/python -m pytest
 
 bench: $(TEST_VENV)/.installed
