@@ -7,10 +7,13 @@ dask arrays); in process one loop draws and evaluates the same chunks one after 
 reduce every chunk to the same summary (oscillatory count, mean and minimum exact damping
 ratio, the improved method's validity count and worst eigenvalue error), and both time the
 whole: drawing, evaluating, reducing. Prints one JSON line: aircraft/s on the cluster and in
-process, their ratio, and the peak resident memory of each worker and of the in-process run.
+process, their ratio, and the peak resident memory of each worker and of the in-process run;
+and, for the machine's own ceiling, aircraft/s of as many plain processes as workers evaluating
+their shares at once without dask (on a machine whose cores share a memory bus, or are shared
+with other tenants, that is well under workers x in-process).
 
     python bench/dask_scale.py [--n 20000000] [--chunk 1000000] [--workers 2]
-                               [--inprocess-n 4000000]
+                               [--inprocess-n 4000000] [--dask-malloc-trim]
 """
 
 from __future__ import annotations
@@ -85,6 +88,24 @@ def _in_process(n: int, chunk: int, seed: int, out: Any) -> None:
     out.put({"seconds": elapsed, "rate": n / elapsed, "peak_rss_mb": peak, "chunks": len(terms)})
 
 
+def _in_processes(count: int, n: int, chunk: int) -> dict[str, float]:
+    """``count`` fresh processes at once, each evaluating ``n / count`` aircraft in process."""
+    context = multiprocessing.get_context("spawn")
+    queue = context.Queue()
+    share = n // count
+    children = [
+        context.Process(target=_in_process, args=(share, chunk, 1 + i, queue)) for i in range(count)
+    ]
+    for child in children:
+        child.start()
+    results = [queue.get() for _ in children]
+    for child in children:
+        child.join()
+    seconds = max(r["seconds"] for r in results)
+    peak = max(r["peak_rss_mb"] for r in results)
+    return {"seconds": seconds, "rate": share * count / seconds, "peak_rss_mb": peak}
+
+
 def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
@@ -96,15 +117,24 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--inprocess-n", type=int, default=4_000_000)
     parser.add_argument("--memory-limit", default="4GiB", help="per worker")
+    parser.add_argument(
+        "--dask-malloc-trim",
+        action="store_true",
+        help="keep distributed's MALLOC_TRIM_THRESHOLD_=65536 in the workers (4-5x slower)",
+    )
     args = parser.parse_args()
+    if not args.dask_malloc_trim:
+        # distributed starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which turns off
+        # glibc's adaptive mmap threshold: every temporary of the kernel's 16,384-row chunks
+        # (128 KiB and up) is then mapped and unmapped afresh, and the evaluation is 4-5 times
+        # slower than in process. Unset, glibc behaves as in any Python process.
+        dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None})
 
     # In process first, in a fresh process of its own (its peak memory is its alone).
-    context = multiprocessing.get_context("spawn")
-    queue = context.Queue()
-    child = context.Process(target=_in_process, args=(args.inprocess_n, args.chunk, 1, queue))
-    child.start()
-    inproc = queue.get()
-    child.join()
+    inproc = _in_processes(1, args.inprocess_n, args.chunk)
+    # The machine's own ceiling for the cluster: as many plain processes as workers, at once,
+    # each doing its share of the same work (no dask at all).
+    ceiling = _in_processes(args.workers, args.inprocess_n, args.chunk)
 
     with (
         LocalCluster(
@@ -135,12 +165,16 @@ def main() -> None:
                 "workers": args.workers,
                 "threads_per_worker": 1,
                 "memory_limit_per_worker": args.memory_limit,
+                "worker_malloc_trim_threshold": "65536" if args.dask_malloc_trim else "unset",
                 "cluster_seconds": round(elapsed, 2),
                 "cluster_aircraft_per_s": round(rate),
                 "inprocess_n": args.inprocess_n,
                 "inprocess_seconds": round(inproc["seconds"], 2),
                 "inprocess_aircraft_per_s": round(inproc["rate"]),
                 "cluster_vs_inprocess": round(rate / inproc["rate"], 3),
+                "plain_processes_aircraft_per_s": round(ceiling["rate"]),
+                "plain_processes_vs_inprocess": round(ceiling["rate"] / inproc["rate"], 3),
+                "cluster_vs_plain_processes": round(rate / ceiling["rate"], 3),
                 "peak_rss_mb_per_worker": [round(p) for p in peaks.values()],
                 "inprocess_peak_rss_mb": round(inproc["peak_rss_mb"]),
                 "summary": {
