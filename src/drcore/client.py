@@ -180,12 +180,9 @@ def _field_order(names: Iterable[str]) -> list[str]:
     library's order of codes."""
     seen = list(dict.fromkeys(names))
     codes = [f"warn_{c}" for c in WARNING_CODES]
-    plain = [n for n in seen if n not in codes]
-    return (
-        plain
-        + [c for c in codes if c in seen]
-        + [n for n in seen if n.startswith("warn_") and n not in codes]
-    )
+    plain = [n for n in seen if not n.startswith("warn_")]
+    known = [c for c in codes if c in seen]
+    return plain + known + [n for n in seen if n.startswith("warn_") and n not in codes]
 
 
 def _join(parts: Sequence[dict[str, dict[str, NDArray[Any]]]]) -> dict[str, dict[str, Any]]:
@@ -455,10 +452,27 @@ class Client(_Base):
         self,
         base_url: str | Sequence[str] = "http://127.0.0.1:8000",
         *,
+        api_key: str | None = None,
+        timeout: float | httpx.Timeout = 60.0,
+        retries: int = 3,
+        backoff: float = 0.25,
+        max_backoff: float = 8.0,
+        max_batch_items: int = DEFAULT_MAX_BATCH_ITEMS,
+        concurrency: int = 4,
+        headers: Mapping[str, str] | None = None,
         transport: httpx.BaseTransport | None = None,
-        **settings: Any,
     ) -> None:
-        super().__init__(base_url, **settings)
+        super().__init__(
+            base_url,
+            api_key=api_key,
+            timeout=timeout,
+            retries=retries,
+            backoff=backoff,
+            max_backoff=max_backoff,
+            max_batch_items=max_batch_items,
+            concurrency=concurrency,
+            headers=headers,
+        )
         self._http = httpx.Client(transport=transport, timeout=self._timeout)
 
     def close(self) -> None:
@@ -569,10 +583,27 @@ class AsyncClient(_Base):
         self,
         base_url: str | Sequence[str] = "http://127.0.0.1:8000",
         *,
+        api_key: str | None = None,
+        timeout: float | httpx.Timeout = 60.0,
+        retries: int = 3,
+        backoff: float = 0.25,
+        max_backoff: float = 8.0,
+        max_batch_items: int = DEFAULT_MAX_BATCH_ITEMS,
+        concurrency: int = 4,
+        headers: Mapping[str, str] | None = None,
         transport: httpx.AsyncBaseTransport | None = None,
-        **settings: Any,
     ) -> None:
-        super().__init__(base_url, **settings)
+        super().__init__(
+            base_url,
+            api_key=api_key,
+            timeout=timeout,
+            retries=retries,
+            backoff=backoff,
+            max_backoff=max_backoff,
+            max_batch_items=max_batch_items,
+            concurrency=concurrency,
+            headers=headers,
+        )
         self._http = httpx.AsyncClient(transport=transport, timeout=self._timeout)
 
     async def aclose(self) -> None:

@@ -97,6 +97,7 @@ def test_the_same_checks_on_the_library_and_on_the_client(engine: Any, jet: dict
     assert report["methods"]["exact"]["time_to_double_s"] is None
     assert [w["code"] for w in report["warnings"]] == ["traditional_outside_validity"]
     assert report == drcore.evaluate(jet)
+    assert engine.evaluate(drcore.Aircraft.from_dict(jet)) == report
     assert engine.evaluate(jet, ["full"]) == drcore.evaluate(jet, ["full"])
 
     # Rows, one of them invalid.
@@ -290,3 +291,41 @@ def test_drcore_imports_without_httpx() -> None:
 @pytest.fixture
 def anyio_backend() -> str:
     return "asyncio"
+
+
+def test_new_columns_are_decoded_generically_and_joined() -> None:
+    """Columns the client has never heard of: complex pairs, nulls, booleans, a new warning."""
+    from drcore.client import _decode_columns, _join
+
+    first = _decode_columns(
+        {
+            "columns": {
+                "exact": {
+                    "new_complex": {"re": [1.0, None], "im": [2.0, None]},
+                    "new_float": [None, 3.5],
+                    "new_flag": [True, False],
+                    "warn_new_code": [False, True],
+                }
+            }
+        }
+    )
+    second = _decode_columns(
+        {
+            "columns": {
+                "exact": {
+                    "new_complex": {"re": [5.0], "im": [-1.0]},
+                    "new_float": [7.0],
+                    "new_flag": [True],
+                }
+            }
+        }
+    )
+    joined = _join([first, second])["exact"]
+    assert list(joined) == ["new_complex", "new_float", "new_flag", "warn_new_code"]
+    z = joined["new_complex"]
+    assert z.dtype == np.complex128 and z.mask.tolist() == [False, True, False]
+    assert z.data.tolist() == [1 + 2j, 0j, 5 - 1j]
+    assert joined["new_float"].mask.tolist() == [True, False, False]
+    assert joined["new_float"].data.tolist() == [0.0, 3.5, 7.0]
+    assert type(joined["new_flag"]) is np.ndarray and joined["new_flag"].tolist() == [1, 0, 1]
+    assert joined["warn_new_code"].tolist() == [False, True, False]  # False where it was absent
