@@ -117,7 +117,11 @@ def _default(value: Any) -> Any:
 
 
 def _dumps(body: Any) -> bytes:
-    return json.dumps(body, default=_default, separators=(",", ":")).encode()
+    try:
+        import orjson  # writes numpy arrays natively: a tenth of the time of tolist and json
+    except ImportError:  # pragma: no cover - a client without the service extra
+        return json.dumps(body, default=_default, separators=(",", ":")).encode()
+    return orjson.dumps(body, default=_default, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 def _methods(methods: Iterable[str] | str) -> list[str]:
@@ -230,9 +234,17 @@ def _scatter(
     return out
 
 
+def _array(value: ArrayLike) -> NDArray[Any]:
+    """A column as an array; numbers as float64, which the JSON writer takes as it is."""
+    array = np.asarray(value)
+    if array.dtype.kind in "iuf":
+        return array.astype(np.float64, copy=False)
+    return array
+
+
 def _column_arrays(columns: Mapping[str, ArrayLike | None]) -> tuple[dict[str, Any], int]:
     """Columns as arrays (scalars broadcast), left out where None, and their length."""
-    arrays = {k: np.asarray(v) for k, v in columns.items() if v is not None}
+    arrays = {k: _array(v) for k, v in columns.items() if v is not None}
     lengths = {a.shape[0] for a in arrays.values() if a.ndim >= 1}
     if len(lengths) > 1:
         raise InputError("columns", "arrays of one length", f"lengths {sorted(lengths)}")
