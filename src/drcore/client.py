@@ -24,7 +24,8 @@ A columnar or row batch longer than the server's item limit (``max_batch_items``
 default 10,000; a 413 naming a smaller limit lowers it) is split into requests, sent at most
 ``concurrency`` at a time (threads in :class:`Client`, tasks in :class:`AsyncClient`), spread
 round-robin over every base URL given, and joined in order. Every request is retried, with
-exponential backoff, on a connection error, a timeout and a 503: the evaluations are pure, so a
+exponential backoff, on a connection error, a timeout and a 503 (or a proxy's 502 or 504, its
+word for a connection error behind it): the evaluations are pure, so a
 retry is safe; a retry goes to the next base URL.
 
 httpx comes with the ``client`` extra (``pip install 'drcore[client]'``); ``import drcore`` does
@@ -43,7 +44,7 @@ import asyncio
 import json
 import re
 import time
-from collections.abc import Awaitable, Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
@@ -67,6 +68,7 @@ DEFAULT_MAX_BATCH_ITEMS = 10_000
 
 _BATCH = "/v1/dutch-roll/batch"
 _LIMIT = re.compile(r"at most (\d+) aircraft")
+_RETRIED_STATUS = frozenset((502, 503, 504))
 _RETRIED = (httpx.NetworkError, httpx.TimeoutException, httpx.RemoteProtocolError)
 T = TypeVar("T")
 
@@ -441,7 +443,8 @@ class Client(_Base):
     timeout : float or httpx.Timeout
         Seconds for connecting, reading and writing each request.
     retries : int
-        Further tries of a request after a connection error, a timeout or a 503.
+        Further tries of a request after a connection error, a timeout or a 503 (or a proxy's
+        502 or 504).
     backoff, max_backoff : float
         The delay before retry k is ``backoff * 2**k`` seconds, at most ``max_backoff`` (or the
         503's ``Retry-After``, at most ``max_backoff``).
@@ -509,7 +512,7 @@ class Client(_Base):
                 if attempt >= self.retries:
                     raise
             else:
-                if response.status_code != 503 or attempt >= self.retries:
+                if response.status_code not in _RETRIED_STATUS or attempt >= self.retries:
                     return self._answer(response)
             time.sleep(self._delay(attempt, response))
             attempt += 1
@@ -640,7 +643,7 @@ class AsyncClient(_Base):
                 if attempt >= self.retries:
                     raise
             else:
-                if response.status_code != 503 or attempt >= self.retries:
+                if response.status_code not in _RETRIED_STATUS or attempt >= self.retries:
                     return self._answer(response)
             await asyncio.sleep(self._delay(attempt, response))
             attempt += 1
@@ -655,11 +658,19 @@ class AsyncClient(_Base):
                 async with gate:
                     return await self._post(path, body, slot)
 
-            calls: list[Awaitable[Any]] = [
-                send(path, body, first + i, gate) for i, (path, body) in enumerate(plan.requests)
+            calls = [
+                asyncio.ensure_future(send(path, body, first + i, gate))
+                for i, (path, body) in enumerate(plan.requests)
             ]
             try:
-                answers = list(await asyncio.gather(*calls))
+                try:
+                    answers = list(await asyncio.gather(*calls))
+                except BaseException:
+                    # One failed (or this call was cancelled): the others are not needed.
+                    for call in calls:
+                        call.cancel()
+                    await asyncio.gather(*calls, return_exceptions=True)
+                    raise
             except ProblemError as exc:
                 if self._shrink(exc):
                     continue

@@ -154,9 +154,12 @@ def test_a_problem_carries_status_type_detail_and_errors(live: LiveServer, jet: 
 class _Recording(httpx.AsyncBaseTransport):
     """In front of a transport: the requests' hosts, and the most in flight at once."""
 
-    def __init__(self, inner: httpx.AsyncBaseTransport, delay: float = 0.0) -> None:
+    def __init__(
+        self, inner: httpx.AsyncBaseTransport, delay: float = 0.0, first: float = -1
+    ) -> None:
         self.inner = inner
         self.delay = delay
+        self.first = delay if first < 0 else first  # the delay of the first request
         self.hosts: list[str] = []
         self.in_flight = self.most = 0
 
@@ -165,10 +168,26 @@ class _Recording(httpx.AsyncBaseTransport):
         self.in_flight += 1
         self.most = max(self.most, self.in_flight)
         try:
-            await asyncio.sleep(self.delay)
+            await asyncio.sleep(self.first if len(self.hosts) == 1 else self.delay)
             return await self.inner.handle_async_request(request)
         finally:
             self.in_flight -= 1
+
+
+@pytest.mark.anyio
+async def test_a_problem_cancels_the_calls_other_requests() -> None:
+    columns = _columns(60)
+    columns["span"] = np.full(60, 120.0)
+    columns["span"][5] = -1.0  # in the first of six requests
+    transport = _Recording(_asgi(), delay=2.0, first=0.0)
+    async with AsyncClient("http://drcore", transport=transport, max_batch_items=10) as client:
+        started = asyncio.get_running_loop().time()
+        with pytest.raises(ProblemError) as raised:
+            await client.evaluate_columns(columns, "imperial")
+        assert raised.value.status == 422
+        assert asyncio.get_running_loop().time() - started < 1.5  # not waiting for the others
+        assert transport.in_flight == 0  # cancelled
+    assert len(transport.hosts) <= 5  # the first four, and the one let in as the first ended
 
 
 @pytest.mark.anyio
@@ -214,14 +233,15 @@ class _Flaky(httpx.AsyncBaseTransport):
         if self.calls <= self.failures:
             if self.kind == "connect":
                 raise httpx.ConnectError("refused", request=request)
-            body = b'{"type":"about:blank","title":"Busy","status":503,"detail":"busy","errors":[]}'
+            status = int(self.kind)
+            body = b'{"type":"about:blank","title":"Busy","status":%d,"detail":"busy","errors":[]}'
             headers = {"content-type": "application/problem+json", "retry-after": "0"}
-            return httpx.Response(503, content=body, headers=headers)
+            return httpx.Response(status, content=body % status, headers=headers)
         return await self.inner.handle_async_request(request)
 
 
 @pytest.mark.anyio
-@pytest.mark.parametrize("kind", ["connect", "503"])
+@pytest.mark.parametrize("kind", ["connect", "503", "502", "504"])
 async def test_connection_errors_and_503_are_retried_with_backoff(kind: str, jet: Any) -> None:
     flaky = _Flaky(_asgi(), 2, kind)
     async with AsyncClient("http://drcore", transport=flaky, retries=2, backoff=0.01) as client:
