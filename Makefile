@@ -17,7 +17,7 @@ $(RUN_VENV)/.installed: pyproject.toml constraints.txt
 $(TEST_VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(TEST_VENV)
 	$(TEST_VENV)/bin/pip install -q --upgrade pip
-	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test]'
+	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test,client,dask]'
 	touch $@
 
 run: $(RUN_VENV)/.installed
@@ -28,6 +28,8 @@ test: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/ruff format --check .
 	$(TEST_VENV)/bin/mypy
 	$(TEST_VENV)/bin/python scripts/hadolint.py
+	$(TEST_VENV)/bin/yamllint --strict deploy .yamllint.yaml
+	$(TEST_VENV)/bin/kubernetes-validate --strict --quiet deploy/k8s/*.yaml
 	$(TEST_VENV)/bin/python -m pytest
 
 bench: $(TEST_VENV)/.installed

@@ -165,6 +165,10 @@ def evaluate_columns(
     >>> res["improved"]["within_validity"]
     array([False,  True,  True])
     """
+    if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
+        from drcore import dask
+
+        return dask.evaluate_columns(columns, units, methods, nulls=nulls)
     chosen = check_methods(methods)
     batch = normalize(columns, units, nulls=nulls)
     return _columns.columns(_solve(batch, chosen, _columns.outputs(chosen)))
