@@ -39,6 +39,9 @@ router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
 
 BLOCK = 1000
 """Reports serialized at a time; a batch of more aircraft is streamed block by block."""
+INLINE_BYTES = 16384
+"""A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
+aircraft is: its work is too short for the compute pool's thread hop to pay."""
 
 _REQUEST = TypeAdapter(schemas.ValidDutchRollRequest)
 _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
@@ -119,6 +122,10 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
     """
     body = await request.body()
     limit = request.app.state.settings.max_batch_items
+    if len(body) <= INLINE_BYTES:
+        # A few aircraft are a single request's work: answered here, without the hop to the
+        # compute pool (most of a small batch's latency).
+        return _batch(body, limit, request.state)
     return await evaluate_bounded(request, _batch, body, limit, request.state)
 
 
@@ -200,30 +207,22 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
     state.input_shape = "columns"
     observe_batch("columns", n)
     # The contract's columns hold numbers only: no null for a value not given.
-    result = drcore.evaluate_columns(columns, data["units"], methods, nulls=False)
+    result = drcore.evaluate_columns(columns, data["units"], methods, nulls=False, masked=False)
     return JSONResponse(dumps({"columns": _encode_columns(result)}))
 
 
 def _encode_columns(result: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two."""
+    """drcore's columns (NaN where a quantity does not exist, which the serializer writes as
+    null) as JSON columns: complex ones split in two, each contiguous for the serializer."""
     out: dict[str, dict[str, Any]] = {}
     for method, fields in result.items():
-        out[method] = {name: _encode_column(column) for name, column in fields.items()}
+        out[method] = {
+            name: {"re": np.ascontiguousarray(c.real), "im": np.ascontiguousarray(c.imag)}
+            if np.iscomplexobj(c)
+            else np.ascontiguousarray(c)
+            for name, c in fields.items()
+        }
     return out
-
-
-def _encode_column(column: Any) -> Any:
-    data = np.ma.getdata(column)
-    mask = np.ma.getmaskarray(column)
-    if np.iscomplexobj(data):
-        re, im = np.ascontiguousarray(data.real), np.ascontiguousarray(data.imag)
-        if mask.any():
-            re, im = np.where(mask, np.nan, re), np.where(mask, np.nan, im)
-        return {"re": re, "im": im}
-    if mask.any():
-        # The response serializer writes NaN as null: masking costs no Python loop.
-        return np.where(mask, np.nan, data)
-    return np.ascontiguousarray(data)
 
 
 @router.post(

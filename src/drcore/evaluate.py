@@ -21,7 +21,7 @@ from drcore.report.types import DutchRollReport
 __all__ = ["SWEEP_PARAMETERS", "evaluate", "evaluate_batch", "evaluate_columns", "sweep"]
 
 
-def _solve(batch: Batch, methods: tuple[str, ...], wanted: list[str] | None = None) -> Solution:
+def _solve(batch: Batch, methods: tuple[str, ...], wanted: Sequence[str] | None = None) -> Solution:
     return solve(batch.raw, batch.given, batch.imperial, methods, wanted)
 
 
@@ -119,6 +119,7 @@ def evaluate_columns(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     nulls: bool = True,
+    masked: bool = True,
 ) -> dict[str, dict[str, NDArray[Any]]]:
     """Evaluate many aircraft given as columns; answer in columns.
 
@@ -136,6 +137,9 @@ def evaluate_columns(
     nulls : bool
         Whether a list may hold None for a row that does not give that field (the default);
         False refuses None as a value, as the HTTP contract's columns do.
+    masked : bool
+        True: a quantity that does not exist is masked. False: plain arrays with NaN there (for
+        a serializer that writes NaN as null, as the service's does).
 
     Returns
     -------
@@ -171,7 +175,7 @@ def evaluate_columns(
         return dask.evaluate_columns(columns, units, methods, nulls=nulls)
     chosen = check_methods(methods)
     batch = normalize(columns, units, nulls=nulls)
-    return _columns.columns(_solve(batch, chosen, _columns.outputs(chosen)))
+    return _columns.columns(_solve(batch, chosen, _columns.outputs(chosen)), masked)
 
 
 SWEEP_PARAMETERS = RAW

@@ -23,7 +23,7 @@ import contextlib
 import functools
 import math
 import threading
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numba
@@ -527,7 +527,7 @@ def solve(
     given: NDArray[np.bool_],
     imperial: NDArray[np.bool_],
     methods: tuple[str, ...],
-    wanted: Iterable[str] | None = None,
+    wanted: Sequence[str] | None = None,
 ) -> Solution:
     """Evaluate ``methods`` for the aircraft whose inputs are the rows of ``raw``.
 

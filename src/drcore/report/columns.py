@@ -7,18 +7,20 @@ The arrays are views of the solution's matrix: nothing is copied but the masks.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.kernel import WARNING_CODES, Solution
+from drcore.kernel import OUTPUTS, Solution
 from drcore.physics.modes import STATES
 from drcore.report.table import WARNING_COLUMNS, Field, mode_fields
 
 __all__ = ["columns", "outputs"]
 
 
+@functools.cache
 def _leaves(method: str) -> list[tuple[str, str, str]]:
     """(column, kind, output path) of ``method``'s columns."""
     out: list[tuple[str, str, str]] = []
@@ -42,7 +44,8 @@ def _leaves(method: str) -> list[tuple[str, str, str]]:
     return out
 
 
-def outputs(methods: tuple[str, ...]) -> list[str]:
+@functools.cache
+def outputs(methods: tuple[str, ...]) -> tuple[str, ...]:
     """The kernel outputs the columns of ``methods`` are made of."""
     names: list[str] = []
     for m in methods:
@@ -51,7 +54,7 @@ def outputs(methods: tuple[str, ...]) -> list[str]:
                 continue
             names += [f"{path}.re", f"{path}.im"] if kind == "complex" else [path]
         names.append(f"{m}.warnings")
-    return names
+    return tuple(names)
 
 
 def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
@@ -62,13 +65,18 @@ def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
     return np.ma.MaskedArray(x, mask=missing)
 
 
-def columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
-    """``{method: {column: array}}`` of every method of ``sol`` (made with :func:`outputs`).
+def _plain(x: NDArray[Any]) -> NDArray[Any]:
+    return x
+
+
+def columns(sol: Solution, masked: bool = True) -> dict[str, dict[str, NDArray[Any]]]:
+    """``{method: {column: array}}`` of every method of ``sol`` (made with :func:`outputs`);
+    with ``masked`` False, plain arrays with NaN where a quantity does not exist (for a
+    serializer that writes NaN as null).
 
     Consumes ``sol``: its matrix becomes the answer's arrays.
     """
-    from drcore.kernel import OUTPUTS
-
+    wrap = _masked if masked else _plain
     index = {name: int(s) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0}
     out = sol.out
     answer: dict[str, dict[str, NDArray[Any]]] = {}
@@ -79,17 +87,14 @@ def columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
                 s = index.get(f"{path}.re")
                 if s is None:
                     continue
-                res[name] = _masked(out[:, s : s + 2].view(np.complex128)[:, 0])
+                res[name] = wrap(out[:, s : s + 2].view(np.complex128)[:, 0])
                 continue
             s = index.get(path)
             if s is None:
                 continue
-            res[name] = out[:, s] == 1.0 if kind == "bool" else _masked(out[:, s])
+            res[name] = out[:, s] == 1.0 if kind == "bool" else wrap(out[:, s])
         bits = out[:, index[f"{m}.warnings"]].astype(np.int64)
         for j, name in enumerate(WARNING_COLUMNS):
             res[name] = (bits >> j & 1).astype(bool)
         answer[m] = res
     return answer
-
-
-_ = WARNING_CODES

@@ -10,6 +10,7 @@ output of the same dotted path (:data:`drcore.kernel.MODE_OUTPUTS`); a complex l
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 from drcore.kernel import APPROXIMATIONS, METHODS, WARNING_CODES
@@ -129,6 +130,7 @@ OTHER_MODE_FIELDS: tuple[Field, ...] = (
 """The fields of the coupled roll-spiral oscillation, when roll and spiral merge."""
 
 
+@functools.cache
 def mode_fields(method: str) -> tuple[Field, ...]:
     """The fields of ``method``'s mode result."""
     return tuple(f for f in MODE_FIELDS if method in f.methods)
@@ -140,15 +142,15 @@ WARNING_COLUMNS = tuple(f"warn_{code}" for code in WARNING_CODES)
 
 def warning_message(code: str, lp: float) -> str:
     """The human sentence for a warning code; ``lp`` is the aircraft's R_l,pbar."""
-    a = abs(lp)
+    a = format(lp, ".4g").lstrip("-")  # |R_l,pbar|, as printed
     if code == "traditional_outside_validity":
         return (
-            f"|R_l,pbar| = {a:.4g} < {traditional.VALIDITY_LIMIT}: roll is not damped enough "
+            f"|R_l,pbar| = {a} < {traditional.VALIDITY_LIMIT}: roll is not damped enough "
             "for the sideslip-yaw approximation to hold"
         )
     if code == "improved_outside_validity":
         return (
-            f"|R_l,pbar| = {a:.4g} < {improved.VALIDITY_LIMIT}: the expansion in 1/R_l,pbar "
+            f"|R_l,pbar| = {a} < {improved.VALIDITY_LIMIT}: the expansion in 1/R_l,pbar "
             "fails here; the improved damping may even have the wrong sign"
         )
     return _MESSAGES[code]
