@@ -39,6 +39,7 @@ from drcore.physics.modes import (
     NAN,
     STATES,
     Pair,
+    Quantities,
     closed_form_eigenvector,
     normalize,
     null_vector,
@@ -215,8 +216,9 @@ def _mode(
     within: bool,
     kind: int,
     flags: int,
-) -> None:
-    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own)."""
+) -> Quantities:
+    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
+    returns the pair's quantities."""
     inv_ts = 1.0 / r.ts
     q = quantities(p, inv_ts)
     _put(out, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
@@ -270,6 +272,7 @@ def _mode(
     _component(out, slots, k + 12, i, vec[3], vok, polar)
     _component(out, slots, k + 16, i, vec[4], vok, polar)
     _component(out, slots, k + 20, i, vec[5], vok, polar)
+    return q
 
 
 @njit(cache=True, error_model="numpy")
@@ -287,16 +290,15 @@ def _component(
 
 @njit(cache=True, error_model="numpy")
 def _errors(
-    out: np.ndarray, slots: np.ndarray, i: int, base: int, r: Ratios, p: Pair, e: Pair
+    out: np.ndarray, slots: np.ndarray, i: int, base: int, p: Pair, qa: Quantities, e: Pair,
+    qe: Quantities,
 ) -> None:  # fmt: skip
-    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d."""
+    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d
+    (``qa``, ``qe``: the quantities of the approximation's pair ``p`` and of exact's ``e``)."""
     if not (p.ok and e.ok):
         for j in range(3):
             _put(out, slots, base + ERRORS + j, i, NAN)
         return
-    inv_ts = 1.0 / r.ts
-    qa = quantities(p, inv_ts)
-    qe = quantities(e, inv_ts)
     _put(out, slots, base + ERRORS, i, abs(p.lam - e.lam) / abs(e.lam))
     _put(
         out, slots, base + ERRORS + 1, i,
@@ -398,19 +400,20 @@ def _row(
     _put(out, slots, RATIO_BASE + 9, i, r.nr)
     _put(out, slots, RATIO_BASE + 10, i, r.ts)
     abs_lp = abs(r.lp)
+    q_e = quantities(sol_e.dutch, 1.0 / r.ts)
     if methods & 1:
-        _mode(out, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
-              W_COUPLED if sol_e.coupled else 0)  # fmt: skip
+        q_e = _mode(out, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
+                    W_COUPLED if sol_e.coupled else 0)  # fmt: skip
     if methods & 2:
         within = abs_lp >= traditional.VALIDITY_LIMIT
-        _mode(out, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
-              0 if within else W_TRAD)  # fmt: skip
+        q = _mode(out, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
+                  0 if within else W_TRAD)  # fmt: skip
         if methods & 1:
-            _errors(out, slots, i, TRADITIONAL * _NM, r, trad, sol_e.dutch)
+            _errors(out, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
     if methods & 4:
         within = abs_lp >= improved.VALIDITY_LIMIT
-        _mode(out, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
-              0 if within else W_IMP)  # fmt: skip
+        q = _mode(out, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
+                  0 if within else W_IMP)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -419,7 +422,7 @@ def _row(
         _put(out, slots, base + 4, i, c.coupling if imp.ok else NAN)
         _put(out, slots, base + 5, i, c.phase if imp.ok else NAN)
         if methods & 1:
-            _errors(out, slots, i, IMPROVED * _NM, r, imp, sol_e.dutch)
+            _errors(out, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
     if methods & 8:
         _mode(out, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
               W_COUPLED if sol_f.coupled else 0)  # fmt: skip

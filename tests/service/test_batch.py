@@ -252,3 +252,18 @@ async def test_large_batches_stream_small_ones_are_sent_whole(
     good = [r for i, r in enumerate(results) if i not in bad]
     for got, want in zip(good[:: max(1, n // 50)], ref[:: max(1, n // 50)], strict=True):
         assert_close(got, want)
+
+
+async def test_a_batch_item_is_the_single_answer_to_the_byte(client: httpx.AsyncClient) -> None:
+    """POST /v1/dutch-roll and the same aircraft as a batch item give the same JSON: one path."""
+    from tests.core.reference import random_columns, row
+
+    cols = random_columns(40, seed=11)
+    items = [row(cols, i) for i in range(40)]
+    results = (await batch(client, {"aircraft": items, "methods": list(drcore.METHODS)}))[
+        "results"
+    ]
+    for i in range(0, 40, 5):
+        single = await client.post("/v1/dutch-roll", json={**items[i], "methods": drcore.METHODS})
+        assert single.status_code == 200
+        assert single.json() == results[i]
