@@ -23,9 +23,10 @@ _JET = drcore.examples()["jet-transport"]
 
 
 def self_check() -> bool:
-    """Whether the numerical core answers the paper's jet transport as it should: one exact
-    evaluation, a damped oscillatory root with finite parts."""
+    """Whether the numerical core is compiled (or loaded from its cache) and answers the paper's
+    jet transport as it should: a damped oscillatory exact root with finite parts."""
     try:
+        drcore.warmup()
         z = drcore.evaluate(_JET, ["exact"])["methods"]["exact"]["eigenvalue"]
     except Exception:
         return False

@@ -20,10 +20,11 @@ from drcore.evaluate import (
     evaluate_batch,
     evaluate_columns,
     sweep,
+    warmup,
 )
 from drcore.examples import examples
 from drcore.inputs import Aircraft
-from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES, warmup
+from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES
 
 __all__ = [
     "DEFAULT_METHODS",

@@ -18,7 +18,14 @@ from drcore.report.dicts import reports
 from drcore.report.table import warning_message
 from drcore.report.types import DutchRollReport
 
-__all__ = ["SWEEP_PARAMETERS", "evaluate", "evaluate_batch", "evaluate_columns", "sweep"]
+__all__ = [
+    "SWEEP_PARAMETERS",
+    "evaluate",
+    "evaluate_batch",
+    "evaluate_columns",
+    "sweep",
+    "warmup",
+]
 
 
 def _solve(batch: Batch, methods: tuple[str, ...], wanted: Sequence[str] | None = None) -> Solution:
@@ -290,3 +297,24 @@ def sweep(
         "methods": series,
         "warnings": warnings,
     }
+
+
+def warmup() -> None:
+    """Compile, or load from numba's disk cache, every compiled function the entry points use:
+    one small evaluation of every method in each form, an aircraft for LAPACK among them.
+
+    Examples
+    --------
+    >>> import drcore
+    >>> drcore.warmup()
+    """
+    from drcore.examples import examples
+    from drcore.kernel import METHODS
+
+    light = examples()["light-airplane"]
+    # Almost no roll damping: a poor seed, so the exact roots come from LAPACK's rows.
+    weak = {**light, "derivatives": {**light["derivatives"], "Cl_pbar": -1e-6}}
+    evaluate_batch([light, weak], METHODS)
+    columns = {k: v for k, v in light.items() if k not in ("name", "units", "derivatives")}
+    columns |= light["derivatives"]
+    evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)

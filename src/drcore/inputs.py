@@ -44,7 +44,6 @@ _DERIVATIVES = frozenset(DERIVATIVES)
 _COLUMNS = frozenset(RAW)
 _NUMBERS = frozenset((float, int))
 _NUMPY_NUMBERS = (np.floating, np.integer)
-_INDEX = {name: k for k, name in enumerate(RAW)}
 F64 = NDArray[np.float64]
 B = NDArray[np.bool_]
 
@@ -451,16 +450,8 @@ class Aircraft:
         >>> Aircraft.from_dict(examples()["jet-transport"]).span
         120.0
         """
+        normalize(data)  # every check, with its message, before the dataclass sees it
         flat, units, name = _flatten(data, None)
-        bad = _bad_value(flat, None)
-        if bad is not None:
-            raise bad
-        for d in DERIVATIVES:
-            if d not in flat and d != "CY_pbar":
-                raise InputError(d, "present (a finite number)", "nothing")
-        for f in ("wing_area", "span", "ixx", "izz", "airspeed"):
-            if f not in flat:
-                raise InputError(f, "present (a finite number)", "nothing")
         values = {k: v for k, v in flat.items() if k in _COLUMNS and v is not None}
         return cls(units=units, name=name, **values)
 

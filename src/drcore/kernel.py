@@ -61,7 +61,6 @@ __all__ = [
     "check_methods",
     "offset",
     "solve",
-    "warmup",
     "written",
 ]
 
@@ -642,16 +641,3 @@ def default_outputs(methods: Iterable[str]) -> list[str]:
         names += [f"other.{name}" for name in OTHER_OUTPUTS]
     names += [f"ratios.{name}" for name in RATIO_OUTPUTS]
     return names
-
-
-def warmup() -> None:
-    """Compile (or load from the cache) every kernel function: one tiny evaluation of every
-    method, LAPACK's rows included."""
-    x = np.zeros((2, NRAW))
-    for k, v in enumerate((185.0, 33.0, 2800.0, np.nan, 1000.0, 3500.0, 0.0, 180.0, 0.0023769,
-                           np.nan, np.nan, -0.56, 0.0, 0.24, -0.075, -0.41, 0.105, 0.07,
-                           -0.0575, -0.125)):  # fmt: skip
-        x[:, k] = v
-    x[1, 15] = -1e-6  # almost no roll damping: the estimate is poor, LAPACK decides
-    given = np.isfinite(x)
-    solve(x, given, np.ones(2, dtype=bool), METHODS)

@@ -200,3 +200,16 @@ def _mixed_rows() -> list[Any]:
     items[11] = items[11] | {"name": "eleven", "units": "si"}
     items[12] = items[12] | {"ixz": 1500.0, "gravity": 9.81}
     return items
+
+
+@pytest.mark.parametrize("entry", ["evaluate", "evaluate_batch", "from_dict"])
+def test_an_inner_methods_key_is_refused_everywhere(entry: str) -> None:
+    """``methods`` is an argument, not a field of the aircraft: every entry point says so."""
+    jet = {**drcore.examples()["jet-transport"], "methods": ["exact"]}
+    call = {
+        "evaluate": lambda: drcore.evaluate(jet),
+        "evaluate_batch": lambda: drcore.evaluate_batch([jet]),
+        "from_dict": lambda: drcore.Aircraft.from_dict(jet),
+    }[entry]
+    with pytest.raises(InputError, match="Parameter 'methods' must be one of the aircraft's"):
+        call()

@@ -260,9 +260,7 @@ async def test_a_batch_item_is_the_single_answer_to_the_byte(client: httpx.Async
 
     cols = random_columns(40, seed=11)
     items = [row(cols, i) for i in range(40)]
-    results = (await batch(client, {"aircraft": items, "methods": list(drcore.METHODS)}))[
-        "results"
-    ]
+    results = (await batch(client, {"aircraft": items, "methods": list(drcore.METHODS)}))["results"]
     for i in range(0, 40, 5):
         single = await client.post("/v1/dutch-roll", json={**items[i], "methods": drcore.METHODS})
         assert single.status_code == 200
