@@ -214,7 +214,8 @@ def _from_rows(items: Sequence[Any]) -> Batch:
             else:
                 values[i] = [None if v is None else float(v) for v in values[i]]
         raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
-    given = np.array(values, dtype=object).reshape(n, len(RAW)) != None  # noqa: E711
+    given = np.array([[v is not None for v in vals] for vals in values], dtype=bool)
+    given = given.reshape(n, len(RAW))
     imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
     return Batch(np.ascontiguousarray(raw), np.ascontiguousarray(given), imperial, names,
                  units, errors)  # fmt: skip

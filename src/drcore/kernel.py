@@ -570,15 +570,18 @@ def solve(
     with _LOCK:
         # A small batch on fewer threads: waking an idle thread costs more than its rows.
         threads = numba.get_num_threads()
-        numba.set_num_threads(max(1, min(threads, n // ROWS_PER_THREAD)))
+        use = max(1, min(threads, n // ROWS_PER_THREAD))
+        if use != threads:
+            numba.set_num_threads(use)
         try:
             _all_rows(raw, given, imperial, mask, slots, out, status, need)
-            rows = np.flatnonzero(need)
-            if rows.size:
+            if need.any():
+                rows = np.flatnonzero(need)
                 w = _lapack_roots(raw, given, imperial, rows)
                 _some_rows(raw, given, imperial, mask, slots, out, status, rows, w)
         finally:
-            numba.set_num_threads(threads)
+            if use != threads:
+                numba.set_num_threads(threads)
     return Solution(n=n, methods=methods, out=out, slots=slots, status=status)
 
 
