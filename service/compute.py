@@ -23,6 +23,7 @@ from starlette.requests import Request
 
 from service.errors import ProblemException, problem
 from service.metrics import observe_timeout
+from service.middleware import ResponseBudget, busy_problem, reserve_answer
 
 __all__ = ["ComputeGate", "evaluate_bounded", "timeout_problem"]
 
@@ -70,6 +71,14 @@ class ComputeGate:
 
 
 async def evaluate_bounded(request: Request, func: Callable[..., T], *args: Any) -> T:
-    """Run ``func(*args)`` under the compute bound of ``request``'s application."""
+    """Run ``func(*args)`` under the compute bound of ``request``'s application, once its
+    expected answer fits in the worker's response budget (a 503 with ``Retry-After`` if it does
+    not within ``response_wait_s``)."""
+    budget: ResponseBudget | None = getattr(request.app.state, "response_budget", None)
+    if budget is not None:
+        declared = request.headers.get("content-length", "")
+        size = int(declared) if declared.isdigit() else budget.limit
+        if not await reserve_answer(budget, request.scope["state"], size):
+            raise ProblemException(busy_problem(), {"Retry-After": budget.retry_after()})
     gate: ComputeGate = request.app.state.compute
     return await gate.run(func, *args)

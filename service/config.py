@@ -8,7 +8,11 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
-__all__ = ["Settings"]
+__all__ = ["NAME_MAX_LENGTH", "Settings"]
+
+NAME_MAX_LENGTH = 200
+"""The longest ``name`` an aircraft should carry (characters): long enough for any label, short
+enough that echoing it back costs nothing."""
 
 LogLevel = Literal["critical", "error", "warning", "info", "debug", "trace"]
 
@@ -56,6 +60,13 @@ class Settings(BaseSettings):
     keep_alive_timeout_s: float = Field(5.0, gt=0)
     # On SIGTERM, requests in flight get this long to finish before the server closes them.
     shutdown_timeout_s: int = Field(30, ge=1)
+
+    # Response memory: the bytes of answers that a worker has produced but its clients have not
+    # yet taken (each answer is written a piece at a time, as the client reads). Past this
+    # budget a new POST waits up to ``response_wait_s`` for clients to read; then it is answered
+    # 503 with Retry-After, before its body is read or evaluated.
+    response_buffer_bytes: int = Field(128 * 1024 * 1024, ge=1)
+    response_wait_s: float = Field(5.0, gt=0)
 
     @field_validator("cors_origins", "api_keys", mode="before")
     @classmethod

@@ -57,9 +57,10 @@ def problem(
 class ProblemException(Exception):
     """Raised by a route to answer with ``problem`` (a dict from :func:`problem`)."""
 
-    def __init__(self, problem: dict[str, Any]) -> None:
+    def __init__(self, problem: dict[str, Any], headers: dict[str, str] | None = None) -> None:
         super().__init__(problem["detail"])
         self.problem = problem
+        self.headers = headers
 
 
 def _summary(errors: list[dict[str, Any]]) -> str:
@@ -187,7 +188,11 @@ def internal_problem() -> dict[str, Any]:
 
 async def _problem_exception(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, ProblemException)
-    return ProblemResponse(exc.problem, status_code=exc.problem["status"])
+    status = exc.problem["status"]
+    headers = dict(exc.headers or {})
+    if status == 503:
+        headers.setdefault("Retry-After", "1")
+    return ProblemResponse(exc.problem, status_code=status, headers=headers or None)
 
 
 async def _input_error(request: Request, exc: Exception) -> Response:

@@ -15,7 +15,14 @@ import drcore
 from service.compute import ComputeGate
 from service.config import Settings
 from service.errors import install_handlers
-from service.middleware import AccessMiddleware, BodyLimitMiddleware, UnexpectedErrorMiddleware
+from service.middleware import (
+    AccessMiddleware,
+    BodyLimitMiddleware,
+    FlowMiddleware,
+    HttpEdgeMiddleware,
+    ResponseBudget,
+    UnexpectedErrorMiddleware,
+)
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
 from service.routes import dutch_roll, examples, health, metrics
@@ -68,8 +75,10 @@ def _document_operations(document: dict[str, Any]) -> None:
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the application; ``settings`` default to those of the environment."""
     settings = Settings() if settings is None else settings
-    # Outermost first. The access log sees every answer, CORS headers go on errors too, and an
-    # unauthorized request is refused before its body is read.
+    # Outermost first. The access log sees every answer, CORS headers go on errors too, every
+    # large answer is written with backpressure within the response budget, an unauthorized
+    # request is refused before its body is read, and a body that is not JSON is never read.
+    budget = ResponseBudget(settings.response_buffer_bytes, settings.response_wait_s)
     middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
         middleware.append(
@@ -82,9 +91,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             )
         )
     middleware.append(Middleware(UnexpectedErrorMiddleware))
+    middleware.append(Middleware(FlowMiddleware, budget=budget))
     if settings.api_keys:
         middleware.append(Middleware(ApiKeyMiddleware, keys=settings.api_keys))
     middleware.append(Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes))
+    post_paths: set[str] = set()  # filled once the routes are in
+    middleware.append(Middleware(HttpEdgeMiddleware, post_paths=post_paths))
 
     compute = ComputeGate(settings.request_timeout_s, settings.max_concurrent_evaluations)
 
@@ -106,14 +118,25 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         default_response_class=JSONResponse,
         middleware=middleware,
         redoc_url=None,
+        # Swagger UI's OAuth2 redirect page serves no purpose here: the keys are not OAuth2.
+        swagger_ui_oauth2_redirect_url=None,
+        # /v1/examples/ is a 404, not a redirect whose Location is built from the Host header.
+        redirect_slashes=False,
         lifespan=lifespan,
     )
     app.state.settings = settings
     app.state.compute = compute
+    app.state.response_budget = budget
     app.state.ready = None  # not yet checked: /readyz checks on first call without a lifespan
     install_handlers(app)
     for module in (dutch_roll, examples, health, metrics):
         app.include_router(module.router)
+    post_paths.update(
+        path
+        for route in app.routes
+        if "POST" in (getattr(route, "methods", None) or ())
+        and isinstance(path := getattr(route, "path", None), str)
+    )
 
     def openapi() -> dict[str, Any]:
         if app.openapi_schema:

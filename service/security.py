@@ -24,7 +24,7 @@ from service.responses import ProblemResponse
 
 __all__ = ["OPEN_PATHS", "ApiKeyMiddleware", "document_security"]
 
-OPEN_PATHS = frozenset(("/healthz", "/readyz", "/docs", "/docs/oauth2-redirect", "/openapi.json"))
+OPEN_PATHS = frozenset(("/healthz", "/readyz", "/docs", "/openapi.json"))
 """Paths that never ask for a key."""
 
 _HOW = "Send an API key as 'Authorization: Bearer <key>' or 'X-API-Key: <key>'."

@@ -30,7 +30,11 @@ def make_client() -> ClientFactory:
     async def factory(**settings: Any) -> AsyncIterator[httpx.AsyncClient]:
         app = create_app(Settings(**settings))
         transport = httpx.ASGITransport(app=app)
-        async with httpx.AsyncClient(transport=transport, base_url="http://testserver") as client:
+        # Bodies sent as content= are JSON too: the service evaluates nothing else (415).
+        headers = {"content-type": "application/json"}
+        async with httpx.AsyncClient(
+            transport=transport, base_url="http://testserver", headers=headers
+        ) as client:
             yield client
 
     return factory

@@ -39,7 +39,10 @@ def _request_in_flight_survives_sigterm(server: LiveServer) -> None:
     """Send a request's head and half its body, SIGTERM the server, then the rest: the server
     soon refuses new connections but answers this one, and exits 0."""
     with server.connect(timeout=20) as sock:
-        head = f"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Length: {len(JET)}\r\n\r\n"
+        head = (
+            "POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+            f"Content-Length: {len(JET)}\r\n\r\n"
+        )
         sock.sendall(head.encode() + JET[:100])
         time.sleep(0.3)
         assert server.proc is not None

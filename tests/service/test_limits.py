@@ -65,7 +65,10 @@ def spaces(total: int, chunked: bool) -> Iterator[bytes]:
 def test_a_gigabyte_body_is_refused_while_it_streams(server: LiveServer, chunked: bool) -> None:
     before = sum(server.rss_kb().values())
     framing = "Transfer-Encoding: chunked" if chunked else f"Content-Length: {GIGABYTE}"
-    head = f"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\n{framing}\r\n\r\n".encode()
+    head = (
+        "POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        f"{framing}\r\n\r\n"
+    ).encode()
     with server.connect(timeout=30) as sock:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 1 << 16)
         sock.sendall(head)
@@ -114,7 +117,10 @@ def test_a_slowloris_client_is_closed(server: LiveServer) -> None:
 
 
 def test_a_slow_body_is_closed(server: LiveServer) -> None:
-    head = f"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Length: {len(JET)}\r\n\r\n"
+    head = (
+        "POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        f"Content-Length: {len(JET)}\r\n\r\n"
+    )
     with server.connect() as sock:
         sock.sendall(head.encode() + JET[:20])
         t0 = time.monotonic()
@@ -144,7 +150,10 @@ def test_an_idle_keep_alive_connection_is_closed_and_a_lively_one_is_not(
 
 def test_a_client_that_does_not_read_is_dropped(server: LiveServer) -> None:
     body = json.dumps({"aircraft": [json.loads(JET)] * 150}).encode()
-    head = f"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Length: {len(body)}\r\n\r\n"
+    head = (
+        "POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        f"Content-Length: {len(body)}\r\n\r\n"
+    )
     with socket.socket() as sock:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
         sock.connect(("127.0.0.1", server.port))
