@@ -9,9 +9,10 @@ Defaults come from the settings (``DRCORE_HOST``, ``DRCORE_PORT``, ``DRCORE_WORK
 The server runs uvicorn's h11 protocol with the client timeouts of :mod:`service.protocol`, logs
 one JSON line per request (stdout) and JSON for everything else (stderr), sends no ``Server``
 header, and on SIGTERM stops listening, lets the requests in flight finish (up to the shutdown
-timeout) and exits 0. With ``--workers`` above 1 it gives the workers a temporary
-``PROMETHEUS_MULTIPROC_DIR`` (unless one is set) so that ``/metrics`` sums them all, and removes
-it on exit.
+timeout) and exits 0. With ``--workers`` above 1 it binds the socket itself and runs that many
+``uvicorn.Server`` processes on it (:class:`Supervisor`, which restarts a worker that dies), gives
+them a temporary ``PROMETHEUS_MULTIPROC_DIR`` (unless one is set) so that ``/metrics`` sums them
+all, and removes it on exit. Only uvicorn's public ``Config`` and ``Server`` are used.
 """
 
 from __future__ import annotations
@@ -23,14 +24,12 @@ import signal
 import sys
 import tempfile
 from collections.abc import Sequence
-from types import FrameType
 
 import uvicorn
-from uvicorn.main import STARTUP_FAILURE
-from uvicorn.supervisors.multiprocess import Multiprocess
 
 from service.config import Settings
 from service.logs import log_config
+from service.supervisor import EXIT_STARTUP_FAILED, Supervisor, exit_quietly
 
 PROTOCOL = "service.protocol:GuardedH11Protocol"
 
@@ -59,39 +58,24 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
     return args
 
 
-class _Supervisor(Multiprocess):
-    """uvicorn's worker supervisor, but on shutdown it closes its own copy of the listening
-    socket before it stops the workers: otherwise the kernel keeps accepting connections into
-    the backlog while the workers drain, and resets them all when the supervisor exits."""
-
-    def terminate_all(self) -> None:
-        for sock in self.sockets:
-            sock.close()
-        super().terminate_all()
-
-
-def _exit_quietly(signum: int, frame: FrameType | None) -> None:
-    raise SystemExit(0)
-
-
-def serve(config: uvicorn.Config) -> None:
-    """Run ``config`` as ``uvicorn.run`` would, with :class:`_Supervisor` for the workers."""
+def serve(config: uvicorn.Config, drain_s: float = 60.0) -> None:
+    """Run ``config``: one ``uvicorn.Server`` in this process, or a :class:`Supervisor` of
+    ``config.workers`` of them (``drain_s``: how long the workers get to stop)."""
     try:
         if config.workers > 1:
             sock = config.bind_socket()
-            try:
-                _Supervisor(config, sockets=[sock]).run()
-            finally:
-                sock.close()
+            status = Supervisor(config, sock, drain_s).run()
+            if status:
+                sys.exit(status)
             return
         config.load_app()
         server = uvicorn.Server(config)
         # uvicorn drains on SIGTERM, then re-raises the signal with the handler that was there
         # before it: this one, so that a graceful stop exits 0 as it does with workers.
-        signal.signal(signal.SIGTERM, _exit_quietly)
+        signal.signal(signal.SIGTERM, exit_quietly)
         server.run()
         if not server.started:
-            sys.exit(STARTUP_FAILURE)
+            sys.exit(EXIT_STARTUP_FAILED)
     except KeyboardInterrupt:
         pass
 
@@ -121,7 +105,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         lifespan="on",
     )
     try:
-        serve(config)
+        serve(config, drain_s=settings.shutdown_timeout_s + 10.0)
     finally:
         if metrics_dir is not None:
             os.environ.pop("PROMETHEUS_MULTIPROC_DIR", None)

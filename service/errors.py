@@ -23,8 +23,10 @@ from drcore.aircraft import DERIVATIVES
 from service.responses import ProblemResponse
 
 __all__ = [
+    "ECHO_LIMIT",
     "InputShape",
     "ProblemException",
+    "clip",
     "input_error_loc",
     "input_error_problem",
     "install_handlers",
@@ -40,17 +42,36 @@ InputShape = Literal["aircraft", "batch", "columns", "sweep"]
 
 _TYPE = "urn:drcore:problem:"
 
+ECHO_LIMIT = 300
+"""The most characters of a problem's ``detail``, of an error's ``msg`` and of a ``loc`` part:
+whatever of the request they echo (a path, a field name, a value) is cut to fit."""
+
+
+def clip(text: str, limit: int = ECHO_LIMIT) -> str:
+    """``text``, cut to ``limit`` characters (ending in ``...`` when cut)."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _clip_error(error: dict[str, Any]) -> dict[str, Any]:
+    msg, loc = error.get("msg"), error.get("loc")
+    if isinstance(msg, str) and len(msg) > ECHO_LIMIT:
+        error = {**error, "msg": clip(msg)}
+    if isinstance(loc, list) and any(isinstance(p, str) and len(p) > ECHO_LIMIT for p in loc):
+        error = {**error, "loc": [clip(p) if isinstance(p, str) else p for p in loc]}
+    return error
+
 
 def problem(
     status: int, kind: str, title: str, detail: str, errors: Iterable[dict[str, Any]] = ()
 ) -> dict[str, Any]:
-    """A problem document; ``kind`` names its ``type`` (``about:blank`` for plain HTTP errors)."""
+    """A problem document; ``kind`` names its ``type`` (``about:blank`` for plain HTTP errors).
+    Echoed input is cut to :data:`ECHO_LIMIT` characters wherever it appears."""
     return {
         "type": "about:blank" if kind == "about:blank" else _TYPE + kind,
         "title": title,
         "status": status,
-        "detail": detail,
-        "errors": list(errors),
+        "detail": clip(detail),
+        "errors": [_clip_error(e) for e in errors],
     }
 
 
@@ -214,11 +235,13 @@ async def _http_exception(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, StarletteHTTPException)
     status = exc.status_code
     title = HTTPStatus(status).phrase
+    path = clip(request.url.path, 200)
     if status == 404:
-        detail = f"Nothing at {request.url.path}."
+        detail = f"Nothing at {path}."
         errors = [{"loc": ["path"], "msg": detail}]
     elif status == 405:
-        detail = f"{request.method} is not allowed on {request.url.path}."
+        method = request.scope.get("state", {}).get("drcore.method", request.method)
+        detail = f"{method} is not allowed on {path}."
         errors = [{"loc": ["method"], "msg": detail}]
     else:
         detail = exc.detail if isinstance(exc.detail, str) else title

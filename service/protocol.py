@@ -14,7 +14,14 @@ one timer per phase, each a single ``call_later`` armed only while its phase is 
 
 A head or body that times out is answered ``408`` (an ``application/problem+json`` document) and
 the connection closed; the application, if it was reading the body, sees the client disconnect.
-A malformed request gets uvicorn's ``400`` but as a problem document too. The timeouts come from
+
+It is also strict where h11 is lenient (RFC 9112): a request with both ``Content-Length`` and
+``Transfer-Encoding`` is answered ``400`` and its connection closed (section 6.3: it is how a
+request is smuggled past a proxy), so nothing after it on the connection is read; an HTTP version
+other than 1.0 and 1.1 gets ``505``. A malformed request (a bad header, a negative or otherwise
+illegal chunk size, even in the middle of a body the application is reading) gets ``400``. Every
+one of these answers is a problem document with ``Date``, ``X-Request-ID`` and ``Connection:
+close``, and has its line in the access log. The timeouts come from
 the ``DRCORE_*`` settings (:class:`~service.config.Settings`); ``python -m service`` selects this
 protocol with ``http="service.protocol:GuardedH11Protocol"``.
 """
@@ -22,8 +29,10 @@ protocol with ``http="service.protocol:GuardedH11Protocol"``.
 from __future__ import annotations
 
 import asyncio
+import email.utils
 import functools
 import logging
+import time
 from typing import Any
 
 import h11
@@ -31,9 +40,15 @@ from uvicorn.protocols.http.h11_impl import H11Protocol
 
 from service.config import Settings
 from service.errors import problem
+from service.logs import ACCESS_LOGGER, emit_access, iso_time
+from service.middleware import new_request_id
 from service.responses import PROBLEM_MEDIA_TYPE, dumps
 
-__all__ = ["GuardedH11Protocol", "Timeouts", "timeouts"]
+__all__ = ["GuardedH11Protocol", "StrictConnection", "Timeouts", "timeouts"]
+
+# h11's documented default for the largest request head it buffers.
+_MAX_HEAD_BYTES = 16 * 1024
+_VERSIONS = frozenset((b"1.0", b"1.1"))
 
 logger = logging.getLogger("service")
 
@@ -54,15 +69,51 @@ def timeouts() -> Timeouts:
     return Timeouts(s.header_timeout_s, s.body_timeout_s, s.write_timeout_s)
 
 
-def _raw_problem(status: int, reason: str, detail: str) -> bytes:
+def _raw_problem(status: int, reason: str, detail: str, request_id: bytes | None = None) -> bytes:
+    """A whole response, written by the protocol itself (no application behind it)."""
     body = dumps(problem(status, "about:blank", reason, detail))
+    rid = (request_id or new_request_id()).decode("ascii")
     head = (
         f"HTTP/1.1 {status} {reason}\r\n"
+        f"date: {email.utils.formatdate(usegmt=True)}\r\n"
         f"content-type: {PROBLEM_MEDIA_TYPE}\r\n"
         f"content-length: {len(body)}\r\n"
+        f"x-request-id: {rid}\r\n"
         "connection: close\r\n\r\n"
     )
     return head.encode("ascii") + body
+
+
+class StrictConnection(h11.Connection):
+    """h11's server connection, refusing what RFC 9112 says a server must not process: a
+    request with both ``Content-Length`` and ``Transfer-Encoding``, and HTTP versions other
+    than 1.0 and 1.1 (h11 parses any ``HTTP/d.d``). ``rejection`` is the answer to send."""
+
+    def __init__(self, max_incomplete_event_size: int) -> None:
+        super().__init__(h11.SERVER, max_incomplete_event_size=max_incomplete_event_size)
+        self.rejection: tuple[int, str, str] | None = None
+
+    def next_event(self) -> Any:
+        """The next event, or :class:`h11.RemoteProtocolError` for a request refused here."""
+        event = super().next_event()
+        if isinstance(event, h11.Request):
+            if event.http_version not in _VERSIONS:
+                version = event.http_version.decode("ascii", "replace")
+                self.rejection = (
+                    505,
+                    "HTTP Version Not Supported",
+                    f"HTTP/{version} is not supported; send HTTP/1.1 (or 1.0).",
+                )
+                raise h11.RemoteProtocolError("unsupported HTTP version")
+            names = {name for name, _ in event.headers}
+            if b"content-length" in names and b"transfer-encoding" in names:
+                self.rejection = (
+                    400,
+                    "Bad Request",
+                    "A request may not have both Content-Length and Transfer-Encoding.",
+                )
+                raise h11.RemoteProtocolError("both Content-Length and Transfer-Encoding")
+        return event
 
 
 class GuardedH11Protocol(H11Protocol):
@@ -70,6 +121,7 @@ class GuardedH11Protocol(H11Protocol):
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
+        self.conn = StrictConnection(self.config.h11_max_incomplete_event_size or _MAX_HEAD_BYTES)
         self._limits = timeouts()
         self._head_timer: asyncio.TimerHandle | None = None
         self._body_timer: asyncio.TimerHandle | None = None
@@ -135,7 +187,7 @@ class GuardedH11Protocol(H11Protocol):
             extra={"event": "header_timeout", "client": self._peer()},
         )
         detail = f"The request's headers did not arrive within {self._limits.head:g} s."
-        self._abort(_raw_problem(408, "Request Timeout", detail))
+        self._abort(self._answer_unrouted(408, "Request Timeout", detail))
 
     def _on_body_timeout(self) -> None:
         self._body_timer = None
@@ -196,10 +248,43 @@ class GuardedH11Protocol(H11Protocol):
 
     # -- errors -----------------------------------------------------------------------------
 
+    def _answer_unrouted(self, status: int, reason: str, detail: str) -> bytes:
+        """The answer to a request that never reached the application, with its access line."""
+        rid = new_request_id()
+        log = logging.getLogger(ACCESS_LOGGER)
+        if log.isEnabledFor(logging.INFO):
+            line = {
+                "ts": iso_time(time.time()),
+                "level": "info",
+                "logger": ACCESS_LOGGER,
+                "method": None,
+                "path": None,
+                "status": status,
+                "duration_ms": 0.0,
+                "request_id": rid.decode("ascii"),
+                "client": self.client[0] if self.client else None,
+            }
+            emit_access(log, dumps(line).decode())
+        return _raw_problem(status, reason, detail, rid)
+
     def send_400_response(self, msg: str) -> None:
-        """uvicorn's answer to a malformed request, as a problem document."""
-        if self.cycle is None or self.cycle.response_complete:
-            detail = "The request is not valid HTTP/1.1."
-            self.transport.write(_raw_problem(400, "Bad Request", detail))
+        """uvicorn's answer to a malformed request, as a problem document (or the 400 or 505 of
+        :class:`StrictConnection`)."""
+        rejection = self.conn.rejection if isinstance(self.conn, StrictConnection) else None
+        status, reason, detail = rejection or (400, "Bad Request", "The request is not valid HTTP.")
+        cycle = self.cycle
+        if cycle is None or cycle.response_complete:
+            self.transport.write(self._answer_unrouted(status, reason, detail))
+        elif not cycle.response_started:
+            # Malformed in the middle of its body (an illegal chunk size): the application,
+            # reading it, sees the client gone and logs what the client got.
+            rid = None
+            state = self.scope.get("state") if self.scope else None
+            if state is not None:
+                state["drcore.aborted"] = status
+                rid = str(state.get("request_id", "")).encode("ascii") or None
+            cycle.disconnected = True
+            cycle.message_event.set()
+            self.transport.write(_raw_problem(status, reason, detail, rid))
         self._cancel_timers()
         self.transport.close()

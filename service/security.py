@@ -2,7 +2,11 @@
 
 With keys configured, a request must carry one of them, as ``Authorization: Bearer <key>`` or
 ``X-API-Key: <key>``, or it is answered ``401`` (problem+json, ``WWW-Authenticate: Bearer``)
-before its body is read. The probes and the documentation stay open: ``/healthz``, ``/readyz``,
+before its body is read. A request that sends both headers (or either twice) must have every one
+of them valid (an ``Authorization`` of another scheme than ``Bearer`` carries no key and is
+ignored). The scheme and the key may be separated by any run of spaces or tabs.
+
+The probes and the documentation stay open: ``/healthz``, ``/readyz``,
 ``/docs`` and ``/openapi.json`` (the contract is public; it holds no secret). ``/metrics`` is
 not open: it reveals the traffic. Without keys the middleware is not installed at all.
 
@@ -55,20 +59,21 @@ class ApiKeyMiddleware:
         if scope["type"] != "http" or scope["path"] in OPEN_PATHS:
             await self.app(scope, receive, send)
             return
-        candidate: bytes | None = None
+        candidates: list[bytes] = []
         for name, value in scope["headers"]:
             if name == b"authorization":
-                scheme, _, token = value.strip().partition(b" ")
-                if scheme.lower() == b"bearer" and token.strip():
-                    candidate = token.strip()
-                    break
-            elif name == b"x-api-key" and value.strip():
-                candidate = value.strip()
-                break
-        if candidate is not None and self._valid(candidate):
+                parts = value.split(None, 1)  # any run of spaces or tabs
+                if len(parts) == 2 and parts[0].lower() == b"bearer":
+                    candidates.append(parts[1].strip())
+            elif name == b"x-api-key":
+                candidates.append(value.strip())
+        # Every credential sent is checked, and all must hold: a valid key beside an invalid
+        # one is not let through on the strength of the valid one.
+        valid = [bool(c) and self._valid(c) for c in candidates]  # each one compared
+        if candidates and all(valid):
             await self.app(scope, receive, send)
             return
-        if candidate is None:
+        if not candidates:
             detail = f"This service requires an API key. {_HOW}"
         else:
             detail = f"The API key is not valid. {_HOW}"
