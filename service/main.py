@@ -8,6 +8,7 @@ from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
+from fastapi.routing import APIRoute
 from starlette.middleware import Middleware
 from starlette.middleware.cors import CORSMiddleware
 
@@ -131,12 +132,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_handlers(app)
     for module in (dutch_roll, examples, health, metrics):
         app.include_router(module.router)
-    post_paths.update(
-        path
-        for route in app.routes
-        if "POST" in (getattr(route, "methods", None) or ())
-        and isinstance(path := getattr(route, "path", None), str)
-    )
+        post_paths.update(
+            route.path
+            for route in module.router.routes
+            if isinstance(route, APIRoute) and "POST" in route.methods
+        )
 
     def openapi() -> dict[str, Any]:
         if app.openapi_schema:

@@ -493,6 +493,18 @@ def busy_problem() -> dict[str, Any]:
     return problem(503, "busy", "Service Unavailable", detail)
 
 
+SMALL_BODY_BYTES = 64 * 1024
+"""A request body up to this size (a single aircraft is about 0.5 KB) is read even while the
+response budget is spent: its answer is small, and it is not held back."""
+
+
+def _large_body(scope: Scope) -> bool:
+    for name, value in scope["headers"]:
+        if name == b"content-length":
+            return not value.isdigit() or int(value) > SMALL_BODY_BYTES
+    return True  # chunked: no telling
+
+
 class FlowMiddleware:
     """Large response bodies written with backpressure, within the worker's
     :class:`ResponseBudget`.
@@ -500,9 +512,9 @@ class FlowMiddleware:
     A body over :data:`CHUNK_BYTES` is handed to the server a piece at a time; each piece waits
     for the client to have read the earlier ones, so a client that does not read holds at most a
     piece or two in the server's buffers, and a streamed answer's next block is not produced
-    until the client has taken this one. A ``POST`` arriving while the budget is spent waits
-    (up to ``wait_s``) and is then refused with a 503 problem carrying ``Retry-After``, before
-    its body is read.
+    until the client has taken this one. A ``POST`` with a body over :data:`SMALL_BODY_BYTES`
+    arriving while the budget is spent waits (up to ``wait_s``) and is then refused with a 503
+    problem carrying ``Retry-After``, before its body is read.
     """
 
     def __init__(self, app: ASGIApp, budget: ResponseBudget) -> None:
@@ -515,7 +527,8 @@ class FlowMiddleware:
             await self.app(scope, receive, send)
             return
         budget = self.budget
-        if scope["method"] == "POST" and budget.over() and not await budget.admit():
+        waits = scope["method"] == "POST" and budget.over() and _large_body(scope)
+        if waits and not await budget.admit():
             await self._refuse(scope, receive, send)
             return
         state = scope.get("state")

@@ -1,0 +1,225 @@
+"""The adversarial probe's scenarios against the real server (loopback, counts and times capped):
+clients that post large batches and never read, a shutdown that cuts requests short, and the
+strict HTTP edge over raw sockets. Each scenario prints its figures (``pytest -s``)."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import signal
+import socket
+import time
+from collections.abc import Iterator
+from typing import Any
+
+import httpx
+import pytest
+
+import drcore
+
+from .live import LiveServer, closed_within, read_response
+
+JET: dict[str, Any] = drcore.examples()["jet-transport"]
+BATCH = json.dumps({"aircraft": [JET] * 10_000}).encode()
+NON_READERS = 24
+MB = 1024
+
+
+def _post(path: str, body: bytes, extra: str = "") -> bytes:
+    head = (
+        f"POST {path} HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        f"Content-Length: {len(body)}\r\n{extra}\r\n"
+    )
+    return head.encode() + body
+
+
+def _access(server: LiveServer) -> list[dict[str, Any]]:
+    lines = [json.loads(line) for line in server.log().splitlines() if line.startswith("{")]
+    return [line for line in lines if line.get("logger") == "service.access"]
+
+
+def test_clients_that_do_not_read_hold_bounded_memory_given_back_after() -> None:
+    env = {"DRCORE_LOG_LEVEL": "warning", "DRCORE_WRITE_TIMEOUT_S": "30"}
+    with LiveServer(env=env) as server:
+        assert server.proc is not None
+        pid = server.proc.pid
+        idle = server.rss_kb()[pid]
+        socks = []
+        try:
+            for _ in range(NON_READERS):
+                sock = socket.socket()
+                sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+                sock.connect(("127.0.0.1", server.port))
+                sock.sendall(_post("/v1/dutch-roll/batch", BATCH))
+                socks.append(sock)
+            peak = idle
+            deadline = time.monotonic() + 8  # past the 5 s wait: the refusals have been sent
+            while time.monotonic() < deadline:
+                peak = max(peak, server.rss_kb()[pid])
+                time.sleep(0.05)
+        finally:
+            for sock in socks:
+                sock.close()
+        settled = server.rss_kb()[pid]
+        deadline = time.monotonic() + 10
+        while settled > idle + 100 * MB and time.monotonic() < deadline:
+            time.sleep(0.25)
+            settled = server.rss_kb()[pid]
+        # Still serving, and a client that reads gets its whole answer.
+        with httpx.Client(base_url=server.base, timeout=30) as client:
+            answer = client.post(
+                "/v1/dutch-roll/batch",
+                content=BATCH,
+                headers={"content-type": "application/json"},
+            )
+        print(
+            f"\n{NON_READERS} non-reading 10k-batch clients: idle {idle / MB:.0f} MB, "
+            f"peak {peak / MB:.0f} MB, settled {settled / MB:.0f} MB"
+        )
+    assert answer.status_code == 200 and len(answer.json()["results"]) == 10_000
+    assert peak < 600 * MB, (idle, peak)
+    assert settled < idle + 100 * MB, (idle, settled)
+
+
+def _stopping_server() -> LiveServer:
+    return LiveServer(env={"DRCORE_SHUTDOWN_TIMEOUT_S": "1", "DRCORE_LOG_LEVEL": "info"})
+
+
+def test_a_request_unanswered_at_the_shutdown_timeout_gets_a_503_problem() -> None:
+    body = json.dumps(JET).encode()
+    server = _stopping_server()
+    with server:
+        assert server.proc is not None
+        with server.connect(timeout=20) as sock:
+            request = _post("/v1/dutch-roll", body, "X-Request-ID: shutdown-1\r\n")
+            sock.sendall(request[:-20])  # the body never completes
+            time.sleep(0.3)
+            t0 = time.monotonic()
+            server.proc.send_signal(signal.SIGTERM)
+            status, headers, raw = read_response(sock)
+            waited = time.monotonic() - t0
+            closed, _ = closed_within(sock, 3)
+        assert server.proc.wait(timeout=15) == 0
+    assert status == 503 and 0.8 < waited < 5, (status, waited)
+    assert headers["content-type"] == "application/problem+json"
+    assert headers["connection"] == "close"
+    assert headers["x-request-id"] == "shutdown-1"
+    assert "retry-after" in headers and "date" in headers
+    assert json.loads(raw)["status"] == 503
+    assert closed
+    (line,) = [a for a in _access(server) if a["request_id"] == "shutdown-1"]
+    assert line["status"] == 503 and line.get("complete", True)
+    assert "Internal Server Error" not in server.log()
+
+
+def test_an_answer_cut_off_at_the_shutdown_timeout_is_logged_incomplete() -> None:
+    server = _stopping_server()
+    with server:
+        assert server.proc is not None
+        with socket.socket() as sock:
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+            sock.connect(("127.0.0.1", server.port))
+            sock.sendall(_post("/v1/dutch-roll/batch", BATCH, "X-Request-ID: cut-1\r\n"))
+            sock.settimeout(20)
+            first = sock.recv(4096)  # the head has come; the rest is never read
+            time.sleep(1.0)
+            server.proc.send_signal(signal.SIGTERM)
+            assert server.proc.wait(timeout=15) == 0
+            received = first
+            with contextlib.suppress(OSError):
+                while chunk := sock.recv(1 << 20):
+                    received += chunk
+    assert first.startswith(b"HTTP/1.1 200 ")
+    assert not received.endswith(b"0\r\n\r\n")  # the chunked answer never ended: a clean cut
+    (line,) = [a for a in _access(server) if a["request_id"] == "cut-1"]
+    assert line["status"] == 200 and line["complete"] is False
+
+
+@pytest.fixture(scope="module")
+def edge() -> Iterator[LiveServer]:
+    env = {"DRCORE_HEADER_TIMEOUT_S": "1", "DRCORE_LOG_LEVEL": "info"}
+    with LiveServer(env=env) as live:
+        yield live
+
+
+def _exchange(server: LiveServer, raw: bytes) -> tuple[int, dict[str, str], bytes, bytes]:
+    """Send ``raw``; the first response and whatever followed it before the close."""
+    with server.connect() as sock:
+        with contextlib.suppress(BrokenPipeError, ConnectionResetError):
+            sock.sendall(raw)
+        status, headers, body = read_response(sock)
+        closed, rest = closed_within(sock, 3)
+    assert closed, "the connection stayed open"
+    return status, headers, body, rest
+
+
+def _assert_protocol_problem(headers: dict[str, str], body: bytes, status: int) -> None:
+    assert headers["content-type"] == "application/problem+json"
+    assert headers["connection"] == "close"
+    assert headers["x-request-id"] and headers["date"].endswith(" GMT")
+    assert json.loads(body)["status"] == status
+
+
+def test_content_length_with_transfer_encoding_is_refused_and_nothing_after_is_read(
+    edge: LiveServer,
+) -> None:
+    smuggled = b"GET /v1/examples HTTP/1.1\r\nHost: t\r\n\r\n"
+    raw = (
+        b"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"Content-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n" + smuggled
+    )
+    status, headers, body, rest = _exchange(edge, raw)
+    assert status == 400
+    _assert_protocol_problem(headers, body, 400)
+    assert b"Content-Length and Transfer-Encoding" in body
+    assert rest == b""  # the smuggled request got no answer
+
+
+@pytest.mark.parametrize("version", [b"HTTP/2.0", b"HTTP/1.2", b"HTTP/3.0", b"HTTP/0.9"])
+def test_other_http_versions_get_505(edge: LiveServer, version: bytes) -> None:
+    status, headers, body, _ = _exchange(edge, b"GET /healthz " + version + b"\r\nHost: t\r\n\r\n")
+    assert status == 505
+    _assert_protocol_problem(headers, body, 505)
+
+
+def test_a_negative_chunk_size_gets_400(edge: LiveServer) -> None:
+    raw = (
+        b"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"Transfer-Encoding: chunked\r\n\r\n-5\r\n{}\r\n0\r\n\r\n"
+    )
+    status, headers, body, _ = _exchange(edge, raw)
+    assert status == 400
+    _assert_protocol_problem(headers, body, 400)
+
+
+def test_the_protocols_400_and_408_carry_a_request_id_and_a_date(edge: LiveServer) -> None:
+    status, headers, body, _ = _exchange(edge, b"GET /healthz HTTP/1.1\r\nBad Header\r\n\r\n")
+    assert status == 400
+    _assert_protocol_problem(headers, body, 400)
+    with edge.connect() as sock:  # sends nothing: the head timeout (1 s)
+        status, headers, body = read_response(sock)
+    assert status == 408
+    _assert_protocol_problem(headers, body, 408)
+    logged = {a["request_id"]: a["status"] for a in _access(edge)}
+    assert logged.get(headers["x-request-id"]) == 408
+
+
+def test_head_over_tcp_has_the_get_length_and_no_body(edge: LiveServer) -> None:
+    with edge.connect() as sock:
+        sock.sendall(
+            b"HEAD /v1/examples HTTP/1.1\r\nHost: t\r\n\r\nGET /healthz HTTP/1.1\r\nHost: t\r\n\r\n"
+        )
+        data = b""
+        while data.count(b"\r\n\r\n") < 2:
+            chunk = sock.recv(65536)
+            assert chunk, data
+            data += chunk
+    head, _, after = data.partition(b"\r\n\r\n")
+    assert head.startswith(b"HTTP/1.1 200 ")
+    length = next(
+        int(line.split(b":")[1])
+        for line in head.split(b"\r\n")
+        if line.lower().startswith(b"content-length:")
+    )
+    assert length > 100
+    assert after.startswith(b"HTTP/1.1 200 ")  # no body between the two answers
