@@ -59,8 +59,10 @@ _BODY_ROUTES = ("/v1/dutch-roll", "/v1/dutch-roll/batch", "/v1/dutch-roll/sweep"
 _BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(
-    "The evaluation did not finish within the compute bound of one request."
+    "The evaluation did not finish within the compute bound of one request, or the server "
+    "holds as many unread answers as it has room for (with Retry-After)."
 )
+_NOT_JSON = problem_response("The body is not JSON (Content-Type application/json or +json).")
 
 
 def _document_operations(document: dict[str, Any]) -> None:
@@ -68,6 +70,7 @@ def _document_operations(document: dict[str, Any]) -> None:
     paths = document["paths"]
     for path in _BODY_ROUTES:
         paths[path]["post"]["responses"]["408"] = _TIMED_OUT_BODY
+        paths[path]["post"]["responses"]["415"] = _NOT_JSON
     for path in _BOUNDED_ROUTES:
         paths[path]["post"]["responses"]["503"] = _OVER_BOUND
     document_security(document, _UNAUTHORIZED)
