@@ -347,7 +347,7 @@ CHUNK_BYTES = 256 * 1024
 has taken enough of the previous ones (uvicorn waits for the transport to drain before a write
 while its buffer is over the high-water mark)."""
 
-_TRIM_DELAY_S = 0.25
+_TRIM_IDLE_S = 1.0
 
 
 def _ms(since: float) -> float:
@@ -383,9 +383,10 @@ class ResponseBudget:
     other large body is charged its bytes not yet written. An evaluation that would take the
     count over ``limit`` waits up to ``wait_s`` for answers to be read, then is refused with a
     503; a ``POST`` arriving while the budget is spent waits the same way before its body is
-    read. One evaluation always fits when nothing else is held. When the count falls to zero
-    after a burst, a quarter of a second later, the cycle collector runs and the C heap's free
-    memory is given back to the system (glibc otherwise keeps freed memory in its arenas).
+    read. One evaluation always fits when nothing else is held. Once the count has stayed
+    at zero for a second after a burst, the cycle collector runs and the C heap's free memory is
+    given back to the system (glibc otherwise keeps freed memory in its arenas); under steady
+    load the count does not rest at zero that long, and neither runs.
     """
 
     def __init__(self, limit: int, wait_s: float) -> None:
@@ -396,6 +397,7 @@ class ResponseBudget:
         self._since_trim = 0
         self._room: asyncio.Event | None = None
         self._trim_timer: asyncio.TimerHandle | None = None
+        self._idle_since = 0.0
 
     def over(self) -> bool:
         """Whether the budget is spent."""
@@ -435,17 +437,18 @@ class ResponseBudget:
         if self._room is not None:
             self._room.set()  # the waiters check whether what they need now fits
         if self.held == 0 and self._since_trim >= _TRIM_AFTER_BYTES:
-            self._schedule_trim()
-
-    def _schedule_trim(self) -> None:
-        if self._trim_timer is not None:
-            return
-        loop = asyncio.get_running_loop()
-        self._trim_timer = loop.call_later(_TRIM_DELAY_S, self._trim, loop)
+            loop = asyncio.get_running_loop()
+            self._idle_since = loop.time()
+            if self._trim_timer is None:
+                self._trim_timer = loop.call_later(_TRIM_IDLE_S, self._trim, loop)
 
     def _trim(self, loop: asyncio.AbstractEventLoop) -> None:
         self._trim_timer = None
         if self.held:  # a new burst began: trim when it ends
+            return
+        idle = loop.time() - self._idle_since
+        if idle < _TRIM_IDLE_S:  # held again, and freed again, since: wait for a quiet second
+            self._trim_timer = loop.call_later(_TRIM_IDLE_S - idle, self._trim, loop)
             return
         self._since_trim = 0
         # What an answer held is often freed only by the cycle collector (an exception's
