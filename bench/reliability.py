@@ -25,6 +25,8 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
+# This folder's http.py would shadow the standard library's http, which httpx imports.
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != ROOT / "bench"]
 sys.path.insert(0, str(ROOT))
 
 import drcore  # noqa: E402
@@ -51,15 +53,26 @@ def non_readers(server: LiveServer, n: int) -> dict[str, Any]:
         sock = socket.socket()
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
         sock.connect(("127.0.0.1", server.port))
-        sock.sendall(post("/v1/dutch-roll/batch", BATCH))
         socks.append(sock)
+
+    def send(sock: socket.socket) -> None:  # each its own client: a refused one waits in sendall
+        with contextlib.suppress(OSError):
+            sock.sendall(post("/v1/dutch-roll/batch", BATCH))
+
+    senders = [threading.Thread(target=send, args=(sock,)) for sock in socks]
+    for sender in senders:
+        sender.start()
     peak = idle
     deadline = time.monotonic() + 8
     while time.monotonic() < deadline:
         peak = max(peak, server.rss_kb()[pid])
         time.sleep(0.05)
     for sock in socks:
+        with contextlib.suppress(OSError):
+            sock.shutdown(socket.SHUT_RDWR)
         sock.close()
+    for sender in senders:
+        sender.join()
     time.sleep(5)
     settled = server.rss_kb()[pid]
     mb = 1024

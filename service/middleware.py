@@ -40,6 +40,7 @@ __all__ = [
     "ResponseBudget",
     "UnexpectedErrorMiddleware",
     "busy_problem",
+    "expected_answer",
     "reserve_answer",
 ]
 
@@ -406,11 +407,11 @@ class ResponseBudget:
     def _fits(self, n: int) -> bool:
         return self.held == 0 or self.held + n <= self.limit
 
-    async def admit(self, n: int = 0) -> bool:
-        """Wait until ``n`` more bytes fit (or, for ``n`` = 0, until the budget is not spent), up
-        to ``wait_s``; take them and return True, or return False if they never fitted."""
+    async def admit(self, n: int) -> bool:
+        """Wait until ``n`` more bytes fit, up to ``wait_s``; take them and return True, or
+        return False if they never fitted."""
         deadline = time.monotonic() + self.wait_s
-        while not (self._fits(n) if n else not self.over()):
+        while not self._fits(n):
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return False
@@ -480,11 +481,17 @@ RESERVED = "drcore.reserved"
 async def reserve_answer(budget: ResponseBudget, state: dict[str, Any], body_bytes: int) -> bool:
     """Charge an evaluation about to run for its expected answer (see :class:`ResponseBudget`);
     False if it did not fit in time. The charge is released when its response is written."""
-    n = min(max(body_bytes, 1) * ANSWER_PER_REQUEST_BYTE, budget.limit)
-    if not await budget.admit(n):
+    if state.get(RESERVED):  # charged already, as it arrived (a large body)
+        return True
+    if not await budget.admit(expected_answer(budget, body_bytes)):
         return False
-    state[RESERVED] = state.get(RESERVED, 0) + n
+    state[RESERVED] = expected_answer(budget, body_bytes)
     return True
+
+
+def expected_answer(budget: ResponseBudget, body_bytes: int) -> int:
+    """The bytes an evaluation of a ``body_bytes`` request is charged (at most the budget)."""
+    return min(max(body_bytes, 1) * ANSWER_PER_REQUEST_BYTE, budget.limit)
 
 
 def busy_problem() -> dict[str, Any]:
@@ -497,15 +504,20 @@ def busy_problem() -> dict[str, Any]:
 
 
 SMALL_BODY_BYTES = 64 * 1024
-"""A request body up to this size (a single aircraft is about 0.5 KB) is read even while the
-response budget is spent: its answer is small, and it is not held back."""
+"""A request body up to this size (a single aircraft is about 0.5 KB) is read whatever the
+response budget holds: its answer is small."""
 
 
-def _large_body(scope: Scope) -> bool:
+def _large_body(scope: Scope) -> int:
+    """The declared size of a body over :data:`SMALL_BODY_BYTES` (a chunked one counts as the
+    largest), else 0."""
     for name, value in scope["headers"]:
         if name == b"content-length":
-            return not value.isdigit() or int(value) > SMALL_BODY_BYTES
-    return True  # chunked: no telling
+            if not value.isdigit():
+                break
+            size = int(value)
+            return size if size > SMALL_BODY_BYTES else 0
+    return 1 << 62
 
 
 class FlowMiddleware:
@@ -516,8 +528,8 @@ class FlowMiddleware:
     for the client to have read the earlier ones, so a client that does not read holds at most a
     piece or two in the server's buffers, and a streamed answer's next block is not produced
     until the client has taken this one. A ``POST`` with a body over :data:`SMALL_BODY_BYTES`
-    arriving while the budget is spent waits (up to ``wait_s``) and is then refused with a 503
-    problem carrying ``Retry-After``, before its body is read.
+    whose expected answer does not fit in the budget waits (up to ``wait_s``) before its body is
+    read, and is then refused with a 503 problem carrying ``Retry-After``.
     """
 
     def __init__(self, app: ASGIApp, budget: ResponseBudget) -> None:
@@ -530,13 +542,18 @@ class FlowMiddleware:
             await self.app(scope, receive, send)
             return
         budget = self.budget
-        waits = scope["method"] == "POST" and budget.over() and _large_body(scope)
-        if waits and not await budget.admit():
-            await self._refuse(scope, receive, send)
-            return
         state = scope.get("state")
         if state is None:
             state = scope["state"] = {}
+        size = _large_body(scope) if scope["method"] == "POST" else 0
+        if size:
+            # Charged before its body is read: a crowd of large requests waits here without
+            # holding their bodies, and the evaluation finds its charge already taken.
+            expected = expected_answer(budget, size)
+            if not await budget.admit(expected):
+                await self._refuse(scope, receive, send)
+                return
+            state[RESERVED] = expected
 
         async def flowing_send(message: Message) -> None:
             body = message.get("body", b"") if message["type"] == "http.response.body" else b""
@@ -565,7 +582,9 @@ class FlowMiddleware:
             budget.give(state.pop(RESERVED, 0))
 
     async def _refuse(self, scope: Scope, receive: Receive, send: Send) -> None:
-        headers = {"Retry-After": self.budget.retry_after(), "Connection": "close"}
+        # No Connection: close: the server reads and drops the unread body after the answer and
+        # keeps the connection (closing with it unread could reset the answer away).
+        headers = {"Retry-After": self.budget.retry_after()}
         await ProblemResponse(busy_problem(), status_code=503, headers=headers)(
             scope, receive, send
         )

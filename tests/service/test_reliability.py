@@ -8,6 +8,7 @@ import contextlib
 import json
 import signal
 import socket
+import threading
 import time
 from collections.abc import Iterator
 from typing import Any
@@ -33,6 +34,20 @@ def _post(path: str, body: bytes, extra: str = "") -> bytes:
     return head.encode() + body
 
 
+def _non_reader(server: LiveServer) -> socket.socket:
+    sock = socket.socket()
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+    sock.connect(("127.0.0.1", server.port))
+    return sock
+
+
+def _send_batch(sock: socket.socket) -> None:
+    """Send the batch (as its own client would: a refused one waits in sendall) and read
+    nothing."""
+    with contextlib.suppress(OSError):
+        sock.sendall(_post("/v1/dutch-roll/batch", BATCH))
+
+
 def _access(server: LiveServer) -> list[dict[str, Any]]:
     lines = [json.loads(line) for line in server.log().splitlines() if line.startswith("{")]
     return [line for line in lines if line.get("logger") == "service.access"]
@@ -44,14 +59,11 @@ def test_clients_that_do_not_read_hold_bounded_memory_given_back_after() -> None
         assert server.proc is not None
         pid = server.proc.pid
         idle = server.rss_kb()[pid]
-        socks = []
+        socks = [_non_reader(server) for _ in range(NON_READERS)]
+        senders = [threading.Thread(target=_send_batch, args=(sock,)) for sock in socks]
         try:
-            for _ in range(NON_READERS):
-                sock = socket.socket()
-                sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
-                sock.connect(("127.0.0.1", server.port))
-                sock.sendall(_post("/v1/dutch-roll/batch", BATCH))
-                socks.append(sock)
+            for sender in senders:
+                sender.start()
             peak = idle
             deadline = time.monotonic() + 8  # past the 5 s wait: the refusals have been sent
             while time.monotonic() < deadline:
@@ -59,7 +71,11 @@ def test_clients_that_do_not_read_hold_bounded_memory_given_back_after() -> None
                 time.sleep(0.05)
         finally:
             for sock in socks:
+                with contextlib.suppress(OSError):
+                    sock.shutdown(socket.SHUT_RDWR)
                 sock.close()
+            for sender in senders:
+                sender.join()
         settled = server.rss_kb()[pid]
         deadline = time.monotonic() + 10
         while settled > idle + 100 * MB and time.monotonic() < deadline:
