@@ -81,7 +81,20 @@ def non_readers(server: LiveServer, n: int) -> dict[str, Any]:
         "idle_mb": round(idle / mb),
         "peak_mb": round(peak / mb),
         "settled_mb": round(settled / mb),
+        "logged": _logged(server),
     }
+
+
+def _logged(server: LiveServer) -> dict[str, int]:
+    """The access log's statuses of the batches ("cut off" for an answer not finished)."""
+    statuses: collections.Counter[str] = collections.Counter()
+    for line in server.log().splitlines():
+        if line.startswith("{") and '"service.access"' in line:
+            entry = json.loads(line)
+            if entry["path"] == "/v1/dutch-roll/batch":
+                cut = "" if entry.get("complete", True) else " cut off"
+                statuses[f"{entry['status']}{cut}"] += 1
+    return dict(sorted(statuses.items()))
 
 
 def readers(server: LiveServer, n: int = 8, seconds: float = 20.0) -> dict[str, Any]:
@@ -170,7 +183,7 @@ def main() -> None:
     print(json.dumps({"meta": meta}))
     env = {"DRCORE_LOG_LEVEL": "warning", "DRCORE_WRITE_TIMEOUT_S": "30"}
     for n in (24, 48):
-        with LiveServer(env=env) as server:
+        with LiveServer(env={**env, "DRCORE_LOG_LEVEL": "info"}) as server:
             print(json.dumps({"non_readers": non_readers(server, n)}), flush=True)
     with LiveServer(env=env) as server:
         print(json.dumps({"readers": readers(server)}), flush=True)
