@@ -210,10 +210,7 @@ def internal_problem() -> dict[str, Any]:
 async def _problem_exception(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, ProblemException)
     status = exc.problem["status"]
-    headers = dict(exc.headers or {})
-    if status == 503:
-        headers.setdefault("Retry-After", "1")
-    return ProblemResponse(exc.problem, status_code=status, headers=headers or None)
+    return ProblemResponse(exc.problem, status_code=status, headers=exc.headers)
 
 
 async def _input_error(request: Request, exc: Exception) -> Response:

@@ -63,7 +63,8 @@ def new_request_id() -> bytes:
 
 class AccessMiddleware:
     """Per request: a request id (the client's ``X-Request-ID`` if it is sane, else a new one),
-    echoed in the response's ``X-Request-ID`` and kept in ``request.state.request_id``; the
+    echoed in the response's ``X-Request-ID`` and kept in ``request.state.request_id`` (and a
+    ``Retry-After`` on any 503 that has none); the
     Prometheus request count and latency; and one JSON line on the ``service.access`` logger:
     ``ts``, ``method``, ``path``, ``status``, ``duration_ms``, ``request_id``, ``client``.
 
@@ -106,7 +107,10 @@ class AccessMiddleware:
             nonlocal status, complete
             if message["type"] == "http.response.start":
                 status = message["status"]
-                message["headers"] = [*message.get("headers", ()), (b"x-request-id", request_id)]
+                headers = [*message.get("headers", ()), (b"x-request-id", request_id)]
+                if status == 503 and not any(name.lower() == b"retry-after" for name, _ in headers):
+                    headers.append((b"retry-after", b"1"))  # every 503 says when to try again
+                message["headers"] = headers
             elif message["type"] == "http.response.body" and not message.get("more_body"):
                 complete = True
             await send(message)

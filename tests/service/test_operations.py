@@ -174,7 +174,9 @@ async def test_not_ready_when_the_self_check_fails(
 
     monkeypatch.setattr(drcore, "evaluate", broken)
     async with make_client() as client:
-        problem = assert_problem(await client.get("/readyz"), 503)
+        not_ready = await client.get("/readyz")
+        problem = assert_problem(not_ready, 503)
+        assert not_ready.headers["retry-after"] == "1"
         assert problem["type"].endswith("not-ready")
         assert (await client.get("/healthz")).status_code == 200  # alive all the same
 
@@ -261,6 +263,7 @@ async def test_a_sweep_over_the_compute_bound_is_a_503(
         response = await client.post("/v1/dutch-roll/sweep", json=body)
         assert time.monotonic() - t0 < 2
         problem = assert_problem(response, 503)
+        assert response.headers["retry-after"] == "1"
         assert problem["type"].endswith(":timeout")
         assert "0.2 s" in problem["detail"]
         after = sample((await client.get("/metrics")).text, "drcore_evaluation_timeouts_total")
