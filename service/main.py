@@ -79,9 +79,9 @@ def _document_operations(document: dict[str, Any]) -> None:
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the application; ``settings`` default to those of the environment."""
     settings = Settings() if settings is None else settings
-    # Outermost first. The access log sees every answer, CORS headers go on errors too, every
-    # large answer is written with backpressure within the response budget, an unauthorized
-    # request is refused before its body is read, and a body that is not JSON is never read.
+    # Outermost first. The access log sees every answer, CORS headers go on errors too, an
+    # unauthorized request is refused before its body is read, as are a body over the limit and
+    # one that is not JSON; every large answer is written with backpressure, within the budget.
     budget = ResponseBudget(settings.response_buffer_bytes, settings.response_wait_s)
     middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
@@ -95,12 +95,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             )
         )
     middleware.append(Middleware(UnexpectedErrorMiddleware))
-    middleware.append(Middleware(FlowMiddleware, budget=budget))
     if settings.api_keys:
         middleware.append(Middleware(ApiKeyMiddleware, keys=settings.api_keys))
     middleware.append(Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes))
     post_paths: set[str] = set()  # filled once the routes are in
     middleware.append(Middleware(HttpEdgeMiddleware, post_paths=post_paths))
+    # Innermost: only a request that is let in, of an acceptable size and type, waits for room.
+    middleware.append(Middleware(FlowMiddleware, budget=budget))
 
     compute = ComputeGate(settings.request_timeout_s, settings.max_concurrent_evaluations)
 

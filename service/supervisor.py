@@ -48,13 +48,16 @@ def _serve_worker(config: uvicorn.Config, sock: socket.socket) -> None:
 class Supervisor:
     """``workers`` processes each running a ``uvicorn.Server`` on one shared listening socket.
 
-    A worker that dies is replaced (one that dies within :attr:`STARTUP_S` of starting stops the
-    whole server with :data:`EXIT_STARTUP_FAILED`: it would only die again). On SIGTERM or SIGINT
-    the supervisor closes its own copy of the listening socket first, then asks each worker to
-    stop (SIGTERM: each stops listening, drains its requests up to the shutdown timeout, exits
-    0), waits for them, and exits 0. Closing the socket first matters: while any process holds
-    it open the kernel keeps accepting connections into its backlog, which would be reset when
-    the last holder exits.
+    A worker that dies is replaced; one that exits with an error status (1, or
+    :data:`EXIT_STARTUP_FAILED`: it could not load the app or start) within :attr:`STARTUP_S` of
+    starting stops the whole server with :data:`EXIT_STARTUP_FAILED`, as it would only fail
+    again.
+
+    On SIGTERM or SIGINT the supervisor closes its own copy of the listening socket first, then
+    asks each worker to stop (SIGTERM: each stops listening, drains its requests up to the
+    shutdown timeout, exits 0), waits for them, and exits 0. Closing the socket first matters:
+    while any process holds it open the kernel keeps accepting connections into its backlog,
+    which would be reset when the last holder exits.
     """
 
     STARTUP_S = 5.0
@@ -90,7 +93,8 @@ class Supervisor:
                 for i, (process, started) in enumerate(self.workers):
                     if process.is_alive():
                         continue
-                    if time.monotonic() - started < self.STARTUP_S:
+                    early = time.monotonic() - started < self.STARTUP_S
+                    if early and process.exitcode in (1, EXIT_STARTUP_FAILED):
                         logger.error("Worker [%s] failed to start", process.pid)
                         status = EXIT_STARTUP_FAILED
                         self.stopping.set()
