@@ -8,6 +8,7 @@ from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
+from fastapi.routing import APIRoute
 from starlette.middleware import Middleware
 from starlette.middleware.cors import CORSMiddleware
 
@@ -15,7 +16,14 @@ import drcore
 from service.compute import ComputeGate
 from service.config import Settings
 from service.errors import install_handlers
-from service.middleware import AccessMiddleware, BodyLimitMiddleware, UnexpectedErrorMiddleware
+from service.middleware import (
+    AccessMiddleware,
+    BodyLimitMiddleware,
+    FlowMiddleware,
+    HttpEdgeMiddleware,
+    ResponseBudget,
+    UnexpectedErrorMiddleware,
+)
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
 from service.routes import docs, dutch_roll, examples, health, metrics
@@ -51,8 +59,10 @@ _BODY_ROUTES = ("/v1/dutch-roll", "/v1/dutch-roll/batch", "/v1/dutch-roll/sweep"
 _BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(
-    "The evaluation did not finish within the compute bound of one request."
+    "The evaluation did not finish within the compute bound of one request, or the server "
+    "holds as many unread answers as it has room for (with Retry-After)."
 )
+_NOT_JSON = problem_response("The body is not JSON (Content-Type application/json or +json).")
 
 
 def _document_operations(document: dict[str, Any]) -> None:
@@ -60,6 +70,7 @@ def _document_operations(document: dict[str, Any]) -> None:
     paths = document["paths"]
     for path in _BODY_ROUTES:
         paths[path]["post"]["responses"]["408"] = _TIMED_OUT_BODY
+        paths[path]["post"]["responses"]["415"] = _NOT_JSON
     for path in _BOUNDED_ROUTES:
         paths[path]["post"]["responses"]["503"] = _OVER_BOUND
     document_security(document, _UNAUTHORIZED)
@@ -68,8 +79,10 @@ def _document_operations(document: dict[str, Any]) -> None:
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the application; ``settings`` default to those of the environment."""
     settings = Settings() if settings is None else settings
-    # Outermost first. The access log sees every answer, CORS headers go on errors too, and an
-    # unauthorized request is refused before its body is read.
+    # Outermost first. The access log sees every answer, CORS headers go on errors too, an
+    # unauthorized request is refused before its body is read, as are a body over the limit and
+    # one that is not JSON; every large answer is written with backpressure, within the budget.
+    budget = ResponseBudget(settings.response_buffer_bytes, settings.response_wait_s)
     middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
         middleware.append(
@@ -85,6 +98,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     if settings.api_keys:
         middleware.append(Middleware(ApiKeyMiddleware, keys=settings.api_keys))
     middleware.append(Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes))
+    post_paths: set[str] = set()  # filled once the routes are in
+    middleware.append(Middleware(HttpEdgeMiddleware, post_paths=post_paths))
+    # Innermost: only a request that is let in, of an acceptable size and type, waits for room.
+    middleware.append(Middleware(FlowMiddleware, budget=budget))
 
     compute = ComputeGate(settings.request_timeout_s, settings.max_concurrent_evaluations)
 
@@ -107,14 +124,24 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         middleware=middleware,
         docs_url=None,  # service.routes.docs: Swagger UI from the files shipped with the service
         redoc_url=None,
+        # Swagger UI's OAuth2 redirect page serves no purpose here: the keys are not OAuth2.
+        swagger_ui_oauth2_redirect_url=None,
+        # /v1/examples/ is a 404, not a redirect whose Location is built from the Host header.
+        redirect_slashes=False,
         lifespan=lifespan,
     )
     app.state.settings = settings
     app.state.compute = compute
+    app.state.response_budget = budget
     app.state.ready = None  # not yet checked: /readyz checks on first call without a lifespan
     install_handlers(app)
     for module in (dutch_roll, examples, health, metrics, docs):
         app.include_router(module.router)
+        post_paths.update(
+            route.path
+            for route in module.router.routes
+            if isinstance(route, APIRoute) and "POST" in route.methods
+        )
 
     def openapi() -> dict[str, Any]:
         if app.openapi_schema:

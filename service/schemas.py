@@ -14,6 +14,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
+from service.config import NAME_MAX_LENGTH
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -117,7 +118,12 @@ class Aircraft(TypedDict):
     m/s, kg/m^3. Give exactly one of weight and mass, and exactly one of density and altitude.
     """
 
-    name: NotRequired[Annotated[str | None, Field(description="Echoed back in the report.")]]
+    name: NotRequired[
+        Annotated[
+            str | None,
+            Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
+        ]
+    ]
     units: Annotated[Units, Field(description="Unit system of every dimensional field.")]
     wing_area: _positive("A_w, wing reference area (ft^2 or m^2).")
     span: _positive("b, wing span (ft or m).")

@@ -25,6 +25,7 @@ from service.errors import (
     ProblemException,
     input_error_loc,
     input_error_problem,
+    problem,
     too_large_problem,
     validation_problem,
 )
@@ -122,11 +123,10 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
     """
     body = await request.body()
     limit = request.app.state.settings.max_batch_items
-    if len(body) <= INLINE_BYTES:
-        # A few aircraft are a single request's work: answered here, without the hop to the
-        # compute pool (most of a small batch's latency).
-        return _batch(body, limit, request.state)
-    return await evaluate_bounded(request, _batch, body, limit, request.state)
+    # A few aircraft are a single request's work: answered on the event loop, without the hop
+    # to the compute pool (most of a small batch's latency).
+    inline = len(body) <= INLINE_BYTES
+    return await evaluate_bounded(request, _batch, body, limit, request.state, inline=inline)
 
 
 def _item_error(i: int, exc: ValidationError | drcore.InputError) -> dict[str, Any]:
@@ -172,28 +172,36 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
     observe_batch("rows", n)
     valid, rows, errors = _valid_items(items)
     del items, data
-    results: list[Any] = [None] * n
-    for i, err in errors.items():
-        results[i] = err
-    if valid:
-        for i, rep in zip(rows, drcore.evaluate_batch(valid, methods, errors="collect"),
-                          strict=True):  # fmt: skip
-            results[i] = _item_error(i, rep) if isinstance(rep, drcore.InputError) else rep
+    # drcore checks and solves every valid aircraft at once; its reports are built and written
+    # a block at a time, so that a large answer is never held whole, as dicts or as text.
+    blocks = drcore.evaluate_batch_blocks(valid, methods, errors="collect", block=BLOCK)
+    parts = _results(n, rows, errors, blocks)
     if n <= BLOCK:
-        return JSONResponse(dumps({"results": results}))
-    return StreamingResponse(_blocks(results), media_type="application/json")
+        return JSONResponse(b"".join(parts))
+    return StreamingResponse(parts, media_type="application/json")
 
 
-def _blocks(results: list[Any]) -> Iterator[bytes]:
-    """``{"results": [...]}`` a block of reports at a time, each block's objects let go once
-    written, so that a large answer is never held whole as text."""
+def _results(
+    n: int, rows: list[int], errors: dict[int, Any], blocks: Iterator[list[Any]]
+) -> Iterator[bytes]:
+    """``{"results": [...]}``: drcore's blocks of reports for the aircraft at ``rows``, and the
+    schema's problems in their places, in request order."""
     yield b'{"results":['
-    for a in range(0, len(results), BLOCK):
-        chunk = results[a : a + BLOCK]
-        results[a : a + BLOCK] = [None] * len(chunk)
-        block = dumps(chunk)
-        del chunk
-        yield (b"," if a else b"") + block[1:-1]
+    lead = b""
+    pos = 0  # the next position of the request to write
+    place = iter(rows)
+    for block in blocks:
+        items: list[Any] = []
+        for rep in block:
+            i = next(place)
+            items += [errors[p] for p in range(pos, i)]
+            items.append(_item_error(i, rep) if isinstance(rep, drcore.InputError) else rep)
+            pos = i + 1
+        yield lead + dumps(items)[1:-1]
+        lead = b","
+    tail = [errors[p] for p in range(pos, n)]
+    if tail:
+        yield lead + dumps(tail)[1:-1]
     yield b"]}"
 
 
@@ -276,7 +284,15 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         raise ProblemException(too_large_problem(["body", "values"], detail))
     observe_batch("sweep", n)
     if isinstance(values, dict):
-        values = np.linspace(values["start"], values["stop"], values["num"])
+        start, stop = values["start"], values["stop"]
+        if not np.isfinite(stop - start):
+            detail = (
+                f"values: the range from {start!r} to {stop!r} is wider than a float can hold; "
+                "send a narrower range or a list."
+            )
+            errors = [{"loc": ["body", "values"], "msg": detail}]
+            raise ProblemException(problem(422, "invalid-input", "Invalid input", detail, errors))
+        values = np.linspace(start, stop, values["num"])
     aircraft = data["aircraft"]
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     result = drcore.sweep(aircraft, data["parameter"], values, methods)

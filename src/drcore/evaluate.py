@@ -4,7 +4,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+import itertools
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -22,6 +23,7 @@ __all__ = [
     "SWEEP_PARAMETERS",
     "evaluate",
     "evaluate_batch",
+    "evaluate_batch_blocks",
     "evaluate_columns",
     "sweep",
     "warmup",
@@ -103,21 +105,58 @@ def evaluate_batch(
     >>> [round(r["methods"]["exact"]["eigenvalue"]["im"], 5) for r in reps]
     [0.2179, 0.11127]
     """
+    return list(
+        itertools.chain.from_iterable(evaluate_batch_blocks(aircraft, methods, errors=errors))
+    )
+
+
+def evaluate_batch_blocks(
+    aircraft: Sequence[Aircraft | Mapping[str, Any]],
+    methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    errors: str = "raise",
+    block: int = 1000,
+) -> Iterator[list[Any]]:
+    """:func:`evaluate_batch`, its answer a block of ``block`` aircraft at a time.
+
+    Every aircraft is checked and solved at once, before the first block; each block's report
+    dicts are built only when it is asked for, so that a writer that serializes a block and
+    lets it go never holds the reports of a large batch all at once.
+
+    Examples
+    --------
+    >>> from drcore import evaluate_batch_blocks, examples
+    >>> jet = examples()["jet-transport"]
+    >>> [len(b) for b in evaluate_batch_blocks([jet] * 5, block=2)]
+    [2, 2, 1]
+    """
     chosen = check_methods(methods)
     if errors not in ("raise", "collect"):
         raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
     if isinstance(aircraft, Aircraft | Mapping | str | bytes):
         raise InputError("aircraft", "a list of aircraft", type(aircraft).__name__)
+    if not (isinstance(block, int) and block >= 1):
+        raise InputError("block", "an integer >= 1", repr(block)[:60])
     batch = normalize(aircraft, collect=errors == "collect")
-    out: list[Any] = [None] * batch.n
     good = [i for i in range(batch.n) if i not in batch.errors]
-    for i, err in batch.errors.items():
-        out[i] = err
-    if good:
-        sol = _solve(batch, chosen)
-        for i, rep in zip(good, reports(sol, batch.names, batch.units, good), strict=True):
-            out[i] = rep
-    return out
+    sol = _solve(batch, chosen) if good else None
+    return _blocks(batch, good, sol, block)
+
+
+def _blocks(batch: Batch, good: list[int], sol: Solution | None, block: int) -> Iterator[list[Any]]:
+    done = 0  # aircraft of ``good`` whose reports are written
+    for a in range(0, batch.n, block):
+        b = min(a + block, batch.n)
+        upto = done
+        while upto < len(good) and good[upto] < b:
+            upto += 1
+        out: list[Any] = [batch.errors.get(i) for i in range(a, b)]
+        if sol is not None and upto > done:
+            rows = good[done:upto]
+            for i, rep in zip(rows, reports(sol, batch.names, batch.units, rows), strict=True):
+                out[i - a] = rep
+        done = upto
+        yield out
 
 
 def evaluate_columns(

@@ -82,7 +82,7 @@ async def test_valid_items_go_through_one_vectorized_call(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     calls: list[int] = []
-    real = drcore.evaluate_batch
+    real = drcore.evaluate_batch_blocks
 
     def counting(aircraft: Any, *args: Any, **kwargs: Any) -> Any:
         calls.append(len(aircraft))
@@ -91,7 +91,8 @@ async def test_valid_items_go_through_one_vectorized_call(
     def forbidden(*args: Any, **kwargs: Any) -> Any:
         raise AssertionError("the batch route must not loop over single evaluations")
 
-    monkeypatch.setattr(drcore, "evaluate_batch", counting)
+    monkeypatch.setattr(drcore, "evaluate_batch_blocks", counting)
+    monkeypatch.setattr(drcore, "evaluate_batch", forbidden)
     monkeypatch.setattr(drcore, "evaluate", forbidden)
     rows = [jet, light, {**jet, "span": 0}] * 5
     results = (await batch(client, {"aircraft": rows}))["results"]

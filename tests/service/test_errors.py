@@ -299,3 +299,35 @@ async def test_fastapi_parameter_errors_are_problems_too() -> None:
     async with httpx.AsyncClient(transport=transport, base_url="http://testserver") as client:
         problem = assert_problem(await client.get("/probe", params={"n": "many"}), 422)
     assert locs(problem) == [["query", "n"]]
+
+
+async def test_a_name_longer_than_its_limit_is_refused_not_echoed(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    from service.config import NAME_MAX_LENGTH
+
+    ok = await client.post("/v1/dutch-roll", json={**jet, "name": "x" * NAME_MAX_LENGTH})
+    assert ok.status_code == 200
+    long = "x" * 50_000
+    response = await client.post("/v1/dutch-roll", json={**jet, "name": long})
+    problem = assert_problem(response, 422)
+    assert ["body", "name"] in locs(problem)
+    assert len(response.content) < 3000
+    rows = await client.post(
+        "/v1/dutch-roll/batch", json={"aircraft": [jet, {**jet, "name": long}]}
+    )
+    results = rows.json()["results"]
+    assert "methods" in results[0] and ["body", "aircraft", 1, "name"] in locs(results[1]["error"])
+
+
+async def test_a_sweep_range_wider_than_a_float_is_refused_for_what_was_sent(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = {
+        "aircraft": jet,
+        "parameter": "ixx",
+        "values": {"start": 1e308, "stop": -1e308, "num": 3},
+    }
+    problem = assert_problem(await client.post("/v1/dutch-roll/sweep", json=body), 422)
+    assert locs(problem) == [["body", "values"]]
+    assert "1e+308" in problem["detail"] and "nan" not in problem["detail"]
