@@ -266,3 +266,36 @@ async def test_a_batch_item_is_the_single_answer_to_the_byte(client: httpx.Async
         single = await client.post("/v1/dutch-roll", json={**items[i], "methods": drcore.METHODS})
         assert single.status_code == 200
         assert single.json() == results[i]
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [{"span": [120.0]}, {"span": {"b": 120.0}}, {"ixx": 10**400}, {"span": "wide"},
+     {"span": None}, {"derivatives": {"Cl_pbar": [1.0]}}],
+    ids=["array", "object", "huge-int", "string", "null", "nested-array"],
+)  # fmt: skip
+async def test_every_kind_of_bad_value_fails_only_its_own_item(
+    client: httpx.AsyncClient, jet: dict[str, Any], bad: dict[str, Any]
+) -> None:
+    """The schema reads each aircraft: a bad value is that item's problem, located at its
+    index, and quotes nothing of the other aircraft."""
+    spoilt = copy.deepcopy(jet)
+    for key, value in bad.items():
+        if key == "derivatives":
+            spoilt["derivatives"].update(value)
+        else:
+            spoilt[key] = value
+    other = {**jet, "name": "the other aircraft"}
+    import json as _json
+
+    body = _json.dumps({"aircraft": [other, spoilt, other]})
+    response = await client.post(
+        "/v1/dutch-roll/batch", content=body, headers={"content-type": "application/json"}
+    )
+    assert response.status_code == 200
+    results = response.json()["results"]
+    assert "methods" in results[0] and "methods" in results[2]
+    problem = results[1]["error"]
+    assert problem["status"] == 422
+    assert all(loc[:3] == ["body", "aircraft", 1] for loc in locs(problem))
+    assert "the other aircraft" not in _json.dumps(problem)
