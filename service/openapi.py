@@ -34,6 +34,7 @@ _COMPONENTS: dict[str, Any] = {
     "DutchRollRequest": schemas.DutchRollRequest,
     "BatchRequest": schemas.BatchRequest,
     "SweepRequest": schemas.SweepRequest,
+    "SensitivityRequest": schemas.SensitivityRequest,
     "Problem": schemas.Problem,
 }
 

@@ -27,13 +27,18 @@ __all__ = [
     "ComplexColumn",
     "Components",
     "Derivatives",
+    "DutchRollLevel",
     "DutchRollReport",
     "DutchRollRequest",
     "EigenComponent",
     "ErrorVsExact",
     "Example",
     "ExampleList",
+    "HQRequirement",
+    "HandlingQualities",
+    "HandlingQualitiesRequest",
     "Health",
+    "InertiaAxes",
     "ModeResult",
     "NeutralModes",
     "OtherMode",
@@ -43,6 +48,11 @@ __all__ = [
     "Ratios",
     "Readiness",
     "ReportWarning",
+    "RollLevel",
+    "RollSpiralLevel",
+    "SensitivityRequest",
+    "SensitivityResult",
+    "SpiralLevel",
     "SweepRange",
     "SweepRequest",
     "SweepResult",
@@ -86,24 +96,91 @@ Methods = Annotated[
 # Requests
 
 
+_DERIVATIVE_HELP = {
+    "CY_beta": "C_Y,beta: side force due to sideslip, 1/rad.",
+    "CY_pbar": "C_Y,pbar: side force due to roll rate (full only); default 0.",
+    "CY_rbar": "C_Y,rbar: side force due to yaw rate.",
+    "Cl_beta": "C_l,beta: rolling moment due to sideslip (dihedral effect), 1/rad.",
+    "Cl_pbar": "C_l,pbar: roll damping.",
+    "Cl_rbar": "C_l,rbar: rolling moment due to yaw rate.",
+    "Cn_beta": "C_n,beta: yawing moment due to sideslip (weathercock stability), 1/rad.",
+    "Cn_pbar": "C_n,pbar: yawing moment due to roll rate.",
+    "Cn_rbar": "C_n,rbar: yaw damping.",
+}
+
+
+def _derivative(name: str) -> Any:
+    return NotRequired[Annotated[FiniteNumber | None, Field(description=_DERIVATIVE_HELP[name])]]
+
+
+def _alias(name: str) -> Any:
+    return NotRequired[Annotated[FiniteNumber, Field(description=f"AVL's name for {name}.")]]
+
+
 @with_config(_FORBID)
 class Derivatives(TypedDict):
-    """Lateral stability derivatives: rate derivatives per p b/2V0 and r b/2V0, angles in rad."""
+    """Lateral stability derivatives: rate derivatives per p b/2V0 and r b/2V0, angles in rad.
+    Each by its name or by AVL's (``CYb`` ... ``Cnr``), not both; all but ``CY_pbar`` required."""
 
-    CY_beta: _number("C_Y,beta: side force due to sideslip, 1/rad.")
-    CY_pbar: NotRequired[
-        Annotated[
-            FiniteNumber | None,
-            Field(default=0.0, description="C_Y,pbar: side force due to roll rate (full only)."),
-        ]
-    ]
-    CY_rbar: _number("C_Y,rbar: side force due to yaw rate.")
-    Cl_beta: _number("C_l,beta: rolling moment due to sideslip (dihedral effect), 1/rad.")
-    Cl_pbar: _number("C_l,pbar: roll damping.")
-    Cl_rbar: _number("C_l,rbar: rolling moment due to yaw rate.")
-    Cn_beta: _number("C_n,beta: yawing moment due to sideslip (weathercock stability), 1/rad.")
-    Cn_pbar: _number("C_n,pbar: yawing moment due to roll rate.")
-    Cn_rbar: _number("C_n,rbar: yaw damping.")
+    CY_beta: _derivative("CY_beta")
+    CY_pbar: _derivative("CY_pbar")
+    CY_rbar: _derivative("CY_rbar")
+    Cl_beta: _derivative("Cl_beta")
+    Cl_pbar: _derivative("Cl_pbar")
+    Cl_rbar: _derivative("Cl_rbar")
+    Cn_beta: _derivative("Cn_beta")
+    Cn_pbar: _derivative("Cn_pbar")
+    Cn_rbar: _derivative("Cn_rbar")
+    CYb: _alias("CY_beta")
+    CYp: _alias("CY_pbar")
+    CYr: _alias("CY_rbar")
+    Clb: _alias("Cl_beta")
+    Clp: _alias("Cl_pbar")
+    Clr: _alias("Cl_rbar")
+    Cnb: _alias("Cn_beta")
+    Cnp: _alias("Cn_pbar")
+    Cnr: _alias("Cn_rbar")
+
+
+DERIVATIVE_NAMES = tuple(_DERIVATIVE_HELP)
+AVL_ALIASES = {"CYb": "CY_beta", "CYp": "CY_pbar", "CYr": "CY_rbar", "Clb": "Cl_beta",
+               "Clp": "Cl_pbar", "Clr": "Cl_rbar", "Cnb": "Cn_beta", "Cnp": "Cn_pbar",
+               "Cnr": "Cn_rbar"}  # fmt: skip
+"""AVL's names (a test checks them against drcore's)."""
+
+HQClass = Literal["I", "II-C", "II-L", "III", "IV"]
+HQCategory = Literal["A", "B", "C"]
+HandlingQualitiesRequest = with_config(_FORBID)(
+    TypedDict(
+        "HandlingQualitiesRequest",
+        {
+            "class": Annotated[HQClass, Field(description="MIL-F-8785C airplane class.")],
+            "category": Annotated[HQCategory, Field(description="Flight-phase category.")],
+            "flight_phase": NotRequired[
+                Annotated[
+                    Literal["CO", "GA"],
+                    Field(description="Category A phase CO or GA (Class IV's zeta 0.4 row)."),
+                ]
+            ],
+        },
+    )
+)
+"""MIL-F-8785C class, category and optional flight phase."""
+
+SensitivityParameter = Literal[
+    "CY_beta", "CY_pbar", "CY_rbar", "Cl_beta", "Cl_pbar", "Cl_rbar", "Cn_beta", "Cn_pbar",
+    "Cn_rbar", "ixx", "izz", "ixz", "airspeed", "density", "weight", "mass", "wing_area", "span",
+]  # fmt: skip
+SensitivityParameters = Annotated[
+    list[SensitivityParameter],
+    Field(min_length=1, description="Inputs to differentiate with respect to; default the nine "
+          "derivatives, ixx, izz, airspeed, density."),
+]  # fmt: skip
+SensitivityMethods = Annotated[
+    list[Literal["exact", "improved"]],
+    Field(min_length=1, description="exact (left and right eigenvectors) and/or improved "
+          "(Eqs. 28-31 differentiated analytically)."),
+]  # fmt: skip
 
 
 _OptionalPositive = PositiveNumber | None
@@ -155,6 +232,25 @@ class Aircraft(TypedDict):
         ]
     ]
     derivatives: Derivatives
+    handling_qualities: NotRequired[
+        Annotated[
+            HandlingQualitiesRequest | None,
+            Field(description="MIL-F-8785C class and category: the report gives the Levels."),
+        ]
+    ]
+    inertia_axes: NotRequired[
+        Annotated[
+            Literal["stability", "body"] | None,
+            Field(description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them into "
+                  "the stability axes of the derivatives."),
+        ]
+    ]  # fmt: skip
+    alpha_deg: NotRequired[
+        Annotated[
+            FiniteNumber | None,
+            Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
+        ]
+    ]
 
 
 @with_config(_FORBID)
@@ -186,6 +282,25 @@ def _check_aircraft(value: Any, handler: Any) -> Any:
     # here lets pydantic place each error at its field, below wherever the aircraft is.
     data = handler(value)
     problems = _exactly_one(data, "weight", "mass") + _exactly_one(data, "density", "altitude")
+    derivs = data.get("derivatives", {})
+    for alias, name in AVL_ALIASES.items():
+        if alias in derivs and derivs.get(name) is not None:
+            message = f"Give '{name}' or its AVL alias '{alias}', not both."
+            problems.append(_custom(("derivatives", alias), "name_and_alias", message, None))
+        elif name != "CY_pbar" and alias not in derivs and derivs.get(name) is None:
+            problems.append(InitErrorDetails(type="missing", loc=("derivatives", name),
+                                             input=derivs))  # fmt: skip
+    if data.get("inertia_axes") == "body" and data.get("alpha_deg") is None:
+        message = "Give alpha_deg, the trim angle of attack, with inertia_axes 'body'."
+        problems.append(_custom(("alpha_deg",), "missing", message, None))
+    elif data.get("alpha_deg") is not None and data.get("inertia_axes") != "body":
+        message = "alpha_deg is given only with inertia_axes 'body'."
+        problems.append(_custom(("alpha_deg",), "alpha_without_body", message, None))
+    hq = data.get("handling_qualities")
+    if hq and hq.get("flight_phase") is not None and hq["category"] != "A":
+        message = "flight_phase CO and GA are Category A phases."
+        problems.append(_custom(("handling_qualities", "flight_phase"), "phase_category",
+                                message, None))  # fmt: skip
     if problems:
         raise ValidationError.from_exception_data("Aircraft", problems)
     return data
@@ -225,6 +340,15 @@ class Columns(TypedDict):
     Cn_beta: _column("C_n,beta.", positive=False)
     Cn_pbar: _column("C_n,pbar.", positive=False)
     Cn_rbar: _column("C_n,rbar.", positive=False)
+    CYb: _column("AVL's name for CY_beta.", positive=False)
+    CYp: _column("AVL's name for CY_pbar.", positive=False)
+    CYr: _column("AVL's name for CY_rbar.", positive=False)
+    Clb: _column("AVL's name for Cl_beta.", positive=False)
+    Clp: _column("AVL's name for Cl_pbar.", positive=False)
+    Clr: _column("AVL's name for Cl_rbar.", positive=False)
+    Cnb: _column("AVL's name for Cn_beta.", positive=False)
+    Cnp: _column("AVL's name for Cn_pbar.", positive=False)
+    Cnr: _column("AVL's name for Cn_rbar.", positive=False)
 
 
 _REQUIRED_COLUMNS = (
@@ -233,16 +357,21 @@ _REQUIRED_COLUMNS = (
     "ixx",
     "izz",
     "airspeed",
-    *(d for d in Derivatives.__annotations__ if d != "CY_pbar"),
+    *(d for d in DERIVATIVE_NAMES if d != "CY_pbar"),
 )
+_ALIAS_OF = {name: alias for alias, name in AVL_ALIASES.items()}
 
 
 def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
     problems = [
         InitErrorDetails(type="missing", loc=("columns", name), input=columns)
         for name in _REQUIRED_COLUMNS
-        if name not in columns
+        if name not in columns and _ALIAS_OF.get(name) not in columns
     ]
+    for alias, name in AVL_ALIASES.items():
+        if alias in columns and name in columns:
+            message = f"Give '{name}' or its AVL alias '{alias}', not both."
+            problems.append(_custom(("columns", alias), "name_and_alias", message, None))
     problems += _exactly_one(columns, "weight", "mass", ("columns",))
     problems += _exactly_one(columns, "density", "altitude", ("columns",))
     lengths = {len(v) for v in columns.values()}
@@ -267,6 +396,20 @@ class BatchRequest(TypedDict):
         Annotated[Units, Field(description="Units of the columnar form; required with columns.")]
     ]
     methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    handling_qualities: NotRequired[
+        Annotated[
+            HandlingQualitiesRequest,
+            Field(description="MIL-F-8785C class and category of every aircraft that does not "
+                  "give its own (the columns' Levels: hq_level per method)."),
+        ]
+    ]  # fmt: skip
+    jacobian: NotRequired[
+        Annotated[
+            SensitivityParameters,
+            Field(description="Columnar form only: add d_<quantity>_d_<input> columns to the "
+                  "exact and improved answers (SPEC section 9)."),
+        ]
+    ]  # fmt: skip
 
 
 @with_config(_FORBID)
@@ -277,6 +420,8 @@ class _BatchEnvelope(TypedDict):
     columns: NotRequired[Columns]
     units: NotRequired[Units]
     methods: NotRequired[Methods]
+    handling_qualities: NotRequired[HandlingQualitiesRequest]
+    jacobian: NotRequired[SensitivityParameters]
 
 
 def _batch_rules(value: Any, handler: Any) -> Any:
@@ -290,6 +435,9 @@ def _batch_rules(value: Any, handler: Any) -> Any:
         if "units" not in data:
             problems.append(InitErrorDetails(type="missing", loc=("units",), input=data))
         problems += _columns_rules(data["columns"])
+    elif "jacobian" in data:
+        message = "'jacobian' belongs to the columnar form; use /v1/dutch-roll/sensitivity."
+        problems.append(_custom(("jacobian",), "jacobian_columns_only", message, None))
     elif "units" in data:
         message = "'units' belongs to the columnar form; each aircraft gives its own units."
         problems.append(_custom(("units",), "units_per_aircraft", message, data["units"]))
@@ -362,6 +510,20 @@ class SweepRequest(TypedDict):
     ]
     values: SweepValues
     methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    handling_qualities: NotRequired[
+        Annotated[HandlingQualitiesRequest, Field(description="MIL-F-8785C class, category.")]
+    ]
+
+
+@with_config(_FORBID)
+class SensitivityRequest(Aircraft):
+    """One aircraft, the inputs to differentiate with respect to, and the methods."""
+
+    parameters: NotRequired[SensitivityParameters]
+    methods: NotRequired[SensitivityMethods]  # type: ignore[misc]
+
+
+ValidSensitivityRequest = Annotated[SensitivityRequest, WrapValidator(_check_aircraft)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -421,6 +583,7 @@ class ModeResult(TypedDict, total=False):
     eigenvector: dict[str, EigenComponent] | None
     phi_beta_ratio: float | None
     within_validity: bool
+    agrees_with_exact: bool | None
     error_vs_exact: ErrorVsExact | None
     components: Components | None
 
@@ -480,6 +643,71 @@ class Ratios(TypedDict):
     R_n_rbar: float
 
 
+class HQRequirement(TypedDict):
+    """One MIL-F-8785C requirement: the value and its minimum at Levels 1, 2, 3."""
+
+    quantity: str
+    value: float | None
+    minimum: list[float | None]
+
+
+class DutchRollLevel(TypedDict):
+    """A method's Dutch roll by MIL-F-8785C Table VI; level null when Level 3 is not met."""
+
+    level: int | None
+    requirements: list[HQRequirement]
+    phi_beta: float | None
+    omega_n2_phi_beta: float | None
+
+
+class RollLevel(TypedDict):
+    """Table VII: the roll-mode time constant and its maximum at Levels 1, 2, 3."""
+
+    level: int | None
+    time_constant_s: float | None
+    maximum_s: list[float | None]
+
+
+class SpiralLevel(TypedDict):
+    """Table VIII: the spiral's time to double (null when convergent) and its minimum."""
+
+    level: int | None
+    time_to_double_s: float | None
+    minimum_s: list[float | None]
+
+
+class RollSpiralLevel(TypedDict):
+    """The coupled roll-spiral oscillation's zeta omega_n and its minimum."""
+
+    level: int | None
+    zeta_omega_n_rad_s: float | None
+    minimum_rad_s: list[float | None]
+
+
+HandlingQualities = TypedDict(
+    "HandlingQualities",
+    {
+        "standard": str,
+        "class": str,
+        "category": str,
+        "flight_phase": str | None,
+        "dutch_roll": dict[str, DutchRollLevel],
+        "roll": RollLevel | None,
+        "spiral": SpiralLevel | None,
+        "roll_spiral": RollSpiralLevel | None,
+    },
+)
+"""MIL-F-8785C Levels of the Dutch roll (per method) and of the exact solver's other modes."""
+
+
+class InertiaAxes(TypedDict):
+    """The stability-axis inertias used, from body-axis ones and alpha (SPEC section 7)."""
+
+    ixx: float
+    izz: float
+    ixz: float
+
+
 class DutchRollReport(TypedDict):
     """The evaluation of one aircraft."""
 
@@ -491,6 +719,8 @@ class DutchRollReport(TypedDict):
     methods: dict[str, ModeResult]
     other_modes: OtherModes
     warnings: list[ReportWarning]
+    handling_qualities: HandlingQualities | None
+    inertia_stability_axes: NotRequired[InertiaAxes]
 
 
 class ProblemError(TypedDict):
@@ -543,6 +773,7 @@ class SweepSeries(TypedDict):
     damped_frequency_rad_s: list[float | None]
     damping_ratio: list[float | None]
     within_validity: list[bool]
+    handling_level: NotRequired[list[int | None]]
 
 
 class SweepWarning(ReportWarning):
@@ -559,6 +790,19 @@ class SweepResult(TypedDict):
     values: list[float]
     methods: dict[str, SweepSeries]
     warnings: list[SweepWarning]
+    handling_qualities: NotRequired[dict[str, list[int | None]]]
+
+
+class SensitivityResult(TypedDict):
+    """Partial derivatives of each method's Dutch roll: {method: {quantity: {input: d}}}, d in
+    the quantity's unit per the input's unit; ``ranking``: the inputs by |d sigma/d x| |x|."""
+
+    name: str | None
+    units: str
+    parameters: list[str]
+    methods: dict[str, dict[str, dict[str, float | None]]]
+    ranking: list[str]
+    warnings: list[ReportWarning]
 
 
 class Example(TypedDict):

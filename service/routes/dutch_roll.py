@@ -45,6 +45,7 @@ _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
 _AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
 _AIRCRAFT_LIST = TypeAdapter(list[schemas.ValidAircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)
+_SENSITIVITY = TypeAdapter(schemas.ValidSensitivityRequest)
 
 
 def _parse(adapter: TypeAdapter[Any], body: bytes) -> Any:
@@ -164,13 +165,14 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         raise ProblemException(too_large_problem(["body", "aircraft"], detail))
     observe_batch("rows", n)
     valid, rows, errors = _valid_items(items)
+    hq = data.get("handling_qualities")
     del items, data
     results: list[Any] = [None] * n
     for i, err in errors.items():
         results[i] = err
     if valid:
-        for i, rep in zip(rows, drcore.evaluate_batch(valid, methods, errors="collect"),
-                          strict=True):  # fmt: skip
+        answers = drcore.evaluate_batch(valid, methods, errors="collect", handling_qualities=hq)
+        for i, rep in zip(rows, answers, strict=True):
             results[i] = _item_error(i, rep) if isinstance(rep, drcore.InputError) else rep
     if n <= BLOCK:
         return JSONResponse(dumps({"results": results}))
@@ -200,7 +202,10 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
     state.input_shape = "columns"
     observe_batch("columns", n)
     # The contract's columns hold numbers only: no null for a value not given.
-    result = drcore.evaluate_columns(columns, data["units"], methods, nulls=False)
+    result = drcore.evaluate_columns(
+        columns, data["units"], methods, nulls=False,
+        handling_qualities=data.get("handling_qualities"), jacobian=data.get("jacobian"),
+    )  # fmt: skip
     return JSONResponse(dumps({"columns": _encode_columns(result)}))
 
 
@@ -280,10 +285,41 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         values = np.linspace(values["start"], values["stop"], values["num"])
     aircraft = data["aircraft"]
     methods = data.get("methods", schemas.DEFAULT_METHODS)
-    result = drcore.sweep(aircraft, data["parameter"], values, methods)
+    result = drcore.sweep(
+        aircraft, data["parameter"], values, methods,
+        handling_qualities=data.get("handling_qualities"),
+    )  # fmt: skip
     if svg:
         return Response(sweep_chart(result, aircraft["units"]), media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
+
+
+@router.post(
+    "/sensitivity",
+    operation_id="dutchRollSensitivity",
+    summary="Sensitivities of one aircraft's Dutch roll",
+    response_model=schemas.SensitivityResult,
+    response_class=JSONResponse,
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body(
+        "SensitivityRequest",
+        {
+            "jet-transport": (
+                "The jet's sensitivities to C_n,beta and C_l,pbar",
+                {**_JET, "parameters": ["Cn_beta", "Cl_pbar"]},
+            )
+        },
+    ),
+)
+async def dutch_roll_sensitivity(request: Request) -> Response:
+    """Partial derivatives of the damping rate, damped and natural frequency and damping ratio
+    with respect to each requested input: exact (left and right eigenvectors) beside the
+    improved closed form (differentiated analytically), and the inputs ranked by their effect
+    on the damping."""
+    data = _parse(_SENSITIVITY, await request.body())
+    methods = data.pop("methods", ["exact", "improved"])
+    parameters = data.pop("parameters", None)
+    return JSONResponse(drcore.sensitivity(data, parameters, methods))
 
 
 def wants_svg(accept: str) -> bool:

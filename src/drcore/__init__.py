@@ -19,6 +19,7 @@ from drcore.evaluate import (
     evaluate,
     evaluate_batch,
     evaluate_columns,
+    sensitivity,
     sweep,
 )
 from drcore.examples import examples
@@ -37,6 +38,7 @@ __all__ = [
     "evaluate_batch",
     "evaluate_columns",
     "examples",
+    "sensitivity",
     "sweep",
     "warmup",
 ]

@@ -11,23 +11,44 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.inputs import RAW, Aircraft, Batch, normalize
-from drcore.kernel import DEFAULT_METHODS, WARNING_CODES, Solution, check_methods, solve
+from drcore.inputs import DERIVATIVES, RAW, Aircraft, Batch, normalize
+from drcore.kernel import (
+    DEFAULT_METHODS,
+    SENSITIVE,
+    WARNING_CODES,
+    Solution,
+    check_methods,
+    jacobian_columns,
+    solve,
+)
+from drcore.physics.sensitivity import PARAMETERS
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.report import columns as _columns
 from drcore.report.dicts import reports
 from drcore.report.table import warning_message
 from drcore.report.types import DutchRollReport
 
-__all__ = ["SWEEP_PARAMETERS", "evaluate", "evaluate_batch", "evaluate_columns", "sweep"]
+__all__ = [
+    "DEFAULT_SENSITIVITY_PARAMETERS",
+    "SENSITIVITY_PARAMETERS",
+    "SWEEP_PARAMETERS",
+    "evaluate",
+    "evaluate_batch",
+    "evaluate_columns",
+    "sensitivity",
+    "sweep",
+]
 
 
 def _solve(batch: Batch, methods: tuple[str, ...], wanted: list[str] | None = None) -> Solution:
-    return solve(batch.raw, batch.given, batch.imperial, methods, wanted)
+    return solve(batch.raw, batch.given, batch.imperial, methods, wanted, hq=batch.hq)
 
 
 def evaluate(
     aircraft: Aircraft | Mapping[str, Any],
     methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> DutchRollReport:
     """Evaluate one aircraft's Dutch roll by each requested method.
 
@@ -38,6 +59,10 @@ def evaluate(
         ``derivatives``).
     methods : iterable of str
         Any of ``"exact"``, ``"traditional"``, ``"improved"``, ``"full"``; default the first three.
+    handling_qualities : mapping, optional
+        MIL-F-8785C ``{"class": "I" | "II-C" | "II-L" | "III" | "IV", "category": "A" | "B" |
+        "C", "flight_phase": "CO" | "GA"}`` (a mapping aircraft may carry it itself): the
+        report's ``handling_qualities`` then gives the Levels.
 
     Returns
     -------
@@ -60,7 +85,9 @@ def evaluate(
     >>> [w["code"] for w in rep["warnings"]]
     ['traditional_outside_validity']
     """
-    report: DutchRollReport = evaluate_batch([aircraft], methods)[0]
+    report: DutchRollReport = evaluate_batch(
+        [aircraft], methods, handling_qualities=handling_qualities
+    )[0]
     return report
 
 
@@ -69,6 +96,7 @@ def evaluate_batch(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     errors: str = "raise",
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> list[Any]:
     """Evaluate many aircraft in one call; one report each, in order.
 
@@ -82,6 +110,8 @@ def evaluate_batch(
         ``"raise"``: the first bad aircraft raises :class:`InputError` (with its index).
         ``"collect"``: a bad aircraft gets its :class:`InputError` in its place in the result and
         the others are still evaluated.
+    handling_qualities : mapping, optional
+        MIL-F-8785C class and category for every aircraft that does not give its own.
 
     Returns
     -------
@@ -101,7 +131,7 @@ def evaluate_batch(
         raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
     if isinstance(aircraft, Aircraft | Mapping | str | bytes):
         raise InputError("aircraft", "a list of aircraft", type(aircraft).__name__)
-    batch = normalize(aircraft, collect=errors == "collect")
+    batch = normalize(aircraft, collect=errors == "collect", handling_qualities=handling_qualities)
     out: list[Any] = [None] * batch.n
     good = [i for i in range(batch.n) if i not in batch.errors]
     for i, err in batch.errors.items():
@@ -110,7 +140,15 @@ def evaluate_batch(
         sol = _solve(batch, chosen)
         for i, rep in zip(good, reports(sol, batch.names, batch.units, good), strict=True):
             out[i] = rep
+        if batch.body_axes is not None:  # the stability-axis inertias used, echoed
+            for i in np.flatnonzero(batch.body_axes).tolist():
+                if i not in batch.errors:
+                    ixx, izz, ixz = (float(batch.raw[i, RAW.index(k)]) for k in _INERTIAS)
+                    out[i]["inertia_stability_axes"] = {"ixx": ixx, "izz": izz, "ixz": ixz}
     return out
+
+
+_INERTIAS = ("ixx", "izz", "ixz")
 
 
 def evaluate_columns(
@@ -119,6 +157,8 @@ def evaluate_columns(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     nulls: bool = True,
+    handling_qualities: Mapping[str, Any] | None = None,
+    jacobian: Iterable[str] | None = None,
 ) -> dict[str, dict[str, NDArray[Any]]]:
     """Evaluate many aircraft given as columns; answer in columns.
 
@@ -136,6 +176,15 @@ def evaluate_columns(
     nulls : bool
         Whether a list may hold None for a row that does not give that field (the default);
         False refuses None as a value, as the HTTP contract's columns do.
+    handling_qualities : mapping, optional
+        MIL-F-8785C class and category of every row: each method's columns then have
+        ``hq_level`` (its Dutch-roll Level) and the answer a ``handling_qualities`` entry with
+        ``roll_level``, ``spiral_level`` and ``roll_spiral_level`` from the exact solver.
+    jacobian : iterable of str, optional
+        Inputs (:data:`SENSITIVITY_PARAMETERS`): the exact and improved columns then also have
+        ``d_<quantity>_d_<input>`` for the damping rate, damped and natural frequency and
+        damping ratio (SPEC section 9), so that an optimiser gets values and gradients of
+        many points in one call.
 
     Returns
     -------
@@ -168,10 +217,28 @@ def evaluate_columns(
     if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
         from drcore import dask
 
+        if handling_qualities is not None:
+            raise InputError("handling_qualities", "not given with dask columns", "it")
         return dask.evaluate_columns(columns, units, methods, nulls=nulls)
     chosen = check_methods(methods)
-    batch = normalize(columns, units, nulls=nulls)
-    return _columns.columns(_solve(batch, chosen, _columns.outputs(chosen)))
+    batch = normalize(columns, units, nulls=nulls, handling_qualities=handling_qualities)
+    with_hq = batch.hq is not None
+    wanted = _columns.outputs(chosen, with_hq)
+    params: tuple[str, ...] = ()
+    if jacobian is not None:
+        params = _check_parameters(jacobian)
+        wanted += jacobian_outputs(tuple(m for m in chosen if m in SENSITIVE), params)
+    sol = _solve(batch, chosen, wanted)
+    jac = {
+        m: {jacobian_columns(q, p): sol.column(f"{m}.d.{q}.{p}").copy()
+            for q in SENSITIVITY_QUANTITIES for p in params}
+        for m in chosen if m in SENSITIVE and params
+    }  # fmt: skip
+    result = _columns.columns(sol)
+    for m, cols in jac.items():
+        for name, col in cols.items():
+            result[m][name] = np.ma.masked_invalid(col)
+    return result
 
 
 SWEEP_PARAMETERS = RAW
@@ -197,6 +264,8 @@ def sweep(
     parameter: str,
     values: ArrayLike,
     methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Vary one input of an aircraft and follow each method's Dutch-roll root.
 
@@ -209,6 +278,10 @@ def sweep(
     values : array_like
         The values it takes, in the aircraft's units.
     methods : iterable of str
+    handling_qualities : mapping, optional
+        MIL-F-8785C class and category (or the aircraft mapping's own): each method's series
+        then has ``handling_level``, and the result ``handling_qualities`` with the series
+        ``roll_level``, ``spiral_level``, ``roll_spiral_level``.
 
     Returns
     -------
@@ -226,6 +299,8 @@ def sweep(
     [-0.00963, -0.00839]
     """
     chosen = check_methods(methods)
+    if handling_qualities is None and isinstance(aircraft, Mapping):
+        handling_qualities = aircraft.get("handling_qualities")
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
     if parameter not in SWEEP_PARAMETERS:
         raise InputError("parameter", "one of " + ", ".join(SWEEP_PARAMETERS), repr(parameter)[:60])
@@ -246,8 +321,11 @@ def sweep(
         )),
         "ratios.R_l_pbar",
     ]  # fmt: skip
+    if handling_qualities is not None:
+        chosen_outputs += [f"{m}.hq.level" for m in chosen]
+        chosen_outputs += [f"other.hq.{mode}.level" for mode in _HQ_MODES]
     try:
-        batch = normalize(cols, ac.units)
+        batch = normalize(cols, ac.units, handling_qualities=handling_qualities)
     except InputError as exc:
         if exc.param in (parameter, "aircraft") or parameter in exc.param.split("/"):
             raise InputError("values", exc.expected, exc.got, index=exc.index) from None
@@ -261,6 +339,8 @@ def sweep(
             **{k: _floats(sol.column(f"{m}.{k}")) for k in _SERIES},
             "within_validity": (sol.column(f"{m}.within_validity") == 1.0).tolist(),
         }
+        if handling_qualities is not None:
+            series[m]["handling_level"] = _levels(sol.column(f"{m}.hq.level"))
     lp = sol.column("ratios.R_l_pbar")
     bits = {m: sol.column(f"{m}.warnings").astype(np.int64) for m in chosen}
     warnings = []
@@ -279,10 +359,137 @@ def sweep(
                 "points": int(hit.sum()),
             }
         )
-    return {
+    result: dict[str, Any] = {
         "name": ac.name,
         "parameter": parameter,
         "values": arr.tolist(),
         "methods": series,
         "warnings": warnings,
+    }
+    if handling_qualities is not None:
+        result["handling_qualities"] = {
+            f"{mode}_level": _levels(sol.column(f"other.hq.{mode}.level")) for mode in _HQ_MODES
+        }
+    return result
+
+
+_HQ_MODES = ("roll", "spiral", "roll_spiral")
+
+
+def _levels(col: NDArray[np.float64]) -> list[int | None]:
+    return [None if x is None else int(x) for x in _floats(col)]
+
+
+SENSITIVITY_PARAMETERS = PARAMETERS
+DEFAULT_SENSITIVITY_PARAMETERS = (*DERIVATIVES, "ixx", "izz", "airspeed", "density")
+SENSITIVITY_METHODS = SENSITIVE
+
+
+def _check_parameters(parameters: Iterable[str] | None) -> tuple[str, ...]:
+    if parameters is None:
+        return DEFAULT_SENSITIVITY_PARAMETERS
+    if isinstance(parameters, str):
+        parameters = (parameters,)
+    out: list[str] = []
+    for p in parameters:
+        if not isinstance(p, str) or p not in PARAMETERS:
+            raise InputError("parameters", "a list of " + ", ".join(PARAMETERS), repr(p)[:60])
+        if p not in out:
+            out.append(p)
+    if not out:
+        raise InputError("parameters", "at least one input name", "an empty list")
+    return tuple(out)
+
+
+def _check_sensitive(methods: Iterable[str] | str) -> tuple[str, ...]:
+    chosen = check_methods(methods)
+    for m in chosen:
+        if m not in SENSITIVE:
+            raise InputError("methods", "a list of 'exact', 'improved'", repr(m)[:60])
+    return chosen
+
+
+def jacobian_outputs(methods: tuple[str, ...], parameters: tuple[str, ...]) -> list[str]:
+    """The kernel outputs of the sensitivities of ``methods`` to ``parameters``."""
+    return [f"{m}.d.{q}.{p}" for m in methods for q in SENSITIVITY_QUANTITIES for p in parameters]
+
+
+def sensitivity(
+    aircraft: Aircraft | Mapping[str, Any],
+    parameters: Iterable[str] | None = None,
+    methods: Iterable[str] | str = SENSITIVE,
+    *,
+    units: str | Sequence[str] | NDArray[Any] | None = None,
+) -> dict[str, Any]:
+    """Partial derivatives of the Dutch roll's damping rate, damped and natural frequency and
+    damping ratio with respect to each of ``parameters`` (SPEC section 9).
+
+    ``exact``: from the right and left eigenvectors of Eq. 1; ``improved``: Eqs. 28-31
+    differentiated analytically. Each d is in the output's unit per the input's unit.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or mapping, or columns
+        One aircraft (the contract's request shape), or columns (with ``units``).
+    parameters : iterable of str, optional
+        Inputs among :data:`SENSITIVITY_PARAMETERS`; default the nine derivatives, ``ixx``,
+        ``izz``, ``airspeed``, ``density``.
+    methods : iterable of str
+        ``"exact"`` and/or ``"improved"``.
+    units : str, optional
+        Given: ``aircraft`` is columns, and the answer is ``{method: {quantity: {parameter:
+        array}}}`` (NaN where a root has no derivative).
+
+    Returns
+    -------
+    dict
+        One aircraft: ``name``, ``units``, ``parameters``, ``methods`` (``{method: {quantity:
+        {parameter: d}}}``, None where it does not exist), ``ranking`` (the parameters by the
+        size of their effect on the exact (else improved) damping rate, |d sigma / d x| |x|,
+        largest first) and the report's ``warnings``.
+
+    Examples
+    --------
+    >>> from drcore import examples, sensitivity
+    >>> s = sensitivity(examples()["jet-transport"], ["Cn_beta"])
+    >>> round(s["methods"]["exact"]["damping_rate_per_s"]["Cn_beta"], 4)
+    0.0887
+    """
+    chosen = _check_sensitive(methods)
+    params = _check_parameters(parameters)
+    wanted = jacobian_outputs(chosen, params)
+    if units is not None:
+        batch = normalize(aircraft, units)
+        sol = _solve(batch, chosen, wanted)
+        return {
+            m: {q: {p: sol.column(f"{m}.d.{q}.{p}") for p in params}
+                for q in SENSITIVITY_QUANTITIES}
+            for m in chosen
+        }  # fmt: skip
+    if not isinstance(aircraft, Aircraft | Mapping):
+        raise InputError("aircraft", "an aircraft (or columns with units)", type(aircraft).__name__)
+    batch = normalize([aircraft])
+    report = reports(_solve(batch, chosen), batch.names, batch.units)[0]
+    sol = _solve(batch, chosen, wanted)
+    out: dict[str, Any] = {}
+    for m in chosen:
+        out[m] = {}
+        for q in SENSITIVITY_QUANTITIES:
+            values = _floats(np.array([sol.column(f"{m}.d.{q}.{p}")[0] for p in params]))
+            out[m][q] = dict(zip(params, values, strict=True))
+    lead = chosen[0]
+    row = batch.raw[0]
+    size = {p: abs(float(row[RAW.index(p)])) if p in RAW else 0.0 for p in params}
+    effect = {
+        p: abs(d) * size[p] if d is not None and np.isfinite(size[p]) else -1.0
+        for p, d in out[lead]["damping_rate_per_s"].items()
+    }
+    ranking = sorted(params, key=lambda p: -effect[p])
+    return {
+        "name": batch.names[0],
+        "units": batch.units[0],
+        "parameters": list(params),
+        "methods": out,
+        "ranking": ranking,
+        "warnings": report["warnings"],
     }

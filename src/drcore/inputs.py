@@ -20,11 +20,13 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.physics import checks
+from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
 from drcore.physics.checks import GRAVITY, RAW, resolve
+from drcore.physics.ratios import stability_axes
 
 __all__ = [
+    "AVL_ALIASES",
     "DERIVATIVES",
     "GRAVITY",
     "RAW",
@@ -38,10 +40,26 @@ __all__ = [
 UNITS = ("imperial", "si")
 DERIVATIVES = RAW[11:]
 TOP_FIELDS = RAW[:11]
-_TOP = frozenset((*TOP_FIELDS, "units", "name"))
+AVL_ALIASES = {
+    "CYb": "CY_beta",
+    "CYp": "CY_pbar",
+    "CYr": "CY_rbar",
+    "Clb": "Cl_beta",
+    "Clp": "Cl_pbar",
+    "Clr": "Cl_rbar",
+    "Cnb": "Cn_beta",
+    "Cnp": "Cn_pbar",
+    "Cnr": "Cn_rbar",
+}
+"""AVL's stability-axis derivative names, accepted for the contract's."""
+OPTIONS = ("handling_qualities", "inertia_axes", "alpha_deg")
+"""Per-aircraft options beside its numbers: MIL-F-8785C class and category, inertia axes."""
+INERTIA_AXES = ("stability", "body")
+_TOP = frozenset((*TOP_FIELDS, "units", "name", *OPTIONS))
 _TOP_AND_DERIVATIVES = _TOP | {"derivatives"}
 _DERIVATIVES = frozenset(DERIVATIVES)
 _COLUMNS = frozenset(RAW)
+_COLUMN_NAMES = _COLUMNS | set(AVL_ALIASES) | {"alpha_deg"}
 _NUMBERS = frozenset((float, int))
 _NUMPY_NUMBERS = (np.floating, np.integer)
 _INDEX = {name: k for k, name in enumerate(RAW)}
@@ -70,6 +88,11 @@ class Batch:
     names: list[str | None]
     units: list[str]
     errors: dict[int, InputError] = field(default_factory=dict)
+    hq: NDArray[np.int64] | None = None
+    """MIL-F-8785C (class, category, phase) codes per aircraft, class -1 where not asked for;
+    None when no aircraft asked."""
+    body_axes: B | None = None
+    """Which aircraft gave body-axis inertias (then rotated, in ``raw``); None when none did."""
 
     @property
     def n(self) -> int:
@@ -140,6 +163,7 @@ def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
         raise InputError("derivatives", "an object of the nine derivatives", "nothing", index=i)
     if not isinstance(derivs, Mapping):
         raise InputError("derivatives", "an object", _got(derivs), index=i)
+    derivs = _unalias(derivs, "derivatives.", i)
     if not (_TOP_AND_DERIVATIVES.issuperset(a) and _DERIVATIVES.issuperset(derivs)):
         unknown = sorted(set(derivs) - _DERIVATIVES, key=str)
         if unknown:
@@ -157,6 +181,60 @@ def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
     if name is not None and not isinstance(name, str):
         raise InputError("name", "a string", _got(name), index=i)
     return {**a, **derivs}, units, name
+
+
+def _unalias(data: Mapping[str, Any], prefix: str, i: int | None) -> Mapping[str, Any]:
+    """AVL's names turned into the contract's; a name and its alias both: an error."""
+    if not any(k in AVL_ALIASES for k in data):
+        return data
+    out = dict(data)
+    for alias, name in AVL_ALIASES.items():
+        if alias in out:
+            if name in data:
+                raise InputError(
+                    f"{prefix}{alias}", f"given once: '{name}' or its AVL alias '{alias}'",
+                    "both", index=i,
+                )  # fmt: skip
+            out[name] = out.pop(alias)
+    return out
+
+
+def _hq_codes(value: Any, i: int | None) -> tuple[int, int, int]:
+    """MIL-F-8785C's ``{"class", "category", "flight_phase"}`` as codes (class -1: None)."""
+    if value is None:
+        return -1, 0, 0
+    if not isinstance(value, Mapping):
+        raise InputError("handling_qualities", "an object", _got(value), index=i)
+    extra = sorted(set(value) - {"class", "category", "flight_phase"}, key=str)
+    if extra:
+        raise InputError(f"handling_qualities.{extra[0]}", "one of 'class', 'category', "
+                         "'flight_phase'", "an unknown field", index=i)  # fmt: skip
+    cls, cat, phase = value.get("class"), value.get("category"), value.get("flight_phase")
+    if cls not in handling.CLASSES:
+        raise InputError("handling_qualities.class", "one of " + ", ".join(
+            f"'{c}'" for c in handling.CLASSES), _got(cls), index=i)  # fmt: skip
+    if cat not in handling.CATEGORIES:
+        raise InputError("handling_qualities.category", "one of 'A', 'B', 'C'", _got(cat), index=i)
+    if phase is not None and phase not in handling.PHASES[1:]:
+        raise InputError("handling_qualities.flight_phase", "'CO' or 'GA' (or absent)",
+                         _got(phase), index=i)  # fmt: skip
+    if phase is not None and cat != "A":
+        raise InputError("handling_qualities.flight_phase", "given only with category 'A' "
+                         "(CO and GA are Category A phases)", _got(phase), index=i)  # fmt: skip
+    return (
+        handling.CLASSES.index(cls),
+        handling.CATEGORIES.index(cat),
+        0 if phase is None else handling.PHASES.index(phase),
+    )
+
+
+def _axes(value: Any, i: int | None) -> bool:
+    """Whether ``inertia_axes`` says body axes."""
+    if value is None or value == "stability":
+        return False
+    if value == "body":
+        return True
+    raise InputError("inertia_axes", "'stability' or 'body'", _got(value), index=i)
 
 
 def _number(value: Any) -> bool:
@@ -188,12 +266,23 @@ def _from_rows(items: Sequence[Any]) -> Batch:
     names: list[str | None] = []
     errors: dict[int, InputError] = {}
     keep: list[int] = []
+    hq = np.full((n, 3), -1, dtype=np.int64)
+    body = np.zeros(n, dtype=np.bool_)
+    alpha = np.full(n, np.nan)
     for i, a in enumerate(items):
         try:
             flat, unit, name = _flatten(a, i if multi else None)
+            if isinstance(a, Aircraft):
+                a = a.options()
+            if isinstance(a, Mapping):
+                hq[i] = _hq_codes(a.get("handling_qualities"), i if multi else None)
+                body[i] = _axes(a.get("inertia_axes"), i if multi else None)
+                alpha[i] = _alpha(a.get("alpha_deg"), body[i], i if multi else None)
         except InputError as exc:
             errors[i] = exc
             flat, unit, name = {}, "imperial", None
+            hq[i] = -1
+            body[i] = False
         else:
             keep.append(i)
         flats.append(flat)
@@ -217,8 +306,43 @@ def _from_rows(items: Sequence[Any]) -> Batch:
         raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
     given = np.array(values, dtype=object).reshape(n, len(RAW)) != None  # noqa: E711
     imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
-    return Batch(np.ascontiguousarray(raw), np.ascontiguousarray(given), imperial, names,
-                 units, errors)  # fmt: skip
+    return _rotated(Batch(np.ascontiguousarray(raw), np.ascontiguousarray(given), imperial,
+                          names, units, errors, hq if (hq[:, 0] >= 0).any() else None,
+                          body if body.any() else None), alpha)  # fmt: skip
+
+
+def _alpha(value: Any, body: bool, i: int | None) -> float:
+    if value is None:
+        if body:
+            raise InputError("alpha_deg", "the trim angle of attack in degrees, with "
+                             "inertia_axes 'body'", "nothing", index=i)  # fmt: skip
+        return float("nan")
+    if not body:
+        raise InputError("alpha_deg", "given only with inertia_axes 'body'", _got(value), index=i)
+    if not _number(value) or not np.isfinite(value) or not -90.0 <= float(value) <= 90.0:
+        raise InputError("alpha_deg", "a finite number of degrees in -90 .. 90", _got(value),
+                         index=i)  # fmt: skip
+    return float(value)
+
+
+def _rotated(batch: Batch, alpha: F64) -> Batch:
+    """Body-axis inertias into the stability axes (SPEC section 7), in place."""
+    if batch.body_axes is None:
+        return batch
+    ixx, izz, ixz = (_INDEX[k] for k in ("ixx", "izz", "ixz"))
+    rows = np.flatnonzero(batch.body_axes).astype(np.int64)
+    ok = batch.given[rows][:, [ixx, izz]].all(axis=1) & np.isfinite(
+        batch.raw[rows][:, [ixx, izz]]
+    ).all(axis=1)
+    rows = rows[ok]
+    x = batch.raw[:, ixz]
+    x[rows] = np.where(batch.given[rows, ixz], x[rows], 0.0)
+    batch.given[rows, ixz] = True
+    cols = [np.ascontiguousarray(batch.raw[:, k]) for k in (ixx, izz, ixz)]
+    stability_axes(cols[0], cols[1], cols[2], np.ascontiguousarray(alpha), rows)
+    for c, k in zip(cols, (ixx, izz, ixz), strict=True):
+        batch.raw[:, k] = c
+    return batch
 
 
 def _length(columns: Mapping[str, Any]) -> int:
@@ -305,6 +429,7 @@ def _from_columns(
 ) -> Batch:
     if not isinstance(columns, Mapping):
         raise InputError("columns", "a mapping of field names to columns", _got(columns))
+    columns = _unalias(columns, "", None)
     unknown = sorted(set(columns) - _COLUMNS, key=str)
     if unknown:
         raise InputError(str(unknown[0]), "one of the aircraft's fields", "an unknown field")
@@ -325,6 +450,7 @@ def normalize(
     *,
     collect: bool = False,
     nulls: bool = True,
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> Batch:
     """Normalize and check one or many aircraft, in any of drcore's input forms.
 
@@ -343,6 +469,9 @@ def normalize(
         an unknown field, still raise).
     nulls : bool
         For columns: whether a list may hold None where a row does not give that field.
+    handling_qualities : mapping, optional
+        MIL-F-8785C ``{"class", "category", "flight_phase"}`` for every aircraft that does not
+        give its own.
 
     Returns
     -------
@@ -375,6 +504,12 @@ def normalize(
         batch = _from_rows(data)
     else:
         raise InputError("aircraft", "an aircraft or a list of them", _got(type(data).__name__))
+    if handling_qualities is not None:
+        codes = _hq_codes(handling_qualities, None)
+        hq = batch.hq if batch.hq is not None else np.full((batch.n, 3), -1, dtype=np.int64)
+        hq[hq[:, 0] < 0] = codes
+        batch = Batch(batch.raw, batch.given, batch.imperial, batch.names, batch.units,
+                      batch.errors, hq, batch.body_axes)  # fmt: skip
     status = np.empty(batch.n, dtype=np.int64)
     _check(batch.raw, batch.given, batch.imperial, status)
     multi = batch.n > 1
@@ -428,6 +563,13 @@ class Aircraft:
     altitude: float | None = None
     gravity: float | None = None
     name: str | None = None
+    handling_qualities: Mapping[str, str] | None = None
+    inertia_axes: str | None = None
+    alpha_deg: float | None = None
+
+    def options(self) -> dict[str, Any]:
+        """The options beside the numbers: handling qualities, inertia axes (None: not given)."""
+        return {k: getattr(self, k) for k in OPTIONS}
 
     def __post_init__(self) -> None:
         if self.name is not None and not isinstance(self.name, str):
@@ -462,11 +604,14 @@ class Aircraft:
             if f not in flat:
                 raise InputError(f, "present (a finite number)", "nothing")
         values = {k: v for k, v in flat.items() if k in _COLUMNS and v is not None}
-        return cls(units=units, name=name, **values)
+        options = {k: data[k] for k in OPTIONS if data.get(k) is not None}
+        return cls(units=units, name=name, **values, **options)
 
     def to_dict(self) -> dict[str, Any]:
         """The contract's request shape, fields that were not given left out."""
         raw = asdict(self)
         out = {k: v for k, v in raw.items() if k not in DERIVATIVES and v is not None}
+        if self.handling_qualities is not None:
+            out["handling_qualities"] = dict(self.handling_qualities)
         out["derivatives"] = {d: raw[d] for d in DERIVATIVES}
         return out

@@ -32,8 +32,8 @@ from numba import njit, prange
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.physics import exact, improved, traditional
-from drcore.physics.checks import RAW, resolve
+from drcore.physics import exact, handling, improved, sensitivity, traditional
+from drcore.physics.checks import RAW, _resolve, resolve
 from drcore.physics.modes import (
     LN2,
     NAN,
@@ -58,6 +58,7 @@ __all__ = [
     "WARNING_CODES",
     "Solution",
     "check_methods",
+    "jacobian_columns",
     "offset",
     "solve",
     "warmup",
@@ -75,7 +76,12 @@ WARNING_CODES = (
     "not_evaluable",
     "roll_spiral_coupled",
     "eigenvector_unavailable",
+    "approximation_disagrees",
+    "improved_unreliable",
 )
+
+HQ_QUANTITIES = ("damping_ratio", "zeta_omega_n", "natural_frequency")
+"""The Dutch-roll requirements of MIL-F-8785C Table VI, in report order."""
 
 MODE_OUTPUTS = (
     "evaluable",
@@ -95,6 +101,7 @@ MODE_OUTPUTS = (
     "time_to_double_s",
     "phi_beta_ratio",
     "within_validity",
+    "agrees_with_exact",
     *(f"eigenvector.{s}.{part}" for s in STATES for part in ("re", "im", "magnitude", "phase_deg")),
     "error_vs_exact.eigenvalue",
     "error_vs_exact.damping_rate",
@@ -105,6 +112,10 @@ MODE_OUTPUTS = (
     "components.yaw_damping_per_s",
     "components.coupling_damping_per_s",
     "components.phase_damping_per_s",
+    "hq.level",
+    *(f"hq.{q}.{part}" for q in HQ_QUANTITIES for part in ("value", "min1", "min2", "min3")),
+    "hq.omega_n2_phi_beta",
+    *(f"d.{q}.{p}" for q in sensitivity.QUANTITIES for p in sensitivity.PARAMETERS),
     "warnings",
 )
 """A method's outputs; ``warnings`` holds a bit per :data:`WARNING_CODES` entry."""
@@ -130,7 +141,13 @@ OTHER_OUTPUTS = (
     "roll_spiral.period_s",
     "roll_spiral.time_to_half_s",
     "roll_spiral.time_to_double_s",
-)
+    "hq.class",
+    "hq.category",
+    "hq.phase",
+    *(f"hq.{mode}.{part}" for mode, value in (
+        ("roll", "time_constant_s"), ("spiral", "time_to_double_s"), ("roll_spiral", "value"),
+    ) for part in ("level", value, "limit1", "limit2", "limit3")),
+)  # fmt: skip
 """The other lateral modes, from the exact solver (or the full one without it)."""
 RATIO_OUTPUTS = (*RATIO_NAMES, "time_scale_s")
 
@@ -151,9 +168,15 @@ PER_S = _M["eigenvalue_per_s.re"]
 SIGMA = _M["damping_rate_per_s"]
 PHI_BETA = _M["phi_beta_ratio"]
 WITHIN = _M["within_validity"]
+AGREES = _M["agrees_with_exact"]
 VECTOR = _M["eigenvector.beta.re"]
 ERRORS = _M["error_vs_exact.eigenvalue"]
 COMPONENTS = _M["components.R_Ds"]
+HQ = _M["hq.level"]
+SENS = _M[f"d.{sensitivity.QUANTITIES[0]}.{sensitivity.PARAMETERS[0]}"]
+NSENS = len(sensitivity.QUANTITIES) * len(sensitivity.PARAMETERS)
+SENSITIVE = ("exact", "improved")
+"""The methods with sensitivities (SPEC section 9)."""
 WARNINGS = _M["warnings"]
 _O = {name: i + len(METHODS) * _NM for i, name in enumerate(OTHER_OUTPUTS)}
 OTHER_OK = _O["ok"]
@@ -161,11 +184,18 @@ OTHER_COUPLED = _O["coupled"]
 ROLL = _O["roll.eigenvalue"]
 SPIRAL = _O["spiral.eigenvalue"]
 ROLL_SPIRAL = _O["roll_spiral.eigenvalue.re"]
+HQ_OTHER = _O["hq.class"]
 RATIO_BASE = len(METHODS) * _NM + len(OTHER_OUTPUTS)
 EXACT, TRADITIONAL, IMPROVED, FULL = range(4)
-(W_TRAD, W_IMP, W_NONOSC, W_DIVERGENT, W_NOT_EVALUABLE, W_COUPLED, W_VECTOR) = (
-    1 << j for j in range(len(WARNING_CODES))
-)
+(W_TRAD, W_IMP, W_NONOSC, W_DIVERGENT, W_NOT_EVALUABLE, W_COUPLED, W_VECTOR, W_DISAGREES,
+ W_UNRELIABLE) = (1 << j for j in range(len(WARNING_CODES)))  # fmt: skip
+UNRELIABLE_STEP = 0.07
+"""The improved root is flagged unreliable when one Newton step on Eq. 1's quartic would move
+it by more than this fraction of its size (:func:`drcore.physics.exact.newton_step`): on wide
+random fleets this catches 96% of its failures with 4% false alarms (bench/criterion.py)."""
+AGREEMENT_LIMIT = 0.1
+"""An approximation agrees with exact when its root is within this relative distance of the
+exact one and its damping rate has the same sign."""
 NRAW = len(RAW)
 
 
@@ -215,8 +245,11 @@ def _mode(
     within: bool,
     kind: int,
     flags: int,
+    agreement: float,
+    hq: np.ndarray,
 ) -> None:
-    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own)."""
+    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
+    ``agreement`` is :func:`agrees` against exact (NaN for exact and full themselves)."""
     inv_ts = 1.0 / r.ts
     q = quantities(p, inv_ts)
     _put(out, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
@@ -232,7 +265,10 @@ def _mode(
     _put(out, slots, base + SIGMA + 5, i, q.time_to_half)
     _put(out, slots, base + SIGMA + 6, i, q.time_to_double)
     _put(out, slots, base + WITHIN, i, 1.0 if within else 0.0)
+    _put(out, slots, base + AGREES, i, agreement)
     bits = flags
+    if agreement == 0.0:
+        bits |= W_DISAGREES
     if not p.ok:
         bits |= W_NOT_EVALUABLE
     else:
@@ -262,6 +298,7 @@ def _mode(
             ratio = NAN
     _put(out, slots, base + PHI_BETA, i, ratio)
     _put(out, slots, base + WARNINGS, i, float(bits))
+    _handling(out, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
     k = base + VECTOR
     polar = slots[k + 2] >= 0  # magnitudes and phases wanted (the report's, not the columns')
     _component(out, slots, k, i, vec[0], vok, polar)
@@ -270,6 +307,104 @@ def _mode(
     _component(out, slots, k + 12, i, vec[3], vok, polar)
     _component(out, slots, k + 16, i, vec[4], vok, polar)
     _component(out, slots, k + 20, i, vec[5], vok, polar)
+
+
+@njit(cache=True, error_model="numpy")
+def _sensitivities(
+    out: np.ndarray, slots: np.ndarray, base: int, i: int, x: np.ndarray, given: np.ndarray,
+    imperial: bool, r: Ratios, p: Pair, kind: int,
+) -> None:  # fmt: skip
+    """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted."""
+    k0 = base + SENS
+    wanted = False
+    for j in range(NSENS):
+        if slots[k0 + j] >= 0:
+            wanted = True
+            break
+    if not wanted:
+        return
+    d = np.empty((4, len(sensitivity.PARAMETERS)))
+    g = np.zeros(9, dtype=np.complex128)
+    ok = p.ok and p.oscillatory
+    if ok:
+        if kind == EXACT:
+            ok = sensitivity.exact_dlam(r, p.lam, g)
+        else:
+            ok = sensitivity.improved_dlam(r, g)
+    if ok:
+        _, mass, rho, grav, _ = _resolve(x, given, imperial)
+        jac = np.empty((9, len(sensitivity.PARAMETERS)))
+        dts = np.empty(len(sensitivity.PARAMETERS))
+        sensitivity.input_jacobian(r, mass, rho, grav, x, jac, dts)
+        sensitivity.dimensional(p.lam, r.ts, g, jac, dts, d)
+    else:
+        d[:, :] = NAN
+    n = len(sensitivity.PARAMETERS)
+    for q in range(4):
+        for j in range(n):
+            v = d[q, j]
+            _put(out, slots, k0 + q * n + j, i, v if math.isfinite(v) else NAN)
+
+
+@njit(cache=True, error_model="numpy")
+def _handling(
+    out: np.ndarray, slots: np.ndarray, k: int, i: int, hq: np.ndarray, zeta: float,
+    wn: float, phi_beta: float,
+) -> None:  # fmt: skip
+    """MIL-F-8785C Table VI for one method's Dutch roll (``hq``: class, category, phase)."""
+    if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
+        for j in range(14):
+            _put(out, slots, k + j, i, NAN)
+        return
+    ok = math.isfinite(zeta) and math.isfinite(wn) and math.isfinite(phi_beta)
+    m = handling.dutch_roll_minima(hq[0], hq[1], hq[2], wn, phi_beta)
+    _put(out, slots, k, i, handling.dutch_roll_level(zeta, wn, m) if ok else NAN)
+    values = (zeta, zeta * wn, wn)
+    minima = (m.zeta, m.zeta_omega_n, m.omega_n)
+    for j in range(3):
+        _put(out, slots, k + 1 + 4 * j, i, values[j] if ok else NAN)
+        for L in range(3):
+            _put(out, slots, k + 2 + 4 * j + L, i, minima[j][L] if ok else NAN)
+    _put(out, slots, k + 13, i, wn * wn * phi_beta if ok else NAN)
+
+
+@njit(cache=True, error_model="numpy")
+def _handling_other(
+    out: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray, r: Ratios, sol: exact.Exact
+) -> None:  # fmt: skip
+    """MIL-F-8785C Tables VII-VIII and the roll-spiral rule, from the exact solver's modes."""
+    k = HQ_OTHER
+    if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
+        for j in range(18):
+            _put(out, slots, k + j, i, NAN)
+        return
+    _put(out, slots, k, i, float(hq[0]))
+    _put(out, slots, k + 1, i, float(hq[1]))
+    _put(out, slots, k + 2, i, float(hq[2]))
+    single = sol.dutch.ok and not sol.coupled
+    coupled = sol.dutch.ok and sol.coupled
+    # The roll mode: its time constant, where it converges.
+    rs = sol.roll.real / r.ts if single else NAN
+    tau = -1.0 / rs if rs < 0.0 else NAN
+    limits = handling.roll_maxima(hq[0], hq[1])
+    _put(out, slots, k + 3, i, handling.level_at_most(tau, limits) if single else NAN)
+    _put(out, slots, k + 4, i, tau)
+    for L in range(3):
+        _put(out, slots, k + 5 + L, i, limits[L] if single else NAN)
+    # The spiral: its time to double, where it diverges (a convergent one meets Level 1).
+    limits = handling.spiral_minima(hq[1])
+    level, t2 = handling.spiral_level(sol.spiral.real / r.ts if single else NAN, limits)
+    _put(out, slots, k + 8, i, level)
+    _put(out, slots, k + 9, i, t2)
+    for L in range(3):
+        _put(out, slots, k + 10 + L, i, limits[L] if single else NAN)
+    # The coupled roll-spiral oscillation: its zeta omega_n, the damping rate.
+    zw = -sol.roll.real / r.ts if coupled else NAN
+    limits = handling.ROLL_SPIRAL_MIN
+    _put(out, slots, k + 13, i, handling.level_at_least(zw, limits) if coupled else NAN)
+    _put(out, slots, k + 14, i, zw)
+    for L in range(3):
+        _put(out, slots, k + 15 + L, i, limits[L] if coupled else NAN)
 
 
 @njit(cache=True, error_model="numpy")
@@ -306,6 +441,21 @@ def _errors(
         out, slots, base + ERRORS + 2, i,
         (qa.damped_frequency - qe.damped_frequency) / abs(qe.damped_frequency),
     )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def agrees(p: Pair, e: Pair) -> float:
+    """1 when the approximate root ``p`` agrees with the exact ``e`` (relative error at most
+    :data:`AGREEMENT_LIMIT`, damping of the same sign, a zero real part agreeing with either),
+    0 when not, NaN when either could not be evaluated."""
+    if not (p.ok and e.ok):
+        return NAN
+    size = abs(e.lam)
+    if not size > 0.0:
+        return NAN
+    close = abs(p.lam - e.lam) <= AGREEMENT_LIMIT * size
+    same_sign = p.lam.real * e.lam.real >= 0.0
+    return 1.0 if close and same_sign else 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -357,6 +507,7 @@ def _row(
     i: int,
     use_w: bool,
     w: np.ndarray,
+    hq: np.ndarray,
 ) -> int:
     """Everything for aircraft ``i``. Returns 0, or (without writing a result) the bits of the
     exact (1) and full (2) solutions that need LAPACK's roots ``w`` (2, 4)."""
@@ -375,7 +526,9 @@ def _row(
     trad = traditional.roots(r)
     c = improved.components(r)
     imp = improved.roots(r, c)
-    if methods & 1:
+    # Exact also for the approximations' agreement with it, when only they are asked for.
+    codes = hq[i]
+    if methods & 7 or codes[0] >= 0:
         sol_e, good = _exact_roots(r1, _estimate(imp, trad), use_w, w[0])
         if not good:
             need |= 1
@@ -400,17 +553,20 @@ def _row(
     abs_lp = abs(r.lp)
     if methods & 1:
         _mode(out, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
-              W_COUPLED if sol_e.coupled else 0)  # fmt: skip
+              W_COUPLED if sol_e.coupled else 0, NAN, codes)  # fmt: skip
     if methods & 2:
         within = abs_lp >= traditional.VALIDITY_LIMIT
         _mode(out, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
-              0 if within else W_TRAD)  # fmt: skip
+              0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes)  # fmt: skip
         if methods & 1:
             _errors(out, slots, i, TRADITIONAL * _NM, r, trad, sol_e.dutch)
     if methods & 4:
         within = abs_lp >= improved.VALIDITY_LIMIT
+        flags = 0 if within else W_IMP
+        if imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
+            flags |= W_UNRELIABLE
         _mode(out, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
-              0 if within else W_IMP)  # fmt: skip
+              flags, agrees(imp, sol_e.dutch), codes)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -420,13 +576,20 @@ def _row(
         _put(out, slots, base + 5, i, c.phase if imp.ok else NAN)
         if methods & 1:
             _errors(out, slots, i, IMPROVED * _NM, r, imp, sol_e.dutch)
+    if methods & 1:
+        _sensitivities(out, slots, EXACT * _NM, i, raw[i], given[i], imperial[i], r1,
+                       sol_e.dutch, EXACT)  # fmt: skip
+    if methods & 4:
+        _sensitivities(out, slots, IMPROVED * _NM, i, raw[i], given[i], imperial[i], r, imp,
+                       IMPROVED)  # fmt: skip
     if methods & 8:
         _mode(out, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
-              W_COUPLED if sol_f.coupled else 0)  # fmt: skip
+              W_COUPLED if sol_f.coupled else 0, NAN, codes)  # fmt: skip
     if methods & 1:
         _other(out, slots, i, r1, sol_e)
     elif methods & 8:
         _other(out, slots, i, rp, sol_f)
+    _handling_other(out, slots, i, codes, r1, sol_e)
     return 0
 
 
@@ -440,10 +603,11 @@ def _all_rows(
     out: np.ndarray,
     status: np.ndarray,
     need: np.ndarray,
+    hq: np.ndarray,
 ) -> None:
     w = np.zeros((2, 4), dtype=np.complex128)
     for i in prange(raw.shape[0]):
-        need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w)
+        need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w, hq)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -457,9 +621,10 @@ def _some_rows(
     status: np.ndarray,
     rows: np.ndarray,
     w: np.ndarray,
+    hq: np.ndarray,
 ) -> None:
     for t in prange(rows.shape[0]):
-        _row(raw, given, imperial, methods, slots, out, status, rows[t], True, w[t])
+        _row(raw, given, imperial, methods, slots, out, status, rows[t], True, w[t], hq)
 
 
 @njit(cache=True, error_model="numpy")
@@ -528,6 +693,7 @@ def solve(
     imperial: NDArray[np.bool_],
     methods: tuple[str, ...],
     wanted: Iterable[str] | None = None,
+    hq: NDArray[np.int64] | None = None,
 ) -> Solution:
     """Evaluate ``methods`` for the aircraft whose inputs are the rows of ``raw``.
 
@@ -543,7 +709,10 @@ def solve(
         Checked methods (:func:`check_methods`).
     wanted : iterable of str, optional
         The :data:`OUTPUTS` to keep; default every output of the methods, the other modes and
-        the ratios.
+        the ratios (and the handling qualities, with ``hq``).
+    hq : ndarray of int, (N, 3), optional
+        MIL-F-8785C class, category and flight-phase codes of :mod:`drcore.physics.handling`
+        per aircraft, class -1 where not asked for.
 
     Examples
     --------
@@ -557,7 +726,13 @@ def solve(
     array([-0.00963,  0.11127])
     """
     n = raw.shape[0]
-    slots, nslots = _slots(methods, None if wanted is None else tuple(wanted))
+    with_hq = hq is not None and bool((hq[:, 0] >= 0).any())
+    codes = (
+        np.full((n, 3), -1, dtype=np.int64)
+        if hq is None
+        else np.ascontiguousarray(hq, dtype=np.int64)
+    )
+    slots, nslots = _slots(methods, None if wanted is None else tuple(wanted), with_hq)
     out = np.empty((n, nslots))
     status = np.empty(n, dtype=np.int64)
     need = np.empty(n, dtype=np.int64)
@@ -570,11 +745,11 @@ def solve(
         threads = numba.get_num_threads()
         numba.set_num_threads(max(1, min(threads, n // ROWS_PER_THREAD)))
         try:
-            _all_rows(raw, given, imperial, mask, slots, out, status, need)
+            _all_rows(raw, given, imperial, mask, slots, out, status, need, codes)
             rows = np.flatnonzero(need)
             if rows.size:
                 w = _lapack_roots(raw, given, imperial, rows)
-                _some_rows(raw, given, imperial, mask, slots, out, status, rows, w)
+                _some_rows(raw, given, imperial, mask, slots, out, status, rows, w, codes)
         finally:
             numba.set_num_threads(threads)
     return Solution(n=n, methods=methods, out=out, slots=slots, status=status)
@@ -586,9 +761,9 @@ ROWS_PER_THREAD = 2000
 
 @functools.lru_cache(maxsize=256)
 def _slots(
-    methods: tuple[str, ...], wanted: tuple[str, ...] | None
+    methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool = False
 ) -> tuple[NDArray[np.int64], int]:
-    names = default_outputs(methods) if wanted is None else wanted
+    names = default_outputs(methods, with_hq) if wanted is None else wanted
     slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
     for s, name in enumerate(names):
         slots[_INDEX[name]] = s
@@ -618,25 +793,36 @@ def _lapack_roots(
     return w
 
 
-def written(method: str, methods: tuple[str, ...]) -> tuple[str, ...]:
+def jacobian_columns(quantity: str, parameter: str) -> str:
+    """The columnar answer's name of d quantity / d parameter."""
+    return f"d_{quantity}_d_{parameter}"
+
+
+def written(method: str, methods: tuple[str, ...], with_hq: bool = False) -> tuple[str, ...]:
     """The :data:`MODE_OUTPUTS` the kernel writes for ``method`` when ``methods`` run: errors
-    against exact only for an approximation beside exact, components only for improved."""
+    against exact only for an approximation beside exact, components only for improved,
+    handling qualities only when asked for."""
     errors = method in APPROXIMATIONS and "exact" in methods
     return tuple(
         name
         for name in MODE_OUTPUTS
         if (errors or not name.startswith("error_vs_exact."))
+        and (method in APPROXIMATIONS or name != "agrees_with_exact")
+        and (with_hq or not name.startswith("hq."))
+        and not name.startswith("d.")
         and (method == "improved" or not name.startswith("components."))
     )
 
 
-def default_outputs(methods: Iterable[str]) -> list[str]:
+def default_outputs(methods: Iterable[str], with_hq: bool = False) -> list[str]:
     """Every output of ``methods``, of the other modes when exact or full is among them, and
-    the ratios."""
+    the ratios (and the handling qualities, ``with_hq``)."""
     chosen = tuple(methods)
-    names = [f"{m}.{name}" for m in chosen for name in written(m, chosen)]
+    names = [f"{m}.{name}" for m in chosen for name in written(m, chosen, with_hq)]
     if "exact" in chosen or "full" in chosen:
-        names += [f"other.{name}" for name in OTHER_OUTPUTS]
+        names += [f"other.{name}" for name in OTHER_OUTPUTS if not name.startswith("hq.")]
+    if with_hq:
+        names += [f"other.{name}" for name in OTHER_OUTPUTS if name.startswith("hq.")]
     names += [f"ratios.{name}" for name in RATIO_OUTPUTS]
     return names
 
@@ -652,3 +838,4 @@ def warmup() -> None:
     x[1, 15] = -1e-6  # almost no roll damping: the estimate is poor, LAPACK decides
     given = np.isfinite(x)
     solve(x, given, np.ones(2, dtype=bool), METHODS)
+    solve(x, given, np.ones(2, dtype=bool), METHODS, hq=np.zeros((2, 3), dtype=np.int64))

@@ -19,6 +19,7 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll"): "evaluateDutchRoll",
     ("post", "/v1/dutch-roll/batch"): "evaluateDutchRollBatch",
     ("post", "/v1/dutch-roll/sweep"): "sweepDutchRoll",
+    ("post", "/v1/dutch-roll/sensitivity"): "dutchRollSensitivity",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",
@@ -55,6 +56,7 @@ async def test_request_bodies_are_described(served: dict[str, Any], jet: dict[st
         "/v1/dutch-roll": "DutchRollRequest",
         "/v1/dutch-roll/batch": "BatchRequest",
         "/v1/dutch-roll/sweep": "SweepRequest",
+        "/v1/dutch-roll/sensitivity": "SensitivityRequest",
     }
     for path, component in bodies.items():
         content = served["paths"][path]["post"]["requestBody"]["content"]["application/json"]

@@ -10,7 +10,7 @@ from pydantic import TypeAdapter
 
 import drcore
 import drcore.report.types
-from drcore.inputs import DERIVATIVES
+from drcore.inputs import AVL_ALIASES, DERIVATIVES
 from drcore.report import table
 from service import schemas
 
@@ -25,12 +25,14 @@ def test_sweep_parameters() -> None:
 
 
 def test_aircraft_fields() -> None:
-    assert tuple(schemas.Derivatives.__annotations__) == DERIVATIVES
+    assert tuple(schemas.Derivatives.__annotations__) == (*DERIVATIVES, *AVL_ALIASES)
+    assert schemas.AVL_ALIASES == AVL_ALIASES
     fields = set(schemas.Aircraft.__annotations__) - {"derivatives"}
     drcore_fields = {f.name for f in dataclasses.fields(drcore.Aircraft)} - set(DERIVATIVES)
     assert fields == drcore_fields
-    assert set(schemas.Columns.__annotations__) == drcore_fields - {"name", "units"} | set(
-        DERIVATIVES
+    options = {"name", "units", "handling_qualities", "inertia_axes", "alpha_deg"}
+    assert set(schemas.Columns.__annotations__) == drcore_fields - options | set(DERIVATIVES) | set(
+        AVL_ALIASES
     )
 
 

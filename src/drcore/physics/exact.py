@@ -22,7 +22,7 @@ from numba import njit
 from drcore.physics.modes import Pair
 from drcore.physics.ratios import Ratios
 
-__all__ = ["MAX_STEPS", "Exact", "bairstow", "identify", "newton", "quartic"]
+__all__ = ["MAX_STEPS", "Exact", "bairstow", "identify", "newton", "newton_step", "quartic"]
 
 MAX_STEPS = 7
 """Newton steps at most before the aircraft is handed to LAPACK (three suffice for a seed from
@@ -69,6 +69,25 @@ def quartic(r: Ratios) -> tuple[float, float, float, float]:
     )
     a0 = r.gy * (r.lb * r.nr - r.lr * r.nb)
     return a3, a2, a1, a0
+
+
+@njit(cache=True, error_model="numpy")
+def newton_step(r: Ratios, lam: complex) -> float:
+    """|p(lambda) / p'(lambda)| / |lambda| for the quartic p of Eq. 1: how far one Newton step
+    would move an approximate root ``lam``, relative to its size (NaN where it cannot be formed).
+
+    An a-posteriori check of a closed form from its own root and the model it approximates,
+    with no eigenproblem solved: the improved formula fails (more than 10% from exact, or the
+    other sign of damping) where this exceeds about 5% (README, "When to trust the improved
+    formula").
+    """
+    a3, a2, a1, a0 = quartic(r)
+    p = (((lam + a3) * lam + a2) * lam + a1) * lam + a0
+    dp = ((4.0 * lam + 3.0 * a3) * lam + 2.0 * a2) * lam + a1
+    size = abs(lam)
+    if not (abs(dp) > 0.0 and size > 0.0):
+        return math.nan
+    return abs(p / dp) / size
 
 
 @njit(cache=True, error_model="numpy")

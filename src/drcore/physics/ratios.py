@@ -145,3 +145,28 @@ def state4(r: Ratios, out: np.ndarray) -> None:
     out[2, 1] = r.np
     out[2, 2] = r.nr
     out[3, 1] = 1.0
+
+
+@njit(cache=True, error_model="numpy")
+def stability_axes(
+    ixx: np.ndarray, izz: np.ndarray, ixz: np.ndarray, alpha_deg: np.ndarray, rows: np.ndarray
+) -> None:
+    """SPEC section 7, in place for the aircraft ``rows``: body-axis inertias turned into the
+    stability axes (the body x-axis turned by alpha toward the relative wind, about y), with
+    I_xz = integral of x z dm:
+
+        I_xx,s = I_xx cos^2 a + I_zz sin^2 a - I_xz sin 2a
+        I_zz,s = I_xx sin^2 a + I_zz cos^2 a + I_xz sin 2a
+        I_xz,s = (I_xx - I_zz)/2 sin 2a + I_xz cos 2a
+    """
+    for t in range(rows.shape[0]):
+        i = rows[t]
+        a = np.deg2rad(alpha_deg[i])
+        c2 = np.cos(a) ** 2
+        s2 = np.sin(a) ** 2
+        sin2a = np.sin(2.0 * a)
+        cos2a = np.cos(2.0 * a)
+        xx, zz, xz = ixx[i], izz[i], ixz[i]
+        ixx[i] = xx * c2 + zz * s2 - xz * sin2a
+        izz[i] = xx * s2 + zz * c2 + xz * sin2a
+        ixz[i] = 0.5 * (xx - zz) * sin2a + xz * cos2a

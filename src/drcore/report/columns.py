@@ -42,9 +42,16 @@ def _leaves(method: str) -> list[tuple[str, str, str]]:
     return out
 
 
-def outputs(methods: tuple[str, ...]) -> list[str]:
-    """The kernel outputs the columns of ``methods`` are made of."""
+_HQ_MODES = ("roll", "spiral", "roll_spiral")
+
+
+def outputs(methods: tuple[str, ...], with_hq: bool = False) -> list[str]:
+    """The kernel outputs the columns of ``methods`` are made of (and, ``with_hq``, their
+    MIL-F-8785C Levels)."""
     names: list[str] = []
+    if with_hq:
+        names += [f"{m}.hq.level" for m in methods]
+        names += [f"other.hq.{mode}.level" for mode in _HQ_MODES]
     for m in methods:
         for _, kind, path in _leaves(m):
             if path.startswith(f"{m}.error_vs_exact") and "exact" not in methods:
@@ -88,7 +95,14 @@ def columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
         bits = out[:, index[f"{m}.warnings"]].astype(np.int64)
         for j, name in enumerate(WARNING_COLUMNS):
             res[name] = (bits >> j & 1).astype(bool)
+        s = index.get(f"{m}.hq.level")
+        if s is not None:
+            res["hq_level"] = _masked(out[:, s])
         answer[m] = res
+    if "other.hq.roll.level" in index:
+        answer["handling_qualities"] = {
+            f"{mode}_level": _masked(out[:, index[f"other.hq.{mode}.level"]]) for mode in _HQ_MODES
+        }
     return answer
 
 

@@ -17,10 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.kernel import OUTPUTS, WARNING_CODES, Solution
+from drcore.physics.handling import CATEGORIES, CLASSES, PHASES
 from drcore.physics.modes import STATES
 from drcore.physics.ratios import RATIO_NAMES
 from drcore.report.table import (
     EIGEN_PARTS,
+    HQ_OTHER_MODES,
+    HQ_REQUIREMENTS,
     OTHER_MODE_FIELDS,
     SINGLE_MODE_FIELDS,
     Field,
@@ -126,6 +129,48 @@ class _Source:
             f"'neutral': {neutral}}}"
         )
 
+    def level(self, name: str) -> str:
+        x = self.at(name)
+        return "None" if x is None else f"(None if {x} is None else int({x}))"
+
+    def triple(self, prefix: str) -> str:
+        return "[" + ", ".join(str(self.at(f"{prefix}{k}")) for k in (1, 2, 3)) + "]"
+
+    def handling(self, methods: tuple[str, ...]) -> str:
+        """MIL-F-8785C: null unless the aircraft asked for it."""
+        cls = self.at("other.hq.class")
+        if cls is None:
+            return "None"
+        per_method = []
+        for m in methods:
+            reqs = ", ".join(
+                f"{{'quantity': {q!r}, 'value': {self.at(f'{m}.hq.{out}.value')}, "
+                f"'minimum': {self.triple(f'{m}.hq.{out}.min')}}}"
+                for q, out, _ in HQ_REQUIREMENTS
+            )
+            per_method.append(
+                f"{m!r}: {{'level': {self.level(f'{m}.hq.level')}, 'requirements': [{reqs}], "
+                f"'phi_beta': {self.at(f'{m}.phi_beta_ratio')}, "
+                f"'omega_n2_phi_beta': {self.at(f'{m}.hq.omega_n2_phi_beta')}}}"
+            )
+        others = []
+        for mode, value, limit, _ in HQ_OTHER_MODES:
+            p = f"other.hq.{mode}."
+            first = self.at(p + "limit1")
+            out_key = "value" if mode == "roll_spiral" else value
+            body = (
+                f"{{'level': {self.level(p + 'level')}, {value!r}: {self.at(p + out_key)}, "
+                f"{limit!r}: {self.triple(p + 'limit')}}}"
+            )
+            others.append(f"{mode!r}: (None if {first} is None else {body})")
+        return (
+            f"(None if {cls} is None else {{'standard': 'MIL-F-8785C', "
+            f"'class': _CLASSES[int({cls})], "
+            f"'category': _CATEGORIES[int({self.at('other.hq.category')})], "
+            f"'flight_phase': _PHASES[int({self.at('other.hq.phase')})], "
+            f"'dutch_roll': {{{', '.join(per_method)}}}, {', '.join(others)}}})"
+        )
+
 
 def _warnings(lp: float, *bits: tuple[str, float]) -> list[dict[str, Any]]:
     out = []
@@ -153,9 +198,15 @@ def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
         f"    return {{'name': name, 'units': unit, 'ratios': {{{ratios}}}, "
         f"'roll_damping_ratio': {lp}, 'time_scale_s': {src.at('ratios.time_scale_s')}, "
         f"'methods': {{{modes}}}, 'other_modes': {other}, "
-        f"'warnings': (_warnings({lp}, {pairs}) if {any_bits} else [])}}\n"
+        f"'warnings': (_warnings({lp}, {pairs}) if {any_bits} else []), "
+        f"'handling_qualities': {src.handling(methods)}}}\n"
     )
-    namespace: dict[str, Any] = {"_warnings": _warnings}
+    namespace: dict[str, Any] = {
+        "_warnings": _warnings,
+        "_CLASSES": CLASSES,
+        "_CATEGORIES": CATEGORIES,
+        "_PHASES": (None, *PHASES[1:]),
+    }
     exec(compile(code, f"<drcore.report.dicts {','.join(methods)}>", "exec"), namespace)
     builder: Builder = namespace["build"]
     return builder

@@ -17,6 +17,8 @@ from drcore.physics import improved, traditional
 
 __all__ = [
     "EIGEN_PARTS",
+    "HQ_OTHER_MODES",
+    "HQ_REQUIREMENTS",
     "MODE_FIELDS",
     "OTHER_MODE_FIELDS",
     "SINGLE_MODE_FIELDS",
@@ -79,6 +81,10 @@ MODE_FIELDS: tuple[Field, ...] = (
     _float("phi_beta_ratio", "", "|phi / beta| of the eigenvector."),
     Field("within_validity", "bool", "", "The method's range of validity holds (always for "
           "exact and full).", nullable=False),
+    Field("agrees_with_exact", "bool", "", "The approximation's root is within 10% (relative) "
+          "of the exact one and its damping has the same sign; the exact root is solved for "
+          "this even when exact is not requested. Null when either cannot be evaluated.",
+          methods=APPROXIMATIONS),
     Field(
         "error_vs_exact", "group", "", "Relative errors against the exact solver, when it ran.",
         methods=APPROXIMATIONS, null_unless="error_vs_exact.eigenvalue",
@@ -129,6 +135,40 @@ OTHER_MODE_FIELDS: tuple[Field, ...] = (
 """The fields of the coupled roll-spiral oscillation, when roll and spiral merge."""
 
 
+HQ_REQUIREMENTS: tuple[tuple[str, str, str], ...] = (
+    (
+        "damping_ratio",
+        "damping_ratio",
+        "The damping ratio; its minimum is the one the Level needs: "
+        "max(min zeta, min zeta omega_n / omega_n), at most 0.7 for Class III.",
+    ),
+    (
+        "zeta_omega_n_rad_s",
+        "zeta_omega_n",
+        "zeta omega_n (rad/s); its minimum includes the "
+        "increment for omega_n^2 |phi/beta| > 20 and is folded into the damping-ratio one.",
+    ),
+    ("natural_frequency_rad_s", "natural_frequency", "omega_n (rad/s)."),
+)
+"""MIL-F-8785C Table VI's Dutch-roll requirements: (report quantity, kernel output, meaning)."""
+HQ_OTHER_MODES: tuple[tuple[str, str, str, str], ...] = (
+    ("roll", "time_constant_s", "maximum_s", "Table VII: roll-mode time constant -1/lambda_roll."),
+    (
+        "spiral",
+        "time_to_double_s",
+        "minimum_s",
+        "Table VIII: spiral time to double amplitude (null, Level 1, when it converges).",
+    ),
+    (
+        "roll_spiral",
+        "zeta_omega_n_rad_s",
+        "minimum_rad_s",
+        "The coupled roll-spiral oscillation's zeta omega_n, when roll and spiral merge.",
+    ),
+)
+"""The exact solver's other modes by MIL-F-8785C: (mode, value key, limit key, meaning)."""
+
+
 def mode_fields(method: str) -> tuple[Field, ...]:
     """The fields of ``method``'s mode result."""
     return tuple(f for f in MODE_FIELDS if method in f.methods)
@@ -165,4 +205,13 @@ _MESSAGES = {
         "the roll and spiral roots have merged into a coupled roll-spiral oscillation"
     ),
     "eigenvector_unavailable": "no eigenvector could be formed for this root",
+    "improved_unreliable": (
+        "one Newton step on the full lateral quartic would move the improved root by more than "
+        "7% of its size: the closed form's assumptions fail here (a check from its own root, "
+        "which catches most failures even within |R_l,pbar| >= 0.3)"
+    ),
+    "approximation_disagrees": (
+        "the approximation's root is more than 10% from the exact one, or its damping has the "
+        "other sign: do not trust it here"
+    ),
 }

@@ -5,17 +5,24 @@ Every float in a report is finite; a quantity that does not exist is ``None``.
 
 from __future__ import annotations
 
-from typing import TypedDict
+from typing import NotRequired, TypedDict
 
 __all__ = [
     "Complex",
     "Components",
+    "DutchRollLevel",
     "DutchRollReport",
     "EigenComponent",
     "ErrorVsExact",
+    "HQRequirement",
+    "HandlingQualities",
+    "InertiaAxes",
     "ModeResult",
     "OtherMode",
     "Ratios",
+    "RollLevel",
+    "RollSpiralLevel",
+    "SpiralLevel",
     "Warning",
 ]
 
@@ -63,6 +70,7 @@ class ModeResult(TypedDict, total=False):
     eigenvector: dict[str, EigenComponent] | None
     phi_beta_ratio: float | None
     within_validity: bool
+    agrees_with_exact: bool | None
     error_vs_exact: ErrorVsExact | None
     components: Components | None
 
@@ -99,6 +107,71 @@ class Ratios(TypedDict):
     R_n_rbar: float
 
 
+class HQRequirement(TypedDict):
+    """One MIL-F-8785C requirement: the value and its minimum at Levels 1, 2, 3."""
+
+    quantity: str
+    value: float | None
+    minimum: list[float | None]
+
+
+class DutchRollLevel(TypedDict):
+    """A method's Dutch roll by MIL-F-8785C Table VI; level null when Level 3 is not met."""
+
+    level: int | None
+    requirements: list[HQRequirement]
+    phi_beta: float | None
+    omega_n2_phi_beta: float | None
+
+
+class RollLevel(TypedDict):
+    """Table VII: the roll-mode time constant and its maximum at Levels 1, 2, 3."""
+
+    level: int | None
+    time_constant_s: float | None
+    maximum_s: list[float | None]
+
+
+class SpiralLevel(TypedDict):
+    """Table VIII: the spiral's time to double (null when convergent) and its minimum."""
+
+    level: int | None
+    time_to_double_s: float | None
+    minimum_s: list[float | None]
+
+
+class RollSpiralLevel(TypedDict):
+    """The coupled roll-spiral oscillation's zeta omega_n and its minimum."""
+
+    level: int | None
+    zeta_omega_n_rad_s: float | None
+    minimum_rad_s: list[float | None]
+
+
+HandlingQualities = TypedDict(
+    "HandlingQualities",
+    {
+        "standard": str,
+        "class": str,
+        "category": str,
+        "flight_phase": str | None,
+        "dutch_roll": dict[str, DutchRollLevel],
+        "roll": RollLevel | None,
+        "spiral": SpiralLevel | None,
+        "roll_spiral": RollSpiralLevel | None,
+    },
+)
+"""MIL-F-8785C Levels of the Dutch roll (per method) and of the exact solver's other modes."""
+
+
+class InertiaAxes(TypedDict):
+    """The stability-axis inertias used, from body-axis ones and alpha (SPEC section 7)."""
+
+    ixx: float
+    izz: float
+    ixz: float
+
+
 class DutchRollReport(TypedDict):
     name: str | None
     units: str
@@ -108,3 +181,5 @@ class DutchRollReport(TypedDict):
     methods: dict[str, ModeResult]
     other_modes: dict[str, OtherMode | None]
     warnings: list[Warning]
+    handling_qualities: HandlingQualities | None
+    inertia_stability_axes: NotRequired[InertiaAxes]

@@ -1,0 +1,130 @@
+"""The additions to v1 over HTTP: MIL-F-8785C Levels, the approximation check, AVL's names and
+body-axis inertias; bad input a 422 problem naming the field."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import httpx
+import pytest
+
+import drcore
+
+from .helpers import assert_finite
+
+pytestmark = pytest.mark.anyio
+
+HQ = {"class": "III", "category": "B"}
+
+
+async def _post(client: httpx.AsyncClient, path: str, body: Any, status: int = 200) -> Any:
+    response = await client.post(path, json=body)
+    assert response.status_code == status, response.text
+    if status != 200:
+        assert response.headers["content-type"] == "application/problem+json"
+    return response.json()
+
+
+async def test_single_report_has_the_levels(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    got = await _post(client, "/v1/dutch-roll", {**jet, "handling_qualities": HQ})
+    assert_finite(got)
+    assert got == drcore.evaluate({**jet, "handling_qualities": HQ})
+    assert got["handling_qualities"]["dutch_roll"]["exact"]["level"] in (1, 2, 3)
+
+
+async def test_batch_rows_mix_and_columns_have_levels(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    got = await _post(
+        client, "/v1/dutch-roll/batch",
+        {"aircraft": [{**jet, "handling_qualities": HQ}, jet],
+         "handling_qualities": {"class": "I", "category": "A"}},
+    )  # fmt: skip
+    levels = [r["handling_qualities"]["class"] for r in got["results"]]
+    assert levels == ["III", "I"]
+    cols = {k: [v] for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    cols.update({k: [v] for k, v in jet["derivatives"].items()})
+    got = await _post(
+        client,
+        "/v1/dutch-roll/batch",
+        {"columns": cols, "units": "imperial", "handling_qualities": HQ},
+    )
+    assert got["columns"]["exact"]["hq_level"] == [2.0]
+    assert got["columns"]["handling_qualities"]["roll_level"] == [1.0]
+
+
+async def test_sweep_has_levels(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    body = {"aircraft": jet, "parameter": "Cn_beta", "values": [0.0, 0.1], "handling_qualities": HQ}
+    got = await _post(client, "/v1/dutch-roll/sweep", body)
+    assert len(got["methods"]["improved"]["handling_level"]) == 2
+    assert set(got["handling_qualities"]) == {"roll_level", "spiral_level", "roll_spiral_level"}
+
+
+async def test_the_issues_case_disagrees(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    body = {**jet, "derivatives": {**jet["derivatives"], "Cn_beta": 0.0}, "methods": ["improved"]}
+    got = await _post(client, "/v1/dutch-roll", body)
+    assert got["methods"]["improved"]["agrees_with_exact"] is False
+    assert "approximation_disagrees" in {w["code"] for w in got["warnings"]}
+
+
+async def test_avl_names_and_body_axes(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    d = jet["derivatives"]
+    renamed = {**jet, "derivatives": {**{k: v for k, v in d.items() if k != "Cl_pbar"},
+                                      "Clp": d["Cl_pbar"]}}  # fmt: skip
+    assert (await _post(client, "/v1/dutch-roll", renamed)) == (
+        await _post(client, "/v1/dutch-roll", jet)
+    )
+    body = {**jet, "inertia_axes": "body", "alpha_deg": 4.0}
+    got = await _post(client, "/v1/dutch-roll", body)
+    assert set(got["inertia_stability_axes"]) == {"ixx", "izz", "ixz"}
+
+
+@pytest.mark.parametrize(
+    ("change", "loc"),
+    [
+        (
+            {"handling_qualities": {"class": "V", "category": "A"}},
+            ["body", "handling_qualities", "class"],
+        ),
+        ({"handling_qualities": {"class": "I"}}, ["body", "handling_qualities", "category"]),
+        (
+            {"handling_qualities": {"class": "I", "category": "B", "flight_phase": "CO"}},
+            ["body", "handling_qualities", "flight_phase"],
+        ),
+        ({"inertia_axes": "body"}, ["body", "alpha_deg"]),
+        ({"alpha_deg": 2.0}, ["body", "alpha_deg"]),
+        ({"inertia_axes": "body", "alpha_deg": 95.0}, ["body", "alpha_deg"]),
+        ({"derivatives": {"Clp": -0.3}}, ["body", "derivatives", "Clp"]),
+        ({"derivatives": {"Cl_pbar": None}}, ["body", "derivatives", "Cl_pbar"]),
+    ],
+)
+async def test_bad_additions_are_422_naming_the_field(
+    client: httpx.AsyncClient, jet: dict[str, Any], change: dict[str, Any], loc: list[Any]
+) -> None:
+    body = {**jet, **change}
+    if "derivatives" in change:
+        body["derivatives"] = {**jet["derivatives"], **change["derivatives"]}
+    got = await _post(client, "/v1/dutch-roll", body, 422)
+    assert loc in [e["loc"] for e in got["errors"]], got
+
+
+async def test_sensitivity_endpoint(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    body = {**jet, "parameters": ["Cn_beta", "Cl_pbar"]}
+    got = await _post(client, "/v1/dutch-roll/sensitivity", body)
+    assert got == drcore.sensitivity(jet, ["Cn_beta", "Cl_pbar"])
+    assert set(got["methods"]) == {"exact", "improved"}
+    bad = await _post(client, "/v1/dutch-roll/sensitivity", {**jet, "parameters": ["chord"]}, 422)
+    assert ["body", "parameters", 0] in [e["loc"] for e in bad["errors"]]
+    bad = await _post(client, "/v1/dutch-roll/sensitivity", {**jet, "methods": ["full"]}, 422)
+    assert ["body", "methods", 0] in [e["loc"] for e in bad["errors"]]
+
+
+async def test_columns_jacobian(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    cols = {k: [v, v] for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    cols.update({k: [v, v] for k, v in jet["derivatives"].items()})
+    body = {"columns": cols, "units": "imperial", "jacobian": ["Cn_beta"]}
+    got = await _post(client, "/v1/dutch-roll/batch", body)
+    d = drcore.sensitivity(jet, ["Cn_beta"])["methods"]["exact"]["damping_ratio"]["Cn_beta"]
+    assert got["columns"]["exact"]["d_damping_ratio_d_Cn_beta"] == [d, d]
+    bad = await _post(client, "/v1/dutch-roll/batch", {"aircraft": [jet], "jacobian": ["ixx"]}, 422)
+    assert ["body", "jacobian"] in [e["loc"] for e in bad["errors"]]
