@@ -35,6 +35,8 @@ _COMPONENTS: dict[str, Any] = {
     "BatchRequest": schemas.BatchRequest,
     "SweepRequest": schemas.SweepRequest,
     "SensitivityRequest": schemas.SensitivityRequest,
+    "ModeShapeRequest": schemas.ModeShapeRequest,
+    "ResponseRequest": schemas.ResponseRequest,
     "Problem": schemas.Problem,
 }
 

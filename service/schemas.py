@@ -34,20 +34,26 @@ __all__ = [
     "ErrorVsExact",
     "Example",
     "ExampleList",
+    "FreeResponse",
     "HQRequirement",
     "HandlingQualities",
     "HandlingQualitiesRequest",
     "Health",
     "InertiaAxes",
     "ModeResult",
+    "ModeShape",
+    "ModeShapeRequest",
     "NeutralModes",
     "OtherMode",
     "OtherModes",
+    "Phasor",
     "Problem",
     "ProblemError",
     "Ratios",
     "Readiness",
     "ReportWarning",
+    "ResponseInitial",
+    "ResponseRequest",
     "RollLevel",
     "RollSpiralLevel",
     "SensitivityRequest",
@@ -526,6 +532,50 @@ class SensitivityRequest(Aircraft):
 ValidSensitivityRequest = Annotated[SensitivityRequest, WrapValidator(_check_aircraft)]
 
 
+@with_config(_FORBID)
+class ModeShapeRequest(Aircraft):
+    """One aircraft and the method whose Dutch-roll eigenvector to draw."""
+
+    method: NotRequired[Annotated[Method, Field(description="Default exact.")]]
+
+
+ValidModeShapeRequest = Annotated[ModeShapeRequest, WrapValidator(_check_aircraft)]
+
+
+@with_config(_FORBID)
+class ResponseInitial(TypedDict):
+    """The initial disturbance; states not given start at 0."""
+
+    beta_deg: NotRequired[_number("Sideslip (deg).")]
+    p_deg_s: NotRequired[_number("Roll rate (deg/s).")]
+    r_deg_s: NotRequired[_number("Yaw rate (deg/s).")]
+    phi_deg: NotRequired[_number("Bank angle (deg).")]
+
+
+@with_config(_FORBID)
+class ResponseRequest(Aircraft):
+    """One aircraft, its initial disturbance and the record to compute."""
+
+    initial: NotRequired[
+        Annotated[ResponseInitial, Field(description="Default {'beta_deg': 1.0}.")]
+    ]
+    duration_s: NotRequired[
+        Annotated[PositiveNumber, Field(le=1e6, description="Record length (s); default 30.")]
+    ]
+    num: NotRequired[
+        Annotated[int, Field(strict=True, ge=2, le=100001, description="Samples; default 301.")]
+    ]
+    model: NotRequired[
+        Annotated[
+            Literal["exact", "full"],
+            Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
+        ]
+    ]
+
+
+ValidResponseRequest = Annotated[ResponseRequest, WrapValidator(_check_aircraft)]
+
+
 # ---------------------------------------------------------------------------------------------
 # Responses (documentation only; a test checks them against drcore's report TypedDicts)
 
@@ -803,6 +853,35 @@ class SensitivityResult(TypedDict):
     methods: dict[str, dict[str, dict[str, float | None]]]
     ranking: list[str]
     warnings: list[ReportWarning]
+
+
+class Phasor(TypedDict):
+    """One eigenvector component: magnitude and phase (deg), null where none exists."""
+
+    magnitude: float | None
+    phase_deg: float | None
+
+
+class ModeShape(TypedDict):
+    """A method's Dutch-roll eigenvector as phasors (the paper's Fig. 1)."""
+
+    method: str
+    eigenvalue: Complex | None
+    components: dict[str, Phasor]
+    warnings: list[ReportWarning]
+
+
+class FreeResponse(TypedDict):
+    """The free response after the initial disturbance: series against t_s."""
+
+    model: str
+    initial: dict[str, float]
+    t_s: list[float]
+    beta_deg: list[float]
+    p_deg_s: list[float]
+    r_deg_s: list[float]
+    phi_deg: list[float]
+    psi_deg: list[float]
 
 
 class Example(TypedDict):

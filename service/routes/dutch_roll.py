@@ -10,10 +10,10 @@ the time limit is answered 503.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Query, Request
 from pydantic import TypeAdapter, ValidationError
 from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
@@ -30,6 +30,7 @@ from service.errors import (
 )
 from service.metrics import observe_batch
 from service.openapi import PROBLEM_RESPONSES, request_body
+from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
 from service.svg import SVG_MEDIA_TYPE, sweep_chart
 
@@ -46,6 +47,26 @@ _AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
 _AIRCRAFT_LIST = TypeAdapter(list[schemas.ValidAircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)
 _SENSITIVITY = TypeAdapter(schemas.ValidSensitivityRequest)
+_MODE_SHAPE = TypeAdapter(schemas.ValidModeShapeRequest)
+_RESPONSE = TypeAdapter(schemas.ValidResponseRequest)
+Format = Annotated[
+    Literal["json", "svg"] | None,
+    Query(description="svg: the picture, as with Accept: image/svg+xml; json: the numbers."),
+]
+_SVG_RESPONSES: dict[int | str, dict[str, Any]] = {
+    200: {
+        "description": "The numbers as JSON, or with `Accept: image/svg+xml` or `?format=svg` "
+        "the picture.",
+        "content": {SVG_MEDIA_TYPE: {"schema": {"type": "string"}}},
+    },
+    **PROBLEM_RESPONSES,
+}
+
+
+def _svg(request: Request, fmt: str | None) -> bool:
+    if fmt is not None:
+        return fmt == "svg"
+    return wants_svg(request.headers.get("accept", ""))
 
 
 def _parse(adapter: TypeAdapter[Any], body: bytes) -> Any:
@@ -237,13 +258,7 @@ def _encode_column(column: Any) -> Any:
     summary="Sweep one input of an aircraft",
     response_model=schemas.SweepResult,
     response_class=JSONResponse,
-    responses={
-        200: {
-            "description": "The series as JSON, or with `Accept: image/svg+xml` a chart.",
-            "content": {SVG_MEDIA_TYPE: {"schema": {"type": "string"}}},
-        },
-        **PROBLEM_RESPONSES,
-    },
+    responses=_SVG_RESPONSES,
     openapi_extra=request_body(
         "SweepRequest",
         {
@@ -262,13 +277,14 @@ def _encode_column(column: Any) -> Any:
         },
     ),
 )
-async def sweep_dutch_roll(request: Request) -> Response:
+async def sweep_dutch_roll(request: Request, format: Format = None) -> Response:
     """Each method's Dutch-roll eigenvalue as one input of the aircraft varies over ``values``
-    (a list, or ``{"start", "stop", "num"}``). With ``Accept: image/svg+xml``: a chart of the
-    eigenvalue's real and imaginary parts against the input, a line per method."""
+    (a list, or ``{"start", "stop", "num"}``). With ``Accept: image/svg+xml`` or
+    ``?format=svg``: a chart of the eigenvalue's real and imaginary parts against the input, a
+    line per method."""
     body = await request.body()
     limit = request.app.state.settings.max_sweep_points
-    svg = wants_svg(request.headers.get("accept", ""))
+    svg = _svg(request, format)
     request.state.input_shape = "sweep"
     return await evaluate_bounded(request, _sweep, body, limit, svg)
 
@@ -320,6 +336,53 @@ async def dutch_roll_sensitivity(request: Request) -> Response:
     methods = data.pop("methods", ["exact", "improved"])
     parameters = data.pop("parameters", None)
     return JSONResponse(drcore.sensitivity(data, parameters, methods))
+
+
+@router.post(
+    "/mode-shape",
+    operation_id="dutchRollModeShape",
+    summary="The Dutch-roll mode shape, as phasors",
+    response_model=schemas.ModeShape,
+    response_class=JSONResponse,
+    responses=_SVG_RESPONSES,
+    openapi_extra=request_body(
+        "ModeShapeRequest", {"jet-transport": ("The jet's exact mode shape", _JET)}
+    ),
+)
+async def dutch_roll_mode_shape(request: Request, format: Format = None) -> Response:
+    """The Dutch-roll eigenvector of ``method`` (default exact): each state's magnitude and
+    phase, or as SVG a phasor diagram of beta, pbar, rbar, phi and psi like the paper's
+    Fig. 1."""
+    data = _parse(_MODE_SHAPE, await request.body())
+    method = data.pop("method", "exact")
+    shape = drcore.mode_shape(data, method)
+    if _svg(request, format):
+        return Response(phasor_chart(shape, data.get("name")), media_type=SVG_MEDIA_TYPE)
+    return JSONResponse(shape)
+
+
+@router.post(
+    "/response",
+    operation_id="dutchRollResponse",
+    summary="The free response after an initial disturbance",
+    response_model=schemas.FreeResponse,
+    response_class=JSONResponse,
+    responses=_SVG_RESPONSES,
+    openapi_extra=request_body(
+        "ResponseRequest",
+        {"jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0})},
+    ),
+)
+async def dutch_roll_response(request: Request, format: Format = None) -> Response:
+    """x(t) = exp(A t) x0 of the exact (Eq. 1) or full linear model after ``initial`` (default
+    1 degree of sideslip): beta, phi, psi in degrees and p, r in degrees per second at ``num``
+    even steps from 0 to ``duration_s``; or as SVG the chart of them against time."""
+    data = _parse(_RESPONSE, await request.body())
+    options = {k: data.pop(k) for k in ("initial", "duration_s", "num", "model") if k in data}
+    result = drcore.response(data, **options)
+    if _svg(request, format):
+        return Response(response_chart(result, data.get("name")), media_type=SVG_MEDIA_TYPE)
+    return JSONResponse(result)
 
 
 def wants_svg(accept: str) -> bool:

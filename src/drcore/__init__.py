@@ -19,6 +19,8 @@ from drcore.evaluate import (
     evaluate,
     evaluate_batch,
     evaluate_columns,
+    mode_shape,
+    response,
     sensitivity,
     sweep,
 )
@@ -38,6 +40,8 @@ __all__ = [
     "evaluate_batch",
     "evaluate_columns",
     "examples",
+    "mode_shape",
+    "response",
     "sensitivity",
     "sweep",
     "warmup",

@@ -18,6 +18,7 @@ from drcore.kernel import (
     WARNING_CODES,
     Solution,
     check_methods,
+    free_response,
     jacobian_columns,
     solve,
 )
@@ -35,6 +36,8 @@ __all__ = [
     "evaluate",
     "evaluate_batch",
     "evaluate_columns",
+    "mode_shape",
+    "response",
     "sensitivity",
     "sweep",
 ]
@@ -492,4 +495,116 @@ def sensitivity(
         "methods": out,
         "ranking": ranking,
         "warnings": report["warnings"],
+    }
+
+
+def mode_shape(aircraft: Aircraft | Mapping[str, Any], method: str = "exact") -> dict[str, Any]:
+    """The Dutch-roll eigenvector of one method as magnitudes and phases (the paper's Fig. 1).
+
+    Returns
+    -------
+    dict
+        ``method``, ``eigenvalue`` and ``components``: ``{state: {"magnitude", "phase_deg"}}``
+        for beta, pbar, rbar, xi, phi, psi, normalized as the report's eigenvector (None where
+        no eigenvector exists); ``warnings`` as in the report.
+
+    Examples
+    --------
+    >>> from drcore import examples, mode_shape
+    >>> round(mode_shape(examples()["jet-transport"])["components"]["phi"]["magnitude"], 4)
+    0.9303
+    """
+    (m,) = check_methods(method)
+    report = evaluate(aircraft, [m])
+    res = report["methods"][m]
+    vector = res["eigenvector"]
+    return {
+        "method": m,
+        "eigenvalue": res["eigenvalue"],
+        "components": {
+            s: {"magnitude": None if vector is None else vector[s]["magnitude"],
+                "phase_deg": None if vector is None else vector[s]["phase_deg"]}
+            for s in ("beta", "pbar", "rbar", "xi", "phi", "psi")
+        },
+        "warnings": report["warnings"],
+    }  # fmt: skip
+
+
+RESPONSE_INITIAL = ("beta_deg", "p_deg_s", "r_deg_s", "phi_deg")
+RESPONSE_MODELS = ("exact", "full")
+
+
+def response(
+    aircraft: Aircraft | Mapping[str, Any],
+    initial: Mapping[str, float] | None = None,
+    duration_s: float = 30.0,
+    num: int = 301,
+    model: str = "exact",
+) -> dict[str, Any]:
+    """The free response of the linear lateral model after an initial disturbance (SPEC
+    section 8): x(tau) = exp(A tau) x0, with A Eq. 1's matrix (``"exact"``) or the full
+    model's (``"full"``, with I_xz and C_Y,pbar).
+
+    Parameters
+    ----------
+    initial : mapping, optional
+        Any of ``beta_deg``, ``p_deg_s``, ``r_deg_s``, ``phi_deg``; default 1 degree of sideslip.
+    duration_s : float
+        The record's length (s), > 0.
+    num : int
+        Samples, 2 .. 100001, evenly from 0 to ``duration_s`` inclusive.
+
+    Returns
+    -------
+    dict
+        ``model``, ``initial``, ``t_s``, ``beta_deg``, ``p_deg_s``, ``r_deg_s``, ``phi_deg``,
+        ``psi_deg`` (lists).
+
+    Examples
+    --------
+    >>> from drcore import examples, response
+    >>> r = response(examples()["jet-transport"], num=3, duration_s=2.0)
+    >>> r["t_s"], round(r["beta_deg"][0], 3)
+    ([0.0, 1.0, 2.0], 1.0)
+    """
+    if model not in RESPONSE_MODELS:
+        raise InputError("model", "'exact' or 'full'", repr(model)[:60])
+    if initial is None:
+        initial = {"beta_deg": 1.0}
+    if not isinstance(initial, Mapping):
+        raise InputError(
+            "initial", "an object of " + ", ".join(RESPONSE_INITIAL), repr(initial)[:60]
+        )
+    x0 = np.zeros(4)
+    for key, value in initial.items():
+        if key not in RESPONSE_INITIAL:
+            raise InputError(f"initial.{key}", "one of " + ", ".join(RESPONSE_INITIAL),
+                             "an unknown field")  # fmt: skip
+        if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+            raise InputError(f"initial.{key}", "a finite number", repr(value)[:60])
+        x0[RESPONSE_INITIAL.index(key)] = float(value)
+    if (
+        isinstance(duration_s, bool)
+        or not isinstance(duration_s, int | float)
+        or not (np.isfinite(duration_s) and duration_s > 0)
+    ):
+        raise InputError("duration_s", "a finite number > 0", repr(duration_s)[:60])
+    if isinstance(num, bool) or not isinstance(num, int) or not 2 <= num <= 100_001:
+        raise InputError("num", "an integer in 2 .. 100001", repr(num)[:60])
+    batch = normalize([aircraft])
+    out = free_response(batch.raw[0], batch.given[0], bool(batch.imperial[0]), model, x0,
+                        float(duration_s), num)  # fmt: skip
+    if out is None:
+        raise InputError("duration_s", "a duration over which the response stays finite "
+                         "(a divergent mode overflows)", repr(duration_s)[:60])  # fmt: skip
+    cols = out.T.tolist()
+    return {
+        "model": model,
+        "initial": {k: float(x0[i]) for i, k in enumerate(RESPONSE_INITIAL)},
+        "t_s": cols[0],
+        "beta_deg": cols[1],
+        "p_deg_s": cols[2],
+        "r_deg_s": cols[3],
+        "phi_deg": cols[4],
+        "psi_deg": cols[5],
     }

@@ -32,7 +32,7 @@ from numba import njit, prange
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.physics import exact, handling, improved, sensitivity, traditional
+from drcore.physics import exact, handling, improved, response, sensitivity, traditional
 from drcore.physics.checks import RAW, _resolve, resolve
 from drcore.physics.modes import (
     LN2,
@@ -58,6 +58,7 @@ __all__ = [
     "WARNING_CODES",
     "Solution",
     "check_methods",
+    "free_response",
     "jacobian_columns",
     "offset",
     "solve",
@@ -638,6 +639,30 @@ def _matrices(
         _, r = resolve(raw[i], given[i], imperial[i])
         state4(eq1(r), a[t, 0])
         state4(primed(r), a[t, 1])
+
+
+@njit(cache=True, error_model="numpy")
+def _response(
+    raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray, dt: float,
+    out: np.ndarray,
+) -> bool:  # fmt: skip
+    _, r = resolve(raw, given, imperial)
+    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, dt, out)
+
+
+def free_response(
+    raw: NDArray[np.float64], given: NDArray[np.bool_], imperial: bool, model: str,
+    x0_deg: NDArray[np.float64], duration: float, num: int,
+) -> NDArray[np.float64] | None:  # fmt: skip
+    """The free response of one checked aircraft (SPEC section 8): rows t (s), beta, p, r,
+    phi, psi (deg, deg/s) at ``num`` even steps from 0 to ``duration``; None where it does not
+    stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``; ``x0_deg``: beta, p, r, phi."""
+    out = np.empty((num, 6))
+    dt = duration / (num - 1) if num > 1 else 0.0
+    ok = _response(np.ascontiguousarray(raw, dtype=np.float64), np.ascontiguousarray(given),
+                   bool(imperial), model == "full", np.ascontiguousarray(x0_deg, dtype=np.float64),
+                   dt, out)  # fmt: skip
+    return out if ok else None
 
 
 _LOCK = threading.Lock()

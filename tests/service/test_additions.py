@@ -128,3 +128,42 @@ async def test_columns_jacobian(client: httpx.AsyncClient, jet: dict[str, Any]) 
     assert got["columns"]["exact"]["d_damping_ratio_d_Cn_beta"] == [d, d]
     bad = await _post(client, "/v1/dutch-roll/batch", {"aircraft": [jet], "jacobian": ["ixx"]}, 422)
     assert ["body", "jacobian"] in [e["loc"] for e in bad["errors"]]
+
+
+@pytest.mark.parametrize("path", ["/v1/dutch-roll/mode-shape", "/v1/dutch-roll/response"])
+async def test_pictures_as_json_and_svg(
+    client: httpx.AsyncClient, jet: dict[str, Any], path: str
+) -> None:
+    got = await _post(client, path, jet)
+    assert_finite(got)
+    for how in ({"headers": {"accept": "image/svg+xml"}}, {"params": {"format": "svg"}}):
+        response = await client.post(path, json=jet, **how)  # type: ignore[arg-type]
+        assert response.status_code == 200
+        assert response.headers["content-type"].startswith("image/svg+xml")
+        assert response.text.startswith("<?xml") and "</svg>" in response.text
+    response = await client.post(path, json=jet, params={"format": "png"})
+    assert response.status_code == 422
+    assert response.headers["content-type"] == "application/problem+json"
+
+
+async def test_sweep_format_svg(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    body = {"aircraft": jet, "parameter": "Cn_beta", "values": [0.05, 0.1]}
+    response = await client.post("/v1/dutch-roll/sweep", json=body, params={"format": "svg"})
+    assert response.status_code == 200
+    assert response.headers["content-type"].startswith("image/svg+xml")
+
+
+@pytest.mark.parametrize(
+    ("change", "loc"),
+    [
+        ({"num": 1}, ["body", "num"]),
+        ({"duration_s": -1.0}, ["body", "duration_s"]),
+        ({"model": "improved"}, ["body", "model"]),
+        ({"initial": {"beta": 1.0}}, ["body", "initial", "beta"]),
+    ],
+)
+async def test_bad_response_requests(
+    client: httpx.AsyncClient, jet: dict[str, Any], change: dict[str, Any], loc: list[Any]
+) -> None:
+    got = await _post(client, "/v1/dutch-roll/response", {**jet, **change}, 422)
+    assert loc in [e["loc"] for e in got["errors"]]

@@ -20,6 +20,8 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/batch"): "evaluateDutchRollBatch",
     ("post", "/v1/dutch-roll/sweep"): "sweepDutchRoll",
     ("post", "/v1/dutch-roll/sensitivity"): "dutchRollSensitivity",
+    ("post", "/v1/dutch-roll/mode-shape"): "dutchRollModeShape",
+    ("post", "/v1/dutch-roll/response"): "dutchRollResponse",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",

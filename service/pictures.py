@@ -1,0 +1,178 @@
+"""The mode-shape phasor diagram (like the paper's Fig. 1) and the free-response chart, as SVG.
+
+The numbers drawn are drcore's, unchanged: this module only places them.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+from xml.sax.saxutils import escape
+
+from service.svg import _Scale, _segments, _text, nice_ticks
+
+__all__ = ["phasor_chart", "response_chart"]
+
+_HEAD = (
+    "<style>.grid{stroke:#e2e2e2;stroke-width:1}.axis{stroke:#000;stroke-width:1}"
+    ".frame{fill:none;stroke:#000;stroke-width:1}"
+    ".zero{stroke:#888;stroke-width:1;stroke-dasharray:2 3}.label{font-size:14px}"
+    ".title{font-size:16px;font-weight:bold}</style>"
+)
+_PHASOR_STATES = ("beta", "pbar", "rbar", "phi", "psi")
+_SYMBOL = {"beta": "β", "pbar": "p̄", "rbar": "r̄", "phi": "φ", "psi": "ψ", "xi": "ξ"}
+_COLOUR = {
+    "beta": "#000000",
+    "pbar": "#1f5fbf",
+    "rbar": "#c8281e",
+    "phi": "#2a8a3a",
+    "psi": "#7a4fa0",
+    "p": "#1f5fbf",
+    "r": "#c8281e",
+}
+
+
+def _open(width: int, height: int, title: str) -> list[str]:
+    return [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif" '
+        'font-size="13">',
+        f"<title>{escape(title)}</title>",
+        _HEAD,
+        f'<rect x="0" y="0" width="{width}" height="{height}" fill="#fff"/>',
+    ]
+
+
+def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
+    """A phasor diagram of a mode shape: each state's eigenvector component as an arrow of its
+    magnitude at its phase, labelled with both (``shape`` as the mode-shape route answers)."""
+    width, height = 760, 640
+    cx, cy, radius = 330.0, 345.0, 250.0
+    comps = shape["components"]
+    title = f"Dutch-roll mode shape ({shape['method']})"
+    out = _open(width, height, title)
+    out.append(_text(width / 2, 28, title, class_="title"))
+    if name:
+        out.append(_text(width / 2, 48, name))
+    ev = shape.get("eigenvalue")
+    if ev is not None:
+        sign = "+" if ev["im"] >= 0 else "−"
+        lam = f"λ = {ev['re']:.5f} {sign} {abs(ev['im']):.5f}i"
+        out.append(_text(width / 2, 68, lam.replace("-", "−")))
+    top = max((comps[s]["magnitude"] or 0.0) for s in _PHASOR_STATES) or 1.0
+    ticks = [t for t in nice_ticks(0.0, top, 4) if t > 0.0]
+    scale = radius / ticks[-1]
+    for t in ticks:
+        out.append(f'<circle cx="{cx}" cy="{cy}" r="{t * scale:.1f}" fill="none" class="grid"/>')
+        tx, ty = cx + t * scale * math.cos(2.0), cy - t * scale * math.sin(2.0)
+        out.append(_text(tx - 3, ty - 3, f"{t:g}", anchor="end", fill="#777", font_size="11"))
+    for deg in range(0, 360, 30):
+        a = math.radians(deg)
+        x, y = cx + radius * math.cos(a), cy - radius * math.sin(a)
+        out.append(f'<line x1="{cx}" y1="{cy}" x2="{x:.1f}" y2="{y:.1f}" class="grid"/>')
+        lx, ly = cx + (radius + 16) * math.cos(a), cy - (radius + 16) * math.sin(a) + 4
+        out.append(_text(lx, ly, f"{deg if deg <= 180 else deg - 360}°", fill="#777",
+                         font_size="11"))  # fmt: skip
+    out.append(f'<line x1="{cx - radius}" y1="{cy}" x2="{cx + radius}" y2="{cy}" class="axis"/>')
+    out.append(f'<line x1="{cx}" y1="{cy - radius}" x2="{cx}" y2="{cy + radius}" class="axis"/>')
+    out.append(
+        "<defs>"
+        + "".join(
+            f'<marker id="head-{s}" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" '
+            f'markerHeight="7" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" '
+            f'fill="{_COLOUR[s]}"/></marker>'
+            for s in _PHASOR_STATES
+        )
+        + "</defs>"
+    )
+    legend_y = 110
+    for s in _PHASOR_STATES:
+        mag, phase = comps[s]["magnitude"], comps[s]["phase_deg"]
+        if mag is None or phase is None:
+            continue
+        a = math.radians(phase)
+        x, y = cx + mag * scale * math.cos(a), cy - mag * scale * math.sin(a)
+        if mag * scale > 1.0:
+            out.append(
+                f'<line x1="{cx}" y1="{cy}" x2="{x:.1f}" y2="{y:.1f}" stroke="{_COLOUR[s]}" '
+                f'stroke-width="2.5" marker-end="url(#head-{s})" data-state="{s}"/>'
+            )
+        lx, ly = x + 12 * math.cos(a), y - 12 * math.sin(a) + 5
+        out.append(_text(lx, ly, _SYMBOL[s], fill=_COLOUR[s], font_size="16",
+                         font_weight="bold"))  # fmt: skip
+        out.append(
+            _text(615, legend_y, f"{_SYMBOL[s]}  {mag:.4f}  ∠ {phase:+.1f}°".replace("-", "−"),
+                  anchor="start", fill=_COLOUR[s])
+        )  # fmt: skip
+        legend_y += 24
+    out.append(_text(615, 92, "magnitude, phase", anchor="start", class_="label"))
+    out.append(
+        _text(615, legend_y + 16, "unit 2-norm; largest", anchor="start", fill="#555",
+              font_size="11")
+    )  # fmt: skip
+    out.append(
+        _text(615, legend_y + 30, "component real > 0", anchor="start", fill="#555",
+              font_size="11")
+    )  # fmt: skip
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
+    """The free response: beta, phi, psi (deg) above, p and r (deg/s) below, against time."""
+    width, height = 780, 660
+    left, right = 90, 600
+    panels = ((70, 300), (350, 580))
+    ts = [float(t) for t in resp["t_s"]]
+    title = f"Free response after an initial disturbance ({resp['model']} model)"
+    out = _open(width, height, title)
+    out.append(_text((left + right) / 2, 28, title, class_="title"))
+    if name:
+        out.append(_text((left + right) / 2, 48, name))
+    xticks = nice_ticks(ts[0], ts[-1])
+    xscale = _Scale(xticks[0], xticks[-1], left, right)
+    groups = (
+        (("beta", "beta_deg"), ("phi", "phi_deg"), ("psi", "psi_deg")),
+        (("p", "p_deg_s"), ("r", "r_deg_s")),
+    )
+    labels = ("angle (deg)", "rate (deg/s)")
+    legend_y = 80
+    for (top, bottom), group, ylabel, show in zip(panels, groups, labels, (False, True),
+                                                  strict=True):  # fmt: skip
+        values = [float(v) for _, key in group for v in resp[key] if v is not None]
+        yticks = nice_ticks(min(values), max(values)) if values else [-1.0, 1.0]
+        yscale = _Scale(yticks[0], yticks[-1], bottom, top)
+        for t in yticks:
+            y = yscale(t)
+            out.append(f'<line x1="{left}" y1="{y:.1f}" x2="{right}" y2="{y:.1f}" class="grid"/>')
+            out.append(_text(left - 8, y + 4, f"{t:g}".replace("-", "−"), anchor="end"))
+        for t in xticks:
+            x = xscale(t)
+            out.append(f'<line x1="{x:.1f}" y1="{top}" x2="{x:.1f}" y2="{bottom}" class="grid"/>')
+            if show:
+                out.append(_text(x, bottom + 20, f"{t:g}"))
+        if yticks[0] < 0.0 < yticks[-1]:
+            y0 = yscale(0.0)
+            out.append(f'<line x1="{left}" y1="{y0:.1f}" x2="{right}" y2="{y0:.1f}" '
+                       'class="zero"/>')  # fmt: skip
+        out.append(f'<rect x="{left}" y="{top}" width="{right - left}" '
+                   f'height="{bottom - top}" class="frame"/>')  # fmt: skip
+        mid = (top + bottom) / 2
+        out.append(_text(28, mid, ylabel, transform=f"rotate(-90 28 {mid:.1f})", class_="label"))
+        for state, key in group:
+            colour = _COLOUR[state]
+            for run in _segments(ts, resp[key]):
+                points = " ".join(f"{xscale(x):.2f},{yscale(y):.2f}" for x, y in run)
+                out.append(f'<polyline points="{points}" fill="none" stroke="{colour}" '
+                           f'stroke-width="2" data-series="{key}"/>')  # fmt: skip
+            unit = "deg" if key.endswith("_deg") else "deg/s"
+            out.append(f'<line x1="625" y1="{legend_y}" x2="661" y2="{legend_y}" '
+                       f'stroke="{colour}" stroke-width="2"/>')  # fmt: skip
+            out.append(_text(669, legend_y + 4, f"{_SYMBOL.get(state, state)} ({unit})",
+                             anchor="start"))  # fmt: skip
+            legend_y += 24
+        legend_y += 12
+    out.append(_text((left + right) / 2, panels[1][1] + 48, "time (s)", class_="label"))
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
