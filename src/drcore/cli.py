@@ -1,4 +1,9 @@
-"""``python -m drcore aircraft.json``: the methods side by side, for an engineer at a terminal."""
+"""``python -m drcore aircraft.json``: the methods side by side, for an engineer at a terminal.
+
+The JSON is the HTTP request shape (AVL's derivative names and body-axis inertias included);
+``--avl case.st`` takes the derivatives (and Sref, Bref, Alpha where the JSON lacks them) from
+AVL's stability-derivative output instead.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +13,7 @@ import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from drcore.avl import merge_avl, read_avl_st
 from drcore.errors import DrcoreError
 from drcore.evaluate import evaluate
 from drcore.kernel import DEFAULT_METHODS, METHODS
@@ -71,6 +77,13 @@ def format_table(report: DutchRollReport) -> str:
             ["yes" if report["methods"][m]["within_validity"] else "NO" for m in methods],
         )
     )
+    agree = [report["methods"][m].get("agrees_with_exact") for m in methods]
+    rows.append(("agrees with exact", ["-" if a is None else "yes" if a else "NO" for a in agree]))
+    hq = report.get("handling_qualities")
+    if hq:
+        levels = [hq["dutch_roll"][m]["level"] for m in methods]
+        label = f"MIL-F-8785C level ({hq['class']}, {hq['category']})"
+        rows.append((label, ["none" if x is None else str(x) for x in levels]))
     width = max(len(label) for label, _ in rows)
     col = max(24, *(len(c) for _, cells in rows for c in cells)) + 2
     lines = [
@@ -112,6 +125,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("file", help="aircraft JSON file, or - for standard input")
     parser.add_argument("--json", action="store_true", help="print the full report as JSON")
     parser.add_argument(
+        "--avl",
+        metavar="ST_FILE",
+        help="AVL stability-derivative output (its ST command): the derivatives, and Sref, "
+        "Bref and Alpha where the JSON lacks them; the JSON then gives no derivatives",
+    )
+    parser.add_argument(
         "--methods",
         default=",".join(DEFAULT_METHODS),
         help=f"comma-separated, any of {', '.join(METHODS)} (default: %(default)s)",
@@ -124,6 +143,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             with open(args.file, encoding="utf-8") as fh:
                 text = fh.read()
         data = json.loads(text, parse_constant=_reject_constant)
+        if args.avl is not None and isinstance(data, dict):
+            with open(args.avl, encoding="utf-8") as fh:
+                data = merge_avl(data, read_avl_st(fh.read()))
         methods = data.pop("methods", None) if isinstance(data, dict) else None
         chosen = (
             [m.strip() for m in args.methods.split(",") if m.strip()]
@@ -132,7 +154,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         report = evaluate(data, methods=chosen)
     except OSError as exc:
-        print(f"drcore: cannot read {args.file}: {exc.strerror}", file=sys.stderr)
+        print(f"drcore: cannot read {exc.filename or args.file}: {exc.strerror}", file=sys.stderr)
         return 2
     except json.JSONDecodeError as exc:
         print(

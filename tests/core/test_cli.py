@@ -66,3 +66,63 @@ def test_missing_file_as_a_process(tmp_path: Path) -> None:
     )
     assert proc.returncode == 2
     assert proc.stderr.startswith("drcore: cannot read") and "Traceback" not in proc.stderr
+
+
+ST = """
+ Sref =  2000.0       Cref =  15.000       Bref =  120.00
+ Standard axis orientation,  X fwd, Z down
+ Run case:  cruise
+  Alpha =   2.50000     pb/2V =  -0.00000     p'b/2V =  -0.00000
+ Stability-axis derivatives...
+                             alpha                beta
+                  ----------------    ----------------
+ z' force CL |    CLa =   5.123456    CLb =   0.000000
+ y  force CY |    CYa =   0.000000    CYb =  -0.812000
+ x' mom.  Cl'|    Cla =   0.000000    Clb =  -0.177000
+ y  mom.  Cm |    Cma =  -0.812000    Cmb =   0.000000
+ z' mom.  Cn'|    Cna =   0.000000    Cnb =   0.129000
+                     roll rate  p'      pitch rate  q'      yaw rate  r'
+ z' force CL |    CLp =   0.000000    CLq =   7.512000    CLr =   0.000000
+ y  force CY |    CYp =   0.000000    CYq =   0.000000    CYr =   0.000000
+ x' mom.  Cl'|    Clp =  -0.312000    Clq =   0.000000    Clr =   0.153000
+ y  mom.  Cm |    Cmp =   0.000000    Cmq = -11.230000    Cmr =   0.000000
+ z' mom.  Cn'|    Cnp =  -0.011000    Cnq =   0.000000    Cnr =  -0.165000
+ Neutral point  Xnp =   3.500000
+"""
+
+
+def test_avl_st_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    jet = drcore.examples()["jet-transport"]
+    rest = {k: v for k, v in jet.items() if k not in ("derivatives", "wing_area", "span")}
+    path = _write(tmp_path, rest)
+    st = _write(tmp_path, ST, "jet.st")
+    assert main([str(path), "--avl", str(st), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["methods"] == drcore.evaluate(jet)["methods"]
+    body = _write(tmp_path, {**rest, "inertia_axes": "body"}, "body.json")
+    assert main([str(body), "--avl", str(st), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["inertia_stability_axes"]["ixz"] != 0.0  # rotated by AVL's Alpha = 2.5 deg
+
+
+def test_avl_and_json_derivatives_clash(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, drcore.examples()["jet-transport"])
+    st = _write(tmp_path, ST, "jet.st")
+    assert main([str(path), "--avl", str(st)]) == 2
+    assert "alias" in capsys.readouterr().err
+    bad = _write(tmp_path, "no derivatives here", "bad.st")
+    assert main([str(path), "--avl", str(bad)]) == 2
+    assert "Stability-axis derivatives" in capsys.readouterr().err
+
+
+def test_aliases_axes_and_levels_in_a_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    jet = drcore.examples()["jet-transport"]
+    renamed = {"CYb": -0.812, "CYr": 0.0, "Clb": -0.177, "Clp": -0.312, "Clr": 0.153,
+               "Cnb": 0.129, "Cnp": -0.011, "Cnr": -0.165}  # fmt: skip
+    data = {**jet, "derivatives": renamed, "inertia_axes": "body", "alpha_deg": 0.0,
+            "handling_qualities": {"class": "III", "category": "B"}}  # fmt: skip
+    assert main([str(_write(tmp_path, data))]) == 0
+    out = capsys.readouterr().out
+    assert "MIL-F-8785C level (III, B)" in out and "agrees with exact" in out
