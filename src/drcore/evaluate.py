@@ -18,6 +18,7 @@ from drcore.kernel import (
     WARNING_CODES,
     Solution,
     check_methods,
+    default_outputs,
     free_response,
     jacobian_columns,
     solve,
@@ -472,8 +473,8 @@ def sensitivity(
     if not isinstance(aircraft, Aircraft | Mapping):
         raise InputError("aircraft", "an aircraft (or columns with units)", type(aircraft).__name__)
     batch = normalize([aircraft])
-    report = reports(_solve(batch, chosen), batch.names, batch.units)[0]
-    sol = _solve(batch, chosen, wanted)
+    sol = _solve(batch, chosen, [*default_outputs(chosen, batch.hq is not None), *wanted])
+    report = reports(sol, batch.names, batch.units)[0]
     out: dict[str, Any] = {}
     for m in chosen:
         out[m] = {}
