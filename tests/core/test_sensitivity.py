@@ -102,3 +102,28 @@ def test_bad_requests(kwargs: dict[str, Any], param: str) -> None:
     with pytest.raises(drcore.InputError) as info:
         drcore.sensitivity(drcore.examples()["jet-transport"], **kwargs)
     assert info.value.param == param
+
+
+@pytest.mark.parametrize("method", ["exact", "improved"])
+def test_a_random_fleet_against_central_differences(method: str) -> None:
+    from tests.core.reference import random_columns
+
+    cols = random_columns(2000, seed=9)
+    params = ["Cn_beta", "Cl_pbar", "izz", "airspeed", "span"]
+    s = drcore.sensitivity(cols, params, [method], units="imperial")
+    osc = np.asarray(drcore.evaluate_columns(cols, "imperial", [method])[method]["oscillatory"])
+    for p in params:  # every oscillatory root has its derivatives
+        assert np.isfinite(s[method]["damping_ratio"][p][osc]).all()
+    rows = np.random.default_rng(0).choice(np.flatnonzero(osc), 40, replace=False)
+    for p in params:
+        h = 1e-6 * (1.0 if p.startswith("C") else np.abs(cols[p][rows]))
+        shifted = []
+        for sign in (1.0, -1.0):
+            c = {k: v[rows] for k, v in cols.items()}
+            c[p] = c[p] + sign * h
+            shifted.append(drcore.evaluate_columns(c, "imperial", [method])[method])
+        for q in QUANTITIES:
+            fd = (np.ma.getdata(shifted[0][q]) - np.ma.getdata(shifted[1][q])) / (2 * h)
+            # A root near a real pair or a coupled roll-spiral merger has a steep derivative;
+            # central differences of step 1e-6 hold it to 1e-3.
+            assert s[method][q][p][rows] == pytest.approx(fd, rel=1e-3, abs=1e-6), (p, q)
