@@ -386,7 +386,6 @@ def _levels(col: NDArray[np.float64]) -> list[int | None]:
 
 SENSITIVITY_PARAMETERS = PARAMETERS
 DEFAULT_SENSITIVITY_PARAMETERS = (*DERIVATIVES, "ixx", "izz", "airspeed", "density")
-SENSITIVITY_METHODS = SENSITIVE
 
 
 def _check_parameters(parameters: Iterable[str] | None) -> tuple[str, ...]:

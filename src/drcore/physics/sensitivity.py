@@ -101,7 +101,6 @@ def improved_dlam(r: Ratios, g: np.ndarray) -> bool:
     q = r.lr * r.nb - r.lb * r.nr
     t = r.gy * q / (r.lp * s)
     dc = r.lr * r.np / r.lp
-    dp = t - ds / r.lp
     half = 0.5 * (r.Yb + r.nr)
     rad = yr1 * r.nb + r.Yb * r.nr + ds - half * half
     if not rad > 0.0:
@@ -144,7 +143,6 @@ def improved_dlam(r: Ratios, g: np.ndarray) -> bool:
         if k in (YB, NR):
             re += 0.5
         g[k] = complex(re, d_rad[k] / (2.0 * im))
-    _ = dp
     return True
 
 
