@@ -55,7 +55,6 @@ _TAGS = [
 _UNAUTHORIZED = problem_response(
     "No API key, or not a valid one (only when the service runs with API keys)."
 )
-_BODY_ROUTES = ("/v1/dutch-roll", "/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
 _BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(
@@ -68,7 +67,7 @@ _NOT_JSON = problem_response("The body is not JSON (Content-Type application/jso
 def _document_operations(document: dict[str, Any]) -> None:
     """The responses that the service's operational layer adds to the routes' own."""
     paths = document["paths"]
-    for path in _BODY_ROUTES:
+    for path in (p for p, ops in paths.items() if "post" in ops):  # every route with a body
         paths[path]["post"]["responses"]["408"] = _TIMED_OUT_BODY
         paths[path]["post"]["responses"]["415"] = _NOT_JSON
     for path in _BOUNDED_ROUTES:

@@ -34,6 +34,9 @@ _COMPONENTS: dict[str, Any] = {
     "DutchRollRequest": schemas.DutchRollRequest,
     "BatchRequest": schemas.BatchRequest,
     "SweepRequest": schemas.SweepRequest,
+    "SensitivityRequest": schemas.SensitivityRequest,
+    "ModeShapeRequest": schemas.ModeShapeRequest,
+    "ResponseRequest": schemas.ResponseRequest,
     "Problem": schemas.Problem,
 }
 

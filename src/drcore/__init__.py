@@ -20,6 +20,9 @@ from drcore.evaluate import (
     evaluate_batch,
     evaluate_batch_blocks,
     evaluate_columns,
+    mode_shape,
+    response,
+    sensitivity,
     sweep,
     warmup,
 )
@@ -40,6 +43,9 @@ __all__ = [
     "evaluate_batch_blocks",
     "evaluate_columns",
     "examples",
+    "mode_shape",
+    "response",
+    "sensitivity",
     "sweep",
     "warmup",
 ]

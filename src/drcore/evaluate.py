@@ -12,31 +12,51 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.inputs import RAW, Aircraft, Batch, normalize
-from drcore.kernel import DEFAULT_METHODS, WARNING_CODES, Solution, check_methods, solve
+from drcore.inputs import DERIVATIVES, RAW, Aircraft, Batch, normalize
+from drcore.kernel import (
+    DEFAULT_METHODS,
+    SENSITIVE,
+    WARNING_CODES,
+    Solution,
+    check_methods,
+    default_outputs,
+    free_response,
+    jacobian_columns,
+    solve,
+)
+from drcore.physics.sensitivity import PARAMETERS
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
+from drcore.physics.sensitivity import ranking as rank_by_effect
 from drcore.report import columns as _columns
 from drcore.report.dicts import reports
 from drcore.report.table import warning_message
 from drcore.report.types import DutchRollReport
 
 __all__ = [
+    "DEFAULT_SENSITIVITY_PARAMETERS",
+    "SENSITIVITY_PARAMETERS",
     "SWEEP_PARAMETERS",
     "evaluate",
     "evaluate_batch",
     "evaluate_batch_blocks",
     "evaluate_columns",
+    "mode_shape",
+    "response",
+    "sensitivity",
     "sweep",
     "warmup",
 ]
 
 
 def _solve(batch: Batch, methods: tuple[str, ...], wanted: Sequence[str] | None = None) -> Solution:
-    return solve(batch.raw, batch.given, batch.imperial, methods, wanted)
+    return solve(batch.raw, batch.given, batch.imperial, methods, wanted, hq=batch.hq)
 
 
 def evaluate(
     aircraft: Aircraft | Mapping[str, Any],
     methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> DutchRollReport:
     """Evaluate one aircraft's Dutch roll by each requested method.
 
@@ -47,6 +67,10 @@ def evaluate(
         ``derivatives``).
     methods : iterable of str
         Any of ``"exact"``, ``"traditional"``, ``"improved"``, ``"full"``; default the first three.
+    handling_qualities : mapping, optional
+        MIL-F-8785C ``{"class": "I" | "II-C" | "II-L" | "III" | "IV", "category": "A" | "B" |
+        "C", "flight_phase": "CO" | "GA"}`` (a mapping aircraft may carry it itself): the
+        report's ``handling_qualities`` then gives the Levels.
 
     Returns
     -------
@@ -69,7 +93,9 @@ def evaluate(
     >>> [w["code"] for w in rep["warnings"]]
     ['traditional_outside_validity']
     """
-    report: DutchRollReport = evaluate_batch([aircraft], methods)[0]
+    report: DutchRollReport = evaluate_batch(
+        [aircraft], methods, handling_qualities=handling_qualities
+    )[0]
     return report
 
 
@@ -78,6 +104,7 @@ def evaluate_batch(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     errors: str = "raise",
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> list[Any]:
     """Evaluate many aircraft in one call; one report each, in order.
 
@@ -91,6 +118,8 @@ def evaluate_batch(
         ``"raise"``: the first bad aircraft raises :class:`InputError` (with its index).
         ``"collect"``: a bad aircraft gets its :class:`InputError` in its place in the result and
         the others are still evaluated.
+    handling_qualities : mapping, optional
+        MIL-F-8785C class and category for every aircraft that does not give its own.
 
     Returns
     -------
@@ -105,9 +134,10 @@ def evaluate_batch(
     >>> [round(r["methods"]["exact"]["eigenvalue"]["im"], 5) for r in reps]
     [0.2179, 0.11127]
     """
-    return list(
-        itertools.chain.from_iterable(evaluate_batch_blocks(aircraft, methods, errors=errors))
+    blocks = evaluate_batch_blocks(
+        aircraft, methods, errors=errors, handling_qualities=handling_qualities
     )
+    return list(itertools.chain.from_iterable(blocks))
 
 
 def evaluate_batch_blocks(
@@ -115,6 +145,7 @@ def evaluate_batch_blocks(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     errors: str = "raise",
+    handling_qualities: Mapping[str, Any] | None = None,
     block: int = 1000,
 ) -> Iterator[list[Any]]:
     """:func:`evaluate_batch`, its answer a block of ``block`` aircraft at a time.
@@ -137,7 +168,7 @@ def evaluate_batch_blocks(
         raise InputError("aircraft", "a list of aircraft", type(aircraft).__name__)
     if not (isinstance(block, int) and block >= 1):
         raise InputError("block", "an integer >= 1", repr(block)[:60])
-    batch = normalize(aircraft, collect=errors == "collect")
+    batch = normalize(aircraft, collect=errors == "collect", handling_qualities=handling_qualities)
     good = [i for i in range(batch.n) if i not in batch.errors]
     sol = _solve(batch, chosen) if good else None
     return _blocks(batch, good, sol, block)
@@ -154,9 +185,16 @@ def _blocks(batch: Batch, good: list[int], sol: Solution | None, block: int) -> 
         if sol is not None and upto > done:
             rows = good[done:upto]
             for i, rep in zip(rows, reports(sol, batch.names, batch.units, rows), strict=True):
+                if batch.body_axes is not None and batch.body_axes[i]:
+                    # The stability-axis inertias used, echoed.
+                    ixx, izz, ixz = (float(batch.raw[i, RAW.index(k)]) for k in _INERTIAS)
+                    rep["inertia_stability_axes"] = {"ixx": ixx, "izz": izz, "ixz": ixz}
                 out[i - a] = rep
         done = upto
         yield out
+
+
+_INERTIAS = ("ixx", "izz", "ixz")
 
 
 def evaluate_columns(
@@ -166,6 +204,8 @@ def evaluate_columns(
     *,
     nulls: bool = True,
     masked: bool = True,
+    handling_qualities: Mapping[str, Any] | None = None,
+    jacobian: Iterable[str] | None = None,
 ) -> dict[str, dict[str, NDArray[Any]]]:
     """Evaluate many aircraft given as columns; answer in columns.
 
@@ -186,6 +226,15 @@ def evaluate_columns(
     masked : bool
         True: a quantity that does not exist is masked. False: plain arrays with NaN there (for
         a serializer that writes NaN as null, as the service's does).
+    handling_qualities : mapping, optional
+        MIL-F-8785C class and category of every row: each method's columns then have
+        ``hq_level`` (its Dutch-roll Level) and the answer a ``handling_qualities`` entry with
+        ``roll_level``, ``spiral_level`` and ``roll_spiral_level`` from the exact solver.
+    jacobian : iterable of str, optional
+        Inputs (:data:`SENSITIVITY_PARAMETERS`): the exact and improved columns then also have
+        ``d_<quantity>_d_<input>`` for the damping rate, damped and natural frequency and
+        damping ratio (SPEC section 9), so that an optimiser gets values and gradients of
+        many points in one call.
 
     Returns
     -------
@@ -218,10 +267,28 @@ def evaluate_columns(
     if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
         from drcore import dask
 
+        if handling_qualities is not None:
+            raise InputError("handling_qualities", "not given with dask columns", "it")
         return dask.evaluate_columns(columns, units, methods, nulls=nulls)
     chosen = check_methods(methods)
-    batch = normalize(columns, units, nulls=nulls)
-    return _columns.columns(_solve(batch, chosen, _columns.outputs(chosen)), masked)
+    batch = normalize(columns, units, nulls=nulls, handling_qualities=handling_qualities)
+    with_hq = batch.hq is not None
+    wanted = list(_columns.outputs(chosen, with_hq))
+    params: tuple[str, ...] = ()
+    if jacobian is not None:
+        params = _check_parameters(jacobian)
+        wanted += jacobian_outputs(tuple(m for m in chosen if m in SENSITIVE), params)
+    sol = _solve(batch, chosen, wanted)
+    jac = {
+        m: {jacobian_columns(q, p): sol.column(f"{m}.d.{q}.{p}").copy()
+            for q in SENSITIVITY_QUANTITIES for p in params}
+        for m in chosen if m in SENSITIVE and params
+    }  # fmt: skip
+    result = _columns.columns(sol, masked)
+    for m, cols in jac.items():
+        for name, col in cols.items():
+            result[m][name] = np.ma.masked_invalid(col) if masked else col
+    return result
 
 
 SWEEP_PARAMETERS = RAW
@@ -247,6 +314,8 @@ def sweep(
     parameter: str,
     values: ArrayLike,
     methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    handling_qualities: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Vary one input of an aircraft and follow each method's Dutch-roll root.
 
@@ -259,6 +328,10 @@ def sweep(
     values : array_like
         The values it takes, in the aircraft's units.
     methods : iterable of str
+    handling_qualities : mapping, optional
+        MIL-F-8785C class and category (or the aircraft mapping's own): each method's series
+        then has ``handling_level``, and the result ``handling_qualities`` with the series
+        ``roll_level``, ``spiral_level``, ``roll_spiral_level``.
 
     Returns
     -------
@@ -276,6 +349,8 @@ def sweep(
     [-0.00963, -0.00839]
     """
     chosen = check_methods(methods)
+    if handling_qualities is None and isinstance(aircraft, Mapping):
+        handling_qualities = aircraft.get("handling_qualities")
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
     if parameter not in SWEEP_PARAMETERS:
         raise InputError("parameter", "one of " + ", ".join(SWEEP_PARAMETERS), repr(parameter)[:60])
@@ -296,8 +371,11 @@ def sweep(
         )),
         "ratios.R_l_pbar",
     ]  # fmt: skip
+    if handling_qualities is not None:
+        chosen_outputs += [f"{m}.hq.level" for m in chosen]
+        chosen_outputs += [f"other.hq.{mode}.level" for mode in _HQ_MODES]
     try:
-        batch = normalize(cols, ac.units)
+        batch = normalize(cols, ac.units, handling_qualities=handling_qualities)
     except InputError as exc:
         if exc.param in (parameter, "aircraft") or parameter in exc.param.split("/"):
             raise InputError("values", exc.expected, exc.got, index=exc.index) from None
@@ -311,6 +389,8 @@ def sweep(
             **{k: _floats(sol.column(f"{m}.{k}")) for k in _SERIES},
             "within_validity": (sol.column(f"{m}.within_validity") == 1.0).tolist(),
         }
+        if handling_qualities is not None:
+            series[m]["handling_level"] = _levels(sol.column(f"{m}.hq.level"))
     lp = sol.column("ratios.R_l_pbar")
     bits = {m: sol.column(f"{m}.warnings").astype(np.int64) for m in chosen}
     warnings = []
@@ -329,12 +409,247 @@ def sweep(
                 "points": int(hit.sum()),
             }
         )
-    return {
+    result: dict[str, Any] = {
         "name": ac.name,
         "parameter": parameter,
         "values": arr.tolist(),
         "methods": series,
         "warnings": warnings,
+    }
+    if handling_qualities is not None:
+        result["handling_qualities"] = {
+            f"{mode}_level": _levels(sol.column(f"other.hq.{mode}.level")) for mode in _HQ_MODES
+        }
+    return result
+
+
+_HQ_MODES = ("roll", "spiral", "roll_spiral")
+
+
+def _levels(col: NDArray[np.float64]) -> list[int | None]:
+    return [None if x is None else int(x) for x in _floats(col)]
+
+
+SENSITIVITY_PARAMETERS = PARAMETERS
+DEFAULT_SENSITIVITY_PARAMETERS = (*DERIVATIVES, "ixx", "izz", "airspeed", "density")
+
+
+def _check_parameters(parameters: Iterable[str] | None) -> tuple[str, ...]:
+    if parameters is None:
+        return DEFAULT_SENSITIVITY_PARAMETERS
+    if isinstance(parameters, str):
+        parameters = (parameters,)
+    out: list[str] = []
+    for p in parameters:
+        if not isinstance(p, str) or p not in PARAMETERS:
+            raise InputError("parameters", "a list of " + ", ".join(PARAMETERS), repr(p)[:60])
+        if p not in out:
+            out.append(p)
+    if not out:
+        raise InputError("parameters", "at least one input name", "an empty list")
+    return tuple(out)
+
+
+def _check_sensitive(methods: Iterable[str] | str) -> tuple[str, ...]:
+    chosen = check_methods(methods)
+    for m in chosen:
+        if m not in SENSITIVE:
+            raise InputError("methods", "a list of 'exact', 'improved'", repr(m)[:60])
+    return chosen
+
+
+def jacobian_outputs(methods: tuple[str, ...], parameters: tuple[str, ...]) -> list[str]:
+    """The kernel outputs of the sensitivities of ``methods`` to ``parameters``."""
+    return [f"{m}.d.{q}.{p}" for m in methods for q in SENSITIVITY_QUANTITIES for p in parameters]
+
+
+def sensitivity(
+    aircraft: Aircraft | Mapping[str, Any],
+    parameters: Iterable[str] | None = None,
+    methods: Iterable[str] | str = SENSITIVE,
+    *,
+    units: str | Sequence[str] | NDArray[Any] | None = None,
+) -> dict[str, Any]:
+    """Partial derivatives of the Dutch roll's damping rate, damped and natural frequency and
+    damping ratio with respect to each of ``parameters`` (SPEC section 9).
+
+    ``exact``: from the right and left eigenvectors of Eq. 1; ``improved``: Eqs. 28-31
+    differentiated analytically. Each d is in the output's unit per the input's unit.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or mapping, or columns
+        One aircraft (the contract's request shape), or columns (with ``units``).
+    parameters : iterable of str, optional
+        Inputs among :data:`SENSITIVITY_PARAMETERS`; default the nine derivatives, ``ixx``,
+        ``izz``, ``airspeed``, ``density``.
+    methods : iterable of str
+        ``"exact"`` and/or ``"improved"``.
+    units : str, optional
+        Given: ``aircraft`` is columns, and the answer is ``{method: {quantity: {parameter:
+        array}}}`` (NaN where a root has no derivative).
+
+    Returns
+    -------
+    dict
+        One aircraft: ``name``, ``units``, ``parameters``, ``methods`` (``{method: {quantity:
+        {parameter: d}}}``, None where it does not exist), ``ranking`` (the parameters by the
+        size of their effect on the exact (else improved) damping rate, |d sigma / d x| |x|,
+        largest first) and the report's ``warnings``.
+
+    Examples
+    --------
+    >>> from drcore import examples, sensitivity
+    >>> s = sensitivity(examples()["jet-transport"], ["Cn_beta"])
+    >>> round(s["methods"]["exact"]["damping_rate_per_s"]["Cn_beta"], 4)
+    0.0887
+    """
+    chosen = _check_sensitive(methods)
+    params = _check_parameters(parameters)
+    wanted = jacobian_outputs(chosen, params)
+    if units is not None:
+        batch = normalize(aircraft, units)
+        sol = _solve(batch, chosen, wanted)
+        return {
+            m: {q: {p: sol.column(f"{m}.d.{q}.{p}") for p in params}
+                for q in SENSITIVITY_QUANTITIES}
+            for m in chosen
+        }  # fmt: skip
+    if not isinstance(aircraft, Aircraft | Mapping):
+        raise InputError("aircraft", "an aircraft (or columns with units)", type(aircraft).__name__)
+    batch = normalize([aircraft])
+    sol = _solve(batch, chosen, [*default_outputs(chosen, batch.hq is not None), *wanted])
+    report = reports(sol, batch.names, batch.units)[0]
+    out: dict[str, Any] = {}
+    for m in chosen:
+        out[m] = {}
+        for q in SENSITIVITY_QUANTITIES:
+            values = _floats(np.array([sol.column(f"{m}.d.{q}.{p}")[0] for p in params]))
+            out[m][q] = dict(zip(params, values, strict=True))
+    lead = chosen[0]
+    row = batch.raw[0]
+    d = np.array([sol.column(f"{lead}.d.damping_rate_per_s.{p}")[0] for p in params])
+    x = np.array([row[RAW.index(p)] if p in RAW else np.nan for p in params])
+    ranking = [params[j] for j in rank_by_effect(d, x).tolist()]
+    return {
+        "name": batch.names[0],
+        "units": batch.units[0],
+        "parameters": list(params),
+        "methods": out,
+        "ranking": ranking,
+        "warnings": report["warnings"],
+    }
+
+
+def mode_shape(aircraft: Aircraft | Mapping[str, Any], method: str = "exact") -> dict[str, Any]:
+    """The Dutch-roll eigenvector of one method as magnitudes and phases (the paper's Fig. 1).
+
+    Returns
+    -------
+    dict
+        ``method``, ``eigenvalue`` and ``components``: ``{state: {"magnitude", "phase_deg"}}``
+        for beta, pbar, rbar, xi, phi, psi, normalized as the report's eigenvector (None where
+        no eigenvector exists); ``warnings`` as in the report.
+
+    Examples
+    --------
+    >>> from drcore import examples, mode_shape
+    >>> round(mode_shape(examples()["jet-transport"])["components"]["phi"]["magnitude"], 4)
+    0.9303
+    """
+    (m,) = check_methods(method)
+    report = evaluate(aircraft, [m])
+    res = report["methods"][m]
+    vector = res["eigenvector"]
+    return {
+        "method": m,
+        "eigenvalue": res["eigenvalue"],
+        "components": {
+            s: {"magnitude": None if vector is None else vector[s]["magnitude"],
+                "phase_deg": None if vector is None else vector[s]["phase_deg"]}
+            for s in ("beta", "pbar", "rbar", "xi", "phi", "psi")
+        },
+        "warnings": report["warnings"],
+    }  # fmt: skip
+
+
+RESPONSE_INITIAL = ("beta_deg", "p_deg_s", "r_deg_s", "phi_deg")
+RESPONSE_MODELS = ("exact", "full")
+
+
+def response(
+    aircraft: Aircraft | Mapping[str, Any],
+    initial: Mapping[str, float] | None = None,
+    duration_s: float = 30.0,
+    num: int = 301,
+    model: str = "exact",
+) -> dict[str, Any]:
+    """The free response of the linear lateral model after an initial disturbance (SPEC
+    section 8): x(tau) = exp(A tau) x0, with A Eq. 1's matrix (``"exact"``) or the full
+    model's (``"full"``, with I_xz and C_Y,pbar).
+
+    Parameters
+    ----------
+    initial : mapping, optional
+        Any of ``beta_deg``, ``p_deg_s``, ``r_deg_s``, ``phi_deg``; default 1 degree of sideslip.
+    duration_s : float
+        The record's length (s), > 0.
+    num : int
+        Samples, 2 .. 100001, evenly from 0 to ``duration_s`` inclusive.
+
+    Returns
+    -------
+    dict
+        ``model``, ``initial``, ``t_s``, ``beta_deg``, ``p_deg_s``, ``r_deg_s``, ``phi_deg``,
+        ``psi_deg`` (lists).
+
+    Examples
+    --------
+    >>> from drcore import examples, response
+    >>> r = response(examples()["jet-transport"], num=3, duration_s=2.0)
+    >>> r["t_s"], round(r["beta_deg"][0], 3)
+    ([0.0, 1.0, 2.0], 1.0)
+    """
+    if model not in RESPONSE_MODELS:
+        raise InputError("model", "'exact' or 'full'", repr(model)[:60])
+    if initial is None:
+        initial = {"beta_deg": 1.0}
+    if not isinstance(initial, Mapping):
+        raise InputError(
+            "initial", "an object of " + ", ".join(RESPONSE_INITIAL), repr(initial)[:60]
+        )
+    x0 = np.zeros(4)
+    for key, value in initial.items():
+        if key not in RESPONSE_INITIAL:
+            raise InputError(f"initial.{key}", "one of " + ", ".join(RESPONSE_INITIAL),
+                             "an unknown field")  # fmt: skip
+        if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+            raise InputError(f"initial.{key}", "a finite number", repr(value)[:60])
+        x0[RESPONSE_INITIAL.index(key)] = float(value)
+    if (
+        isinstance(duration_s, bool)
+        or not isinstance(duration_s, int | float)
+        or not (np.isfinite(duration_s) and duration_s > 0)
+    ):
+        raise InputError("duration_s", "a finite number > 0", repr(duration_s)[:60])
+    if isinstance(num, bool) or not isinstance(num, int) or not 2 <= num <= 100_001:
+        raise InputError("num", "an integer in 2 .. 100001", repr(num)[:60])
+    batch = normalize([aircraft])
+    out = free_response(batch.raw[0], batch.given[0], bool(batch.imperial[0]), model, x0,
+                        float(duration_s), num)  # fmt: skip
+    if out is None:
+        raise InputError("duration_s", "a duration over which the response stays finite "
+                         "(a divergent mode overflows)", repr(duration_s)[:60])  # fmt: skip
+    cols = out.T.tolist()
+    return {
+        "model": model,
+        "initial": {k: float(x0[i]) for i, k in enumerate(RESPONSE_INITIAL)},
+        "t_s": cols[0],
+        "beta_deg": cols[1],
+        "p_deg_s": cols[2],
+        "r_deg_s": cols[3],
+        "phi_deg": cols[4],
+        "psi_deg": cols[5],
     }
 
 

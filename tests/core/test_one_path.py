@@ -83,12 +83,17 @@ def test_the_fleet_takes_every_path() -> None:
 
 
 # Modules that lay out, route or check, and must not compute a number of the report. (The
-# service's SVG charts compute pixel positions of numbers drcore computed: drawing, not physics.)
+# service's SVG charts and pictures compute pixel positions and labels of numbers drcore
+# computed: drawing, not physics.)
 ARRANGERS = [
     *sorted((SRC / "report").glob("*.py")),
     SRC / "evaluate.py",
     SRC / "inputs.py",
-    *sorted(p for p in (SRC.parent.parent / "service").rglob("*.py") if p.name != "svg.py"),
+    *sorted(
+        p
+        for p in (SRC.parent.parent / "service").rglob("*.py")
+        if p.name not in ("svg.py", "pictures.py")
+    ),
 ]
 # Names whose use would be computing: maths, and numpy's elementwise arithmetic.
 COMPUTING = {"sqrt", "exp", "log", "log2", "sin", "cos", "tan", "arctan2",
