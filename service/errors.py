@@ -19,7 +19,8 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import Response
 
 from drcore import InputError
-from drcore.inputs import DERIVATIVES
+from drcore.inputs import DERIVATIVES, suggest
+from service import schemas
 from service.responses import ProblemResponse
 
 __all__ = [
@@ -110,9 +111,35 @@ _SHOW_INPUT = frozenset(
 _MESSAGES = {"extra_forbidden": "Unknown field: not part of the contract, so not permitted."}
 
 
+def _fields(tp: Any) -> frozenset[str]:
+    return frozenset(tp.__annotations__)
+
+
+# The names an unknown field may have been meant as, by the object it was found in.
+_DERIVATIVE_FIELDS = _fields(schemas.Derivatives)
+_COLUMN_FIELDS = _fields(schemas.Columns)
+_REQUEST_FIELDS = frozenset().union(
+    *(_fields(t) for t in (schemas.DutchRollRequest, schemas.BatchRequest, schemas.SweepRequest))
+)
+
+
+def _nearest(loc: Sequence[Any]) -> str:
+    """`` (did you mean 'Cn_rbar'?)`` for an unknown field at ``loc``, or nothing."""
+    name, parent = loc[-1], loc[-2] if len(loc) > 1 else None
+    if parent == "derivatives":
+        valid = _DERIVATIVE_FIELDS
+    elif parent == "columns":
+        valid = _COLUMN_FIELDS
+    else:
+        valid = _REQUEST_FIELDS | (_DERIVATIVE_FIELDS if parent != "values" else frozenset())
+    return suggest(name, sorted(valid))
+
+
 def _message(error: Any) -> str:
     kind = error["type"]
     message = _MESSAGES.get(kind, error["msg"])
+    if kind == "extra_forbidden" and error.get("loc"):
+        message = message.replace("Unknown field", "Unknown field" + _nearest(error["loc"]), 1)
     if kind in _SHOW_INPUT:
         message = f"{message}; got {_describe(error.get('input'))}"
     return message

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from drcore.errors import DrcoreError
-from drcore.evaluate import evaluate
+from drcore.errors import DrcoreError, InputError
+from drcore.evaluate import evaluate, evaluate_batch
+from drcore.inputs import suggest
 from drcore.kernel import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
 
@@ -103,18 +105,46 @@ def format_table(report: DutchRollReport) -> str:
     return "\n".join(lines)
 
 
+def _aircraft_of(data: Any) -> tuple[list[Any], bool, Any]:
+    """The aircraft of a file, whether it held a list of them, and its ``methods`` (or None).
+
+    A file is one aircraft (the single request, ``methods`` optional), a JSON list of aircraft,
+    or the batch request ``{"aircraft": [...], "methods": [...]}``.
+    """
+    if isinstance(data, list):
+        return data, True, None
+    if isinstance(data, dict) and "aircraft" in data and "derivatives" not in data:
+        extra = sorted(set(data) - {"aircraft", "methods"})
+        if extra:
+            hint = suggest(extra[0], ("aircraft", "methods"))
+            raise InputError(extra[0], "'aircraft' or 'methods' in a batch file",
+                             "an unknown field" + hint)  # fmt: skip
+        items = data["aircraft"]
+        if not isinstance(items, list):
+            raise InputError("aircraft", "a list of aircraft", type(items).__name__)
+        return items, True, data.get("methods")
+    if isinstance(data, dict):
+        data = dict(data)
+        return [data], False, data.pop("methods", None)
+    return [data], False, None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     parser = argparse.ArgumentParser(
         prog="python -m drcore",
-        description="Dutch-roll mode of an aircraft in a JSON file (the HTTP request shape).",
+        description="Dutch-roll mode of an aircraft in a JSON file (the HTTP request shape): one "
+        'aircraft, a JSON list of them, or a batch request {"aircraft": [...]}.',
     )
     parser.add_argument("file", help="aircraft JSON file, or - for standard input")
-    parser.add_argument("--json", action="store_true", help="print the full report as JSON")
+    parser.add_argument(
+        "--json", action="store_true", help="print the full report as JSON (a list for a list)"
+    )
     parser.add_argument(
         "--methods",
-        default=",".join(DEFAULT_METHODS),
-        help=f"comma-separated, any of {', '.join(METHODS)} (default: %(default)s)",
+        default=None,
+        help=f"comma-separated, any of {', '.join(METHODS)}; wins over a 'methods' key in the "
+        f"file (default: the file's, else {','.join(DEFAULT_METHODS)})",
     )
     args = parser.parse_args(argv)
     try:
@@ -124,13 +154,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             with open(args.file, encoding="utf-8") as fh:
                 text = fh.read()
         data = json.loads(text, parse_constant=_reject_constant)
-        methods = data.pop("methods", None) if isinstance(data, dict) else None
-        chosen = (
-            [m.strip() for m in args.methods.split(",") if m.strip()]
-            if methods is None
-            else methods
-        )
-        report = evaluate(data, methods=chosen)
+        items, many, methods = _aircraft_of(data)
+        if args.methods is not None:
+            methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+        chosen = DEFAULT_METHODS if methods is None else methods
+        reports = evaluate_batch(items, methods=chosen) if many else [evaluate(items[0], chosen)]
     except OSError as exc:
         print(f"drcore: cannot read {args.file}: {exc.strerror}", file=sys.stderr)
         return 2
@@ -144,9 +172,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"drcore: {args.file}: {exc}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps(report, indent=2, allow_nan=False))
+        text = json.dumps(reports if many else reports[0], indent=2, allow_nan=False)
     else:
-        print(format_table(report))
+        text = "\n\n".join(format_table(r) for r in reports)
+    try:
+        print(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # The reader went away (``| head``): nothing more to say, and no traceback at exit.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
     return 0
 
 

@@ -10,8 +10,9 @@ checked here; the values (finite, positive, exactly one of weight or mass...) by
 
 from __future__ import annotations
 
+import difflib
 import itertools
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
@@ -33,6 +34,7 @@ __all__ = [
     "Batch",
     "input_error",
     "normalize",
+    "suggest",
 ]
 
 UNITS = ("imperial", "si")
@@ -47,6 +49,16 @@ _NUMPY_NUMBERS = (np.floating, np.integer)
 _INDEX = {name: k for k, name in enumerate(RAW)}
 F64 = NDArray[np.float64]
 B = NDArray[np.bool_]
+
+
+def suggest(name: object, valid: Iterable[str]) -> str:
+    """`` (did you mean 'Cn_rbar'?)`` for the valid name nearest ``name``, or nothing."""
+    close = difflib.get_close_matches(str(name), list(valid), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _unknown(name: object, valid: Iterable[str], expected: str, index: int | None) -> InputError:
+    return InputError(str(name), expected, "an unknown field" + suggest(name, valid), index=index)
 
 
 def _got(value: Any) -> str:
@@ -144,11 +156,12 @@ def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
         unknown = sorted(set(derivs) - _DERIVATIVES, key=str)
         if unknown:
             expected = "one of " + ", ".join(DERIVATIVES)
-            raise InputError(f"derivatives.{unknown[0]}", expected, "an unknown field", index=i)
+            got = "an unknown field" + suggest(unknown[0], DERIVATIVES)
+            raise InputError(f"derivatives.{unknown[0]}", expected, got, index=i)
         extra = sorted(set(a) - _TOP_AND_DERIVATIVES, key=str)
         if extra[0] in _DERIVATIVES:
             raise InputError(extra[0], "inside 'derivatives'", "it at top level", index=i)
-        raise InputError(str(extra[0]), "one of the aircraft's fields", "an unknown field", index=i)
+        raise _unknown(extra[0], sorted(_TOP_AND_DERIVATIVES), "one of the aircraft's fields", i)
     units = a.get("units")
     if units not in UNITS:
         got = "nothing" if units is None else _got(units)
@@ -307,7 +320,7 @@ def _from_columns(
         raise InputError("columns", "a mapping of field names to columns", _got(columns))
     unknown = sorted(set(columns) - _COLUMNS, key=str)
     if unknown:
-        raise InputError(str(unknown[0]), "one of the aircraft's fields", "an unknown field")
+        raise _unknown(unknown[0], RAW, "one of the aircraft's fields", None)
     n = _length(columns)
     if n == 0:
         raise InputError("columns", "at least one aircraft", "empty columns")

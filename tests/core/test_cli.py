@@ -66,3 +66,47 @@ def test_missing_file_as_a_process(tmp_path: Path) -> None:
     )
     assert proc.returncode == 2
     assert proc.stderr.startswith("drcore: cannot read") and "Traceback" not in proc.stderr
+
+
+def test_flags_win_over_the_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, {**drcore.examples()["jet-transport"], "methods": ["traditional"]})
+    assert main([str(path), "--json", "--methods", "exact"]) == 0
+    assert list(json.loads(capsys.readouterr().out)["methods"]) == ["exact"]
+    assert main([str(path), "--json"]) == 0  # without the flag, the file's
+    assert list(json.loads(capsys.readouterr().out)["methods"]) == ["traditional"]
+
+
+@pytest.mark.parametrize("envelope", [False, True])
+def test_a_list_of_aircraft(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], envelope: bool
+) -> None:
+    fleet = list(drcore.examples().values())
+    path = _write(tmp_path, {"aircraft": fleet, "methods": ["exact"]} if envelope else fleet)
+    assert main([str(path)]) == 0
+    out = capsys.readouterr().out
+    assert out.count("natural frequency") == 2
+    assert "Jet transport" in out and "light" in out.lower()
+    assert main([str(path), "--json"]) == 0
+    reps = json.loads(capsys.readouterr().out)
+    assert [r["name"] for r in reps] == [a["name"] for a in fleet]
+    if envelope:
+        assert all(list(r["methods"]) == ["exact"] for r in reps)
+
+
+def test_unknown_field_suggests(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    jet = drcore.examples()["jet-transport"]
+    derivs = dict(jet["derivatives"])
+    derivs["Cn_rbr"] = derivs.pop("Cn_rbar")
+    assert main([str(_write(tmp_path, {**jet, "derivatives": derivs}))]) == 2
+    assert "did you mean 'Cn_rbar'?" in capsys.readouterr().err
+    assert main([str(_write(tmp_path, {**jet, "airsped": 1.0}))]) == 2
+    assert "did you mean 'airspeed'?" in capsys.readouterr().err
+
+
+def test_a_closed_pipe_exits_quietly(tmp_path: Path) -> None:
+    fleet = list(drcore.examples().values()) * 50
+    path = _write(tmp_path, fleet)
+    cmd = f"{sys.executable} -m drcore {path} | head -n 1"
+    proc = subprocess.run(cmd, shell=True, capture_output=True, text=True, check=False)
+    assert proc.stdout.count("\n") == 1
+    assert proc.stderr == "", proc.stderr

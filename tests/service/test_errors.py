@@ -88,6 +88,17 @@ async def test_unknown_fields(client: httpx.AsyncClient, jet: dict[str, Any]) ->
     assert all("Unknown field" in e["msg"] for e in problem["errors"])
 
 
+async def test_an_unknown_field_names_the_nearest(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = with_(jet, airsped=1.0)
+    body["derivatives"]["Cn_rbr"] = 0.1
+    problem = assert_problem(await post(client, body), 422)
+    msgs = {str(e["loc"][-1]): e["msg"] for e in problem["errors"]}
+    assert "did you mean 'airspeed'?" in msgs["airsped"]
+    assert "did you mean 'Cn_rbar'?" in msgs["Cn_rbr"]
+
+
 @pytest.mark.parametrize(
     ("value", "says"), [(True, "boolean"), (False, "boolean"), ("120", "string"), (None, "null")]
 )
