@@ -38,10 +38,14 @@ _COMPONENTS: dict[str, Any] = {
 }
 
 
-def request_body(component: str, examples: dict[str, Any]) -> dict[str, Any]:
-    """``openapi_extra`` for a route whose JSON body is the schema ``component``."""
+def request_body(
+    component: str, examples: dict[str, Any], parameters: list[dict[str, Any]] | None = None
+) -> dict[str, Any]:
+    """``openapi_extra`` for a route whose JSON body is the schema ``component`` (and which
+    takes the query ``parameters``)."""
     assert component in _COMPONENTS, component
     return {
+        **({"parameters": parameters} if parameters else {}),
         "requestBody": {
             "required": True,
             "content": {
@@ -53,7 +57,7 @@ def request_body(component: str, examples: dict[str, Any]) -> dict[str, Any]:
                     },
                 }
             },
-        }
+        },
     }
 
 

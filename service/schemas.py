@@ -7,6 +7,7 @@ finite, and every object forbids unknown fields. Responses are only described he
 OpenAPI document: the routes send drcore's dicts as they are, unvalidated.
 """
 
+from collections.abc import Iterable
 from typing import Annotated, Any, Literal, NotRequired
 
 from pydantic import ConfigDict, Field, TypeAdapter, ValidationError, WrapValidator, with_config
@@ -14,6 +15,13 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
+from drcore.report.table import (
+    METHOD_COLUMNS,
+    OTHER_MODE_COLUMNS,
+    RATIO_COLUMNS,
+    Column,
+    field_names,
+)
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -31,23 +39,33 @@ __all__ = [
     "DutchRollRequest",
     "EigenComponent",
     "ErrorVsExact",
+    "ExactColumns",
     "Example",
     "ExampleList",
+    "FullColumns",
     "Health",
+    "ImprovedColumns",
+    "MethodColumns",
     "ModeResult",
     "NeutralModes",
     "OtherMode",
+    "OtherModeColumns",
     "OtherModes",
     "Problem",
     "ProblemError",
+    "RatioColumns",
     "Ratios",
     "Readiness",
     "ReportWarning",
+    "RowError",
+    "SweepOtherModes",
     "SweepRange",
+    "SweepRatios",
     "SweepRequest",
     "SweepResult",
     "SweepSeries",
     "SweepWarning",
+    "TraditionalColumns",
     "ValidAircraft",
     "ValidBatchEnvelope",
     "ValidDutchRollRequest",
@@ -71,6 +89,18 @@ def _positive(description: str) -> Any:
 def _number(description: str) -> Any:
     return Annotated[FiniteNumber, Field(description=description)]
 
+
+FieldName = Literal[field_names()]  # type: ignore[valid-type]
+Fields = Annotated[
+    list[FieldName],
+    Field(
+        min_length=1,
+        description="Only these fields of the answer: report fields (damping_ratio, eigenvalue, "
+        "eigenvector, warnings...), column names (eigenvector_beta, warn_divergent...) or "
+        "groups (other_modes, ratios; roll, spiral, roll_spiral). Default all.",
+        examples=[["damping_ratio", "natural_frequency_rad_s", "eigenvalue"]],
+    ),
+]
 
 Methods = Annotated[
     list[Method],
@@ -196,9 +226,28 @@ ValidAircraft = Annotated[Aircraft, WrapValidator(_check_aircraft)]
 ValidDutchRollRequest = Annotated[DutchRollRequest, WrapValidator(_check_aircraft)]
 
 
+_COLUMN_LIST = TypeAdapter(list[FiniteNumber])
+_COLUMN_SCALAR = TypeAdapter(FiniteNumber)
+
+
+def _column_value(value: Any, handler: Any) -> Any:
+    # On the JSON type, as the sweep's values: an error names the entry, not a union branch.
+    if isinstance(value, list):
+        return _COLUMN_LIST.validate_python(value)
+    return _COLUMN_SCALAR.validate_python(value)
+
+
 def _column(description: str, positive: bool = True) -> Any:
-    item = PositiveNumber if positive else FiniteNumber
-    return NotRequired[Annotated[list[item], Field(description=description)]]
+    # The values of a row are checked by drcore (a bad row gets nulls and a row error, the
+    # others are answered), so the schema asks only for finite numbers here.
+    suffix = " > 0 in every row." if positive else ""
+    return NotRequired[
+        Annotated[
+            list[FiniteNumber] | FiniteNumber,
+            WrapValidator(_column_value),
+            Field(description=description + suffix + " A list, or one number for every row."),
+        ]
+    ]
 
 
 @with_config(_FORBID)
@@ -245,7 +294,7 @@ def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
     ]
     problems += _exactly_one(columns, "weight", "mass", ("columns",))
     problems += _exactly_one(columns, "density", "altitude", ("columns",))
-    lengths = {len(v) for v in columns.values()}
+    lengths = {len(v) for v in columns.values() if isinstance(v, list)}
     if len(lengths) > 1:
         found = ", ".join(str(n) for n in sorted(lengths))
         message = f"Every column must have the same length; got lengths {found}."
@@ -267,6 +316,7 @@ class BatchRequest(TypedDict):
         Annotated[Units, Field(description="Units of the columnar form; required with columns.")]
     ]
     methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    fields: NotRequired[Fields]
 
 
 @with_config(_FORBID)
@@ -277,6 +327,7 @@ class _BatchEnvelope(TypedDict):
     columns: NotRequired[Columns]
     units: NotRequired[Units]
     methods: NotRequired[Methods]
+    fields: NotRequired[Fields]
 
 
 def _batch_rules(value: Any, handler: Any) -> Any:
@@ -362,6 +413,7 @@ class SweepRequest(TypedDict):
     ]
     values: SweepValues
     methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    fields: NotRequired[Fields]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -529,20 +581,96 @@ class ComplexColumn(TypedDict):
     im: list[float | None]
 
 
+def _column_type(c: Column, series: bool = False) -> Any:
+    if c.kind == "complex":
+        tp: Any = list[Complex | None] if series else ComplexColumn
+    elif c.kind in ("bool", "warning"):
+        tp = list[bool | None]
+    else:
+        tp = list[float | None]
+    return NotRequired[Annotated[tp, Field(description=c.description)]]
+
+
+def _group_type(name: str, cols: Iterable[Column], doc: str, series: bool = False) -> Any:
+    unique = {c.name: c for c in cols}
+    tp = TypedDict(name, {k: _column_type(c, series) for k, c in unique.items()})  # type: ignore[operator]
+    tp.__doc__ = doc
+    return tp
+
+
+_METHOD_DOC = (
+    "{method}'s columns, one entry per row; without `fields`, every one of them, whatever the "
+    "data (a `warn_<code>` column per warning code). Null where the quantity does not exist, "
+    "and in every column of a row listed in `row_errors`."
+)
+ExactColumns = _group_type(
+    "ExactColumns", METHOD_COLUMNS["exact"], _METHOD_DOC.format(method="exact")
+)
+TraditionalColumns = _group_type(
+    "TraditionalColumns", METHOD_COLUMNS["traditional"], _METHOD_DOC.format(method="traditional")
+)
+ImprovedColumns = _group_type(
+    "ImprovedColumns", METHOD_COLUMNS["improved"], _METHOD_DOC.format(method="improved")
+)
+FullColumns = _group_type("FullColumns", METHOD_COLUMNS["full"], _METHOD_DOC.format(method="full"))
+OtherModeColumns = _group_type(
+    "OtherModeColumns",
+    OTHER_MODE_COLUMNS,
+    "The other lateral modes (from exact, else full), a column per quantity: roll_*, spiral_* "
+    "(null where they have merged) and roll_spiral_* (null where they have not).",
+)
+RatioColumns = _group_type(
+    "RatioColumns", RATIO_COLUMNS, "The dimensionless ratios of Eq. 4 and the time scale."
+)
+
+
+class MethodColumns(TypedDict, total=False):
+    """Per requested method, its columns."""
+
+    exact: ExactColumns
+    traditional: TraditionalColumns
+    improved: ImprovedColumns
+    full: FullColumns
+
+
+class RowError(TypedDict):
+    """A row of the columns that could not be evaluated: its index, the bad field's place in
+    the request and the message. The row's entries in every column are null."""
+
+    row: int
+    loc: list[str | int]
+    msg: str
+
+
 class ColumnsResponse(TypedDict):
-    """Per method, per mode-result field, one column; null where a quantity does not exist."""
+    """The columnar answer: per method, per mode-result field, one column (null where a
+    quantity does not exist); the other modes and the ratios as columns too (each group
+    present when a requested field is in it: without `fields`, always, `other_modes` with exact
+    or full); and the rows that could not be evaluated."""
 
-    columns: dict[str, dict[str, list[float | bool | None] | ComplexColumn]]
+    columns: MethodColumns
+    other_modes: NotRequired[OtherModeColumns]
+    ratios: NotRequired[RatioColumns]
+    row_errors: list[RowError]
 
 
-class SweepSeries(TypedDict):
-    """One method's series, one entry per swept value."""
-
-    eigenvalue: list[Complex | None]
-    damping_rate_per_s: list[float | None]
-    damped_frequency_rad_s: list[float | None]
-    damping_ratio: list[float | None]
-    within_validity: list[bool]
+_SERIES_COLUMNS = [
+    c
+    for m in drcore.METHODS
+    for c in METHOD_COLUMNS[m]
+    if c.field not in ("eigenvector", "warnings")
+]
+SweepSeries = _group_type(
+    "SweepSeries",
+    _SERIES_COLUMNS,
+    "One method's series, one entry per swept value, null where a point has no such "
+    "quantity; without `fields`, every scalar of the mode result the method has.",
+    series=True,
+)
+SweepOtherModes = _group_type(
+    "SweepOtherModes", OTHER_MODE_COLUMNS, "The other modes' series.", series=True
+)
+SweepRatios = _group_type("SweepRatios", RATIO_COLUMNS, "The ratios' series.", series=True)
 
 
 class SweepWarning(ReportWarning):
@@ -552,12 +680,14 @@ class SweepWarning(ReportWarning):
 
 
 class SweepResult(TypedDict):
-    """Each method's eigenvalue series over the swept input."""
+    """Each method's series over the swept input."""
 
     name: str | None
     parameter: str
     values: list[float]
     methods: dict[str, SweepSeries]
+    other_modes: NotRequired[SweepOtherModes]
+    ratios: NotRequired[SweepRatios]
     warnings: list[SweepWarning]
 
 

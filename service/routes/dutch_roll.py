@@ -25,6 +25,7 @@ from service.errors import (
     ProblemException,
     input_error_loc,
     input_error_problem,
+    problem,
     too_large_problem,
     validation_problem,
 )
@@ -164,12 +165,14 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         raise ProblemException(too_large_problem(["body", "aircraft"], detail))
     observe_batch("rows", n)
     valid, rows, errors = _valid_items(items)
+    fields = data.get("fields")
     del items, data
     results: list[Any] = [None] * n
     for i, err in errors.items():
         results[i] = err
     if valid:
-        for i, rep in zip(rows, drcore.evaluate_batch(valid, methods, errors="collect"),
+        for i, rep in zip(rows, drcore.evaluate_batch(valid, methods, errors="collect",
+                                                    fields=fields),
                           strict=True):  # fmt: skip
             results[i] = _item_error(i, rep) if isinstance(rep, drcore.InputError) else rep
     if n <= BLOCK:
@@ -191,24 +194,47 @@ def _blocks(results: list[Any]) -> Iterator[bytes]:
 
 
 def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Response:
-    """The columnar form: drcore's columns, encoded as JSON columns."""
+    """The columnar form: drcore's columns, encoded as JSON columns; a row drcore refuses gets
+    nulls and an entry in ``row_errors``, and the other rows are answered."""
     columns = data["columns"]
-    n = len(next(iter(columns.values())))
+    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
+    n = lengths[0] if lengths else 1
     if n > limit:
         detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
         raise ProblemException(too_large_problem(["body", "columns"], detail))
     state.input_shape = "columns"
     observe_batch("columns", n)
     # The contract's columns hold numbers only: no null for a value not given.
-    result = drcore.evaluate_columns(columns, data["units"], methods, nulls=False)
-    return JSONResponse(dumps({"columns": _encode_columns(result)}))
+    result: dict[str, Any] = drcore.evaluate_columns(
+        columns, data["units"], methods, nulls=False, fields=data.get("fields"), errors="collect"
+    )
+    errors: dict[int, drcore.InputError] = result.pop("errors")
+    bad = np.fromiter(errors, dtype=np.intp, count=len(errors))
+    groups = {g: _encode_group(cols, bad) for g, cols in result.items()}
+    answer: dict[str, Any] = {
+        "columns": {m: groups.pop(m) for m in list(groups) if m in drcore.METHODS},
+        **groups,
+        "row_errors": [_row_error(i, exc) for i, exc in errors.items()],
+    }
+    return JSONResponse(dumps(answer))
 
 
-def _encode_columns(result: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two."""
-    out: dict[str, dict[str, Any]] = {}
-    for method, fields in result.items():
-        out[method] = {name: _encode_column(column) for name, column in fields.items()}
+def _row_error(row: int, exc: drcore.InputError) -> dict[str, Any]:
+    return {"row": row, "loc": input_error_loc(exc, "columns"), "msg": str(exc)}
+
+
+def _encode_group(fields: dict[str, Any], bad: Any) -> dict[str, Any]:
+    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two,
+    and a boolean null in the rows that could not be evaluated."""
+    out: dict[str, Any] = {}
+    for name, column in fields.items():
+        if bad.size and not np.ma.isMaskedArray(column):
+            listed: list[Any] = column.tolist()
+            for i in bad.tolist():
+                listed[i] = None
+            out[name] = listed
+        else:
+            out[name] = _encode_column(column)
     return out
 
 
@@ -241,7 +267,17 @@ def _encode_column(column: Any) -> Any:
     },
     openapi_extra=request_body(
         "SweepRequest",
-        {
+        parameters=[
+            {
+                "name": "format",
+                "in": "query",
+                "required": False,
+                "description": "svg: the chart (as Accept: image/svg+xml); json: the series "
+                "(the default, whatever Accept says).",
+                "schema": {"type": "string", "enum": ["json", "svg"]},
+            }
+        ],
+        examples={
             "roll-damping": (
                 "The jet's eigenvalue as its roll damping C_l,pbar varies",
                 {
@@ -263,7 +299,12 @@ async def sweep_dutch_roll(request: Request) -> Response:
     eigenvalue's real and imaginary parts against the input, a line per method."""
     body = await request.body()
     limit = request.app.state.settings.max_sweep_points
-    svg = wants_svg(request.headers.get("accept", ""))
+    fmt = request.query_params.get("format")
+    if fmt not in (None, "json", "svg"):
+        detail = f"Query parameter 'format' must be 'json' or 'svg'; got {fmt[:32]!r}."
+        errors = [{"loc": ["query", "format"], "msg": detail}]
+        raise ProblemException(problem(422, "invalid-input", "Invalid input", detail, errors))
+    svg = fmt == "svg" if fmt else wants_svg(request.headers.get("accept", ""))
     request.state.input_shape = "sweep"
     return await evaluate_bounded(request, _sweep, body, limit, svg)
 
@@ -280,7 +321,8 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         values = np.linspace(values["start"], values["stop"], values["num"])
     aircraft = data["aircraft"]
     methods = data.get("methods", schemas.DEFAULT_METHODS)
-    result = drcore.sweep(aircraft, data["parameter"], values, methods)
+    fields = None if svg else data.get("fields")
+    result = drcore.sweep(aircraft, data["parameter"], values, methods, fields=fields)
     if svg:
         return Response(sweep_chart(result, aircraft["units"]), media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)

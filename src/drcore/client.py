@@ -170,11 +170,24 @@ def _decode_column(value: Any) -> NDArray[Any]:
     return np.ma.MaskedArray(floats, mask=missing)
 
 
+_GROUPS = ("other_modes", "ratios")
+
+
 def _decode_columns(answer: Any) -> dict[str, dict[str, NDArray[Any]]]:
+    """The answer's groups as the library's: the methods' (under ``columns``), then the other
+    modes' and the ratios' (beside it)."""
+    groups = {**answer["columns"], **{g: answer[g] for g in _GROUPS if g in answer}}
     return {
-        method: {name: _decode_column(col) for name, col in fields.items()}
-        for method, fields in answer["columns"].items()
+        group: {name: _decode_column(col) for name, col in fields.items()}
+        for group, fields in groups.items()
     }
+
+
+def _row_problem(error: Mapping[str, Any]) -> dict[str, Any]:
+    """A row error of the columnar answer as the problem the library's InputError would be."""
+    item = {"loc": error["loc"], "msg": error["msg"]}
+    return {"type": "urn:drcore:problem:invalid-input", "title": "Invalid input",
+            "status": 422, "detail": error["msg"], "errors": [item]}  # fmt: skip
 
 
 def _length(fields: Mapping[str, NDArray[Any]]) -> int:
@@ -263,6 +276,15 @@ class _Plan(Generic[T]):
 
     requests: list[tuple[str, bytes]]
     finish: Callable[[list[Any]], T]
+    check: Callable[[int, Any], None] | None = None
+    """Called with each answer (and its request's position) as it arrives: raises to fail
+    the call at once, the other requests cancelled."""
+
+
+def _checked(plan: _Plan[Any], i: int, answer: Any) -> Any:
+    if plan.check is not None:
+        plan.check(i, answer)
+    return answer
 
 
 class _Base:
@@ -391,7 +413,7 @@ class _Base:
         units: str | Sequence[str] | NDArray[Any],
         methods: Iterable[str] | str,
         options: Any,
-    ) -> _Plan[dict[str, dict[str, Any]]]:
+    ) -> _Plan[dict[str, Any]]:
         arrays, n = _column_arrays(columns)
         if isinstance(units, str):
             groups: list[tuple[str, NDArray[np.intp] | None]] = [(units, None)]
@@ -401,14 +423,19 @@ class _Base:
                 raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
             groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
         chosen = _methods(methods)
+        options = dict(options)
+        collect = options.pop("errors", "raise") == "collect"
         step = self.max_batch_items
         requests: list[tuple[str, bytes]] = []
         spans: list[int] = []  # the number of requests of each group
+        places: list[NDArray[np.intp]] = []  # the rows of each request
         for unit, rows in groups:
             m = n if rows is None else len(rows)
             starts = range(0, max(m, 1), step)
             for start in starts:
                 part = slice(start, start + step)
+                everywhere = np.arange(start, min(start + step, max(m, 1)))
+                places.append(everywhere if rows is None else rows[part])
                 body_columns = {
                     k: (a[part] if rows is None else a[rows[part]]) for k, a in arrays.items()
                 }
@@ -416,18 +443,34 @@ class _Base:
                 requests.append((_BATCH, _dumps(body)))
             spans.append(len(starts))
 
-        def finish(answers: list[Any]) -> dict[str, dict[str, Any]]:
+        def check(i: int, answer: Any) -> None:
+            if answer.get("row_errors") and not collect:
+                e = answer["row_errors"][0]
+                raise ProblemError(_row_problem(e), int(places[i][e["row"]]))
+
+        def finish(answers: list[Any]) -> dict[str, Any]:
+            errors = {
+                int(at[e["row"]]): ProblemError(_row_problem(e), int(at[e["row"]]))
+                for a, at in zip(answers, places, strict=True)
+                for e in a.get("row_errors", ())
+            }
+            if errors and not collect:
+                raise errors[min(errors)]
             parts = [_decode_columns(a) for a in answers]
             joined, at = [], 0
             for count in spans:
                 joined.append(_join(parts[at : at + count]))
                 at += count
             if groups[0][1] is None:
-                return joined[0]
-            located = [(rows, j) for (_, rows), j in zip(groups, joined, strict=True)]
-            return _scatter([(r, j) for r, j in located if r is not None], n)
+                result: dict[str, Any] = joined[0]
+            else:
+                located = [(rows, j) for (_, rows), j in zip(groups, joined, strict=True)]
+                result = _scatter([(r, j) for r, j in located if r is not None], n)
+            if collect:
+                result["errors"] = dict(sorted(errors.items()))
+            return result
 
-        return _Plan(requests, finish)
+        return _Plan(requests, finish, check)
 
 
 class Client(_Base):
@@ -524,11 +567,14 @@ class Client(_Base):
             jobs = [(path, body, first + i) for i, (path, body) in enumerate(plan.requests)]
             try:
                 if len(jobs) == 1:
-                    answers = [self._post(*jobs[0])]
+                    answers = [_checked(plan, 0, self._post(*jobs[0]))]
                 else:
                     workers = min(self.concurrency, len(jobs))
                     with ThreadPoolExecutor(workers, thread_name_prefix="drcore-client") as pool:
-                        answers = list(pool.map(lambda job: self._post(*job), jobs))
+                        answers = list(
+                            pool.map(lambda ij, p=plan: _checked(p, ij[0], self._post(*ij[1])),
+                                     enumerate(jobs))
+                        )  # fmt: skip
             except ProblemError as exc:
                 if self._shrink(exc):
                     continue
@@ -570,9 +616,11 @@ class Client(_Base):
         methods: Iterable[str] | str = DEFAULT_METHODS,
         **options: Any,
     ) -> dict[str, dict[str, Any]]:
-        """:func:`drcore.evaluate_columns` over HTTP: ``{method: {field: array}}``, masked
-        where a quantity does not exist. The HTTP contract's columns hold numbers only: a None
-        column is left out (its default applies); a None inside a column is a 422."""
+        """:func:`drcore.evaluate_columns` over HTTP: ``{group: {field: array}}``, masked
+        where a quantity does not exist; ``fields=`` and ``errors=`` as the library's (a bad
+        row raises, or with ``errors="collect"`` is a :class:`ProblemError` under ``"errors"``).
+        The HTTP contract's columns hold numbers only: a None column is left out (its default
+        applies); a None inside a column is a 422."""
         return self._run(lambda: self._plan_columns(columns, units, methods, options))
 
     def sweep(
@@ -654,12 +702,19 @@ class AsyncClient(_Base):
             first = self._slot()
             gate = asyncio.Semaphore(self.concurrency)
 
-            async def send(path: str, body: bytes, slot: int, gate: asyncio.Semaphore) -> Any:
+            async def send(
+                i: int,
+                path: str,
+                body: bytes,
+                slot: int,
+                gate: asyncio.Semaphore,
+                plan: _Plan[T] = plan,
+            ) -> Any:
                 async with gate:
-                    return await self._post(path, body, slot)
+                    return _checked(plan, i, await self._post(path, body, slot))
 
             calls = [
-                asyncio.ensure_future(send(path, body, first + i, gate))
+                asyncio.ensure_future(send(i, path, body, first + i, gate))
                 for i, (path, body) in enumerate(plan.requests)
             ]
             try:

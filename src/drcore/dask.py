@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from drcore.errors import InputError
 from drcore.evaluate import evaluate_columns as library_columns
 from drcore.examples import examples
-from drcore.kernel import DEFAULT_METHODS, WARNING_CODES, check_methods
+from drcore.kernel import DEFAULT_METHODS, check_methods
 
 __all__ = ["evaluate_columns", "is_dask"]
 
@@ -50,21 +50,21 @@ def is_dask(value: object) -> bool:
     return type(value).__module__.partition(".")[0] == "dask"
 
 
-def _structure(methods: tuple[str, ...]) -> dict[str, dict[str, np.dtype[Any] | None]]:
+def _structure(
+    methods: tuple[str, ...], fields: tuple[str, ...] | None
+) -> dict[str, dict[str, np.dtype[Any] | None]]:
     """The answer's columns for these methods and their dtypes (None: bool, never masked),
     from the library's answer for one aircraft, and every warning column."""
     jet = examples()["jet-transport"]
     probe = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
     probe.update(jet["derivatives"])
-    answer = library_columns(probe, "imperial", methods)
+    answer = library_columns(probe, "imperial", methods, fields=fields)
     out: dict[str, dict[str, np.dtype[Any] | None]] = {}
-    for m, fields in answer.items():
+    for m, group in answer.items():
         kinds: dict[str, np.dtype[Any] | None] = {
             name: (col.dtype if isinstance(col, np.ma.MaskedArray) else None)
-            for name, col in fields.items()
-            if not name.startswith("warn_")
+            for name, col in group.items()
         }
-        kinds.update((f"warn_{code}", None) for code in WARNING_CODES)
         out[m] = kinds
     return out
 
@@ -75,22 +75,19 @@ def _block(
     units: Any,
     methods: tuple[str, ...],
     nulls: bool,
+    fields: tuple[str, ...] | None,
     offset: int,
     *blocks: NDArray[Any],
 ) -> dict[str, dict[str, NDArray[Any]]]:
-    """One chunk: the library's evaluation of its rows, with every warning column."""
+    """One chunk: the library's evaluation of its rows."""
     columns = {**fixed, **dict(zip(names, blocks, strict=True))}
     if isinstance(units, np.ndarray):  # one unit per row: a column of the chunk's
         units = columns.pop("\0units")
     try:
-        answer = library_columns(columns, units, methods, nulls=nulls)
+        answer = library_columns(columns, units, methods, nulls=nulls, fields=fields)
     except InputError as exc:
         index = None if exc.index is None else exc.index + offset
         raise InputError(exc.param, exc.expected, exc.got, index) from None
-    n = len(next(iter(next(iter(answer.values())).values())))
-    for fields in answer.values():
-        for code in WARNING_CODES:
-            fields.setdefault(f"warn_{code}", np.zeros(n, dtype=np.bool_))
     return answer
 
 
@@ -104,6 +101,7 @@ def evaluate_columns(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     nulls: bool = True,
+    fields: Iterable[str] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """:func:`drcore.evaluate_columns` with dask arrays in and dask arrays out, lazily.
 
@@ -129,6 +127,7 @@ def evaluate_columns(
     array([False,  True,  True])
     """
     chosen = tuple(check_methods(methods))
+    wanted = None if fields is None else tuple(fields)
     lazy = {k: v for k, v in columns.items() if is_dask(v)}
     if is_dask(units):
         lazy["\0units"] = units
@@ -159,12 +158,14 @@ def evaluate_columns(
     evaluate = delayed(_block, pure=True)
     pick = delayed(_pick, pure=True)
     tasks = [
-        evaluate(names, fixed, block_units, chosen, nulls, offsets[i], *(p[i] for p in parts))
+        evaluate(
+            names, fixed, block_units, chosen, nulls, wanted, offsets[i], *(p[i] for p in parts)
+        )
         for i in range(len(chunks))
     ]
     out: dict[str, dict[str, Any]] = {}
-    for method, kinds in _structure(chosen).items():
-        fields: dict[str, Any] = {}
+    for method, kinds in _structure(chosen, wanted).items():
+        group: dict[str, Any] = {}
         for name, dtype in kinds.items():
             if dtype is None:
                 meta: NDArray[Any] = np.empty(0, dtype=np.bool_)
@@ -174,6 +175,6 @@ def evaluate_columns(
                 da.from_delayed(pick(task, method, name), (size,), dtype=meta.dtype, meta=meta)
                 for task, size in zip(tasks, chunks, strict=True)
             ]
-            fields[name] = da.concatenate(pieces) if len(pieces) > 1 else pieces[0]
-        out[method] = fields
+            group[name] = da.concatenate(pieces) if len(pieces) > 1 else pieces[0]
+        out[method] = group
     return out

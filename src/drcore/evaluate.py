@@ -69,6 +69,7 @@ def evaluate_batch(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     errors: str = "raise",
+    fields: Iterable[str] | None = None,
 ) -> list[Any]:
     """Evaluate many aircraft in one call; one report each, in order.
 
@@ -82,6 +83,9 @@ def evaluate_batch(
         ``"raise"``: the first bad aircraft raises :class:`InputError` (with its index).
         ``"collect"``: a bad aircraft gets its :class:`InputError` in its place in the result and
         the others are still evaluated.
+    fields : iterable of str, optional
+        Only these fields of each report (as :func:`evaluate_columns` takes them; ``name`` and
+        ``units`` always); default all.
 
     Returns
     -------
@@ -101,6 +105,9 @@ def evaluate_batch(
         raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
     if isinstance(aircraft, Aircraft | Mapping | str | bytes):
         raise InputError("aircraft", "a list of aircraft", type(aircraft).__name__)
+    if fields is not None:
+        _columns.layout(chosen, fields)  # the names checked before any work
+        fields = tuple(fields)
     batch = normalize(aircraft, collect=errors == "collect")
     out: list[Any] = [None] * batch.n
     good = [i for i in range(batch.n) if i not in batch.errors]
@@ -110,7 +117,7 @@ def evaluate_batch(
         sol = _solve(batch, chosen)
         for i, rep in zip(good, reports(sol, batch.names, batch.units, good), strict=True):
             out[i] = rep
-    return out
+    return out if fields is None else _columns.narrow(out, chosen, fields)
 
 
 def evaluate_columns(
@@ -119,7 +126,9 @@ def evaluate_columns(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     nulls: bool = True,
-) -> dict[str, dict[str, NDArray[Any]]]:
+    fields: Iterable[str] | None = None,
+    errors: str = "raise",
+) -> dict[str, Any]:
     """Evaluate many aircraft given as columns; answer in columns.
 
     Parameters
@@ -136,11 +145,24 @@ def evaluate_columns(
     nulls : bool
         Whether a list may hold None for a row that does not give that field (the default);
         False refuses None as a value, as the HTTP contract's columns do.
+    fields : iterable of str, optional
+        Only these columns (default all): report fields (``"damping_ratio"``,
+        ``"eigenvalue"``, ``"eigenvector"``, ``"warnings"``), column names
+        (``"eigenvector_beta"``, ``"warn_divergent"``, ``"roll_time_constant_s"``) or groups
+        (``"other_modes"``, ``"ratios"``, or within them ``"roll"``, ``"spiral"``,
+        ``"roll_spiral"``). Only what they need is computed and kept.
+    errors : {"raise", "collect"}
+        ``"raise"``: the first bad row raises :class:`InputError`. ``"collect"``: a bad row is
+        masked in every column (False in the boolean ones) and its error kept under the
+        answer's key ``"errors"``, ``{row: InputError}``; the other rows are still evaluated.
 
     Returns
     -------
     dict
-        ``{method: {column: ndarray}}`` with the contract's mode-result fields: ``eigenvalue``,
+        ``{group: {column: ndarray}}``, a group per method and ``other_modes`` (with exact or
+        full) and ``ratios``, every column of the group whatever the data (the table in
+        :mod:`drcore.report.table`: ``METHOD_COLUMNS``, ``OTHER_MODE_COLUMNS``,
+        ``RATIO_COLUMNS``). A method's columns are the mode-result fields: ``eigenvalue``,
         ``eigenvalue_per_s``, ``other_root`` and ``eigenvector_beta`` ... ``eigenvector_psi``
         complex; ``evaluable``, ``oscillatory``, ``within_validity`` and ``warn_<code>`` (one per
         warning code, always there) bool; the rest float, with errors against exact as
@@ -151,7 +173,8 @@ def evaluate_columns(
     Raises
     ------
     InputError
-        For the first bad row, with its index.
+        For the first bad row, with its index (with ``errors="raise"``); for a bad column, an
+        unknown field name or method, always.
 
     Examples
     --------
@@ -164,19 +187,30 @@ def evaluate_columns(
     >>> res = evaluate_columns(cols, "imperial", ["exact", "improved"])
     >>> res["improved"]["within_validity"]
     array([False,  True,  True])
+    >>> res = evaluate_columns(cols, "imperial", ["exact"], fields=["damping_ratio"])
+    >>> list(res["exact"]), list(res)
+    (['damping_ratio'], ['exact'])
     """
     if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
         from drcore import dask
 
-        return dask.evaluate_columns(columns, units, methods, nulls=nulls)
+        return dask.evaluate_columns(columns, units, methods, nulls=nulls, fields=fields)
     chosen = check_methods(methods)
-    batch = normalize(columns, units, nulls=nulls)
-    return _columns.columns(_solve(batch, chosen, _columns.outputs(chosen)))
+    if errors not in ("raise", "collect"):
+        raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+    lay = _columns.layout(chosen, fields)
+    batch = normalize(columns, units, nulls=nulls, collect=errors == "collect")
+    answer: dict[str, Any] = _columns.columns(_solve(batch, chosen, _columns.outputs(lay)), lay)
+    if errors == "collect":
+        answer["errors"] = dict(sorted(batch.errors.items()))
+    return answer
 
 
 SWEEP_PARAMETERS = RAW
 _PAIRED = {"weight": "mass", "mass": "weight", "density": "altitude", "altitude": "density"}
-_SERIES = ("damping_rate_per_s", "damped_frequency_rad_s", "damping_ratio")
+_SWEEP_FIELDS = None
+"""The sweep's default series: every column of the columnar answer but the eigenvector's and
+the warnings' (:data:`drcore.report.table.METHOD_COLUMNS`), the other modes and the ratios."""
 
 
 def _complexes(re: NDArray[np.float64], im: NDArray[np.float64]) -> list[dict[str, float] | None]:
@@ -197,6 +231,8 @@ def sweep(
     parameter: str,
     values: ArrayLike,
     methods: Iterable[str] | str = DEFAULT_METHODS,
+    *,
+    fields: Iterable[str] | None = None,
 ) -> dict[str, Any]:
     """Vary one input of an aircraft and follow each method's Dutch-roll root.
 
@@ -209,14 +245,19 @@ def sweep(
     values : array_like
         The values it takes, in the aircraft's units.
     methods : iterable of str
+    fields : iterable of str, optional
+        Only these series (names as :func:`evaluate_columns` takes them).
 
     Returns
     -------
     dict
-        ``name``, ``parameter``, ``values`` and, per method, the series ``eigenvalue``,
-        ``damping_rate_per_s``, ``damped_frequency_rad_s``, ``damping_ratio`` and
-        ``within_validity`` (None where a point has no such quantity); ``warnings`` lists each
-        code once with its methods and the number of points it applies to.
+        ``name``, ``parameter``, ``values`` and, per method, a series per scalar of the mode
+        result, named as the columnar answer's columns (``eigenvalue``, ``eigenvalue_per_s``,
+        ``other_root``, ``natural_frequency_rad_s``, ``damping_ratio``, ``damping_rate_per_s``,
+        ``damped_frequency_rad_s``, ``period_s``..., ``within_validity``; None where a point has
+        no such quantity); ``other_modes`` (with exact or full) and ``ratios`` the same;
+        ``warnings`` lists each code once with its methods and the number of points it
+        applies to.
 
     Examples
     --------
@@ -239,13 +280,15 @@ def sweep(
     cols[parameter] = arr
     if parameter in _PAIRED:
         cols[_PAIRED[parameter]] = None
+    lay = _columns.layout(chosen, _SWEEP_FIELDS if fields is None else fields)
+    if fields is None:  # the eigenvector and warning columns are not series by default
+        lay = {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
+               for g, group in lay.items()}  # fmt: skip
     chosen_outputs = [
-        *(f"{m}.{k}" for m in chosen for k in (
-            "evaluable", "eigenvalue.re", "eigenvalue.im", *_SERIES, "within_validity",
-            "warnings",
-        )),
+        *_columns.outputs(lay),
+        *(f"{m}.warnings" for m in chosen),
         "ratios.R_l_pbar",
-    ]  # fmt: skip
+    ]
     try:
         batch = normalize(cols, ac.units)
     except InputError as exc:
@@ -253,14 +296,6 @@ def sweep(
             raise InputError("values", exc.expected, exc.got, index=exc.index) from None
         raise
     sol = _solve(batch, chosen, chosen_outputs)
-    series: dict[str, Any] = {}
-    for m in chosen:
-        re, im = sol.column(f"{m}.eigenvalue.re"), sol.column(f"{m}.eigenvalue.im")
-        series[m] = {
-            "eigenvalue": _complexes(re, im),
-            **{k: _floats(sol.column(f"{m}.{k}")) for k in _SERIES},
-            "within_validity": (sol.column(f"{m}.within_validity") == 1.0).tolist(),
-        }
     lp = sol.column("ratios.R_l_pbar")
     bits = {m: sol.column(f"{m}.warnings").astype(np.int64) for m in chosen}
     warnings = []
@@ -279,10 +314,30 @@ def sweep(
                 "points": int(hit.sum()),
             }
         )
+    answer = _columns.columns(sol, lay)
+    series = {m: _series(answer.pop(m)) for m in chosen}
     return {
         "name": ac.name,
         "parameter": parameter,
         "values": arr.tolist(),
         "methods": series,
+        **{g: _series(group) for g, group in answer.items()},
         "warnings": warnings,
     }
+
+
+def _series(group: dict[str, Any]) -> dict[str, list[Any]]:
+    """Columns as JSON series: None where masked, complex as ``{"re", "im"}``."""
+    out: dict[str, list[Any]] = {}
+    for name, col in group.items():
+        if not np.ma.isMaskedArray(col):
+            out[name] = col.tolist()
+            continue
+        data, mask = np.ma.getdata(col), np.ma.getmaskarray(col)
+        if np.iscomplexobj(data):
+            re, im = data.real.copy(), data.imag.copy()
+            re[mask] = im[mask] = np.nan
+            out[name] = _complexes(re, im)
+        else:
+            out[name] = _floats(np.where(mask, np.nan, data))
+    return out

@@ -588,7 +588,8 @@ ROWS_PER_THREAD = 2000
 def _slots(
     methods: tuple[str, ...], wanted: tuple[str, ...] | None
 ) -> tuple[NDArray[np.int64], int]:
-    names = default_outputs(methods) if wanted is None else wanted
+    # A name asked for twice gets one slot: the matrix has a column per distinct output.
+    names = default_outputs(methods) if wanted is None else tuple(dict.fromkeys(wanted))
     slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
     for s, name in enumerate(names):
         slots[_INDEX[name]] = s

@@ -189,13 +189,11 @@ async def test_columns_mask_is_null(client: httpx.AsyncClient, jet: dict[str, An
     [
         ({"span": [120.0]}, 422, ["body", "columns"]),
         ({"span": ...}, 422, ["body", "columns", "span"]),
-        ({"span": [120.0, -1.0]}, 422, ["body", "columns", "span", 1]),
         ({"span": [120.0, True]}, 422, ["body", "columns", "span", 1]),
         ({"Cl_pbar": "x"}, 422, ["body", "columns", "Cl_pbar"]),
         ({"mass": [1.0, 1.0]}, 422, ["body", "columns", "mass"]),
         ({"density": ...}, 422, ["body", "columns", "altitude"]),
         ({"colour": [1, 2]}, 422, ["body", "columns", "colour"]),
-        ({"density": ..., "altitude": [0.0, 1e7]}, 422, ["body", "columns", "altitude", 1]),
     ],
 )
 async def test_bad_columns(
@@ -211,6 +209,45 @@ async def test_bad_columns(
         "/v1/dutch-roll/batch", json={"columns": cols, "units": "imperial"}
     )
     assert loc in locs(assert_problem(response, status))
+
+
+@pytest.mark.parametrize(
+    ("change", "loc"),
+    [
+        ({"span": [120.0, -1.0]}, ["body", "columns", "span", 1]),
+        ({"density": ..., "altitude": [0.0, 1e7]}, ["body", "columns", "altitude", 1]),
+        ({"weight": [1.0, 1e300], "gravity": 1e-300}, ["body", "columns", "weight", 1]),
+    ],
+)
+async def test_a_bad_row_gets_nulls_and_a_row_error(
+    client: httpx.AsyncClient, jet: dict[str, Any], change: dict[str, Any], loc: Any
+) -> None:
+    """A row drcore refuses is null in every column and listed in row_errors; the other rows
+    are answered, and the keys are those of a clean answer."""
+    cols = columns_of([jet, jet])
+    clean = (await client.post("/v1/dutch-roll/batch",
+                               json={"columns": cols, "units": "imperial"})).json()  # fmt: skip
+    for key, value in change.items():
+        if value is ...:
+            cols.pop(key)
+        else:
+            cols[key] = value
+    response = await client.post(
+        "/v1/dutch-roll/batch", json={"columns": cols, "units": "imperial"}
+    )
+    assert response.status_code == 200, response.text
+    body = response.json()
+    [err] = body["row_errors"]
+    assert err["row"] == 1 and err["loc"] == loc and err["msg"].startswith("Parameter '")
+    assert clean["row_errors"] == []
+    assert {g: list(c) for g, c in body["columns"].items()} == {
+        g: list(c) for g, c in clean["columns"].items()
+    }
+    for group in (*body["columns"].values(), body["other_modes"], body["ratios"]):
+        for col in group.values():
+            for values in col.values() if isinstance(col, dict) else [col]:
+                assert values[1] is None
+    assert body["columns"]["exact"]["evaluable"][0] is True
 
 
 async def test_columns_with_nan_and_without_units(
@@ -252,3 +289,29 @@ async def test_large_batches_stream_small_ones_are_sent_whole(
     good = [r for i, r in enumerate(results) if i not in bad]
     for got, want in zip(good[:: max(1, n // 50)], ref[:: max(1, n // 50)], strict=True):
         assert_close(got, want)
+
+
+async def test_fields_on_both_batch_forms(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    fields = ["damping_ratio", "natural_frequency_rad_s", "eigenvalue"]
+    rows = await client.post("/v1/dutch-roll/batch", json={"aircraft": [jet], "fields": fields})
+    [rep] = rows.json()["results"]
+    assert set(rep) == {"name", "units", "methods"}
+    assert all(set(r) == set(fields) for r in rep["methods"].values())
+    cols = await client.post(
+        "/v1/dutch-roll/batch",
+        json={"columns": columns_of([jet, jet]), "units": "imperial", "fields": fields},
+    )
+    body = cols.json()
+    assert set(body) == {"columns", "row_errors"}
+    assert all(set(c) == set(fields) for c in body["columns"].values())
+    assert body["columns"]["exact"]["damping_ratio"][0] == rep["methods"]["exact"]["damping_ratio"]
+
+
+async def test_a_scalar_column_broadcasts(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
+    cols = columns_of([jet, jet])
+    cols["span"] = jet["span"]
+    response = await client.post(
+        "/v1/dutch-roll/batch", json={"columns": cols, "units": "imperial"}
+    )
+    assert response.status_code == 200, response.text
+    assert len(response.json()["columns"]["exact"]["damping_ratio"]) == 2

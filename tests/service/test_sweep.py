@@ -193,3 +193,40 @@ async def test_errors_stay_problems_when_svg_is_asked_for(
 )
 def test_wants_svg(accept: str, svg: bool) -> None:
     assert wants_svg(accept) is svg
+
+
+async def test_every_scalar_as_a_series_and_fields(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = {"aircraft": jet, "parameter": "ixx", "values": [115000.0, 230000.0]}
+    result = (await sweep(client, body)).json()
+    exact = result["methods"]["exact"]
+    for key in ("natural_frequency_rad_s", "damping_ratio", "period_s", "time_to_half_s",
+                "eigenvalue_per_s", "oscillatory", "within_validity"):  # fmt: skip
+        assert len(exact[key]) == 2, key
+    assert len(result["other_modes"]["spiral_time_constant_s"]) == 2
+    assert len(result["ratios"]["R_l_pbar"]) == 2
+    body["fields"] = ["natural_frequency_rad_s"]
+    small = (await sweep(client, body)).json()
+    assert small["methods"]["exact"] == {
+        "natural_frequency_rad_s": exact["natural_frequency_rad_s"]
+    }
+    assert "other_modes" not in small
+    body["fields"] = ["natural_frequncy_rad_s"]
+    problem = assert_problem(await sweep(client, body), 422)
+    assert locs(problem)[0][:2] == ["body", "fields"]
+
+
+async def test_format_svg_beside_the_accept_header(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = {"aircraft": jet, "parameter": "ixx", "values": [115000.0, 230000.0]}
+    response = await client.post("/v1/dutch-roll/sweep?format=svg", json=body)
+    assert response.status_code == 200
+    assert response.headers["content-type"].startswith("image/svg+xml")
+    response = await client.post(
+        "/v1/dutch-roll/sweep?format=json", json=body, headers={"accept": "image/svg+xml"}
+    )
+    assert response.headers["content-type"].startswith("application/json")
+    problem = assert_problem(await client.post("/v1/dutch-roll/sweep?format=png", json=body), 422)
+    assert locs(problem) == [["query", "format"]]

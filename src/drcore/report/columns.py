@@ -1,57 +1,86 @@
 """The columnar answer from the kernel's solution, laid out by :mod:`drcore.report.table`:
-``{method: {column: array}}``, complex columns complex, booleans boolean, the rest float, and a
-quantity that does not exist masked (``numpy.ma.MaskedArray``, zeros under the mask, never NaN).
+``{group: {column: array}}``, a group per method, ``other_modes`` (with exact or full) and
+``ratios``. Complex columns are complex, booleans boolean, the rest float, and a quantity that
+does not exist is masked (``numpy.ma.MaskedArray``, zeros under the mask, never NaN).
 
-The arrays are views of the solution's matrix: nothing is copied but the masks.
+Which columns a group has depends on the request (methods, ``fields``), never on the data: a
+warning is a boolean column that is always there. The arrays are views of the solution's
+matrix: nothing is copied but the masks, and a column without gaps has no mask array
+(``numpy.ma.nomask``; ``numpy.ma.getmaskarray`` still gives one).
 """
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.kernel import WARNING_CODES, Solution
-from drcore.physics.modes import STATES
-from drcore.report.table import WARNING_COLUMNS, Field, mode_fields
+from drcore.errors import InputError
+from drcore.kernel import METHODS, OUTPUTS, Solution
+from drcore.report.table import COLUMN_GROUPS, Column, field_names, group_columns
 
-__all__ = ["columns", "outputs"]
+__all__ = ["Layout", "columns", "layout", "narrow", "outputs"]
+
+Layout = dict[str, tuple[Column, ...]]
+"""The columns of each group of an answer, in order."""
+
+_FIELD_NAMES = frozenset(field_names())
 
 
-def _leaves(method: str) -> list[tuple[str, str, str]]:
-    """(column, kind, output path) of ``method``'s columns."""
-    out: list[tuple[str, str, str]] = []
+def _check_fields(fields: Iterable[str] | str) -> frozenset[str]:
+    if isinstance(fields, str):
+        raise InputError("fields", "a list of field names", repr(fields)[:60])
+    chosen = list(fields)
+    for name in chosen:
+        if name not in _FIELD_NAMES:
+            close = difflib.get_close_matches(str(name), sorted(_FIELD_NAMES), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            got = repr(name)[:60] + hint
+            raise InputError("fields", "a list of report fields, column names or groups", got)
+    if not chosen:
+        raise InputError("fields", "at least one field name", "an empty list")
+    return frozenset(chosen)
 
-    def walk(f: Field, prefix: str) -> None:
-        path = prefix + f.key
-        if f.kind == "group":
-            for c in f.children:
-                walk(c, path + ".")
-        elif f.kind == "eigenvector":
-            out.extend((f"eigenvector_{s}", "complex", f"{path}.{s}") for s in STATES)
-        elif f.kind == "roots":
-            out.append(("other_root", "complex", f"{prefix}other_root"))
-        else:
-            name = f.column_key
-            if name is not None:
-                out.append((name, f.kind, path))
 
-    for f in mode_fields(method):
-        walk(f, f"{method}.")
+def layout(methods: Sequence[str], fields: Iterable[str] | str | None = None) -> Layout:
+    """The groups and columns of the answer for ``methods`` and ``fields`` (None: all).
+
+    A column is kept when ``fields`` names it, its report field or its group. The errors against
+    exact are columns only when exact is among the methods; ``other_modes`` only with exact or
+    full.
+    """
+    chosen = None if fields is None else _check_fields(fields)
+    out: Layout = {}
+    groups = [*methods, *(g for g in COLUMN_GROUPS if g != "other_modes" or _other(methods))]
+    for g in groups:
+        cols = []
+        for c in group_columns(g):
+            if c.output.startswith(f"{g}.error_vs_exact") and "exact" not in methods:
+                continue
+            if chosen is None or not chosen.isdisjoint((c.name, c.field, g)):
+                cols.append(c)
+        if g in METHODS or cols:
+            out[g] = tuple(cols)
     return out
 
 
-def outputs(methods: tuple[str, ...]) -> list[str]:
-    """The kernel outputs the columns of ``methods`` are made of."""
-    names: list[str] = []
-    for m in methods:
-        for _, kind, path in _leaves(m):
-            if path.startswith(f"{m}.error_vs_exact") and "exact" not in methods:
-                continue
-            names += [f"{path}.re", f"{path}.im"] if kind == "complex" else [path]
-        names.append(f"{m}.warnings")
-    return names
+def _other(methods: Sequence[str]) -> bool:
+    return "exact" in methods or "full" in methods
+
+
+def outputs(lay: Layout) -> list[str]:
+    """The kernel outputs the columns of ``lay`` are made of."""
+    names: dict[str, None] = {}
+    for cols in lay.values():
+        for c in cols:
+            if c.kind == "complex":
+                names[f"{c.output}.re"] = names[f"{c.output}.im"] = None
+            else:
+                names[c.output] = None
+    return list(names)
 
 
 def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
@@ -59,37 +88,67 @@ def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
     missing = ~np.isfinite(x)
     if missing.any():
         np.copyto(x, 0, where=missing)
-    return np.ma.MaskedArray(x, mask=missing)
+        return np.ma.MaskedArray(x, mask=missing)
+    return np.ma.MaskedArray(x, mask=np.ma.nomask)
 
 
-def columns(sol: Solution) -> dict[str, dict[str, NDArray[Any]]]:
-    """``{method: {column: array}}`` of every method of ``sol`` (made with :func:`outputs`).
+def columns(sol: Solution, lay: Layout) -> dict[str, dict[str, NDArray[Any]]]:
+    """``{group: {column: array}}`` of ``lay`` from ``sol`` (solved with :func:`outputs`).
 
-    Consumes ``sol``: its matrix becomes the answer's arrays.
+    Consumes ``sol``: its matrix becomes the answer's arrays. A row whose inputs failed their
+    check (``sol.status`` not 0) is masked in every float and complex column and False in
+    every boolean one.
     """
-    from drcore.kernel import OUTPUTS
-
     index = {name: int(s) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0}
     out = sol.out
+    bad = np.flatnonzero(sol.status)
+    if bad.size:
+        out[bad] = np.nan
     answer: dict[str, dict[str, NDArray[Any]]] = {}
-    for m in sol.methods:
+    bits: dict[int, NDArray[np.int64]] = {}
+    for g, cols in lay.items():
         res: dict[str, NDArray[Any]] = {}
-        for name, kind, path in _leaves(m):
-            if kind == "complex":
-                s = index.get(f"{path}.re")
-                if s is None:
-                    continue
-                res[name] = _masked(out[:, s : s + 2].view(np.complex128)[:, 0])
-                continue
-            s = index.get(path)
-            if s is None:
-                continue
-            res[name] = out[:, s] == 1.0 if kind == "bool" else _masked(out[:, s])
-        bits = out[:, index[f"{m}.warnings"]].astype(np.int64)
-        for j, name in enumerate(WARNING_COLUMNS):
-            res[name] = (bits >> j & 1).astype(bool)
-        answer[m] = res
+        for c in cols:
+            if c.kind == "complex":
+                s = index[f"{c.output}.re"]
+                res[c.name] = _masked(out[:, s : s + 2].view(np.complex128)[:, 0])
+            elif c.kind == "warning":
+                s = index[c.output]
+                if s not in bits:
+                    col = out[:, s]
+                    bits[s] = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
+                res[c.name] = (bits[s] >> c.bit & 1).astype(bool)
+            elif c.kind == "bool":
+                res[c.name] = out[:, index[c.output]] == 1.0
+            else:
+                res[c.name] = _masked(out[:, index[c.output]])
+        answer[g] = res
     return answer
 
 
-_ = WARNING_CODES
+def narrow(reports: list[Any], methods: Sequence[str], fields: Iterable[str] | str) -> list[Any]:
+    """Row reports (or errors, left as they are) with only the keys ``fields`` select, as
+    :func:`layout` selects columns: a mode result keeps a field when a column of it is chosen;
+    ``warnings``, ``other_modes``, ``ratios`` (with ``roll_damping_ratio``) and
+    ``time_scale_s`` stay when chosen; ``name`` and ``units`` always."""
+    lay = layout(methods, fields)
+    keep = {m: {c.field for c in lay[m]} - {"warnings"} for m in methods}
+    top = {"name", "units", "methods"}
+    if any(c.field == "warnings" for m in methods for c in lay[m]):
+        top.add("warnings")
+    if "other_modes" in lay:
+        top.add("other_modes")
+    for c in lay.get("ratios", ()):
+        top.update(("time_scale_s",) if c.name == "time_scale_s" else ("ratios",
+                   "roll_damping_ratio"))  # fmt: skip
+    out: list[Any] = []
+    for rep in reports:
+        if not isinstance(rep, dict):
+            out.append(rep)
+            continue
+        small = {k: v for k, v in rep.items() if k in top}
+        small["methods"] = {
+            m: {k: v for k, v in res.items() if k in keep[m]} for m, res in rep["methods"].items()
+        }
+        out.append(small)
+    return out

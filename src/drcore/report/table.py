@@ -14,14 +14,22 @@ from dataclasses import dataclass
 
 from drcore.kernel import APPROXIMATIONS, METHODS, WARNING_CODES
 from drcore.physics import improved, traditional
+from drcore.physics.modes import STATES
 
 __all__ = [
+    "COLUMN_GROUPS",
     "EIGEN_PARTS",
+    "METHOD_COLUMNS",
     "MODE_FIELDS",
+    "OTHER_MODE_COLUMNS",
     "OTHER_MODE_FIELDS",
+    "RATIO_COLUMNS",
     "SINGLE_MODE_FIELDS",
     "WARNING_COLUMNS",
+    "Column",
     "Field",
+    "field_names",
+    "group_columns",
     "mode_fields",
     "warning_message",
 ]
@@ -166,3 +174,133 @@ _MESSAGES = {
     ),
     "eigenvector_unavailable": "no eigenvector could be formed for this root",
 }
+
+
+# ---------------------------------------------------------------------------------------------
+# The columnar answer: the same fields, one column each, in groups (a method, other_modes,
+# ratios). The set of a group's columns depends on the request (methods, fields), never on data.
+
+
+@dataclass(frozen=True, slots=True)
+class Column:
+    """One column of the columnar answer.
+
+    ``kind``: ``float``, ``complex`` (the HTTP form splits it into ``re`` and ``im``), ``bool``
+    (never null but in a row that could not be evaluated) or ``warning`` (a boolean: bit ``bit``
+    of ``output``). ``output``: the kernel output it is read from (:data:`drcore.kernel.OUTPUTS`;
+    a complex one is ``output.re``, ``output.im``). ``field``: the report field it belongs to,
+    which ``fields=`` selects it by (as do its own name and its group's).
+    """
+
+    name: str
+    kind: str
+    unit: str
+    meaning: str
+    output: str
+    field: str
+    bit: int = -1
+
+    @property
+    def description(self) -> str:
+        """The column's description in the OpenAPI document."""
+        unit = f" [{self.unit}]" if self.unit else ""
+        kind = {"complex": "Complex (re, im columns). ", "warning": "Boolean. "}.get(self.kind, "")
+        return f"{kind}{self.meaning}{unit}"
+
+
+def _method_columns(method: str) -> tuple[Column, ...]:
+    out: list[Column] = []
+
+    def walk(f: Field, prefix: str, top: str) -> None:
+        path = prefix + f.key
+        if f.kind == "group":
+            for c in f.children:
+                walk(c, path + ".", top)
+        elif f.kind == "eigenvector":
+            for s in STATES:
+                meaning = f"Component {s} of the eigenvector (normalized as the report's)."
+                out.append(Column(f"eigenvector_{s}", "complex", "", meaning, f"{path}.{s}", top))
+        elif f.kind == "roots":
+            meaning = "The pair's other root (dimensionless); the eigenvalue is the first."
+            out.append(Column("other_root", "complex", "", meaning, f"{prefix}other_root", top))
+        elif f.column_key is not None:
+            meaning = f.meaning
+            if prefix.endswith("error_vs_exact."):
+                meaning = f"Relative error against exact: {f.meaning} Null without exact."
+            kind = "bool" if f.kind == "bool" else f.kind
+            out.append(Column(f.column_key, kind, f.unit, meaning, path, top))
+
+    for f in mode_fields(method):
+        walk(f, f"{method}.", f.key)
+    for j, code in enumerate(WARNING_CODES):
+        meaning = f"Warning {code!r} applies to this method at this row."
+        out.append(Column(f"warn_{code}", "warning", "", meaning, f"{method}.warnings", "warnings",
+                          j))  # fmt: skip
+    return tuple(out)
+
+
+METHOD_COLUMNS: dict[str, tuple[Column, ...]] = {m: _method_columns(m) for m in METHODS}
+"""Each method's columns, in order: its mode-result fields, then a ``warn_<code>`` per code."""
+
+
+def _other_columns() -> tuple[Column, ...]:
+    out = [
+        Column("coupled", "bool", "", "Roll and spiral have merged into a coupled oscillation "
+               "(roll_spiral_*); roll_* and spiral_* are then null.", "other.coupled", "coupled"),
+    ]  # fmt: skip
+    for mode in ("roll", "spiral"):
+        for f in SINGLE_MODE_FIELDS:
+            out.append(Column(f"{mode}_{f.key}", "float", f.unit, f"The {mode} mode: {f.meaning}",
+                              f"other.{mode}.{f.key}", mode))  # fmt: skip
+    for f in OTHER_MODE_FIELDS:
+        out.append(Column(f"roll_spiral_{f.key}", f.kind, f.unit, f"The coupled roll-spiral "
+                          f"oscillation: {f.meaning}", f"other.roll_spiral.{f.key}",
+                          "roll_spiral"))  # fmt: skip
+    return tuple(out)
+
+
+OTHER_MODE_COLUMNS = _other_columns()
+"""The other modes' columns (with exact or full among the methods), group ``other_modes``."""
+
+_RATIO_MEANINGS = {
+    "R_Y_beta": "R_Y,beta (Eq. 4): side force due to sideslip.",
+    "R_Y_pbar": "R_Y,pbar: side force due to roll rate.",
+    "R_Y_rbar": "R_Y,rbar: side force due to yaw rate.",
+    "R_gy": "R_gy: the gravity ratio.",
+    "R_l_beta": "R_l,beta: rolling moment due to sideslip.",
+    "R_l_pbar": "R_l,pbar: the roll damping ratio (the report's roll_damping_ratio).",
+    "R_l_rbar": "R_l,rbar: rolling moment due to yaw rate.",
+    "R_n_beta": "R_n,beta: yawing moment due to sideslip.",
+    "R_n_pbar": "R_n,pbar: yawing moment due to roll rate.",
+    "R_n_rbar": "R_n,rbar: yawing moment due to yaw rate.",
+}
+RATIO_COLUMNS: tuple[Column, ...] = (
+    *(Column(k, "float", "", m, f"ratios.{k}", k) for k, m in _RATIO_MEANINGS.items()),
+    Column("time_scale_s", "float", "s", "b / (2 V0): seconds per unit of dimensionless time.",
+           "ratios.time_scale_s", "time_scale_s"),
+)  # fmt: skip
+"""The dimensionless ratios of Eq. 4 and the time scale, group ``ratios``."""
+
+COLUMN_GROUPS = ("other_modes", "ratios")
+"""The groups of the columnar answer beside the methods."""
+
+
+def group_columns(group: str) -> tuple[Column, ...]:
+    """The columns of a group: a method's name, ``other_modes`` or ``ratios``."""
+    if group == "other_modes":
+        return OTHER_MODE_COLUMNS
+    if group == "ratios":
+        return RATIO_COLUMNS
+    return METHOD_COLUMNS[group]
+
+
+def field_names() -> tuple[str, ...]:
+    """Every name ``fields`` accepts: a report field, a column's name or a group's."""
+    names: dict[str, None] = {}
+    for group in (*METHODS, *COLUMN_GROUPS):
+        if group not in METHODS:
+            names[group] = None
+        for c in group_columns(group):
+            names[c.field] = None
+            names[c.name] = None
+    return tuple(names)

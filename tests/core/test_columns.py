@@ -1,0 +1,137 @@
+"""The columnar answer: a fixed set of columns per request whatever the data, ``fields=``
+computing only what it names, scalars broadcast, bad rows collected."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+import drcore
+from drcore import InputError
+from drcore.kernel import OUTPUTS
+from drcore.report import columns as report_columns
+from drcore.report.table import METHOD_COLUMNS, OTHER_MODE_COLUMNS, RATIO_COLUMNS
+
+
+def _columns(n: int, **changes: Any) -> dict[str, Any]:
+    jet = drcore.examples()["jet-transport"]
+    cols: dict[str, Any] = {
+        k: np.full(n, float(v)) for k, v in jet.items() if k not in ("name", "units", "derivatives")
+    }
+    cols.update({k: np.full(n, float(v)) for k, v in jet["derivatives"].items()})
+    cols.update(changes)
+    return cols
+
+
+def _names(answer: dict[str, Any]) -> dict[str, list[str]]:
+    return {g: list(cols) for g, cols in answer.items() if g != "errors"}
+
+
+def test_the_keys_do_not_depend_on_the_data() -> None:
+    calm = drcore.evaluate_columns(_columns(3), "imperial")
+    # Cn_beta < 0: some rows diverge or stop oscillating; the keys stay.
+    wild = drcore.evaluate_columns(_columns(3, Cn_beta=np.array([0.1, -0.2, -2.0])), "imperial")
+    assert _names(calm) == _names(wild)
+    assert list(calm) == [*drcore.DEFAULT_METHODS, "other_modes", "ratios"]
+    for m in drcore.DEFAULT_METHODS:
+        assert list(calm[m]) == [c.name for c in METHOD_COLUMNS[m]]
+        assert all(f"warn_{code}" in calm[m] for code in drcore.WARNING_CODES)
+    assert list(calm["other_modes"]) == [c.name for c in OTHER_MODE_COLUMNS]
+    assert list(calm["ratios"]) == [c.name for c in RATIO_COLUMNS]
+    assert wild["exact"]["warn_divergent"].dtype == np.bool_
+
+
+def test_columns_agree_with_the_row_reports() -> None:
+    cols = _columns(2, Cl_pbar=np.array([-0.8, -0.1]))
+    answer = drcore.evaluate_columns(cols, "imperial")
+    rows = [
+        {k: v for k, v in drcore.examples()["jet-transport"].items()}
+        | {"derivatives": {**drcore.examples()["jet-transport"]["derivatives"], "Cl_pbar": lp}}
+        for lp in (-0.8, -0.1)
+    ]
+    for i, rep in enumerate(drcore.evaluate_batch(rows)):
+        for m in drcore.DEFAULT_METHODS:
+            assert answer[m]["damping_ratio"][i] == rep["methods"][m]["damping_ratio"]
+            z = rep["methods"][m]["eigenvalue"]
+            assert answer[m]["eigenvalue"][i] == complex(z["re"], z["im"])
+        assert answer["ratios"]["R_l_pbar"][i] == rep["ratios"]["R_l_pbar"]
+        roll = rep["other_modes"]["roll"]
+        assert answer["other_modes"]["roll_time_constant_s"][i] == roll["time_constant_s"]
+
+
+def test_fields_compute_only_what_they_name() -> None:
+    fields = ["damping_ratio", "natural_frequency_rad_s"]
+    order = ["natural_frequency_rad_s", "damping_ratio"]  # the table's, whatever the request's
+    answer = drcore.evaluate_columns(_columns(4), "imperial", fields=fields)
+    assert _names(answer) == {m: order for m in drcore.DEFAULT_METHODS}
+    lay = report_columns.layout(drcore.DEFAULT_METHODS, fields)
+    assert report_columns.outputs(lay) == [
+        f"{m}.{f}" for m in drcore.DEFAULT_METHODS for f in order
+    ]
+    assert set(report_columns.outputs(lay)) <= set(OUTPUTS)
+    full = drcore.evaluate_columns(_columns(4), "imperial")
+    for m in drcore.DEFAULT_METHODS:
+        np.testing.assert_array_equal(answer[m]["damping_ratio"], full[m]["damping_ratio"])
+    groups = drcore.evaluate_columns(
+        _columns(2), "imperial", ["exact"], fields=["eigenvector", "roll", "R_l_pbar", "warnings"]
+    )
+    assert list(groups["exact"])[:6] == [
+        f"eigenvector_{s}" for s in ["beta", "pbar", "rbar", "xi", "phi", "psi"]
+    ]
+    assert all(
+        n.startswith("roll_") and not n.startswith("roll_spiral") for n in groups["other_modes"]
+    )
+    assert list(groups["ratios"]) == ["R_l_pbar"]
+
+
+def test_an_unknown_field_names_the_nearest() -> None:
+    with pytest.raises(InputError, match="did you mean 'damping_ratio'"):
+        drcore.evaluate_columns(_columns(1), "imperial", fields=["damping_ration"])
+    with pytest.raises(InputError, match="a list of field names"):
+        drcore.evaluate_columns(_columns(1), "imperial", fields="damping_ratio")  # type: ignore[arg-type]
+
+
+def test_scalars_broadcast() -> None:
+    cols = {k: float(v[0]) for k, v in _columns(1).items()}
+    cols["Cl_pbar"] = np.array([-0.8, -0.5, -0.2])
+    answer = drcore.evaluate_columns(cols, "imperial", fields=["damping_ratio"])
+    assert answer["exact"]["damping_ratio"].shape == (3,)
+
+
+def test_bad_rows_are_collected() -> None:
+    cols = _columns(3, span=np.array([120.0, -1.0, 120.0]))
+    with pytest.raises(InputError, match="at index 1"):
+        drcore.evaluate_columns(cols, "imperial")
+    answer = drcore.evaluate_columns(cols, "imperial", errors="collect")
+    assert list(answer["errors"]) == [1] and answer["errors"][1].param == "span"
+    exact = answer["exact"]
+    assert list(np.ma.getmaskarray(exact["damping_ratio"])) == [False, True, False]
+    assert list(exact["evaluable"]) == [True, False, True]
+    assert not exact["warn_divergent"][1]
+    assert exact["damping_ratio"][0] == exact["damping_ratio"][2]
+
+
+def test_a_column_without_gaps_has_no_mask_array() -> None:
+    answer = drcore.evaluate_columns(_columns(3), "imperial", ["exact"])
+    col = answer["exact"]["damping_ratio"]
+    assert col.mask is np.ma.nomask and not np.ma.getmaskarray(col).any()
+    assert np.ma.getmaskarray(answer["exact"]["time_to_double_s"]).all()
+
+
+def test_batch_and_sweep_fields() -> None:
+    jet = drcore.examples()["jet-transport"]
+    [rep] = drcore.evaluate_batch([jet], fields=["damping_ratio", "eigenvector_beta"])
+    assert set(rep) == {"name", "units", "methods"}
+    assert all(set(r) == {"damping_ratio", "eigenvector"} for r in rep["methods"].values())
+    s = drcore.sweep(jet, "ixx", [1.15e5, 2.3e5], ["exact", "improved"])
+    for key in ("natural_frequency_rad_s", "damping_ratio", "period_s", "eigenvalue_per_s"):
+        assert len(s["methods"]["exact"][key]) == 2
+    assert "R_Ds" in s["methods"]["improved"] and "eigenvector_beta" not in s["methods"]["exact"]
+    assert len(s["other_modes"]["roll_time_constant_s"]) == 2 and "ratios" in s
+    small = drcore.sweep(jet, "ixx", [1.15e5], ["exact"], fields=["damping_ratio"])
+    assert small["methods"] == {
+        "exact": {"damping_ratio": small["methods"]["exact"]["damping_ratio"]}
+    }
+    assert "other_modes" not in small and "ratios" not in small
