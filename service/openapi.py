@@ -35,6 +35,7 @@ _COMPONENTS: dict[str, Any] = {
     "BatchRequest": schemas.BatchRequest,
     "SweepRequest": schemas.SweepRequest,
     "Problem": schemas.Problem,
+    "OtherMode": schemas.OtherMode,  # no longer referred to (SingleMode, CoupledMode); kept
 }
 
 

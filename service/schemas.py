@@ -8,9 +8,18 @@ OpenAPI document: the routes send drcore's dicts as they are, unvalidated.
 """
 
 from collections.abc import Iterable
+from enum import StrEnum
 from typing import Annotated, Any, Literal, NotRequired
 
-from pydantic import ConfigDict, Field, TypeAdapter, ValidationError, WrapValidator, with_config
+from pydantic import (
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    TypeAdapter,
+    ValidationError,
+    WrapValidator,
+    with_config,
+)
 from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
@@ -34,6 +43,7 @@ __all__ = [
     "Complex",
     "ComplexColumn",
     "Components",
+    "CoupledMode",
     "Derivatives",
     "DutchRollReport",
     "DutchRollRequest",
@@ -51,6 +61,8 @@ __all__ = [
     "OtherMode",
     "OtherModeColumns",
     "OtherModes",
+    "PartialModeResult",
+    "PartialReport",
     "Problem",
     "ProblemError",
     "RatioColumns",
@@ -58,6 +70,7 @@ __all__ = [
     "Readiness",
     "ReportWarning",
     "RowError",
+    "SingleMode",
     "SweepOtherModes",
     "SweepRange",
     "SweepRatios",
@@ -72,11 +85,55 @@ __all__ = [
 ]
 
 DEFAULT_METHODS = drcore.DEFAULT_METHODS
-# Spelled out for the JSON schema's enum; a test checks it equals drcore.METHODS.
-Method = Literal["exact", "traditional", "improved", "full"]
-Units = Literal["imperial", "si"]
+# Spelled out for the JSON schema's enum; a test checks it equals drcore.METHODS. Each is an
+# enum so that the OpenAPI document has it once, as a component every schema refers to; the
+# configs' use_enum_values makes validation yield the plain strings drcore takes.
 
-_FORBID = ConfigDict(extra="forbid")
+
+class Method(StrEnum):
+    """A solver: exact (the quartic), traditional (sideslip-yaw), improved (Phillips 2000),
+    full (the lateral model with I_xz and C_Y,pbar)."""
+
+    exact = "exact"
+    traditional = "traditional"
+    improved = "improved"
+    full = "full"
+
+
+class Units(StrEnum):
+    """imperial: ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3; si: m, m^2, N, kg, kg m^2,
+    m/s, kg/m^3."""
+
+    imperial = "imperial"
+    si = "si"
+
+
+FieldName = StrEnum("FieldName", {n: n for n in field_names()})  # type: ignore[misc]
+FieldName.__doc__ = (
+    "A field of the answer: a mode-result field, a column's name, or a group (warnings, "
+    "other_modes, ratios, roll, spiral, roll_spiral)."
+)
+
+_FORBID = ConfigDict(extra="forbid", use_enum_values=True)
+
+
+def _exactly_one_of(*pairs: tuple[str, str], nullable: bool = True) -> dict[str, Any]:
+    """The JSON schema of "exactly one of a or b" for each pair: ``allOf`` of a ``oneOf``
+    each (a branch: the field is present and, when it may be sent as null, not null)."""
+
+    def given(key: str) -> dict[str, Any]:
+        branch: dict[str, Any] = {"required": [key]}
+        if nullable:
+            branch["properties"] = {key: {"type": "number"}}
+        return branch
+
+    return {"allOf": [{"oneOf": [given(a), given(b)]} for a, b in pairs]}
+
+
+_PAIRS = (("weight", "mass"), ("density", "altitude"))
+_AIRCRAFT_CONFIG = ConfigDict(
+    extra="forbid", use_enum_values=True, json_schema_extra=_exactly_one_of(*_PAIRS)
+)
 
 FiniteNumber = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 PositiveNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0)]
@@ -90,7 +147,6 @@ def _number(description: str) -> Any:
     return Annotated[FiniteNumber, Field(description=description)]
 
 
-FieldName = Literal[field_names()]  # type: ignore[valid-type]
 Fields = Annotated[
     list[FieldName],
     Field(
@@ -139,7 +195,7 @@ class Derivatives(TypedDict):
 _OptionalPositive = PositiveNumber | None
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class Aircraft(TypedDict):
     """One aircraft at one flight condition.
 
@@ -187,7 +243,7 @@ class Aircraft(TypedDict):
     derivatives: Derivatives
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class DutchRollRequest(Aircraft):
     """One aircraft, and the solvers to run on it."""
 
@@ -250,7 +306,25 @@ def _column(description: str, positive: bool = True) -> Any:
     ]
 
 
-@with_config(_FORBID)
+_REQUIRED_COLUMNS = (
+    "wing_area",
+    "span",
+    "ixx",
+    "izz",
+    "airspeed",
+    *(d for d in Derivatives.__annotations__ if d != "CY_pbar"),
+)
+
+
+@with_config(
+    ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "required": list(_REQUIRED_COLUMNS),
+            **_exactly_one_of(*_PAIRS, nullable=False),
+        },
+    )
+)
 class Columns(TypedDict):
     """Many aircraft as equal-length columns, one per field, derivatives at top level."""
 
@@ -276,16 +350,6 @@ class Columns(TypedDict):
     Cn_rbar: _column("C_n,rbar.", positive=False)
 
 
-_REQUIRED_COLUMNS = (
-    "wing_area",
-    "span",
-    "ixx",
-    "izz",
-    "airspeed",
-    *(d for d in Derivatives.__annotations__ if d != "CY_pbar"),
-)
-
-
 def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
     problems = [
         InitErrorDetails(type="missing", loc=("columns", name), input=columns)
@@ -304,7 +368,20 @@ def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
     return problems
 
 
-@with_config(_FORBID)
+_ONE_FORM = {
+    "oneOf": [
+        {
+            "required": ["aircraft"],
+            "not": {"anyOf": [{"required": ["columns"]}, {"required": ["units"]}]},
+        },
+        {"required": ["columns", "units"], "not": {"required": ["aircraft"]}},
+    ]
+}
+
+
+@with_config(
+    ConfigDict(extra="forbid", use_enum_values=True, json_schema_extra={"allOf": [_ONE_FORM]})
+)
 class BatchRequest(TypedDict):
     """Many aircraft: either ``aircraft``, a list of aircraft objects answered with one result
     each, in order; or ``columns`` with ``units``, answered in columns. Exactly one of the two.
@@ -352,13 +429,20 @@ def _batch_rules(value: Any, handler: Any) -> Any:
 ValidBatchEnvelope = Annotated[_BatchEnvelope, WrapValidator(_batch_rules)]
 
 
+def _whole(value: Any) -> Any:
+    # JSON Schema's integer includes 3.0; a boolean stays refused.
+    if type(value) is float and value.is_integer():
+        return int(value)
+    return value
+
+
 @with_config(_FORBID)
 class SweepRange(TypedDict):
     """``num`` evenly spaced values from ``start`` to ``stop``, both included."""
 
     start: FiniteNumber
     stop: FiniteNumber
-    num: Annotated[int, Field(strict=True, ge=1)]
+    num: Annotated[int, Field(strict=True, ge=1), BeforeValidator(_whole)]
 
 
 SweepParameter = Literal[
@@ -397,7 +481,7 @@ def _sweep_values(value: Any, handler: Any) -> Any:
 
 
 SweepValues = Annotated[
-    list[FiniteNumber] | SweepRange,
+    Annotated[list[FiniteNumber], Field(min_length=1)] | SweepRange,
     WrapValidator(_sweep_values),
     Field(description="The values of the swept input: a list, or {start, stop, num}."),
 ]
@@ -455,8 +539,10 @@ class Components(TypedDict):
     phase_damping_per_s: float
 
 
-class ModeResult(TypedDict, total=False):
-    """The Dutch-roll mode by one method; quantities that do not exist are null."""
+class ModeResult(TypedDict):
+    """The Dutch-roll mode by one method. Every field is always sent (null where the quantity
+    does not exist), but ``error_vs_exact`` (the approximations only) and ``components``
+    (improved only)."""
 
     evaluable: bool
     eigenvalue: Complex | None
@@ -473,12 +559,13 @@ class ModeResult(TypedDict, total=False):
     eigenvector: dict[str, EigenComponent] | None
     phi_beta_ratio: float | None
     within_validity: bool
-    error_vs_exact: ErrorVsExact | None
-    components: Components | None
+    error_vs_exact: NotRequired[ErrorVsExact | None]
+    components: NotRequired[Components | None]
 
 
 class OtherMode(TypedDict, total=False):
-    """The roll or spiral mode (or their coupled pair) from the exact solver."""
+    """The roll or spiral mode (or their coupled pair) from the exact solver: the union of
+    :class:`SingleMode` and :class:`CoupledMode`, which the report refers to."""
 
     eigenvalue: Complex
     eigenvalue_per_s: Complex
@@ -492,6 +579,30 @@ class OtherMode(TypedDict, total=False):
     period_s: float | None
 
 
+class SingleMode(TypedDict):
+    """The roll or the spiral mode: a real root (as complex, Im 0)."""
+
+    eigenvalue: Complex
+    eigenvalue_per_s: Complex
+    time_constant_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+
+
+class CoupledMode(TypedDict):
+    """The coupled roll-spiral oscillation, when roll and spiral merge."""
+
+    eigenvalue: Complex
+    eigenvalue_per_s: Complex
+    damping_rate_per_s: float | None
+    damped_frequency_rad_s: float | None
+    natural_frequency_rad_s: float | None
+    damping_ratio: float | None
+    period_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+
+
 class NeutralModes(TypedDict):
     """The two zero roots of the exact solver, and the states they belong to."""
 
@@ -503,9 +614,9 @@ class OtherModes(TypedDict, total=False):
     """The exact (or full) solver's other lateral modes; empty when neither method was run."""
 
     source: str | None
-    roll: OtherMode | None
-    spiral: OtherMode | None
-    roll_spiral: OtherMode | None
+    roll: SingleMode | None
+    spiral: SingleMode | None
+    roll_spiral: CoupledMode | None
     neutral: NeutralModes
 
 
@@ -568,10 +679,48 @@ class BatchItemError(TypedDict):
     error: Problem
 
 
-class BatchResponse(TypedDict):
-    """One result per aircraft, in request order."""
+class PartialModeResult(TypedDict, total=False):
+    """A mode result narrowed by the request's ``fields``: the fields of :class:`ModeResult`
+    that were asked for."""
 
-    results: list[DutchRollReport | BatchItemError]
+    evaluable: bool
+    eigenvalue: Complex | None
+    eigenvalue_per_s: Complex | None
+    roots: list[Complex] | None
+    oscillatory: bool | None
+    damping_rate_per_s: float | None
+    damped_frequency_rad_s: float | None
+    natural_frequency_rad_s: float | None
+    damping_ratio: float | None
+    period_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+    eigenvector: dict[str, EigenComponent] | None
+    phi_beta_ratio: float | None
+    within_validity: bool
+    error_vs_exact: ErrorVsExact | None
+    components: Components | None
+
+
+class PartialReport(TypedDict):
+    """A report narrowed by the request's ``fields``: ``name``, ``units`` and ``methods``
+    always, the other fields of :class:`DutchRollReport` when asked for."""
+
+    name: str | None
+    units: str
+    ratios: NotRequired[Ratios]
+    roll_damping_ratio: NotRequired[float]
+    time_scale_s: NotRequired[float]
+    methods: dict[str, PartialModeResult]
+    other_modes: NotRequired[OtherModes]
+    warnings: NotRequired[list[ReportWarning]]
+
+
+class BatchResponse(TypedDict):
+    """One result per aircraft, in request order: a report (narrowed to ``fields`` when they
+    were given), or the problem of an aircraft that failed validation."""
+
+    results: list[DutchRollReport | PartialReport | BatchItemError]
 
 
 class ComplexColumn(TypedDict):

@@ -6,9 +6,12 @@ its documented schema, and every 4xx must be an RFC 9457 problem that leaks noth
 
 Two checks of schemathesis's defaults are left out where the contract deliberately differs:
 
-* ``positive_data_acceptance`` everywhere: JSON Schema cannot say "exactly one of weight and
-  mass" nor drcore's domain rules (the altitude range, the inertia coupling, ratios that
-  overflow), so a schema-valid request may rightly get a 422;
+* ``positive_data_acceptance`` is replaced by :func:`accepted_but_for_domain_rules`: the
+  schema states the exactly-one rules (``oneOf``), but JSON Schema cannot state drcore's domain
+  rules (``DOMAIN_RULES``: the altitude range, the inertia coupling, a mass or ratios that
+  overflow, equal column lengths, a swept value outside its input's domain) nor the
+  configured limits (413), so a schema-valid request may get a 422 naming one of those and
+  nothing else (and a 404 for an example id that does not exist);
 * ``negative_data_rejection`` on ``POST /v1/dutch-roll/batch``: a batch with an invalid aircraft
   is answered 200 with a problem in that aircraft's place, as API.md requires.
 
@@ -60,6 +63,34 @@ def problem_documents(ctx: Any, response: Any, case: Any) -> bool | None:
     return True
 
 
+DOMAIN_RULES = (
+    "standard atmosphere's range",
+    "smaller in magnitude than sqrt(ixx * izz)",
+    "a value giving a finite mass",
+    "dimensionless ratios and time scale",
+    "Every column must have the same length",
+    "Parameter 'values' must be",
+)
+"""The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
+
+
+def accepted_but_for_domain_rules(ctx: Any, response: Any, case: Any) -> bool | None:
+    """A request generated as schema-valid is answered, or refused (413 or 422) only for a
+    limit or for a domain rule the schema cannot state."""
+    if case.meta is None or not case.meta.generation.mode.is_positive:
+        return None
+    status = response.status_code
+    if status == 422:
+        body = orjson.loads(response.content)
+        msgs = [e["msg"] for e in body["errors"]] or [body["detail"]]
+        unexplained = [m for m in msgs if not any(rule in m for rule in DOMAIN_RULES)]
+        assert not unexplained, f"a schema-valid request refused: {unexplained}"
+    else:
+        # 404: an example id that does not exist (the ids are data, not schema).
+        assert status < 400 or status in (401, 404, 413), f"a schema-valid request got {status}"
+    return True
+
+
 def _schema(**overrides: Any) -> Any:
     schema = schemathesis.openapi.from_path(COMMITTED)
     schema.app = create_app(Settings(**overrides))
@@ -91,7 +122,10 @@ def _excluded(case: Any) -> list[Any]:
 @open_schema.parametrize()
 @_SETTINGS
 def test_the_contract_holds_under_fuzzing(case: Any) -> None:
-    case.call_and_validate(excluded_checks=_excluded(case), additional_checks=[problem_documents])
+    case.call_and_validate(
+        excluded_checks=_excluded(case),
+        additional_checks=[problem_documents, accepted_but_for_domain_rules],
+    )
 
 
 @keyed_schema.parametrize()

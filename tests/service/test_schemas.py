@@ -16,7 +16,9 @@ from service import schemas
 
 
 def test_method_names() -> None:
-    assert get_args(schemas.Method) == drcore.METHODS
+    assert tuple(m.value for m in schemas.Method) == drcore.METHODS
+    assert tuple(u.value for u in schemas.Units) == ("imperial", "si")
+    assert tuple(f.value for f in schemas.FieldName) == table.field_names()
     assert schemas.DEFAULT_METHODS == drcore.DEFAULT_METHODS
 
 
@@ -99,3 +101,6 @@ def test_the_layout_table_defines_the_mode_result(types: Any) -> None:
     single = [f.key for f in table.SINGLE_MODE_FIELDS]
     coupled = [f.key for f in table.OTHER_MODE_FIELDS]
     assert set(types.OtherMode.__annotations__) == set(single) | set(coupled)
+    if types is schemas:
+        assert list(schemas.SingleMode.__annotations__) == single
+        assert list(schemas.CoupledMode.__annotations__) == coupled

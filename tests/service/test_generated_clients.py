@@ -1,0 +1,177 @@
+"""Clients generated from the committed ``openapi/openapi.json``, as a new user would make them,
+build without warnings and work against the real server.
+
+- Python: openapi-python-client (installed by ``make test`` into ``.venv-test/generators``, apart
+  from the test environment because it pins httpx below the service's version); the typed
+  client is imported and called for the single request, both batch forms and the sweep.
+- TypeScript: openapi-typescript's types, installed from the npm registry into a temporary
+  directory, type-checked with ``tsc --strict`` together with a small program that uses them,
+  which is then run by node against the server. Skipped, saying why, without npm or node.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import drcore
+from tests.service.live import ROOT, LiveServer
+
+SPEC = ROOT / "openapi" / "openapi.json"
+GENERATORS = Path(os.environ.get("DRCORE_GENERATORS", ROOT / ".venv-test" / "generators"))
+NPM_PACKAGES = ("openapi-typescript@7.13.0", "typescript@5.9.3")
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def live() -> Iterator[LiveServer]:
+    with LiveServer() as server:
+        yield server
+
+
+def _columns(rows: list[dict[str, Any]]) -> dict[str, list[float]]:
+    flat = [
+        {k: v for k, v in r.items() if k not in ("name", "units", "derivatives")} | r["derivatives"]
+        for r in rows
+    ]
+    return {k: [f[k] for f in flat] for k in flat[0]}
+
+
+@pytest.fixture(scope="module")
+def python_client(tmp_path_factory: pytest.TempPathFactory) -> Any:
+    if not (GENERATORS / "openapi_python_client").is_dir():
+        pytest.skip(f"openapi-python-client is not installed in {GENERATORS} (make test does)")
+    where = tmp_path_factory.mktemp("generated")
+    env = {
+        **os.environ,
+        "PYTHONPATH": str(GENERATORS),
+        "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
+    }
+    command = [sys.executable, "-m", "openapi_python_client", "generate", "--path", str(SPEC)]
+    command += ["--meta", "none", "--output-path", str(where / "drcore_api")]
+    proc = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode == 0, output
+    assert "Warning" not in output and "warning" not in output, output
+    sys.path.insert(0, str(where))
+    try:
+        yield importlib.import_module("drcore_api")
+    finally:
+        sys.path.remove(str(where))
+        for name in [m for m in sys.modules if m == "drcore_api" or m.startswith("drcore_api.")]:
+            del sys.modules[name]
+
+
+def test_the_python_client(python_client: Any, live: LiveServer) -> None:
+    api = type("api", (), {
+        name: importlib.import_module(f"drcore_api.api.dutch_roll.{name}")
+        for name in ("evaluate_dutch_roll", "evaluate_dutch_roll_batch", "sweep_dutch_roll")
+    })  # fmt: skip
+    models = importlib.import_module("drcore_api.models")
+    with python_client.Client(base_url=live.base) as client:
+        jet, light = drcore.examples()["jet-transport"], drcore.examples()["light-airplane"]
+
+        # One enum per concept, shared by every request.
+        assert {m.value for m in models.Method} == set(drcore.METHODS)
+        assert {u.value for u in models.Units} == {"imperial", "si"}
+
+        single = api.evaluate_dutch_roll.sync(
+            client=client, body=models.DutchRollRequest.from_dict({**jet, "methods": ["exact"]})
+        )
+        assert isinstance(single, models.DutchRollReport)
+        exact = single.methods["exact"]
+        want = drcore.evaluate(jet, ["exact"])["methods"]["exact"]
+        # Required and nullable: a float, or None where the quantity does not exist; never Unset.
+        assert exact.damping_ratio == want["damping_ratio"]
+        assert exact.time_to_double_s is None
+        assert exact.natural_frequency_rad_s == want["natural_frequency_rad_s"]
+
+        rows = api.evaluate_dutch_roll_batch.sync(
+            client=client, body=models.BatchRequest.from_dict({"aircraft": [jet, light]})
+        )
+        assert [r.name for r in rows.results] == [jet["name"], light["name"]]
+
+        body = {"columns": _columns([jet, light]), "units": "imperial", "fields": ["damping_ratio"]}
+        cols = api.evaluate_dutch_roll_batch.sync(
+            client=client, body=models.BatchRequest.from_dict(body)
+        )
+        assert isinstance(cols, models.ColumnsResponse)
+        assert cols.columns.exact.damping_ratio == [
+            drcore.evaluate(a)["methods"]["exact"]["damping_ratio"] for a in (jet, light)
+        ]
+        assert cols.row_errors == []
+
+        sweep = api.sweep_dutch_roll.sync(
+            client=client,
+            body=models.SweepRequest.from_dict(
+                {"aircraft": jet, "parameter": "ixx", "values": [115000.0, 230000.0]}
+            ),
+        )
+        assert isinstance(sweep, models.SweepResult)
+        assert len(sweep.methods["exact"].natural_frequency_rad_s) == 2
+
+
+def test_the_typescript_types(tmp_path: Path, live: LiveServer) -> None:
+    npm, node = shutil.which("npm"), shutil.which("node")
+    if npm is None or node is None:
+        pytest.skip("npm and node are needed to generate and check the TypeScript types")
+    install = [npm, "install", "--no-audit", "--no-fund", "--silent", *NPM_PACKAGES]
+    proc = subprocess.run(install, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    if proc.returncode != 0:
+        pytest.skip(f"the npm registry could not be reached: {proc.stderr[-300:]}")
+    bin_ = tmp_path / "node_modules" / ".bin"
+    gen = subprocess.run(
+        # Request fields with a default (ixz, CY_pbar, methods) stay optional: openapi-typescript
+        # would otherwise type every field with a default as always present.
+        [str(bin_ / "openapi-typescript"), str(SPEC), "-o", "api.d.ts",
+         "--default-non-nullable", "false"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert gen.returncode == 0, gen.stdout + gen.stderr
+    assert "warn" not in (gen.stdout + gen.stderr).lower(), gen.stdout + gen.stderr
+    jet = drcore.examples()["jet-transport"]
+    (tmp_path / "use.ts").write_text(
+        f"""import type {{ components, paths }} from "./api";
+type Req = paths["/v1/dutch-roll"]["post"]["requestBody"]["content"]["application/json"];
+type Report = components["schemas"]["DutchRollReport"];
+const methods: components["schemas"]["Method"][] = ["exact", "improved"];
+const body: Req = {{ ...{json.dumps(jet)}, units: "imperial", methods }};
+async function main(base: string): Promise<void> {{
+  const response = await fetch(base + "/v1/dutch-roll", {{
+    method: "POST",
+    headers: {{ "content-type": "application/json" }},
+    body: JSON.stringify(body),
+  }});
+  const report = (await response.json()) as Report;
+  const exact = report.methods["exact"];
+  // damping_ratio is required (number | null): one check, no undefined.
+  const zeta: number | null = exact === undefined ? null : exact.damping_ratio;
+  console.log(JSON.stringify({{ status: response.status, zeta }}));
+}}
+main(process.argv[2]);
+"""
+    )
+    (tmp_path / "node.d.ts").write_text("declare const process: { argv: string[] };\n")
+    tsc = [str(bin_ / "tsc"), "--strict", "--target", "es2022", "--lib", "es2022,dom"]
+    tsc += ["--module", "commonjs", "--outDir", "out", "use.ts", "api.d.ts", "node.d.ts"]
+    proc = subprocess.run(tsc, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    run = subprocess.run(
+        [node, "out/use.js", live.base], cwd=tmp_path, capture_output=True, text=True, timeout=60
+    )
+    assert run.returncode == 0, run.stderr
+    answer = json.loads(run.stdout)
+    assert answer == {
+        "status": 200,
+        "zeta": drcore.evaluate(jet, ["exact"])["methods"]["exact"]["damping_ratio"],
+    }
