@@ -8,6 +8,7 @@ Nothing in a problem reveals a stack trace, a version or a file path.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable, Sequence
 from http import HTTPStatus
 from typing import Any, Literal
@@ -101,6 +102,7 @@ _SHOW_INPUT = frozenset(
         "int_from_float",
         "string_type",
         "literal_error",
+        "enum",
         "list_type",
         "dict_type",
         "model_type",
@@ -135,19 +137,43 @@ def _nearest(loc: Sequence[Any]) -> str:
     return suggest(name, sorted(valid))
 
 
+_QUOTED = re.compile(r"'([^']*)'")
+
+
+def _choices(error: Any) -> str | None:
+    """For a string not among many allowed values: a short message with the nearest one,
+    instead of pydantic's list of them all."""
+    expected = _QUOTED.findall(str((error.get("ctx") or {}).get("expected", "")))
+    value = error.get("input")
+    if len(expected) <= 8 or not isinstance(value, str):
+        return None
+    shown = value if len(value) <= 32 else value[:29] + "..."
+    return (
+        f"Input should be one of the {len(expected)} names the spec lists; got {shown!r}"
+        + suggest(value, expected)
+    )
+
+
 def _message(error: Any) -> str:
     kind = error["type"]
+    if kind in ("enum", "literal_error"):
+        short = _choices(error)
+        if short is not None:
+            return short
     message = _MESSAGES.get(kind, error["msg"])
     if kind == "extra_forbidden" and error.get("loc"):
         message = message.replace("Unknown field", "Unknown field" + _nearest(error["loc"]), 1)
     if kind in _SHOW_INPUT:
         message = f"{message}; got {_describe(error.get('input'))}"
+    if kind in ("enum", "literal_error") and isinstance(error.get("input"), str):
+        expected = _QUOTED.findall(str((error.get("ctx") or {}).get("expected", "")))
+        message += suggest(error["input"], expected)
     return message
 
 
 def validation_problem(exc: ValidationError, prefix: Loc = ("body",)) -> dict[str, Any]:
     """The 422 problem for a pydantic ``ValidationError``, each location under ``prefix``."""
-    raw = exc.errors(include_url=False, include_context=False)
+    raw = exc.errors(include_url=False)
     if any(e["type"] == "json_invalid" for e in raw):
         message = next(e["msg"] for e in raw if e["type"] == "json_invalid")
         errors = [{"loc": list(prefix), "msg": message}]

@@ -194,6 +194,8 @@ def evaluate_columns(
     if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
         from drcore import dask
 
+        if errors != "raise":
+            raise InputError("errors", "'raise' for dask columns", repr(errors)[:60])
         return dask.evaluate_columns(columns, units, methods, nulls=nulls, fields=fields)
     chosen = check_methods(methods)
     if errors not in ("raise", "collect"):

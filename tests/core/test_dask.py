@@ -131,3 +131,18 @@ def test_on_a_local_cluster_of_two_worker_processes(cluster: Client) -> None:
     ratio = drcore.evaluate_columns(lazy, "imperial", ["exact"])["exact"]["damping_ratio"]
     mean = ratio.mean().compute()
     assert mean == pytest.approx(computed["exact"]["damping_ratio"].mean(), rel=1e-12)
+
+
+def test_fields_narrow_the_dask_columns_too() -> None:
+    eager, lazy = _columns(101, 50)
+    fields = ["damping_ratio", "roll_time_constant_s"]
+    result = drcore.evaluate_columns(lazy, "imperial", ["exact"], fields=fields)
+    assert {g: list(c) for g, c in result.items()} == {
+        "exact": ["damping_ratio"],
+        "other_modes": ["roll_time_constant_s"],
+    }
+    (computed,) = dask.compute(result, scheduler="sync")
+    want = drcore.evaluate_columns(eager, "imperial", ["exact"], fields=fields)
+    assert_computes_to_the_library(computed, want)
+    with pytest.raises(drcore.InputError, match="'errors'"):
+        drcore.evaluate_columns(lazy, "imperial", errors="collect")

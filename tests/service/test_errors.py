@@ -310,3 +310,16 @@ async def test_fastapi_parameter_errors_are_problems_too() -> None:
     async with httpx.AsyncClient(transport=transport, base_url="http://testserver") as client:
         problem = assert_problem(await client.get("/probe", params={"n": "many"}), 422)
     assert locs(problem) == [["query", "n"]]
+
+
+async def test_a_misspelt_name_among_allowed_values_names_the_nearest(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    problem = assert_problem(await post(client, with_(jet, methods=["exakt"])), 422)
+    assert "did you mean 'exact'?" in problem["errors"][0]["msg"]
+    body = {"aircraft": jet, "parameter": "Cl_pbr", "values": [1.0], "fields": ["damping_ration"]}
+    response = await client.post("/v1/dutch-roll/sweep", json=body)
+    msgs = {e["loc"][1]: e["msg"] for e in assert_problem(response, 422)["errors"]}
+    assert "did you mean 'Cl_pbar'?" in msgs["parameter"]
+    assert "did you mean 'damping_ratio'?" in msgs["fields"]
+    assert len(msgs["fields"]) < 200  # not the list of every name
