@@ -116,3 +116,47 @@ def test_the_document_is_json_with_sorted_keys() -> None:
     text = COMMITTED.read_text(encoding="utf-8")
     assert text.endswith("}\n")
     assert json.dumps(json.loads(text), indent=2, sort_keys=True, ensure_ascii=False) + "\n" == text
+
+
+def _validator(name: str) -> Any:
+    import jsonschema
+    from referencing import Registry, Resource
+    from referencing.jsonschema import DRAFT202012
+
+    document = json.loads(COMMITTED.read_text(encoding="utf-8"))
+    resource = Resource.from_contents(document, default_specification=DRAFT202012)
+    registry = Registry().with_resource("urn:drcore", resource)
+    schema = {"$ref": f"urn:drcore#/components/schemas/{name}"}
+    return jsonschema.Draft202012Validator(schema, registry=registry)
+
+
+@pytest.mark.parametrize(
+    ("name", "change", "valid"),
+    [
+        ("DutchRollRequest", {}, True),
+        ("DutchRollRequest", {"mass": 3900.0}, False),  # weight and mass
+        ("DutchRollRequest", {"weight": None}, False),  # neither
+        ("DutchRollRequest", {"weight": None, "mass": 3900.0}, True),
+        ("DutchRollRequest", {"altitude": 35000.0}, False),  # density and altitude
+        ("DutchRollRequest", {"density": None}, False),
+    ],
+)
+def test_the_schema_states_the_exactly_one_rules(
+    name: str, change: dict[str, Any], valid: bool, jet: dict[str, Any]
+) -> None:
+    validator = _validator(name)
+    assert validator.is_valid({**jet, **change}) is valid
+
+
+def test_the_schema_states_one_batch_form(jet: dict[str, Any]) -> None:
+    validator = _validator("BatchRequest")
+    cols = {k: [v] for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    cols.update({k: [v] for k, v in jet["derivatives"].items()})
+    assert validator.is_valid({"aircraft": [jet]})
+    assert validator.is_valid({"columns": cols, "units": "imperial"})
+    assert not validator.is_valid({"columns": cols})  # units required with columns
+    assert not validator.is_valid({"aircraft": [jet], "units": "imperial"})
+    assert not validator.is_valid({"aircraft": [jet], "columns": cols, "units": "imperial"})
+    assert not validator.is_valid({})
+    both = {**cols, "mass": [1.0]}
+    assert not validator.is_valid({"columns": both, "units": "imperial"})
