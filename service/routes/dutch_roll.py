@@ -115,8 +115,11 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
 
     ``aircraft``: one result per aircraft, in order; an aircraft that fails validation gets
     ``{"error": problem}`` in its place and does not fail the others. ``columns`` (with
-    ``units``): one column per method and mode-result field, null where a quantity does not
-    exist, complex columns as ``{"re": [...], "im": [...]}``.
+    ``units``; a number instead of a list is every row's): one column per method and
+    mode-result field, the same columns whatever the data, null where a quantity does not
+    exist, complex columns as ``{"re": [...], "im": [...]}``; ``other_modes`` and ``ratios``
+    as columns too; a row that cannot be evaluated is null throughout and listed in
+    ``row_errors``. ``fields`` narrows either answer to the fields it names.
     """
     body = await request.body()
     limit = request.app.state.settings.max_batch_items
@@ -294,9 +297,11 @@ def _encode_column(column: Any) -> Any:
     ),
 )
 async def sweep_dutch_roll(request: Request) -> Response:
-    """Each method's Dutch-roll eigenvalue as one input of the aircraft varies over ``values``
-    (a list, or ``{"start", "stop", "num"}``). With ``Accept: image/svg+xml``: a chart of the
-    eigenvalue's real and imaginary parts against the input, a line per method."""
+    """Each method's Dutch-roll mode as one input of the aircraft varies over ``values``
+    (a list, or ``{"start", "stop", "num"}``): a series per scalar of the mode result
+    (eigenvalue, natural frequency, damping ratio, period...), the other modes' and the
+    ratios' (``fields`` narrows them). With ``?format=svg`` or ``Accept: image/svg+xml``: a
+    chart of the eigenvalue's real and imaginary parts against the input, a line per method."""
     body = await request.body()
     limit = request.app.state.settings.max_sweep_points
     fmt = request.query_params.get("format")

@@ -210,9 +210,6 @@ def evaluate_columns(
 
 SWEEP_PARAMETERS = RAW
 _PAIRED = {"weight": "mass", "mass": "weight", "density": "altitude", "altitude": "density"}
-_SWEEP_FIELDS = None
-"""The sweep's default series: every column of the columnar answer but the eigenvector's and
-the warnings' (:data:`drcore.report.table.METHOD_COLUMNS`), the other modes and the ratios."""
 
 
 def _complexes(re: NDArray[np.float64], im: NDArray[np.float64]) -> list[dict[str, float] | None]:
@@ -282,8 +279,10 @@ def sweep(
     cols[parameter] = arr
     if parameter in _PAIRED:
         cols[_PAIRED[parameter]] = None
-    lay = _columns.layout(chosen, _SWEEP_FIELDS if fields is None else fields)
-    if fields is None:  # the eigenvector and warning columns are not series by default
+    # By default every column of the columnar answer (drcore.report.table) but the
+    # eigenvector's and the warnings' (the sweep lists its warnings once, with their points).
+    lay = _columns.layout(chosen, fields)
+    if fields is None:
         lay = {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
                for g, group in lay.items()}  # fmt: skip
     chosen_outputs = [
