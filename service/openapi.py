@@ -38,13 +38,18 @@ _COMPONENTS: dict[str, Any] = {
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
     "Problem": schemas.Problem,
+    "OtherMode": schemas.OtherMode,  # no longer referred to (SingleMode, CoupledMode); kept
 }
 
 
-def request_body(component: str, examples: dict[str, Any]) -> dict[str, Any]:
-    """``openapi_extra`` for a route whose JSON body is the schema ``component``."""
+def request_body(
+    component: str, examples: dict[str, Any], parameters: list[dict[str, Any]] | None = None
+) -> dict[str, Any]:
+    """``openapi_extra`` for a route whose JSON body is the schema ``component`` (and which
+    takes the query ``parameters``)."""
     assert component in _COMPONENTS, component
     return {
+        **({"parameters": parameters} if parameters else {}),
         "requestBody": {
             "required": True,
             "content": {
@@ -56,7 +61,7 @@ def request_body(component: str, examples: dict[str, Any]) -> dict[str, Any]:
                     },
                 }
             },
-        }
+        },
     }
 
 

@@ -7,13 +7,32 @@ finite, and every object forbids unknown fields. Responses are only described he
 OpenAPI document: the routes send drcore's dicts as they are, unvalidated.
 """
 
+from collections.abc import Iterable
+from enum import StrEnum
 from typing import Annotated, Any, Literal, NotRequired
 
-from pydantic import ConfigDict, Field, TypeAdapter, ValidationError, WrapValidator, with_config
+from pydantic import (
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    TypeAdapter,
+    ValidationError,
+    WrapValidator,
+    with_config,
+)
 from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
+from drcore.report.table import (
+    HQ_COLUMNS,
+    METHOD_COLUMNS,
+    OTHER_MODE_COLUMNS,
+    RATIO_COLUMNS,
+    Column,
+    field_names,
+    hq_level_column,
+)
 from service.config import NAME_MAX_LENGTH
 
 __all__ = [
@@ -27,29 +46,38 @@ __all__ = [
     "Complex",
     "ComplexColumn",
     "Components",
+    "CoupledMode",
     "Derivatives",
     "DutchRollLevel",
     "DutchRollReport",
     "DutchRollRequest",
     "EigenComponent",
     "ErrorVsExact",
+    "ExactColumns",
     "Example",
     "ExampleList",
     "FreeResponse",
+    "FullColumns",
     "HQRequirement",
     "HandlingQualities",
     "HandlingQualitiesRequest",
     "Health",
+    "ImprovedColumns",
     "InertiaAxes",
+    "MethodColumns",
     "ModeResult",
     "ModeShape",
     "ModeShapeRequest",
     "NeutralModes",
     "OtherMode",
+    "OtherModeColumns",
     "OtherModes",
+    "PartialModeResult",
+    "PartialReport",
     "Phasor",
     "Problem",
     "ProblemError",
+    "RatioColumns",
     "Ratios",
     "Readiness",
     "ReportWarning",
@@ -57,25 +85,74 @@ __all__ = [
     "ResponseRequest",
     "RollLevel",
     "RollSpiralLevel",
+    "RowError",
     "SensitivityRequest",
     "SensitivityResult",
+    "SingleMode",
     "SpiralLevel",
+    "SweepOtherModes",
     "SweepRange",
+    "SweepRatios",
     "SweepRequest",
     "SweepResult",
     "SweepSeries",
     "SweepWarning",
+    "TraditionalColumns",
     "ValidAircraft",
     "ValidBatchEnvelope",
     "ValidDutchRollRequest",
 ]
 
 DEFAULT_METHODS = drcore.DEFAULT_METHODS
-# Spelled out for the JSON schema's enum; a test checks it equals drcore.METHODS.
-Method = Literal["exact", "traditional", "improved", "full"]
-Units = Literal["imperial", "si"]
+# Spelled out for the JSON schema's enum; a test checks it equals drcore.METHODS. Each is an
+# enum so that the OpenAPI document has it once, as a component every schema refers to; the
+# configs' use_enum_values makes validation yield the plain strings drcore takes.
 
-_FORBID = ConfigDict(extra="forbid")
+
+class Method(StrEnum):
+    """A solver: exact (the quartic), traditional (sideslip-yaw), improved (Phillips 2000),
+    full (the lateral model with I_xz and C_Y,pbar)."""
+
+    exact = "exact"
+    traditional = "traditional"
+    improved = "improved"
+    full = "full"
+
+
+class Units(StrEnum):
+    """imperial: ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3; si: m, m^2, N, kg, kg m^2,
+    m/s, kg/m^3."""
+
+    imperial = "imperial"
+    si = "si"
+
+
+FieldName = StrEnum("FieldName", {n: n for n in field_names()})  # type: ignore[misc]
+FieldName.__doc__ = (
+    "A field of the answer: a mode-result field, a column's name, or a group (warnings, "
+    "other_modes, ratios, roll, spiral, roll_spiral)."
+)
+
+_FORBID = ConfigDict(extra="forbid", use_enum_values=True)
+
+
+def _exactly_one_of(*pairs: tuple[str, str], nullable: bool = True) -> dict[str, Any]:
+    """The JSON schema of "exactly one of a or b" for each pair: ``allOf`` of a ``oneOf``
+    each (a branch: the field is present and, when it may be sent as null, not null)."""
+
+    def given(key: str) -> dict[str, Any]:
+        branch: dict[str, Any] = {"required": [key]}
+        if nullable:
+            branch["properties"] = {key: {"type": "number"}}
+        return branch
+
+    return {"allOf": [{"oneOf": [given(a), given(b)]} for a, b in pairs]}
+
+
+_PAIRS = (("weight", "mass"), ("density", "altitude"))
+_AIRCRAFT_CONFIG = ConfigDict(
+    extra="forbid", use_enum_values=True, json_schema_extra=_exactly_one_of(*_PAIRS)
+)
 
 FiniteNumber = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 PositiveNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0)]
@@ -88,6 +165,17 @@ def _positive(description: str) -> Any:
 def _number(description: str) -> Any:
     return Annotated[FiniteNumber, Field(description=description)]
 
+
+Fields = Annotated[
+    list[FieldName],
+    Field(
+        min_length=1,
+        description="Only these fields of the answer: report fields (damping_ratio, eigenvalue, "
+        "eigenvector, warnings...), column names (eigenvector_beta, warn_divergent...) or "
+        "groups (other_modes, ratios; roll, spiral, roll_spiral). Default all.",
+        examples=[["damping_ratio", "natural_frequency_rad_s", "eigenvalue"]],
+    ),
+]
 
 Methods = Annotated[
     list[Method],
@@ -124,7 +212,24 @@ def _alias(name: str) -> Any:
     return NotRequired[Annotated[FiniteNumber, Field(description=f"AVL's name for {name}.")]]
 
 
-@with_config(_FORBID)
+AVL_ALIASES = {"CYb": "CY_beta", "CYp": "CY_pbar", "CYr": "CY_rbar", "Clb": "Cl_beta",
+               "Clp": "Cl_pbar", "Clr": "Cl_rbar", "Cnb": "Cn_beta", "Cnp": "Cn_pbar",
+               "Cnr": "Cn_rbar"}  # fmt: skip
+
+
+def _by_name_or_alias() -> dict[str, Any]:
+    """The JSON Schema of the rule the validator applies: all derivatives but C_Y,pbar given,
+    by the name (with a number) or the AVL alias. (That not both may be given is left to the
+    validator's message: fuzzers cannot generate from a ``not`` of ``required``.)"""
+    rules: list[dict[str, Any]] = []
+    for alias, name in AVL_ALIASES.items():
+        if name != "CY_pbar":
+            number = {"required": [name], "properties": {name: {"type": "number"}}}
+            rules.append({"anyOf": [number, {"required": [alias]}]})
+    return {"allOf": rules}
+
+
+@with_config(ConfigDict(extra="forbid", json_schema_extra=_by_name_or_alias()))
 class Derivatives(TypedDict):
     """Lateral stability derivatives: rate derivatives per p b/2V0 and r b/2V0, angles in rad.
     Each by its name or by AVL's (``CYb`` ... ``Cnr``), not both; all but ``CY_pbar`` required."""
@@ -150,9 +255,6 @@ class Derivatives(TypedDict):
 
 
 DERIVATIVE_NAMES = tuple(_DERIVATIVE_HELP)
-AVL_ALIASES = {"CYb": "CY_beta", "CYp": "CY_pbar", "CYr": "CY_rbar", "Clb": "Cl_beta",
-               "Clp": "Cl_pbar", "Clr": "Cl_rbar", "Cnb": "Cn_beta", "Cnp": "Cn_pbar",
-               "Cnr": "Cn_rbar"}  # fmt: skip
 """AVL's names (a test checks them against drcore's)."""
 
 HQClass = Literal["I", "II-C", "II-L", "III", "IV"]
@@ -193,7 +295,7 @@ SensitivityMethods = Annotated[
 _OptionalPositive = PositiveNumber | None
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class Aircraft(TypedDict):
     """One aircraft at one flight condition.
 
@@ -265,7 +367,7 @@ class Aircraft(TypedDict):
     ]
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class DutchRollRequest(Aircraft):
     """One aircraft, and the solvers to run on it."""
 
@@ -323,12 +425,49 @@ ValidAircraft = Annotated[Aircraft, WrapValidator(_check_aircraft)]
 ValidDutchRollRequest = Annotated[DutchRollRequest, WrapValidator(_check_aircraft)]
 
 
+_COLUMN_LIST = TypeAdapter(list[FiniteNumber])
+_COLUMN_SCALAR = TypeAdapter(FiniteNumber)
+
+
+def _column_value(value: Any, handler: Any) -> Any:
+    # On the JSON type, as the sweep's values: an error names the entry, not a union branch.
+    if isinstance(value, list):
+        return _COLUMN_LIST.validate_python(value)
+    return _COLUMN_SCALAR.validate_python(value)
+
+
 def _column(description: str, positive: bool = True) -> Any:
-    item = PositiveNumber if positive else FiniteNumber
-    return NotRequired[Annotated[list[item], Field(description=description)]]
+    # The values of a row are checked by drcore (a bad row gets nulls and a row error, the
+    # others are answered), so the schema asks only for finite numbers here.
+    suffix = " > 0 in every row." if positive else ""
+    return NotRequired[
+        Annotated[
+            list[FiniteNumber] | FiniteNumber,
+            WrapValidator(_column_value),
+            Field(description=description + suffix + " A list, or one number for every row."),
+        ]
+    ]
 
 
-@with_config(_FORBID)
+_REQUIRED_COLUMNS = (
+    "wing_area",
+    "span",
+    "ixx",
+    "izz",
+    "airspeed",
+    *(d for d in DERIVATIVE_NAMES if d != "CY_pbar"),
+)
+
+
+@with_config(
+    ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "required": list(_REQUIRED_COLUMNS),
+            **_exactly_one_of(*_PAIRS, nullable=False),
+        },
+    )
+)
 class Columns(TypedDict):
     """Many aircraft as equal-length columns, one per field, derivatives at top level."""
 
@@ -363,14 +502,6 @@ class Columns(TypedDict):
     Cnr: _column("AVL's name for Cn_rbar.", positive=False)
 
 
-_REQUIRED_COLUMNS = (
-    "wing_area",
-    "span",
-    "ixx",
-    "izz",
-    "airspeed",
-    *(d for d in DERIVATIVE_NAMES if d != "CY_pbar"),
-)
 _ALIAS_OF = {name: alias for alias, name in AVL_ALIASES.items()}
 
 
@@ -386,7 +517,7 @@ def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
             problems.append(_custom(("columns", alias), "name_and_alias", message, None))
     problems += _exactly_one(columns, "weight", "mass", ("columns",))
     problems += _exactly_one(columns, "density", "altitude", ("columns",))
-    lengths = {len(v) for v in columns.values()}
+    lengths = {len(v) for v in columns.values() if isinstance(v, list)}
     if len(lengths) > 1:
         found = ", ".join(str(n) for n in sorted(lengths))
         message = f"Every column must have the same length; got lengths {found}."
@@ -396,7 +527,20 @@ def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
     return problems
 
 
-@with_config(_FORBID)
+_ONE_FORM = {
+    "oneOf": [
+        {
+            "required": ["aircraft"],
+            "not": {"anyOf": [{"required": ["columns"]}, {"required": ["units"]}]},
+        },
+        {"required": ["columns", "units"], "not": {"required": ["aircraft"]}},
+    ]
+}
+
+
+@with_config(
+    ConfigDict(extra="forbid", use_enum_values=True, json_schema_extra={"allOf": [_ONE_FORM]})
+)
 class BatchRequest(TypedDict):
     """Many aircraft: either ``aircraft``, a list of aircraft objects answered with one result
     each, in order; or ``columns`` with ``units``, answered in columns. Exactly one of the two.
@@ -422,6 +566,7 @@ class BatchRequest(TypedDict):
                   "exact and improved answers (SPEC section 9)."),
         ]
     ]  # fmt: skip
+    fields: NotRequired[Fields]
 
 
 @with_config(_FORBID)
@@ -434,6 +579,7 @@ class _BatchEnvelope(TypedDict):
     methods: NotRequired[Methods]
     handling_qualities: NotRequired[HandlingQualitiesRequest]
     jacobian: NotRequired[SensitivityParameters]
+    fields: NotRequired[Fields]
 
 
 def _batch_rules(value: Any, handler: Any) -> Any:
@@ -461,13 +607,20 @@ def _batch_rules(value: Any, handler: Any) -> Any:
 ValidBatchEnvelope = Annotated[_BatchEnvelope, WrapValidator(_batch_rules)]
 
 
+def _whole(value: Any) -> Any:
+    # JSON Schema's integer includes 3.0; a boolean stays refused.
+    if type(value) is float and value.is_integer():
+        return int(value)
+    return value
+
+
 @with_config(_FORBID)
 class SweepRange(TypedDict):
     """``num`` evenly spaced values from ``start`` to ``stop``, both included."""
 
     start: FiniteNumber
     stop: FiniteNumber
-    num: Annotated[int, Field(strict=True, ge=1)]
+    num: Annotated[int, Field(strict=True, ge=1), BeforeValidator(_whole)]
 
 
 SweepParameter = Literal[
@@ -506,7 +659,7 @@ def _sweep_values(value: Any, handler: Any) -> Any:
 
 
 SweepValues = Annotated[
-    list[FiniteNumber] | SweepRange,
+    Annotated[list[FiniteNumber], Field(min_length=1)] | SweepRange,
     WrapValidator(_sweep_values),
     Field(description="The values of the swept input: a list, or {start, stop, num}."),
 ]
@@ -525,9 +678,10 @@ class SweepRequest(TypedDict):
     handling_qualities: NotRequired[
         Annotated[HandlingQualitiesRequest, Field(description="MIL-F-8785C class, category.")]
     ]
+    fields: NotRequired[Fields]
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class SensitivityRequest(Aircraft):
     """One aircraft, the inputs to differentiate with respect to, and the methods."""
 
@@ -538,7 +692,7 @@ class SensitivityRequest(Aircraft):
 ValidSensitivityRequest = Annotated[SensitivityRequest, WrapValidator(_check_aircraft)]
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class ModeShapeRequest(Aircraft):
     """One aircraft and the method whose Dutch-roll eigenvector to draw."""
 
@@ -558,7 +712,7 @@ class ResponseInitial(TypedDict):
     phi_deg: NotRequired[_number("Bank angle (deg).")]
 
 
-@with_config(_FORBID)
+@with_config(_AIRCRAFT_CONFIG)
 class ResponseRequest(Aircraft):
     """One aircraft, its initial disturbance and the record to compute."""
 
@@ -569,7 +723,11 @@ class ResponseRequest(Aircraft):
         Annotated[PositiveNumber, Field(le=1e6, description="Record length (s); default 30.")]
     ]
     num: NotRequired[
-        Annotated[int, Field(strict=True, ge=2, le=100001, description="Samples; default 301.")]
+        Annotated[
+            int,
+            Field(strict=True, ge=2, le=100001, description="Samples; default 301."),
+            BeforeValidator(_whole),
+        ]
     ]
     model: NotRequired[
         Annotated[
@@ -621,8 +779,10 @@ class Components(TypedDict):
     phase_damping_per_s: float
 
 
-class ModeResult(TypedDict, total=False):
-    """The Dutch-roll mode by one method; quantities that do not exist are null."""
+class ModeResult(TypedDict):
+    """The Dutch-roll mode by one method. Every field is always sent (null where the quantity
+    does not exist), but ``error_vs_exact`` (the approximations only) and ``components``
+    (improved only)."""
 
     evaluable: bool
     eigenvalue: Complex | None
@@ -639,13 +799,14 @@ class ModeResult(TypedDict, total=False):
     eigenvector: dict[str, EigenComponent] | None
     phi_beta_ratio: float | None
     within_validity: bool
-    agrees_with_exact: bool | None
-    error_vs_exact: ErrorVsExact | None
-    components: Components | None
+    agrees_with_exact: NotRequired[bool | None]
+    error_vs_exact: NotRequired[ErrorVsExact | None]
+    components: NotRequired[Components | None]
 
 
 class OtherMode(TypedDict, total=False):
-    """The roll or spiral mode (or their coupled pair) from the exact solver."""
+    """The roll or spiral mode (or their coupled pair) from the exact solver: the union of
+    :class:`SingleMode` and :class:`CoupledMode`, which the report refers to."""
 
     eigenvalue: Complex
     eigenvalue_per_s: Complex
@@ -659,6 +820,30 @@ class OtherMode(TypedDict, total=False):
     period_s: float | None
 
 
+class SingleMode(TypedDict):
+    """The roll or the spiral mode: a real root (as complex, Im 0)."""
+
+    eigenvalue: Complex
+    eigenvalue_per_s: Complex
+    time_constant_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+
+
+class CoupledMode(TypedDict):
+    """The coupled roll-spiral oscillation, when roll and spiral merge."""
+
+    eigenvalue: Complex
+    eigenvalue_per_s: Complex
+    damping_rate_per_s: float | None
+    damped_frequency_rad_s: float | None
+    natural_frequency_rad_s: float | None
+    damping_ratio: float | None
+    period_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+
+
 class NeutralModes(TypedDict):
     """The two zero roots of the exact solver, and the states they belong to."""
 
@@ -670,9 +855,9 @@ class OtherModes(TypedDict, total=False):
     """The exact (or full) solver's other lateral modes; empty when neither method was run."""
 
     source: str | None
-    roll: OtherMode | None
-    spiral: OtherMode | None
-    roll_spiral: OtherMode | None
+    roll: SingleMode | None
+    spiral: SingleMode | None
+    roll_spiral: CoupledMode | None
     neutral: NeutralModes
 
 
@@ -802,10 +987,48 @@ class BatchItemError(TypedDict):
     error: Problem
 
 
-class BatchResponse(TypedDict):
-    """One result per aircraft, in request order."""
+class PartialModeResult(TypedDict, total=False):
+    """A mode result narrowed by the request's ``fields``: the fields of :class:`ModeResult`
+    that were asked for."""
 
-    results: list[DutchRollReport | BatchItemError]
+    evaluable: bool
+    eigenvalue: Complex | None
+    eigenvalue_per_s: Complex | None
+    roots: list[Complex] | None
+    oscillatory: bool | None
+    damping_rate_per_s: float | None
+    damped_frequency_rad_s: float | None
+    natural_frequency_rad_s: float | None
+    damping_ratio: float | None
+    period_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+    eigenvector: dict[str, EigenComponent] | None
+    phi_beta_ratio: float | None
+    within_validity: bool
+    error_vs_exact: ErrorVsExact | None
+    components: Components | None
+
+
+class PartialReport(TypedDict):
+    """A report narrowed by the request's ``fields``: ``name``, ``units`` and ``methods``
+    always, the other fields of :class:`DutchRollReport` when asked for."""
+
+    name: str | None
+    units: str
+    ratios: NotRequired[Ratios]
+    roll_damping_ratio: NotRequired[float]
+    time_scale_s: NotRequired[float]
+    methods: dict[str, PartialModeResult]
+    other_modes: NotRequired[OtherModes]
+    warnings: NotRequired[list[ReportWarning]]
+
+
+class BatchResponse(TypedDict):
+    """One result per aircraft, in request order: a report (narrowed to ``fields`` when they
+    were given), or the problem of an aircraft that failed validation."""
+
+    results: list[DutchRollReport | PartialReport | BatchItemError]
 
 
 class ComplexColumn(TypedDict):
@@ -815,21 +1038,114 @@ class ComplexColumn(TypedDict):
     im: list[float | None]
 
 
+def _column_type(c: Column, series: bool = False) -> Any:
+    if c.kind == "complex":
+        tp: Any = list[Complex | None] if series else ComplexColumn
+    elif c.kind in ("bool", "warning"):
+        tp = list[bool | None]
+    else:
+        tp = list[float | None]
+    return NotRequired[Annotated[tp, Field(description=c.description)]]
+
+
+def _group_type(name: str, cols: Iterable[Column], doc: str, series: bool = False) -> Any:
+    unique = {c.name: c for c in cols}
+    tp = TypedDict(name, {k: _column_type(c, series) for k, c in unique.items()})  # type: ignore[operator]
+    tp.__doc__ = doc
+    return tp
+
+
+_METHOD_DOC = (
+    "{method}'s columns, one entry per row; without `fields`, every one of them, whatever the "
+    "data (a `warn_<code>` column per warning code). Null where the quantity does not exist, "
+    "and in every column of a row listed in `row_errors`."
+)
+ExactColumns = _group_type(
+    "ExactColumns",
+    (*METHOD_COLUMNS["exact"], hq_level_column("exact")),
+    _METHOD_DOC.format(method="exact"),
+)
+TraditionalColumns = _group_type(
+    "TraditionalColumns",
+    (*METHOD_COLUMNS["traditional"], hq_level_column("traditional")),
+    _METHOD_DOC.format(method="traditional"),
+)
+ImprovedColumns = _group_type(
+    "ImprovedColumns",
+    (*METHOD_COLUMNS["improved"], hq_level_column("improved")),
+    _METHOD_DOC.format(method="improved"),
+)
+FullColumns = _group_type(
+    "FullColumns",
+    (*METHOD_COLUMNS["full"], hq_level_column("full")),
+    _METHOD_DOC.format(method="full"),
+)
+OtherModeColumns = _group_type(
+    "OtherModeColumns",
+    OTHER_MODE_COLUMNS,
+    "The other lateral modes (from exact, else full), a column per quantity: roll_*, spiral_* "
+    "(null where they have merged) and roll_spiral_* (null where they have not).",
+)
+RatioColumns = _group_type(
+    "RatioColumns", RATIO_COLUMNS, "The dimensionless ratios of Eq. 4 and the time scale."
+)
+
+
+class MethodColumns(TypedDict, total=False):
+    """Per requested method, its columns."""
+
+    exact: ExactColumns
+    traditional: TraditionalColumns
+    improved: ImprovedColumns
+    full: FullColumns
+
+
+class RowError(TypedDict):
+    """A row of the columns that could not be evaluated: its index, the bad field's place in
+    the request and the message. The row's entries in every column are null."""
+
+    row: int
+    loc: list[str | int]
+    msg: str
+
+
+HandlingQualityColumns = _group_type(
+    "HandlingQualityColumns",
+    HQ_COLUMNS,
+    "With `handling_qualities`: the exact solver's other modes' MIL-F-8785C Levels.",
+)
+
+
 class ColumnsResponse(TypedDict):
-    """Per method, per mode-result field, one column; null where a quantity does not exist."""
+    """The columnar answer: per method, per mode-result field, one column (null where a
+    quantity does not exist); the other modes and the ratios as columns too (each group
+    present when a requested field is in it: without `fields`, always, `other_modes` with exact
+    or full); and the rows that could not be evaluated."""
 
-    columns: dict[str, dict[str, list[float | bool | None] | ComplexColumn]]
+    columns: MethodColumns
+    other_modes: NotRequired[OtherModeColumns]
+    ratios: NotRequired[RatioColumns]
+    handling_qualities: NotRequired[HandlingQualityColumns]
+    row_errors: list[RowError]
 
 
-class SweepSeries(TypedDict):
-    """One method's series, one entry per swept value."""
-
-    eigenvalue: list[Complex | None]
-    damping_rate_per_s: list[float | None]
-    damped_frequency_rad_s: list[float | None]
-    damping_ratio: list[float | None]
-    within_validity: list[bool]
-    handling_level: NotRequired[list[int | None]]
+_SERIES_COLUMNS = [
+    *(c for m in drcore.METHODS for c in METHOD_COLUMNS[m]
+      if c.field not in ("eigenvector", "warnings")),
+    Column("handling_level", "float", "", "With `handling_qualities`: the MIL-F-8785C Level of "
+           "the Dutch roll (1, 2, 3; null where Level 3 is not met).", "", "handling_qualities"),
+]  # fmt: skip
+SweepSeries = _group_type(
+    "SweepSeries",
+    _SERIES_COLUMNS,
+    "One method's series, one entry per swept value, null where a point has no such "
+    "quantity; without `fields`, every scalar of the mode result the method has.",
+    series=True,
+)
+SweepOtherModes = _group_type(
+    "SweepOtherModes", OTHER_MODE_COLUMNS, "The other modes' series.", series=True
+)
+SweepRatios = _group_type("SweepRatios", RATIO_COLUMNS, "The ratios' series.", series=True)
 
 
 class SweepWarning(ReportWarning):
@@ -839,12 +1155,14 @@ class SweepWarning(ReportWarning):
 
 
 class SweepResult(TypedDict):
-    """Each method's eigenvalue series over the swept input."""
+    """Each method's series over the swept input."""
 
     name: str | None
     parameter: str
     values: list[float]
     methods: dict[str, SweepSeries]
+    other_modes: NotRequired[SweepOtherModes]
+    ratios: NotRequired[SweepRatios]
     warnings: list[SweepWarning]
     handling_qualities: NotRequired[dict[str, list[int | None]]]
 

@@ -140,8 +140,11 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
 
     ``aircraft``: one result per aircraft, in order; an aircraft that fails validation gets
     ``{"error": problem}`` in its place and does not fail the others. ``columns`` (with
-    ``units``): one column per method and mode-result field, null where a quantity does not
-    exist, complex columns as ``{"re": [...], "im": [...]}``.
+    ``units``; a number instead of a list is every row's): one column per method and
+    mode-result field, the same columns whatever the data, null where a quantity does not
+    exist, complex columns as ``{"re": [...], "im": [...]}``; ``other_modes`` and ``ratios``
+    as columns too; a row that cannot be evaluated is null throughout and listed in
+    ``row_errors``. ``fields`` narrows either answer to the fields it names.
     """
     body = await request.body()
     limit = request.app.state.settings.max_batch_items
@@ -194,11 +197,12 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
     observe_batch("rows", n)
     valid, rows, errors = _valid_items(items)
     hq = data.get("handling_qualities")
+    fields = data.get("fields")
     del items, data
     # drcore checks and solves every valid aircraft at once; its reports are built and written
     # a block at a time, so that a large answer is never held whole, as dicts or as text.
     blocks = drcore.evaluate_batch_blocks(
-        valid, methods, errors="collect", handling_qualities=hq, block=BLOCK
+        valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BLOCK
     )
     parts = _results(n, rows, errors, blocks)
     if n <= BLOCK:
@@ -231,33 +235,61 @@ def _results(
 
 
 def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Response:
-    """The columnar form: drcore's columns, encoded as JSON columns."""
+    """The columnar form: drcore's columns, encoded as JSON columns; a row drcore refuses gets
+    nulls and an entry in ``row_errors``, and the other rows are answered."""
     columns = data["columns"]
-    n = len(next(iter(columns.values())))
+    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
+    n = lengths[0] if lengths else 1
     if n > limit:
         detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
         raise ProblemException(too_large_problem(["body", "columns"], detail))
     state.input_shape = "columns"
     observe_batch("columns", n)
     # The contract's columns hold numbers only: no null for a value not given.
-    result = drcore.evaluate_columns(
-        columns, data["units"], methods, nulls=False, masked=False,
-        handling_qualities=data.get("handling_qualities"), jacobian=data.get("jacobian"),
+    result: dict[str, Any] = drcore.evaluate_columns(
+        columns, data["units"], methods, nulls=False, fields=data.get("fields"),
+        errors="collect", handling_qualities=data.get("handling_qualities"),
+        jacobian=data.get("jacobian"),
     )  # fmt: skip
-    return JSONResponse(dumps({"columns": _encode_columns(result)}))
+    errors: dict[int, drcore.InputError] = result.pop("errors")
+    bad = np.fromiter(errors, dtype=np.intp, count=len(errors))
+    groups = {g: _encode_group(cols, bad) for g, cols in result.items()}
+    answer: dict[str, Any] = {
+        "columns": {m: groups.pop(m) for m in list(groups) if m in drcore.METHODS},
+        **groups,
+        "row_errors": [_row_error(i, exc) for i, exc in errors.items()],
+    }
+    return JSONResponse(dumps(answer))
 
 
-def _encode_columns(result: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """drcore's columns (NaN where a quantity does not exist, which the serializer writes as
-    null) as JSON columns: complex ones split in two, each contiguous for the serializer."""
-    out: dict[str, dict[str, Any]] = {}
-    for method, fields in result.items():
-        out[method] = {
-            name: {"re": np.ascontiguousarray(c.real), "im": np.ascontiguousarray(c.imag)}
-            if np.iscomplexobj(c)
-            else np.ascontiguousarray(c)
-            for name, c in fields.items()
-        }
+def _row_error(row: int, exc: drcore.InputError) -> dict[str, Any]:
+    return {"row": row, "loc": input_error_loc(exc, "columns"), "msg": str(exc)}
+
+
+def _encode_column(column: Any) -> Any:
+    """A column as JSON: null where masked (NaN, which the serializer writes as null), a complex
+    one split in two, each contiguous for the serializer."""
+    data = np.ma.getdata(column)
+    if np.ma.isMaskedArray(column) and column.mask is not np.ma.nomask:
+        gap = complex(np.nan, np.nan) if np.iscomplexobj(data) else np.nan
+        data = np.where(np.ma.getmaskarray(column), gap, data)
+    if np.iscomplexobj(data):
+        return {"re": np.ascontiguousarray(data.real), "im": np.ascontiguousarray(data.imag)}
+    return np.ascontiguousarray(data)
+
+
+def _encode_group(fields: dict[str, Any], bad: Any) -> dict[str, Any]:
+    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two,
+    and a boolean null in the rows that could not be evaluated."""
+    out: dict[str, Any] = {}
+    for name, column in fields.items():
+        if bad.size and not np.ma.isMaskedArray(column):
+            listed: list[Any] = column.tolist()
+            for i in bad.tolist():
+                listed[i] = None
+            out[name] = listed
+        else:
+            out[name] = _encode_column(column)
     return out
 
 
@@ -270,7 +302,7 @@ def _encode_columns(result: dict[str, dict[str, Any]]) -> dict[str, dict[str, An
     responses=_SVG_RESPONSES,
     openapi_extra=request_body(
         "SweepRequest",
-        {
+        examples={
             "roll-damping": (
                 "The jet's eigenvalue as its roll damping C_l,pbar varies",
                 {
@@ -318,9 +350,10 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         values = np.linspace(start, stop, values["num"])
     aircraft = data["aircraft"]
     methods = data.get("methods", schemas.DEFAULT_METHODS)
+    fields = None if svg else data.get("fields")
     result = drcore.sweep(
         aircraft, data["parameter"], values, methods,
-        handling_qualities=data.get("handling_qualities"),
+        handling_qualities=data.get("handling_qualities"), fields=fields,
     )  # fmt: skip
     if svg:
         return Response(sweep_chart(result, aircraft["units"]), media_type=SVG_MEDIA_TYPE)

@@ -29,7 +29,7 @@ from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.physics.sensitivity import ranking as rank_by_effect
 from drcore.report import columns as _columns
 from drcore.report.dicts import reports
-from drcore.report.table import warning_message
+from drcore.report.table import HQ_GROUP, HQ_LEVEL_COLUMN, warning_message
 from drcore.report.types import DutchRollReport
 
 __all__ = [
@@ -105,6 +105,7 @@ def evaluate_batch(
     *,
     errors: str = "raise",
     handling_qualities: Mapping[str, Any] | None = None,
+    fields: Iterable[str] | None = None,
 ) -> list[Any]:
     """Evaluate many aircraft in one call; one report each, in order.
 
@@ -120,6 +121,9 @@ def evaluate_batch(
         the others are still evaluated.
     handling_qualities : mapping, optional
         MIL-F-8785C class and category for every aircraft that does not give its own.
+    fields : iterable of str, optional
+        Only these fields of each report (as :func:`evaluate_columns` takes them; ``name`` and
+        ``units`` always); default all.
 
     Returns
     -------
@@ -135,7 +139,7 @@ def evaluate_batch(
     [0.2179, 0.11127]
     """
     blocks = evaluate_batch_blocks(
-        aircraft, methods, errors=errors, handling_qualities=handling_qualities
+        aircraft, methods, errors=errors, handling_qualities=handling_qualities, fields=fields
     )
     return list(itertools.chain.from_iterable(blocks))
 
@@ -146,6 +150,7 @@ def evaluate_batch_blocks(
     *,
     errors: str = "raise",
     handling_qualities: Mapping[str, Any] | None = None,
+    fields: Iterable[str] | None = None,
     block: int = 1000,
 ) -> Iterator[list[Any]]:
     """:func:`evaluate_batch`, its answer a block of ``block`` aircraft at a time.
@@ -168,13 +173,23 @@ def evaluate_batch_blocks(
         raise InputError("aircraft", "a list of aircraft", type(aircraft).__name__)
     if not (isinstance(block, int) and block >= 1):
         raise InputError("block", "an integer >= 1", repr(block)[:60])
+    if fields is not None:
+        _columns.layout(chosen, fields)  # the names checked before any work
+        fields = tuple(fields)
     batch = normalize(aircraft, collect=errors == "collect", handling_qualities=handling_qualities)
     good = [i for i in range(batch.n) if i not in batch.errors]
     sol = _solve(batch, chosen) if good else None
-    return _blocks(batch, good, sol, block)
+    return _blocks(batch, good, sol, block, chosen, fields)
 
 
-def _blocks(batch: Batch, good: list[int], sol: Solution | None, block: int) -> Iterator[list[Any]]:
+def _blocks(
+    batch: Batch,
+    good: list[int],
+    sol: Solution | None,
+    block: int,
+    methods: tuple[str, ...],
+    fields: tuple[str, ...] | None,
+) -> Iterator[list[Any]]:
     done = 0  # aircraft of ``good`` whose reports are written
     for a in range(0, batch.n, block):
         b = min(a + block, batch.n)
@@ -191,7 +206,7 @@ def _blocks(batch: Batch, good: list[int], sol: Solution | None, block: int) -> 
                     rep["inertia_stability_axes"] = {"ixx": ixx, "izz": izz, "ixz": ixz}
                 out[i - a] = rep
         done = upto
-        yield out
+        yield out if fields is None else _columns.narrow(out, methods, fields)
 
 
 _INERTIAS = ("ixx", "izz", "ixz")
@@ -206,7 +221,9 @@ def evaluate_columns(
     masked: bool = True,
     handling_qualities: Mapping[str, Any] | None = None,
     jacobian: Iterable[str] | None = None,
-) -> dict[str, dict[str, NDArray[Any]]]:
+    fields: Iterable[str] | None = None,
+    errors: str = "raise",
+) -> dict[str, Any]:
     """Evaluate many aircraft given as columns; answer in columns.
 
     Parameters
@@ -235,11 +252,24 @@ def evaluate_columns(
         ``d_<quantity>_d_<input>`` for the damping rate, damped and natural frequency and
         damping ratio (SPEC section 9), so that an optimiser gets values and gradients of
         many points in one call.
+    fields : iterable of str, optional
+        Only these columns (default all): report fields (``"damping_ratio"``,
+        ``"eigenvalue"``, ``"eigenvector"``, ``"warnings"``), column names
+        (``"eigenvector_beta"``, ``"warn_divergent"``, ``"roll_time_constant_s"``) or groups
+        (``"other_modes"``, ``"ratios"``, or within them ``"roll"``, ``"spiral"``,
+        ``"roll_spiral"``). Only what they need is computed and kept.
+    errors : {"raise", "collect"}
+        ``"raise"``: the first bad row raises :class:`InputError`. ``"collect"``: a bad row is
+        masked in every column (False in the boolean ones) and its error kept under the
+        answer's key ``"errors"``, ``{row: InputError}``; the other rows are still evaluated.
 
     Returns
     -------
     dict
-        ``{method: {column: ndarray}}`` with the contract's mode-result fields: ``eigenvalue``,
+        ``{group: {column: ndarray}}``, a group per method and ``other_modes`` (with exact or
+        full) and ``ratios``, every column of the group whatever the data (the table in
+        :mod:`drcore.report.table`: ``METHOD_COLUMNS``, ``OTHER_MODE_COLUMNS``,
+        ``RATIO_COLUMNS``). A method's columns are the mode-result fields: ``eigenvalue``,
         ``eigenvalue_per_s``, ``other_root`` and ``eigenvector_beta`` ... ``eigenvector_psi``
         complex; ``evaluable``, ``oscillatory``, ``within_validity`` and ``warn_<code>`` (one per
         warning code, always there) bool; the rest float, with errors against exact as
@@ -250,7 +280,8 @@ def evaluate_columns(
     Raises
     ------
     InputError
-        For the first bad row, with its index.
+        For the first bad row, with its index (with ``errors="raise"``); for a bad column, an
+        unknown field name or method, always.
 
     Examples
     --------
@@ -263,37 +294,44 @@ def evaluate_columns(
     >>> res = evaluate_columns(cols, "imperial", ["exact", "improved"])
     >>> res["improved"]["within_validity"]
     array([False,  True,  True])
+    >>> res = evaluate_columns(cols, "imperial", ["exact"], fields=["damping_ratio"])
+    >>> list(res["exact"]), list(res)
+    (['damping_ratio'], ['exact'])
     """
     if any(type(c).__module__.startswith("dask.") for c in columns.values()):  # lazily, by chunk
         from drcore import dask
 
         if handling_qualities is not None:
             raise InputError("handling_qualities", "not given with dask columns", "it")
-        return dask.evaluate_columns(columns, units, methods, nulls=nulls)
+        if errors != "raise":
+            raise InputError("errors", "'raise' for dask columns", repr(errors)[:60])
+        return dask.evaluate_columns(columns, units, methods, nulls=nulls, fields=fields)
     chosen = check_methods(methods)
-    batch = normalize(columns, units, nulls=nulls, handling_qualities=handling_qualities)
-    with_hq = batch.hq is not None
-    wanted = list(_columns.outputs(chosen, with_hq))
+    if errors not in ("raise", "collect"):
+        raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+    lay = _columns.layout(chosen, fields, handling_qualities is not None)
+    batch = normalize(columns, units, nulls=nulls, collect=errors == "collect",
+                      handling_qualities=handling_qualities)  # fmt: skip
+    wanted = _columns.outputs(lay)
     params: tuple[str, ...] = ()
     if jacobian is not None:
         params = _check_parameters(jacobian)
         wanted += jacobian_outputs(tuple(m for m in chosen if m in SENSITIVE), params)
     sol = _solve(batch, chosen, wanted)
-    jac = {
-        m: {jacobian_columns(q, p): sol.column(f"{m}.d.{q}.{p}").copy()
-            for q in SENSITIVITY_QUANTITIES for p in params}
-        for m in chosen if m in SENSITIVE and params
-    }  # fmt: skip
-    result = _columns.columns(sol, masked)
-    for m, cols in jac.items():
-        for name, col in cols.items():
-            result[m][name] = np.ma.masked_invalid(col) if masked else col
-    return result
+    answer: dict[str, Any] = _columns.columns(sol, lay, masked)
+    for m in chosen:
+        if m in SENSITIVE:
+            for q in SENSITIVITY_QUANTITIES:
+                for p in params:
+                    col = sol.column(f"{m}.d.{q}.{p}")  # not among lay's: NaN where none
+                    answer[m][jacobian_columns(q, p)] = np.ma.masked_invalid(col) if masked else col
+    if errors == "collect":
+        answer["errors"] = dict(sorted(batch.errors.items()))
+    return answer
 
 
 SWEEP_PARAMETERS = RAW
 _PAIRED = {"weight": "mass", "mass": "weight", "density": "altitude", "altitude": "density"}
-_SERIES = ("damping_rate_per_s", "damped_frequency_rad_s", "damping_ratio")
 
 
 def _complexes(re: NDArray[np.float64], im: NDArray[np.float64]) -> list[dict[str, float] | None]:
@@ -316,6 +354,7 @@ def sweep(
     methods: Iterable[str] | str = DEFAULT_METHODS,
     *,
     handling_qualities: Mapping[str, Any] | None = None,
+    fields: Iterable[str] | None = None,
 ) -> dict[str, Any]:
     """Vary one input of an aircraft and follow each method's Dutch-roll root.
 
@@ -332,14 +371,19 @@ def sweep(
         MIL-F-8785C class and category (or the aircraft mapping's own): each method's series
         then has ``handling_level``, and the result ``handling_qualities`` with the series
         ``roll_level``, ``spiral_level``, ``roll_spiral_level``.
+    fields : iterable of str, optional
+        Only these series (names as :func:`evaluate_columns` takes them).
 
     Returns
     -------
     dict
-        ``name``, ``parameter``, ``values`` and, per method, the series ``eigenvalue``,
-        ``damping_rate_per_s``, ``damped_frequency_rad_s``, ``damping_ratio`` and
-        ``within_validity`` (None where a point has no such quantity); ``warnings`` lists each
-        code once with its methods and the number of points it applies to.
+        ``name``, ``parameter``, ``values`` and, per method, a series per scalar of the mode
+        result, named as the columnar answer's columns (``eigenvalue``, ``eigenvalue_per_s``,
+        ``other_root``, ``natural_frequency_rad_s``, ``damping_ratio``, ``damping_rate_per_s``,
+        ``damped_frequency_rad_s``, ``period_s``..., ``within_validity``; None where a point has
+        no such quantity); ``other_modes`` (with exact or full) and ``ratios`` the same;
+        ``warnings`` lists each code once with its methods and the number of points it
+        applies to.
 
     Examples
     --------
@@ -364,16 +408,17 @@ def sweep(
     cols[parameter] = arr
     if parameter in _PAIRED:
         cols[_PAIRED[parameter]] = None
+    # By default every column of the columnar answer (drcore.report.table) but the
+    # eigenvector's and the warnings' (the sweep lists its warnings once, with their points).
+    lay = _columns.layout(chosen, fields, handling_qualities is not None)
+    if fields is None:
+        lay = {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
+               for g, group in lay.items()}  # fmt: skip
     chosen_outputs = [
-        *(f"{m}.{k}" for m in chosen for k in (
-            "evaluable", "eigenvalue.re", "eigenvalue.im", *_SERIES, "within_validity",
-            "warnings",
-        )),
+        *_columns.outputs(lay),
+        *(f"{m}.warnings" for m in chosen),
         "ratios.R_l_pbar",
-    ]  # fmt: skip
-    if handling_qualities is not None:
-        chosen_outputs += [f"{m}.hq.level" for m in chosen]
-        chosen_outputs += [f"other.hq.{mode}.level" for mode in _HQ_MODES]
+    ]
     try:
         batch = normalize(cols, ac.units, handling_qualities=handling_qualities)
     except InputError as exc:
@@ -381,16 +426,6 @@ def sweep(
             raise InputError("values", exc.expected, exc.got, index=exc.index) from None
         raise
     sol = _solve(batch, chosen, chosen_outputs)
-    series: dict[str, Any] = {}
-    for m in chosen:
-        re, im = sol.column(f"{m}.eigenvalue.re"), sol.column(f"{m}.eigenvalue.im")
-        series[m] = {
-            "eigenvalue": _complexes(re, im),
-            **{k: _floats(sol.column(f"{m}.{k}")) for k in _SERIES},
-            "within_validity": (sol.column(f"{m}.within_validity") == 1.0).tolist(),
-        }
-        if handling_qualities is not None:
-            series[m]["handling_level"] = _levels(sol.column(f"{m}.hq.level"))
     lp = sol.column("ratios.R_l_pbar")
     bits = {m: sol.column(f"{m}.warnings").astype(np.int64) for m in chosen}
     warnings = []
@@ -409,25 +444,27 @@ def sweep(
                 "points": int(hit.sum()),
             }
         )
+    answer = _columns.columns(sol, lay)
+    series = {m: _series(answer.pop(m)) for m in chosen}
+    for m in chosen:  # the Levels as whole numbers
+        if HQ_LEVEL_COLUMN in series[m]:
+            series[m]["handling_level"] = _levels(series[m].pop(HQ_LEVEL_COLUMN))
+    answer_hq = answer.pop(HQ_GROUP, None)
     result: dict[str, Any] = {
         "name": ac.name,
         "parameter": parameter,
         "values": arr.tolist(),
         "methods": series,
+        **{g: _series(group) for g, group in answer.items()},
         "warnings": warnings,
     }
-    if handling_qualities is not None:
-        result["handling_qualities"] = {
-            f"{mode}_level": _levels(sol.column(f"other.hq.{mode}.level")) for mode in _HQ_MODES
-        }
+    if answer_hq is not None:
+        result[HQ_GROUP] = {name: _levels(s) for name, s in _series(answer_hq).items()}
     return result
 
 
-_HQ_MODES = ("roll", "spiral", "roll_spiral")
-
-
-def _levels(col: NDArray[np.float64]) -> list[int | None]:
-    return [None if x is None else int(x) for x in _floats(col)]
+def _levels(series: list[Any]) -> list[int | None]:
+    return [None if x is None else int(x) for x in series]
 
 
 SENSITIVITY_PARAMETERS = PARAMETERS
@@ -672,3 +709,20 @@ def warmup() -> None:
     columns = {k: v for k, v in light.items() if k not in ("name", "units", "derivatives")}
     columns |= light["derivatives"]
     evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)
+
+
+def _series(group: dict[str, Any]) -> dict[str, list[Any]]:
+    """Columns as JSON series: None where masked, complex as ``{"re", "im"}``."""
+    out: dict[str, list[Any]] = {}
+    for name, col in group.items():
+        if not np.ma.isMaskedArray(col):
+            out[name] = col.tolist()
+            continue
+        data, mask = np.ma.getdata(col), np.ma.getmaskarray(col)
+        if np.iscomplexobj(data):
+            re, im = data.real.copy(), data.imag.copy()
+            re[mask] = im[mask] = np.nan
+            out[name] = _complexes(re, im)
+        else:
+            out[name] = _floats(np.where(mask, np.nan, data))
+    return out

@@ -50,7 +50,7 @@ async def test_batch_rows_mix_and_columns_have_levels(
         {"columns": cols, "units": "imperial", "handling_qualities": HQ},
     )
     assert got["columns"]["exact"]["hq_level"] == [2.0]
-    assert got["columns"]["handling_qualities"]["roll_level"] == [1.0]
+    assert got["handling_qualities"]["roll_level"] == [1.0]  # a group beside the methods
 
 
 async def test_sweep_has_levels(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:

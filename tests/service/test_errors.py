@@ -88,6 +88,17 @@ async def test_unknown_fields(client: httpx.AsyncClient, jet: dict[str, Any]) ->
     assert all("Unknown field" in e["msg"] for e in problem["errors"])
 
 
+async def test_an_unknown_field_names_the_nearest(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = with_(jet, airsped=1.0)
+    body["derivatives"]["Cn_rbr"] = 0.1
+    problem = assert_problem(await post(client, body), 422)
+    msgs = {str(e["loc"][-1]): e["msg"] for e in problem["errors"]}
+    assert "did you mean 'airspeed'?" in msgs["airsped"]
+    assert "did you mean 'Cn_rbar'?" in msgs["Cn_rbr"]
+
+
 @pytest.mark.parametrize(
     ("value", "says"), [(True, "boolean"), (False, "boolean"), ("120", "string"), (None, "null")]
 )
@@ -331,3 +342,16 @@ async def test_a_sweep_range_wider_than_a_float_is_refused_for_what_was_sent(
     problem = assert_problem(await client.post("/v1/dutch-roll/sweep", json=body), 422)
     assert locs(problem) == [["body", "values"]]
     assert "1e+308" in problem["detail"] and "nan" not in problem["detail"]
+
+
+async def test_a_misspelt_name_among_allowed_values_names_the_nearest(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    problem = assert_problem(await post(client, with_(jet, methods=["exakt"])), 422)
+    assert "did you mean 'exact'?" in problem["errors"][0]["msg"]
+    body = {"aircraft": jet, "parameter": "Cl_pbr", "values": [1.0], "fields": ["damping_ration"]}
+    response = await client.post("/v1/dutch-roll/sweep", json=body)
+    msgs = {e["loc"][1]: e["msg"] for e in assert_problem(response, 422)["errors"]}
+    assert "did you mean 'Cl_pbar'?" in msgs["parameter"]
+    assert "did you mean 'damping_ratio'?" in msgs["fields"]
+    assert len(msgs["fields"]) < 200  # not the list of every name

@@ -1,67 +1,101 @@
 """The columnar answer from the kernel's solution, laid out by :mod:`drcore.report.table`:
-``{method: {column: array}}``, complex columns complex, booleans boolean, the rest float, and a
-quantity that does not exist masked (``numpy.ma.MaskedArray``, zeros under the mask, never NaN).
+``{group: {column: array}}``, a group per method, ``other_modes`` (with exact or full) and
+``ratios``. Complex columns are complex, booleans boolean, the rest float, and a quantity that
+does not exist is masked (``numpy.ma.MaskedArray``, zeros under the mask, never NaN).
 
-The arrays are views of the solution's matrix: nothing is copied but the masks.
+Which columns a group has depends on the request (methods, ``fields``), never on the data: a
+warning is a boolean column that is always there. The arrays are views of the solution's
+matrix: nothing is copied but the masks, and a column without gaps has no mask array
+(``numpy.ma.nomask``; ``numpy.ma.getmaskarray`` still gives one).
 """
 
 from __future__ import annotations
 
-import functools
+import difflib
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.kernel import OUTPUTS, Solution
-from drcore.physics.modes import STATES
-from drcore.report.table import WARNING_COLUMNS, Field, mode_fields
+from drcore.errors import InputError
+from drcore.kernel import METHODS, OUTPUTS, Solution
+from drcore.report.table import (
+    COLUMN_GROUPS,
+    HQ_COLUMNS,
+    HQ_GROUP,
+    Column,
+    field_names,
+    group_columns,
+    hq_level_column,
+)
 
-__all__ = ["columns", "outputs"]
+__all__ = ["Layout", "columns", "layout", "narrow", "outputs"]
+
+Layout = dict[str, tuple[Column, ...]]
+"""The columns of each group of an answer, in order."""
+
+_FIELD_NAMES = frozenset(field_names())
 
 
-@functools.cache
-def _leaves(method: str) -> list[tuple[str, str, str]]:
-    """(column, kind, output path) of ``method``'s columns."""
-    out: list[tuple[str, str, str]] = []
+def _check_fields(fields: Iterable[str] | str) -> frozenset[str]:
+    if isinstance(fields, str):
+        raise InputError("fields", "a list of field names", repr(fields)[:60])
+    chosen = list(fields)
+    for name in chosen:
+        if name not in _FIELD_NAMES:
+            close = difflib.get_close_matches(str(name), sorted(_FIELD_NAMES), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            got = repr(name)[:60] + hint
+            raise InputError("fields", "a list of report fields, column names or groups", got)
+    if not chosen:
+        raise InputError("fields", "at least one field name", "an empty list")
+    return frozenset(chosen)
 
-    def walk(f: Field, prefix: str) -> None:
-        path = prefix + f.key
-        if f.kind == "group":
-            for c in f.children:
-                walk(c, path + ".")
-        elif f.kind == "eigenvector":
-            out.extend((f"eigenvector_{s}", "complex", f"{path}.{s}") for s in STATES)
-        elif f.kind == "roots":
-            out.append(("other_root", "complex", f"{prefix}other_root"))
-        else:
-            name = f.column_key
-            if name is not None:
-                out.append((name, f.kind, path))
 
-    for f in mode_fields(method):
-        walk(f, f"{method}.")
+def layout(
+    methods: Sequence[str], fields: Iterable[str] | str | None = None, with_hq: bool = False
+) -> Layout:
+    """The groups and columns of the answer for ``methods`` and ``fields`` (None: all).
+
+    A column is kept when ``fields`` names it, its report field or its group. The errors against
+    exact are columns only when exact is among the methods; ``other_modes`` only with exact or
+    full. ``with_hq``: each method's ``hq_level`` and the ``handling_qualities`` group too.
+    """
+    chosen = None if fields is None else _check_fields(fields)
+    out: Layout = {}
+    groups = [*methods, *(g for g in COLUMN_GROUPS if g != "other_modes" or _other(methods))]
+    if with_hq:
+        groups.append(HQ_GROUP)
+    for g in groups:
+        cols = []
+        members = HQ_COLUMNS if g == HQ_GROUP else group_columns(g)
+        if with_hq and g in METHODS:
+            members = (*members, hq_level_column(g))
+        for c in members:
+            if c.output.startswith(f"{g}.error_vs_exact") and "exact" not in methods:
+                continue
+            if chosen is None or not chosen.isdisjoint((c.name, c.field, g)):
+                cols.append(c)
+        if g in METHODS or cols:
+            out[g] = tuple(cols)
     return out
 
 
-_HQ_MODES = ("roll", "spiral", "roll_spiral")
+def _other(methods: Sequence[str]) -> bool:
+    return "exact" in methods or "full" in methods
 
 
-@functools.cache
-def outputs(methods: tuple[str, ...], with_hq: bool = False) -> tuple[str, ...]:
-    """The kernel outputs the columns of ``methods`` are made of (and, ``with_hq``, their
-    MIL-F-8785C Levels)."""
-    names: list[str] = []
-    if with_hq:
-        names += [f"{m}.hq.level" for m in methods]
-        names += [f"other.hq.{mode}.level" for mode in _HQ_MODES]
-    for m in methods:
-        for _, kind, path in _leaves(m):
-            if path.startswith(f"{m}.error_vs_exact") and "exact" not in methods:
-                continue
-            names += [f"{path}.re", f"{path}.im"] if kind == "complex" else [path]
-        names.append(f"{m}.warnings")
-    return tuple(names)
+def outputs(lay: Layout) -> list[str]:
+    """The kernel outputs the columns of ``lay`` are made of."""
+    names: dict[str, None] = {}
+    for cols in lay.values():
+        for c in cols:
+            if c.kind == "complex":
+                names[f"{c.output}.re"] = names[f"{c.output}.im"] = None
+            else:
+                names[c.output] = None
+    return list(names)
 
 
 def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
@@ -69,46 +103,74 @@ def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
     missing = ~np.isfinite(x)
     if missing.any():
         np.copyto(x, 0, where=missing)
-    return np.ma.MaskedArray(x, mask=missing)
+        return np.ma.MaskedArray(x, mask=missing)
+    return np.ma.MaskedArray(x, mask=np.ma.nomask)
 
 
 def _plain(x: NDArray[Any]) -> NDArray[Any]:
     return x
 
 
-def columns(sol: Solution, masked: bool = True) -> dict[str, dict[str, NDArray[Any]]]:
-    """``{method: {column: array}}`` of every method of ``sol`` (made with :func:`outputs`);
-    with ``masked`` False, plain arrays with NaN where a quantity does not exist (for a
-    serializer that writes NaN as null).
+def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[str, NDArray[Any]]]:
+    """``{group: {column: array}}`` of ``lay`` from ``sol`` (solved with :func:`outputs`); with
+    ``masked`` False, plain arrays with NaN where a quantity does not exist (for a serializer
+    that writes NaN as null).
 
-    Consumes ``sol``: its matrix becomes the answer's arrays.
+    Consumes ``sol``: its matrix becomes the answer's arrays. A row whose inputs failed their
+    check (``sol.status`` not 0) is masked in every float and complex column and False in
+    every boolean one.
     """
-    wrap = _masked if masked else _plain
     index = {name: int(s) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0}
     out = sol.out
+    bad = np.flatnonzero(sol.status)
+    if bad.size:
+        out[bad] = np.nan
+    wrap = _masked if masked else _plain
     answer: dict[str, dict[str, NDArray[Any]]] = {}
-    for m in sol.methods:
+    bits: dict[int, NDArray[np.int64]] = {}
+    for g, cols in lay.items():
         res: dict[str, NDArray[Any]] = {}
-        for name, kind, path in _leaves(m):
-            if kind == "complex":
-                s = index.get(f"{path}.re")
-                if s is None:
-                    continue
-                res[name] = wrap(out[:, s : s + 2].view(np.complex128)[:, 0])
-                continue
-            s = index.get(path)
-            if s is None:
-                continue
-            res[name] = out[:, s] == 1.0 if kind == "bool" else wrap(out[:, s])
-        bits = out[:, index[f"{m}.warnings"]].astype(np.int64)
-        for j, name in enumerate(WARNING_COLUMNS):
-            res[name] = (bits >> j & 1).astype(bool)
-        s = index.get(f"{m}.hq.level")
-        if s is not None:
-            res["hq_level"] = _masked(out[:, s])
-        answer[m] = res
-    if "other.hq.roll.level" in index:
-        answer["handling_qualities"] = {
-            f"{mode}_level": wrap(out[:, index[f"other.hq.{mode}.level"]]) for mode in _HQ_MODES
-        }
+        for c in cols:
+            if c.kind == "complex":
+                s = index[f"{c.output}.re"]
+                res[c.name] = wrap(out[:, s : s + 2].view(np.complex128)[:, 0])
+            elif c.kind == "warning":
+                s = index[c.output]
+                if s not in bits:
+                    col = out[:, s]
+                    bits[s] = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
+                res[c.name] = (bits[s] >> c.bit & 1).astype(bool)
+            elif c.kind == "bool":
+                res[c.name] = out[:, index[c.output]] == 1.0
+            else:
+                res[c.name] = wrap(out[:, index[c.output]])
+        answer[g] = res
     return answer
+
+
+def narrow(reports: list[Any], methods: Sequence[str], fields: Iterable[str] | str) -> list[Any]:
+    """Row reports (or errors, left as they are) with only the keys ``fields`` select, as
+    :func:`layout` selects columns: a mode result keeps a field when a column of it is chosen;
+    ``warnings``, ``other_modes``, ``ratios`` (with ``roll_damping_ratio``) and
+    ``time_scale_s`` stay when chosen; ``name`` and ``units`` always."""
+    lay = layout(methods, fields)
+    keep = {m: {c.field for c in lay[m]} - {"warnings"} for m in methods}
+    top = {"name", "units", "methods"}
+    if any(c.field == "warnings" for m in methods for c in lay[m]):
+        top.add("warnings")
+    if "other_modes" in lay:
+        top.add("other_modes")
+    for c in lay.get("ratios", ()):
+        top.update(("time_scale_s",) if c.name == "time_scale_s" else ("ratios",
+                   "roll_damping_ratio"))  # fmt: skip
+    out: list[Any] = []
+    for rep in reports:
+        if not isinstance(rep, dict):
+            out.append(rep)
+            continue
+        small = {k: v for k, v in rep.items() if k in top}
+        small["methods"] = {
+            m: {k: v for k, v in res.items() if k in keep[m]} for m, res in rep["methods"].items()
+        }
+        out.append(small)
+    return out
