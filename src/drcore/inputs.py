@@ -53,6 +53,7 @@ AVL_ALIASES = {
     "Cnp": "Cn_pbar",
     "Cnr": "Cn_rbar",
 }
+_ALIAS_KEYS = frozenset(AVL_ALIASES)
 """AVL's stability-axis derivative names, accepted for the contract's."""
 OPTIONS = ("handling_qualities", "inertia_axes", "alpha_deg")
 """Per-aircraft options beside its numbers: MIL-F-8785C class and category, inertia axes."""
@@ -198,7 +199,7 @@ def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
 
 def _unalias(data: Mapping[str, Any], prefix: str, i: int | None) -> Mapping[str, Any]:
     """AVL's names turned into the contract's; a name and its alias both: an error."""
-    if not any(k in AVL_ALIASES for k in data):
+    if _ALIAS_KEYS.isdisjoint(data):  # the usual case, in one set operation
         return data
     out = dict(data)
     for alias, name in AVL_ALIASES.items():
