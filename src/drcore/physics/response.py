@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from drcore.physics.ratios import Ratios
+from drcore.physics.ratios import Ratios, state4
 
 __all__ = ["TAYLOR_TERMS", "expm", "free_response", "free_response_deg", "matrix6"]
 
@@ -25,21 +25,17 @@ TAYLOR_TERMS = 18
 @njit(cache=True, error_model="numpy")
 def matrix6(r: Ratios, a: np.ndarray) -> None:
     """Eq. 1's state matrix over (beta, pbar, rbar, xi, phi, psi) into ``a`` (6, 6); R_Y,pbar
-    kept (zero for Eq. 1 itself, the full model's with primed ratios)."""
+    kept (zero for Eq. 1 itself, the full model's with primed ratios): the (beta, pbar, rbar,
+    phi) block of :func:`~drcore.physics.ratios.state4`, and xi^ = beta + psi, psi^ = rbar."""
+    block = np.empty((4, 4))
+    state4(r, block)
     a[:, :] = 0.0
-    a[0, 0] = r.Yb
-    a[0, 1] = r.Yp
-    a[0, 2] = r.Yr - 1.0
-    a[0, 4] = r.gy
-    a[1, 0] = r.lb
-    a[1, 1] = r.lp
-    a[1, 2] = r.lr
-    a[2, 0] = r.nb
-    a[2, 1] = r.np
-    a[2, 2] = r.nr
+    rows = (0, 1, 2, 4)  # where beta, pbar, rbar, phi sit among the six states
+    for i in range(4):
+        for j in range(4):
+            a[rows[i], rows[j]] = block[i, j]
     a[3, 0] = 1.0
     a[3, 5] = 1.0
-    a[4, 1] = 1.0
     a[5, 2] = 1.0
 
 
