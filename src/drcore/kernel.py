@@ -41,6 +41,7 @@ from drcore.physics.modes import (
     Pair,
     Quantities,
     closed_form_eigenvector,
+    modulus,
     normalize,
     null_vector,
     phase_degrees,
@@ -198,6 +199,11 @@ AGREEMENT_LIMIT = 0.1
 """An approximation agrees with exact when its root is within this relative distance of the
 exact one and its damping rate has the same sign."""
 NRAW = len(RAW)
+# Which optional groups of outputs a call wants at all (bits of ``parts``), decided once per
+# call from the slots rather than by testing every slot of the group for every aircraft.
+PART_SENS_EXACT = 1
+PART_SENS_IMPROVED = 2
+PART_HQ = 4
 
 
 def offset(method: str) -> int:
@@ -209,7 +215,7 @@ def offset(method: str) -> int:
 def _put(out: np.ndarray, slots: np.ndarray, k: int, i: int, value: float) -> None:
     s = slots[k]
     if s >= 0:
-        out[i, s] = value
+        out[s, i] = value
 
 
 @njit(cache=True, error_model="numpy")
@@ -248,6 +254,7 @@ def _mode(
     flags: int,
     agreement: float,
     hq: np.ndarray,
+    parts: int,
 ) -> Quantities:
     """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
     ``agreement`` is :func:`agrees` against exact (NaN for exact and full themselves). Returns
@@ -291,16 +298,17 @@ def _mode(
             if not vok and (kind in (EXACT, FULL)):
                 v, vok = null_vector(r, p.lam)
         if vok:
-            b = abs(v[0])
+            b = modulus(v[0])
             # |phi / beta| before normalization, which scales both alike.
-            ratio = abs(v[4]) / b if b > 0.0 else NAN
+            ratio = modulus(v[4]) / b if b > 0.0 else NAN
             vec, vok = normalize(v)
         if not vok:
             bits |= W_VECTOR
             ratio = NAN
     _put(out, slots, base + PHI_BETA, i, ratio)
     _put(out, slots, base + WARNINGS, i, float(bits))
-    _handling(out, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
+    if parts & PART_HQ:
+        _handling(out, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
     k = base + VECTOR
     polar = slots[k + 2] >= 0  # magnitudes and phases wanted (the report's, not the columns')
     _component(out, slots, k, i, vec[0], vok, polar)
@@ -319,13 +327,6 @@ def _sensitivities(
 ) -> None:  # fmt: skip
     """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted."""
     k0 = base + SENS
-    wanted = False
-    for j in range(NSENS):
-        if slots[k0 + j] >= 0:
-            wanted = True
-            break
-    if not wanted:
-        return
     d = np.empty((4, len(sensitivity.PARAMETERS)))
     g = np.zeros(9, dtype=np.complex128)
     ok = p.ok and p.oscillatory
@@ -419,7 +420,7 @@ def _component(
         z = complex(NAN, NAN)
     _put_complex(out, slots, k, i, z)
     if polar:
-        _put(out, slots, k + 2, i, abs(z) if ok else NAN)
+        _put(out, slots, k + 2, i, modulus(z) if ok else NAN)
         _put(out, slots, k + 3, i, phase_degrees(z) if ok else NAN)
 
 
@@ -434,7 +435,7 @@ def _errors(
         for j in range(3):
             _put(out, slots, base + ERRORS + j, i, NAN)
         return
-    _put(out, slots, base + ERRORS, i, abs(p.lam - e.lam) / abs(e.lam))
+    _put(out, slots, base + ERRORS, i, modulus(p.lam - e.lam) / modulus(e.lam))
     _put(
         out, slots, base + ERRORS + 1, i,
         (qa.damping_rate - qe.damping_rate) / abs(qe.damping_rate),
@@ -452,10 +453,10 @@ def agrees(p: Pair, e: Pair) -> float:
     0 when not, NaN when either could not be evaluated."""
     if not (p.ok and e.ok):
         return NAN
-    size = abs(e.lam)
+    size = modulus(e.lam)
     if not size > 0.0:
         return NAN
-    close = abs(p.lam - e.lam) <= AGREEMENT_LIMIT * size
+    close = modulus(p.lam - e.lam) <= AGREEMENT_LIMIT * size
     same_sign = p.lam.real * e.lam.real >= 0.0
     return 1.0 if close and same_sign else 0.0
 
@@ -510,9 +511,11 @@ def _row(
     use_w: bool,
     w: np.ndarray,
     hq: np.ndarray,
+    parts: int,
 ) -> int:
-    """Everything for aircraft ``i``. Returns 0, or (without writing a result) the bits of the
-    exact (1) and full (2) solutions that need LAPACK's roots ``w`` (2, 4)."""
+    """Everything for aircraft ``i`` (``parts``: the optional groups wanted, ``PART_*`` bits).
+    Returns 0, or (without writing a result) the bits of the exact (1) and full (2) solutions
+    that need LAPACK's roots ``w`` (2, 4)."""
     code, r = resolve(raw[i], given[i], imperial[i])
     status[i] = code
     if code != 0:
@@ -556,11 +559,11 @@ def _row(
     q_e = quantities(sol_e.dutch, 1.0 / r.ts)
     if methods & 1:
         q_e = _mode(out, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
-                    W_COUPLED if sol_e.coupled else 0, NAN, codes)  # fmt: skip
+                    W_COUPLED if sol_e.coupled else 0, NAN, codes, parts)  # fmt: skip
     if methods & 2:
         within = abs_lp >= traditional.VALIDITY_LIMIT
         q = _mode(out, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
-                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes)  # fmt: skip
+                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts)  # fmt: skip
         if methods & 1:
             _errors(out, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
     if methods & 4:
@@ -569,7 +572,7 @@ def _row(
         if imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
         q = _mode(out, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
-                  flags, agrees(imp, sol_e.dutch), codes)  # fmt: skip
+                  flags, agrees(imp, sol_e.dutch), codes, parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -579,20 +582,21 @@ def _row(
         _put(out, slots, base + 5, i, c.phase if imp.ok else NAN)
         if methods & 1:
             _errors(out, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
-    if methods & 1:
+    if methods & 1 and parts & PART_SENS_EXACT:
         _sensitivities(out, slots, EXACT * _NM, i, raw[i], given[i], imperial[i], r1,
                        sol_e.dutch, EXACT)  # fmt: skip
-    if methods & 4:
+    if methods & 4 and parts & PART_SENS_IMPROVED:
         _sensitivities(out, slots, IMPROVED * _NM, i, raw[i], given[i], imperial[i], r, imp,
                        IMPROVED)  # fmt: skip
     if methods & 8:
         _mode(out, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
-              W_COUPLED if sol_f.coupled else 0, NAN, codes)  # fmt: skip
+              W_COUPLED if sol_f.coupled else 0, NAN, codes, parts)  # fmt: skip
     if methods & 1:
         _other(out, slots, i, r1, sol_e)
     elif methods & 8:
         _other(out, slots, i, rp, sol_f)
-    _handling_other(out, slots, i, codes, r1, sol_e)
+    if parts & PART_HQ:
+        _handling_other(out, slots, i, codes, r1, sol_e)
     return 0
 
 
@@ -607,10 +611,11 @@ def _all_rows(
     status: np.ndarray,
     need: np.ndarray,
     hq: np.ndarray,
+    parts: int,
 ) -> None:
     w = np.zeros((2, 4), dtype=np.complex128)
     for i in prange(raw.shape[0]):
-        need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w, hq)
+        need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w, hq, parts)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -625,9 +630,10 @@ def _some_rows(
     rows: np.ndarray,
     w: np.ndarray,
     hq: np.ndarray,
+    parts: int,
 ) -> None:
     for t in prange(rows.shape[0]):
-        _row(raw, given, imperial, methods, slots, out, status, rows[t], True, w[t], hq)
+        _row(raw, given, imperial, methods, slots, out, status, rows[t], True, w[t], hq, parts)
 
 
 @njit(cache=True, error_model="numpy")
@@ -676,7 +682,8 @@ parallel regions launched from several threads at once, and the kernel uses ever
 class Solution:
     """The kernel's answer for N aircraft.
 
-    ``out[:, slots[k]]`` is output ``OUTPUTS[k]`` for every k with ``slots[k] >= 0``; ``status`` is
+    ``out[:, slots[k]]`` is output ``OUTPUTS[k]`` for every k with ``slots[k] >= 0``, a contiguous
+    column (``out`` is the transpose of a C-ordered (K, N) matrix); ``status`` is
     0 for an aircraft that was evaluated and the code of its failed input check otherwise (its
     outputs are then unset). ``methods`` are the methods evaluated.
     """
@@ -759,8 +766,10 @@ def solve(
         if hq is None
         else np.ascontiguousarray(hq, dtype=np.int64)
     )
-    slots, nslots = _slots(methods, None if wanted is None else tuple(wanted), with_hq)
-    out = np.empty((n, nslots))
+    slots, nslots, parts = _slots(methods, None if wanted is None else tuple(wanted), with_hq)
+    # Column-major: each output is one contiguous column, read as a whole by the columnar
+    # answer; a row is written to K streams at once, which the cache holds for any K here.
+    buf = np.empty((nslots, n))
     status = np.empty(n, dtype=np.int64)
     need = np.empty(n, dtype=np.int64)
     mask = sum(1 << METHODS.index(m) for m in methods)
@@ -774,15 +783,15 @@ def solve(
         if use != threads:
             numba.set_num_threads(use)
         try:
-            _all_rows(raw, given, imperial, mask, slots, out, status, need, codes)
+            _all_rows(raw, given, imperial, mask, slots, buf, status, need, codes, parts)
             if need.any():
                 rows = np.flatnonzero(need)
                 w = _lapack_roots(raw, given, imperial, rows)
-                _some_rows(raw, given, imperial, mask, slots, out, status, rows, w, codes)
+                _some_rows(raw, given, imperial, mask, slots, buf, status, rows, w, codes, parts)
         finally:
             if use != threads:
                 numba.set_num_threads(threads)
-    return Solution(n=n, methods=methods, out=out, slots=slots, status=status)
+    return Solution(n=n, methods=methods, out=buf.T, slots=slots, status=status)
 
 
 ROWS_PER_THREAD = 2000
@@ -792,13 +801,20 @@ ROWS_PER_THREAD = 2000
 @functools.lru_cache(maxsize=256)
 def _slots(
     methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool = False
-) -> tuple[NDArray[np.int64], int]:
+) -> tuple[NDArray[np.int64], int, int]:
     # A name asked for twice gets one slot: the matrix has a column per distinct output.
     names = default_outputs(methods, with_hq) if wanted is None else tuple(dict.fromkeys(wanted))
     slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
     for s, name in enumerate(names):
         slots[_INDEX[name]] = s
-    return slots, int((slots >= 0).sum())
+    parts = 0
+    for m, bit in (("exact", PART_SENS_EXACT), ("improved", PART_SENS_IMPROVED)):
+        k = offset(m) + SENS
+        if (slots[k : k + NSENS] >= 0).any():
+            parts |= bit
+    if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
+        parts |= PART_HQ
+    return slots, int((slots >= 0).sum()), parts
 
 
 def _lapack_roots(

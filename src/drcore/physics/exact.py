@@ -19,7 +19,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from drcore.physics.modes import Pair
+from drcore.physics.modes import Pair, modulus, reciprocal
 from drcore.physics.ratios import Ratios
 
 __all__ = ["MAX_STEPS", "Exact", "bairstow", "identify", "newton", "newton_step", "quartic"]
@@ -84,10 +84,10 @@ def newton_step(r: Ratios, lam: complex) -> float:
     a3, a2, a1, a0 = quartic(r)
     p = (((lam + a3) * lam + a2) * lam + a1) * lam + a0
     dp = ((4.0 * lam + 3.0 * a3) * lam + 2.0 * a2) * lam + a1
-    size = abs(lam)
-    if not (abs(dp) > 0.0 and size > 0.0):
+    size = modulus(lam)
+    if not (modulus(dp) > 0.0 and size > 0.0):
         return math.nan
-    return abs(p / dp) / size
+    return modulus(p * reciprocal(dp)) / size
 
 
 @njit(cache=True, error_model="numpy")
@@ -152,7 +152,7 @@ def newton(r: Ratios, estimate: Pair) -> tuple[Exact, bool]:
     # The Dutch roll is the pair nearer the estimate, as identify decides it: Newton may converge
     # on a complex pair that is the coupled roll-spiral mode, and how far it wanders must not
     # decide the answer.
-    if not 2.0 * abs(lam - seed) <= abs(small - seed) + abs(big - seed):
+    if not 2.0 * modulus(lam - seed) <= modulus(small - seed) + modulus(big - seed):
         return none, False
     if abs(small - r.lp) < abs(big - r.lp):  # roll is the root nearer R_l,pbar
         roll, spiral = small, big

@@ -21,11 +21,13 @@ __all__ = [
     "Quantities",
     "Vector",
     "closed_form_eigenvector",
+    "modulus",
     "normalize",
     "null_vector",
     "pair_from_quadratic",
     "phase_degrees",
     "quantities",
+    "reciprocal",
 ]
 
 STATES = ("beta", "pbar", "rbar", "xi", "phi", "psi")
@@ -71,10 +73,30 @@ def pair_from_quadratic(center: float, radicand: float, ok: bool) -> Pair:
 
 
 @njit(cache=True, error_model="numpy")
+def modulus(z: complex) -> float:
+    """|z|: the square root of the squares where they can neither over- nor underflow (hypot,
+    the costly part of every norm here, only beyond)."""
+    q = z.real * z.real + z.imag * z.imag
+    if q > 1e-290 and q < 1e290:
+        return math.sqrt(q)
+    return abs(z)
+
+
+@njit(cache=True, error_model="numpy")
+def reciprocal(z: complex) -> complex:
+    """1 / z, as conj(z) / |z|^2 where the square is safe (complex division beyond)."""
+    q = z.real * z.real + z.imag * z.imag
+    if q > 1e-290 and q < 1e290:
+        s = 1.0 / q
+        return complex(z.real * s, -z.imag * s)
+    return 1.0 / z
+
+
+@njit(cache=True, error_model="numpy")
 def _kinematics(beta: complex, pbar: complex, rbar: complex, lam: complex) -> Vector:
     """The whole eigenvector from its rates: phi = pbar / lambda, psi = rbar / lambda,
     xi = (beta + psi) / lambda (the last three rows of Eq. 1)."""
-    inv = 1.0 / lam
+    inv = reciprocal(lam)
     psi = rbar * inv
     return (beta, pbar, rbar, (beta + psi) * inv, pbar * inv, psi)
 
@@ -95,10 +117,11 @@ def closed_form_eigenvector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     coupling = r.lr * r.np
     ac = a * c
     d = ac - coupling
-    if not (abs(d) > SINGULAR_D * (abs(ac) + abs(coupling)) and abs(lam) > TINY):
+    if not (modulus(d) > SINGULAR_D * (modulus(ac) + abs(coupling)) and modulus(lam) > TINY):
         return (0j, 0j, 0j, 0j, 0j, 0j), False
-    rx = (r.nb * r.lr - r.lb * c) / d
-    rz = (r.lb * r.np - r.nb * a) / d
+    inv_d = reciprocal(d)
+    rx = (r.nb * r.lr - r.lb * c) * inv_d
+    rz = (r.lb * r.np - r.nb * a) * inv_d
     v = _kinematics(1.0 + 0j, rx, rz, lam)
     big = max(_square(v[1]), _square(v[2]), _square(v[3]), _square(v[4]), _square(v[5]))
     return v, big < ANCHOR * ANCHOR
@@ -112,9 +135,9 @@ def _cross(
     c0 = a1 * b2 - a2 * b1
     c1 = a2 * b0 - a0 * b2
     c2 = a0 * b1 - a1 * b0
-    na = abs(a0) ** 2 + abs(a1) ** 2 + abs(a2) ** 2
-    nb = abs(b0) ** 2 + abs(b1) ** 2 + abs(b2) ** 2
-    nc = abs(c0) ** 2 + abs(c1) ** 2 + abs(c2) ** 2
+    na = _square(a0) + _square(a1) + _square(a2)
+    nb = _square(b0) + _square(b1) + _square(b2)
+    nc = _square(c0) + _square(c1) + _square(c2)
     return c0, c1, c2, math.sqrt(nc / (na * nb)) if na * nb > 0.0 else 0.0
 
 
@@ -124,9 +147,9 @@ def null_vector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     anchor: with phi = pbar/lambda the sideslip, roll and yaw rows of (A - lambda I) act on
     (beta, pbar, rbar) alone; their null vector is the cross product of the two rows that are
     farthest from parallel (that of the roll and yaw rows is Eqs. 12-13 times D)."""
-    if not abs(lam) > TINY:
+    if not modulus(lam) > TINY:
         return (0j, 0j, 0j, 0j, 0j, 0j), False
-    y0, y1, y2 = r.Yb - lam, r.Yp + r.gy / lam, complex(r.Yr - 1.0, 0.0)
+    y0, y1, y2 = r.Yb - lam, r.Yp + r.gy * reciprocal(lam), complex(r.Yr - 1.0, 0.0)
     l0, l1, l2 = complex(r.lb, 0.0), r.lp - lam, complex(r.lr, 0.0)
     n0, n1, n2 = complex(r.nb, 0.0), complex(r.np, 0.0), r.nr - lam
     best = _cross(l0, l1, l2, n0, n1, n2)
@@ -165,17 +188,12 @@ def normalize(v: Vector) -> tuple[Vector, bool]:
     """Unit 2-norm, then rotated so that the largest-magnitude component (the first, on a tie)
     is real and positive, as the paper prints them; and whether that was possible.
 
-    The components are first scaled by a power of two that brings the largest modulus into
-    [0.5, 1), exactly, so that no square over- or underflows at any scale.
+    Where squares of the components could over- or underflow, they are first scaled by a power
+    of two, exactly.
     """
-    # The largest component by squared modulus (no square root: hypot is the costly part);
-    # where squares could over- or underflow, by modulus.
+    # The largest component by squared modulus (no square root: hypot is the costly part).
     q0, q1, q2, q3 = _square(v[0]), _square(v[1]), _square(v[2]), _square(v[3])
     q4, q5 = _square(v[4]), _square(v[5])
-    top2 = max(q0, q1, q2, q3, q4, q5)
-    if not (top2 > 1e-290 and top2 < 1e290):
-        q0, q1, q2, q3 = abs(v[0]), abs(v[1]), abs(v[2]), abs(v[3])
-        q4, q5 = abs(v[4]), abs(v[5])
     best, k = q0, 0
     if q1 > best:
         best, k = q1, 1
@@ -187,37 +205,49 @@ def normalize(v: Vector) -> tuple[Vector, bool]:
         best, k = q4, 4
     if q5 > best:
         best, k = q5, 5
-    best = abs(v[k])
-    if not (best > 0.0 and best < math.inf):
+    if best > 1e-290 and best < 1e290:
+        # No square over- or underflows: the norm from the squares as they are. Scaling by a
+        # power of two (below) would change no digit of the result here.
+        return _rotated(v, k, q0 + q1 + q2 + q3 + q4 + q5, best), True
+    # The squares over- or underflow: the largest component by modulus.
+    top, k = abs(v[0]), 0
+    for j in range(1, 6):
+        m = abs(v[j])
+        if m > top:
+            top, k = m, j
+    if not (top > 0.0 and top < math.inf):
         return (0j, 0j, 0j, 0j, 0j, 0j), False
-    # Two factors, each representable even where 2^-e alone is not (a subnormal best).
-    e = -math.frexp(best)[1]
-    a = math.ldexp(1.0, e // 2)
-    b = math.ldexp(1.0, e - e // 2)
-    w0, w1, w2 = _scaled(v[0], a, b), _scaled(v[1], a, b), _scaled(v[2], a, b)
-    w3, w4, w5 = _scaled(v[3], a, b), _scaled(v[4], a, b), _scaled(v[5], a, b)
-    total = (
-        (w0.real * w0.real + w0.imag * w0.imag)
-        + (w1.real * w1.real + w1.imag * w1.imag)
-        + (w2.real * w2.real + w2.imag * w2.imag)
-        + (w3.real * w3.real + w3.imag * w3.imag)
-        + (w4.real * w4.real + w4.imag * w4.imag)
-        + (w5.real * w5.real + w5.imag * w5.imag)
-    )
+    # Every component scaled by a power of two that brings the largest modulus into [0.5, 1),
+    # exactly: two factors, each representable even where 2^-e alone is not (a subnormal top).
+    e = -math.frexp(top)[1]
+    ab = math.ldexp(1.0, e // 2)
+    ab2 = math.ldexp(1.0, e - e // 2)
+    w = (
+        _scaled(v[0], ab, ab2), _scaled(v[1], ab, ab2), _scaled(v[2], ab, ab2),
+        _scaled(v[3], ab, ab2), _scaled(v[4], ab, ab2), _scaled(v[5], ab, ab2),
+    )  # fmt: skip
+    total = _square(w[0]) + _square(w[1]) + _square(w[2]) + _square(w[3]) + _square(w[4])
+    return _rotated(w, k, total + _square(w[5]), _square(w[k])), True
+
+
+@njit(cache=True, error_model="numpy")
+def _rotated(w: Vector, k: int, total: float, top2: float) -> Vector:
+    """``w`` divided by its norm sqrt(``total``) and turned so that component ``k`` (squared
+    modulus ``top2``) is real and positive."""
     norm = math.sqrt(total)
-    ref = (w0, w1, w2, w3, w4, w5)[k]
-    size = abs(ref)
+    size = math.sqrt(top2)
+    ref = w[k]
     g = 1.0 / (size * norm)  # conj(ref) g has modulus 1 / |w|
     rot = complex(ref.real * g, -ref.imag * g)
     top = complex(size / norm, 0.0)  # the reference component, exactly real
     return (
-        top if k == 0 else w0 * rot,
-        top if k == 1 else w1 * rot,
-        top if k == 2 else w2 * rot,
-        top if k == 3 else w3 * rot,
-        top if k == 4 else w4 * rot,
-        top if k == 5 else w5 * rot,
-    ), True
+        top if k == 0 else w[0] * rot,
+        top if k == 1 else w[1] * rot,
+        top if k == 2 else w[2] * rot,
+        top if k == 3 else w[3] * rot,
+        top if k == 4 else w[4] * rot,
+        top if k == 5 else w[5] * rot,
+    )
 
 
 class Quantities(NamedTuple):
@@ -244,7 +274,7 @@ def quantities(p: Pair, inv_ts: float) -> Quantities:
     sigma = -ls.real
     if p.oscillatory:
         wd = ls.imag
-        wn = abs(ls)
+        wn = modulus(ls)
         zeta = sigma / wn if wn > 0.0 else NAN
         if not wn > 0.0:
             wn = NAN

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from drcore.physics.modes import TINY, Pair, Vector, pair_from_quadratic
+from drcore.physics.modes import TINY, Pair, Vector, modulus, pair_from_quadratic, reciprocal
 from drcore.physics.ratios import Ratios
 
 __all__ = ["VALIDITY_LIMIT", "eigenvector", "roots"]
@@ -34,10 +34,10 @@ def eigenvector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     """Eq. 7: (beta, pbar, rbar, xi, phi, psi) = (1, 0, Rz, 1/lambda + Rz/lambda^2, 0, Rz/lambda),
     Rz = R_nb / (lambda - R_nr); and whether it exists (no vanishing denominator)."""
     den = lam - r.nr
-    ok = abs(den) > TINY and abs(lam) > TINY
+    ok = modulus(den) > TINY and modulus(lam) > TINY
     if not ok:
         return (0j, 0j, 0j, 0j, 0j, 0j), False
-    inv = 1.0 / lam
-    rz = r.nb / den
+    inv = reciprocal(lam)
+    rz = r.nb * reciprocal(den)
     psi = rz * inv
     return (1.0 + 0j, 0j, rz, (1.0 + psi) * inv, 0j, psi), True

@@ -5,7 +5,8 @@ does not exist is masked (``numpy.ma.MaskedArray``, zeros under the mask, never 
 
 Which columns a group has depends on the request (methods, ``fields``), never on the data: a
 warning is a boolean column that is always there. The arrays are views of the solution's
-matrix: nothing is copied but the masks, and a column without gaps has no mask array
+matrix (the complex ones its two columns joined): nothing else is copied but the masks, and a
+column without gaps has no mask array
 (``numpy.ma.nomask``; ``numpy.ma.getmaskarray`` still gives one).
 """
 
@@ -133,7 +134,10 @@ def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[s
         for c in cols:
             if c.kind == "complex":
                 s = index[f"{c.output}.re"]
-                res[c.name] = wrap(out[:, s : s + 2].view(np.complex128)[:, 0])
+                z = np.empty(sol.n, dtype=np.complex128)
+                z.real = out[:, s]
+                z.imag = out[:, s + 1]
+                res[c.name] = wrap(z)
             elif c.kind == "warning":
                 s = index[c.output]
                 if s not in bits:
