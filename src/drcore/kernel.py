@@ -212,16 +212,23 @@ def offset(method: str) -> int:
 
 
 @njit(cache=True, error_model="numpy")
-def _put(out: np.ndarray, slots: np.ndarray, k: int, i: int, value: float) -> None:
+def _put(
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, value: float
+) -> None:
+    """Real output ``k`` of aircraft ``i`` into its row of ``out``, if wanted."""
     s = slots[k]
     if s >= 0:
         out[s, i] = value
 
 
 @njit(cache=True, error_model="numpy")
-def _put_complex(out: np.ndarray, slots: np.ndarray, k: int, i: int, z: complex) -> None:
-    _put(out, slots, k, i, z.real)
-    _put(out, slots, k + 1, i, z.imag)
+def _put_complex(
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, z: complex
+) -> None:
+    """Complex output ``k`` (the ``.re`` of a pair) into its row of ``zout``, if wanted."""
+    s = slots[k]
+    if s >= 0:
+        zout[s, i] = z
 
 
 @njit(cache=True, error_model="numpy")
@@ -244,6 +251,7 @@ def _exact_roots(r: Ratios, estimate: Pair, use_w: bool, w: np.ndarray) -> tuple
 @njit(cache=True, error_model="numpy")
 def _mode(
     out: np.ndarray,
+    zout: np.ndarray,
     slots: np.ndarray,
     i: int,
     base: int,
@@ -261,20 +269,20 @@ def _mode(
     the pair's quantities."""
     inv_ts = 1.0 / r.ts
     q = quantities(p, inv_ts)
-    _put(out, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
-    _put(out, slots, base + OSCILLATORY, i, (1.0 if p.oscillatory else 0.0) if p.ok else NAN)
-    _put_complex(out, slots, base + LAM, i, p.lam if p.ok else complex(NAN, NAN))
-    _put_complex(out, slots, base + LAM2, i, p.lam2 if p.ok else complex(NAN, NAN))
-    _put_complex(out, slots, base + PER_S, i, q.per_s)
-    _put(out, slots, base + SIGMA, i, q.damping_rate)
-    _put(out, slots, base + SIGMA + 1, i, q.damped_frequency)
-    _put(out, slots, base + SIGMA + 2, i, q.natural_frequency)
-    _put(out, slots, base + SIGMA + 3, i, q.damping_ratio)
-    _put(out, slots, base + SIGMA + 4, i, q.period)
-    _put(out, slots, base + SIGMA + 5, i, q.time_to_half)
-    _put(out, slots, base + SIGMA + 6, i, q.time_to_double)
-    _put(out, slots, base + WITHIN, i, 1.0 if within else 0.0)
-    _put(out, slots, base + AGREES, i, agreement)
+    _put(out, zout, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
+    _put(out, zout, slots, base + OSCILLATORY, i, (1.0 if p.oscillatory else 0.0) if p.ok else NAN)
+    _put_complex(out, zout, slots, base + LAM, i, p.lam if p.ok else complex(NAN, NAN))
+    _put_complex(out, zout, slots, base + LAM2, i, p.lam2 if p.ok else complex(NAN, NAN))
+    _put_complex(out, zout, slots, base + PER_S, i, q.per_s)
+    _put(out, zout, slots, base + SIGMA, i, q.damping_rate)
+    _put(out, zout, slots, base + SIGMA + 1, i, q.damped_frequency)
+    _put(out, zout, slots, base + SIGMA + 2, i, q.natural_frequency)
+    _put(out, zout, slots, base + SIGMA + 3, i, q.damping_ratio)
+    _put(out, zout, slots, base + SIGMA + 4, i, q.period)
+    _put(out, zout, slots, base + SIGMA + 5, i, q.time_to_half)
+    _put(out, zout, slots, base + SIGMA + 6, i, q.time_to_double)
+    _put(out, zout, slots, base + WITHIN, i, 1.0 if within else 0.0)
+    _put(out, zout, slots, base + AGREES, i, agreement)
     bits = flags
     if agreement == 0.0:
         bits |= W_DISAGREES
@@ -305,25 +313,25 @@ def _mode(
         if not vok:
             bits |= W_VECTOR
             ratio = NAN
-    _put(out, slots, base + PHI_BETA, i, ratio)
-    _put(out, slots, base + WARNINGS, i, float(bits))
+    _put(out, zout, slots, base + PHI_BETA, i, ratio)
+    _put(out, zout, slots, base + WARNINGS, i, float(bits))
     if parts & PART_HQ:
-        _handling(out, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
+        _handling(out, zout, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
     k = base + VECTOR
     polar = slots[k + 2] >= 0  # magnitudes and phases wanted (the report's, not the columns')
-    _component(out, slots, k, i, vec[0], vok, polar)
-    _component(out, slots, k + 4, i, vec[1], vok, polar)
-    _component(out, slots, k + 8, i, vec[2], vok, polar)
-    _component(out, slots, k + 12, i, vec[3], vok, polar)
-    _component(out, slots, k + 16, i, vec[4], vok, polar)
-    _component(out, slots, k + 20, i, vec[5], vok, polar)
+    for j in range(6):  # each component: re and im, and where wanted magnitude and phase
+        z = vec[j] if vok else complex(NAN, NAN)
+        _put_complex(out, zout, slots, k + 4 * j, i, z)
+        if polar:
+            _put(out, zout, slots, k + 4 * j + 2, i, modulus(z) if vok else NAN)
+            _put(out, zout, slots, k + 4 * j + 3, i, phase_degrees(z) if vok else NAN)
     return q
 
 
 @njit(cache=True, error_model="numpy")
 def _sensitivities(
-    out: np.ndarray, slots: np.ndarray, base: int, i: int, x: np.ndarray, given: np.ndarray,
-    imperial: bool, r: Ratios, p: Pair, kind: int,
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, base: int, i: int, x: np.ndarray,
+    given: np.ndarray, imperial: bool, r: Ratios, p: Pair, kind: int,
 ) -> None:  # fmt: skip
     """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted."""
     k0 = base + SENS
@@ -347,101 +355,89 @@ def _sensitivities(
     for q in range(4):
         for j in range(n):
             v = d[q, j]
-            _put(out, slots, k0 + q * n + j, i, v if math.isfinite(v) else NAN)
+            _put(out, zout, slots, k0 + q * n + j, i, v if math.isfinite(v) else NAN)
 
 
 @njit(cache=True, error_model="numpy")
 def _handling(
-    out: np.ndarray, slots: np.ndarray, k: int, i: int, hq: np.ndarray, zeta: float,
-    wn: float, phi_beta: float,
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, hq: np.ndarray,
+    zeta: float, wn: float, phi_beta: float,
 ) -> None:  # fmt: skip
     """MIL-F-8785C Table VI for one method's Dutch roll (``hq``: class, category, phase)."""
     if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
         for j in range(14):
-            _put(out, slots, k + j, i, NAN)
+            _put(out, zout, slots, k + j, i, NAN)
         return
     ok = math.isfinite(zeta) and math.isfinite(wn) and math.isfinite(phi_beta)
     m = handling.dutch_roll_minima(hq[0], hq[1], hq[2], wn, phi_beta)
-    _put(out, slots, k, i, handling.dutch_roll_level(zeta, wn, m) if ok else NAN)
+    _put(out, zout, slots, k, i, handling.dutch_roll_level(zeta, wn, m) if ok else NAN)
     values = (zeta, zeta * wn, wn)
     minima = (m.zeta, m.zeta_omega_n, m.omega_n)
     for j in range(3):
-        _put(out, slots, k + 1 + 4 * j, i, values[j] if ok else NAN)
+        _put(out, zout, slots, k + 1 + 4 * j, i, values[j] if ok else NAN)
         for L in range(3):
-            _put(out, slots, k + 2 + 4 * j + L, i, minima[j][L] if ok else NAN)
-    _put(out, slots, k + 13, i, wn * wn * phi_beta if ok else NAN)
+            _put(out, zout, slots, k + 2 + 4 * j + L, i, minima[j][L] if ok else NAN)
+    _put(out, zout, slots, k + 13, i, wn * wn * phi_beta if ok else NAN)
 
 
 @njit(cache=True, error_model="numpy")
 def _handling_other(
-    out: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray, r: Ratios, sol: exact.Exact
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray, r: Ratios,
+    sol: exact.Exact,
 ) -> None:  # fmt: skip
     """MIL-F-8785C Tables VII-VIII and the roll-spiral rule, from the exact solver's modes."""
     k = HQ_OTHER
     if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
         for j in range(18):
-            _put(out, slots, k + j, i, NAN)
+            _put(out, zout, slots, k + j, i, NAN)
         return
-    _put(out, slots, k, i, float(hq[0]))
-    _put(out, slots, k + 1, i, float(hq[1]))
-    _put(out, slots, k + 2, i, float(hq[2]))
+    _put(out, zout, slots, k, i, float(hq[0]))
+    _put(out, zout, slots, k + 1, i, float(hq[1]))
+    _put(out, zout, slots, k + 2, i, float(hq[2]))
     single = sol.dutch.ok and not sol.coupled
     coupled = sol.dutch.ok and sol.coupled
     # The roll mode: its time constant, where it converges.
     rs = sol.roll.real / r.ts if single else NAN
     tau = -1.0 / rs if rs < 0.0 else NAN
     limits = handling.roll_maxima(hq[0], hq[1])
-    _put(out, slots, k + 3, i, handling.level_at_most(tau, limits) if single else NAN)
-    _put(out, slots, k + 4, i, tau)
+    _put(out, zout, slots, k + 3, i, handling.level_at_most(tau, limits) if single else NAN)
+    _put(out, zout, slots, k + 4, i, tau)
     for L in range(3):
-        _put(out, slots, k + 5 + L, i, limits[L] if single else NAN)
+        _put(out, zout, slots, k + 5 + L, i, limits[L] if single else NAN)
     # The spiral: its time to double, where it diverges (a convergent one meets Level 1).
     limits = handling.spiral_minima(hq[1])
     level, t2 = handling.spiral_level(sol.spiral.real / r.ts if single else NAN, limits)
-    _put(out, slots, k + 8, i, level)
-    _put(out, slots, k + 9, i, t2)
+    _put(out, zout, slots, k + 8, i, level)
+    _put(out, zout, slots, k + 9, i, t2)
     for L in range(3):
-        _put(out, slots, k + 10 + L, i, limits[L] if single else NAN)
+        _put(out, zout, slots, k + 10 + L, i, limits[L] if single else NAN)
     # The coupled roll-spiral oscillation: its zeta omega_n, the damping rate.
     zw = -sol.roll.real / r.ts if coupled else NAN
     limits = handling.ROLL_SPIRAL_MIN
-    _put(out, slots, k + 13, i, handling.level_at_least(zw, limits) if coupled else NAN)
-    _put(out, slots, k + 14, i, zw)
+    _put(out, zout, slots, k + 13, i, handling.level_at_least(zw, limits) if coupled else NAN)
+    _put(out, zout, slots, k + 14, i, zw)
     for L in range(3):
-        _put(out, slots, k + 15 + L, i, limits[L] if coupled else NAN)
-
-
-@njit(cache=True, error_model="numpy")
-def _component(
-    out: np.ndarray, slots: np.ndarray, k: int, i: int, z: complex, ok: bool, polar: bool
-) -> None:
-    """One eigenvector component: re, im and, if ``polar``, magnitude and phase."""
-    if not ok:
-        z = complex(NAN, NAN)
-    _put_complex(out, slots, k, i, z)
-    if polar:
-        _put(out, slots, k + 2, i, modulus(z) if ok else NAN)
-        _put(out, slots, k + 3, i, phase_degrees(z) if ok else NAN)
+        _put(out, zout, slots, k + 15 + L, i, limits[L] if coupled else NAN)
 
 
 @njit(cache=True, error_model="numpy")
 def _errors(
-    out: np.ndarray, slots: np.ndarray, i: int, base: int, p: Pair, qa: Quantities, e: Pair,
-    qe: Quantities,
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, base: int, p: Pair,
+    qa: Quantities, e: Pair, qe: Quantities,
 ) -> None:  # fmt: skip
     """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d
     (``qa``, ``qe``: the quantities of the approximation's pair ``p`` and of exact's ``e``)."""
     if not (p.ok and e.ok):
         for j in range(3):
-            _put(out, slots, base + ERRORS + j, i, NAN)
+            _put(out, zout, slots, base + ERRORS + j, i, NAN)
         return
-    _put(out, slots, base + ERRORS, i, modulus(p.lam - e.lam) / modulus(e.lam))
+    _put(out, zout, slots, base + ERRORS, i, modulus(p.lam - e.lam) / modulus(e.lam))
     _put(
-        out, slots, base + ERRORS + 1, i,
+        out, zout, slots, base + ERRORS + 1, i,
         (qa.damping_rate - qe.damping_rate) / abs(qe.damping_rate),
     )  # fmt: skip
     _put(
-        out, slots, base + ERRORS + 2, i,
+        out, zout, slots, base + ERRORS + 2, i,
         (qa.damped_frequency - qe.damped_frequency) / abs(qe.damped_frequency),
     )  # fmt: skip
 
@@ -462,7 +458,9 @@ def agrees(p: Pair, e: Pair) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def _other(out: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exact) -> None:
+def _other(
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exact
+) -> None:
     """Roll, spiral and a coupled roll-spiral pair; a mode is reported whole or not at all."""
     rs_roll = sol.roll.real / r.ts
     rs_spiral = sol.spiral.real / r.ts
@@ -475,27 +473,27 @@ def _other(out: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exa
     )
     coupled = ok and sol.coupled
     single = ok and not sol.coupled
-    _put(out, slots, OTHER_OK, i, 1.0 if ok else 0.0)
-    _put(out, slots, OTHER_COUPLED, i, 1.0 if coupled else 0.0)
+    _put(out, zout, slots, OTHER_OK, i, 1.0 if ok else 0.0)
+    _put(out, zout, slots, OTHER_COUPLED, i, 1.0 if coupled else 0.0)
     for k, root, rs in ((ROLL, sol.roll, rs_roll), (SPIRAL, sol.spiral, rs_spiral)):
         t = -1.0 / rs
         decays = single and rs < 0.0
-        _put(out, slots, k, i, root.real if single else NAN)
-        _put(out, slots, k + 1, i, rs if single else NAN)
-        _put(out, slots, k + 2, i, t if decays else NAN)
-        _put(out, slots, k + 3, i, LN2 * t if decays else NAN)
-        _put(out, slots, k + 4, i, -LN2 * t if single and rs > 0.0 else NAN)
+        _put(out, zout, slots, k, i, root.real if single else NAN)
+        _put(out, zout, slots, k + 1, i, rs if single else NAN)
+        _put(out, zout, slots, k + 2, i, t if decays else NAN)
+        _put(out, zout, slots, k + 3, i, LN2 * t if decays else NAN)
+        _put(out, zout, slots, k + 4, i, -LN2 * t if single and rs > 0.0 else NAN)
     pair = Pair(sol.roll, sol.spiral, coupled, coupled)
     q = quantities(pair, 1.0 / r.ts)
-    _put_complex(out, slots, ROLL_SPIRAL, i, sol.roll if coupled else complex(NAN, NAN))
-    _put_complex(out, slots, ROLL_SPIRAL + 2, i, q.per_s)
-    _put(out, slots, ROLL_SPIRAL + 4, i, q.damping_rate)
-    _put(out, slots, ROLL_SPIRAL + 5, i, q.damped_frequency)
-    _put(out, slots, ROLL_SPIRAL + 6, i, q.natural_frequency)
-    _put(out, slots, ROLL_SPIRAL + 7, i, q.damping_ratio)
-    _put(out, slots, ROLL_SPIRAL + 8, i, q.period)
-    _put(out, slots, ROLL_SPIRAL + 9, i, q.time_to_half)
-    _put(out, slots, ROLL_SPIRAL + 10, i, q.time_to_double)
+    _put_complex(out, zout, slots, ROLL_SPIRAL, i, sol.roll if coupled else complex(NAN, NAN))
+    _put_complex(out, zout, slots, ROLL_SPIRAL + 2, i, q.per_s)
+    _put(out, zout, slots, ROLL_SPIRAL + 4, i, q.damping_rate)
+    _put(out, zout, slots, ROLL_SPIRAL + 5, i, q.damped_frequency)
+    _put(out, zout, slots, ROLL_SPIRAL + 6, i, q.natural_frequency)
+    _put(out, zout, slots, ROLL_SPIRAL + 7, i, q.damping_ratio)
+    _put(out, zout, slots, ROLL_SPIRAL + 8, i, q.period)
+    _put(out, zout, slots, ROLL_SPIRAL + 9, i, q.time_to_half)
+    _put(out, zout, slots, ROLL_SPIRAL + 10, i, q.time_to_double)
 
 
 @njit(cache=True, error_model="numpy")
@@ -506,6 +504,7 @@ def _row(
     methods: int,
     slots: np.ndarray,
     out: np.ndarray,
+    zout: np.ndarray,
     status: np.ndarray,
     i: int,
     use_w: bool,
@@ -544,59 +543,59 @@ def _row(
             need |= 2
     if need != 0:
         return need
-    _put(out, slots, RATIO_BASE, i, r.Yb)
-    _put(out, slots, RATIO_BASE + 1, i, r.Yp)
-    _put(out, slots, RATIO_BASE + 2, i, r.Yr)
-    _put(out, slots, RATIO_BASE + 3, i, r.gy)
-    _put(out, slots, RATIO_BASE + 4, i, r.lb)
-    _put(out, slots, RATIO_BASE + 5, i, r.lp)
-    _put(out, slots, RATIO_BASE + 6, i, r.lr)
-    _put(out, slots, RATIO_BASE + 7, i, r.nb)
-    _put(out, slots, RATIO_BASE + 8, i, r.np)
-    _put(out, slots, RATIO_BASE + 9, i, r.nr)
-    _put(out, slots, RATIO_BASE + 10, i, r.ts)
+    _put(out, zout, slots, RATIO_BASE, i, r.Yb)
+    _put(out, zout, slots, RATIO_BASE + 1, i, r.Yp)
+    _put(out, zout, slots, RATIO_BASE + 2, i, r.Yr)
+    _put(out, zout, slots, RATIO_BASE + 3, i, r.gy)
+    _put(out, zout, slots, RATIO_BASE + 4, i, r.lb)
+    _put(out, zout, slots, RATIO_BASE + 5, i, r.lp)
+    _put(out, zout, slots, RATIO_BASE + 6, i, r.lr)
+    _put(out, zout, slots, RATIO_BASE + 7, i, r.nb)
+    _put(out, zout, slots, RATIO_BASE + 8, i, r.np)
+    _put(out, zout, slots, RATIO_BASE + 9, i, r.nr)
+    _put(out, zout, slots, RATIO_BASE + 10, i, r.ts)
     abs_lp = abs(r.lp)
     q_e = quantities(sol_e.dutch, 1.0 / r.ts)
     if methods & 1:
-        q_e = _mode(out, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
+        q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
                     W_COUPLED if sol_e.coupled else 0, NAN, codes, parts)  # fmt: skip
     if methods & 2:
         within = abs_lp >= traditional.VALIDITY_LIMIT
-        q = _mode(out, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
+        q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
                   0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts)  # fmt: skip
         if methods & 1:
-            _errors(out, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
+            _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
     if methods & 4:
         within = abs_lp >= improved.VALIDITY_LIMIT
         flags = 0 if within else W_IMP
         if imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
-        q = _mode(out, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
+        q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
                   flags, agrees(imp, sol_e.dutch), codes, parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
-        _put(out, slots, base, i, c.R_Ds if imp.ok else NAN)
-        _put(out, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
-        _put(out, slots, base + 2, i, c.R_Dp if imp.ok else NAN)
-        _put(out, slots, base + 3, i, c.yaw if imp.ok else NAN)
-        _put(out, slots, base + 4, i, c.coupling if imp.ok else NAN)
-        _put(out, slots, base + 5, i, c.phase if imp.ok else NAN)
+        _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
+        _put(out, zout, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
+        _put(out, zout, slots, base + 2, i, c.R_Dp if imp.ok else NAN)
+        _put(out, zout, slots, base + 3, i, c.yaw if imp.ok else NAN)
+        _put(out, zout, slots, base + 4, i, c.coupling if imp.ok else NAN)
+        _put(out, zout, slots, base + 5, i, c.phase if imp.ok else NAN)
         if methods & 1:
-            _errors(out, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
+            _errors(out, zout, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
     if methods & 1 and parts & PART_SENS_EXACT:
-        _sensitivities(out, slots, EXACT * _NM, i, raw[i], given[i], imperial[i], r1,
+        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], given[i], imperial[i], r1,
                        sol_e.dutch, EXACT)  # fmt: skip
     if methods & 4 and parts & PART_SENS_IMPROVED:
-        _sensitivities(out, slots, IMPROVED * _NM, i, raw[i], given[i], imperial[i], r, imp,
+        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], given[i], imperial[i], r, imp,
                        IMPROVED)  # fmt: skip
     if methods & 8:
-        _mode(out, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
+        _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
               W_COUPLED if sol_f.coupled else 0, NAN, codes, parts)  # fmt: skip
     if methods & 1:
-        _other(out, slots, i, r1, sol_e)
+        _other(out, zout, slots, i, r1, sol_e)
     elif methods & 8:
-        _other(out, slots, i, rp, sol_f)
+        _other(out, zout, slots, i, rp, sol_f)
     if parts & PART_HQ:
-        _handling_other(out, slots, i, codes, r1, sol_e)
+        _handling_other(out, zout, slots, i, codes, r1, sol_e)
     return 0
 
 
@@ -608,6 +607,7 @@ def _all_rows(
     methods: int,
     slots: np.ndarray,
     out: np.ndarray,
+    zout: np.ndarray,
     status: np.ndarray,
     need: np.ndarray,
     hq: np.ndarray,
@@ -615,7 +615,9 @@ def _all_rows(
 ) -> None:
     w = np.zeros((2, 4), dtype=np.complex128)
     for i in prange(raw.shape[0]):
-        need[i] = _row(raw, given, imperial, methods, slots, out, status, i, False, w, hq, parts)
+        need[i] = _row(
+            raw, given, imperial, methods, slots, out, zout, status, i, False, w, hq, parts
+        )
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -626,6 +628,7 @@ def _some_rows(
     methods: int,
     slots: np.ndarray,
     out: np.ndarray,
+    zout: np.ndarray,
     status: np.ndarray,
     rows: np.ndarray,
     w: np.ndarray,
@@ -633,7 +636,9 @@ def _some_rows(
     parts: int,
 ) -> None:
     for t in prange(rows.shape[0]):
-        _row(raw, given, imperial, methods, slots, out, status, rows[t], True, w[t], hq, parts)
+        _row(
+            raw, given, imperial, methods, slots, out, zout, status, rows[t], True, w[t], hq, parts
+        )
 
 
 @njit(cache=True, error_model="numpy")
@@ -679,30 +684,94 @@ parallel regions launched from several threads at once, and the kernel uses ever
 
 
 @dataclass(frozen=True, slots=True)
+class Plan:
+    """Where the kernel puts the outputs a call wants (:func:`plan`).
+
+    ``slots[k]`` is output ``OUTPUTS[k]``'s column in :meth:`Solution.matrix` (-1: not wanted).
+    ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
+    both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
+    ``parts``: the ``PART_*`` bits of the optional groups wanted. ``gather``: the matrix's
+    columns from real rows, from complex rows' real parts, from their imaginary parts.
+    """
+
+    slots: NDArray[np.int64]
+    place: NDArray[np.int64]
+    n_real: int
+    n_complex: int
+    parts: int
+    gather: tuple[tuple[NDArray[np.intp], NDArray[np.intp]], ...]
+
+
+@dataclass(frozen=True, slots=True)
 class Solution:
     """The kernel's answer for N aircraft.
 
-    ``out[:, slots[k]]`` is output ``OUTPUTS[k]`` for every k with ``slots[k] >= 0``, a contiguous
-    column (``out`` is the transpose of a C-ordered (K, N) matrix); ``status`` is
-    0 for an aircraft that was evaluated and the code of its failed input check otherwise (its
-    outputs are then unset). ``methods`` are the methods evaluated.
+    Output ``OUTPUTS[k]`` is wanted where ``slots[k] >= 0``. The kernel wrote it into
+    ``real[place[k]]`` (N floats) or, complex, into ``cplx[place[k]]`` (N complex), so that
+    every column is a contiguous view. ``status`` is 0 for an aircraft that was evaluated and
+    the code of its failed input check otherwise (its outputs are then unset). ``methods`` are
+    the methods evaluated.
     """
 
     n: int
     methods: tuple[str, ...]
-    out: NDArray[np.float64]
-    slots: NDArray[np.int64]
+    real: NDArray[np.float64]
+    cplx: NDArray[np.complex128]
+    plan: Plan
     status: NDArray[np.int64]
 
+    @property
+    def slots(self) -> NDArray[np.int64]:
+        """Output ``OUTPUTS[k]``'s column in :meth:`matrix`, -1 where not wanted."""
+        return self.plan.slots
+
     def column(self, name: str) -> NDArray[np.float64]:
-        """Output ``name`` (one of :data:`OUTPUTS`), a column of ``out``."""
-        s = int(self.slots[_INDEX[name]])
-        if s < 0:
+        """Output ``name`` (one of :data:`OUTPUTS`), a view of N floats."""
+        k = _INDEX[name]
+        if self.plan.slots[k] < 0:
             raise KeyError(name)
-        return self.out[:, s]
+        col: NDArray[np.float64]
+        if k in _IM:
+            col = self.cplx[self.plan.place[k - 1]].imag
+        elif k in _RE:
+            col = self.cplx[self.plan.place[k]].real
+        else:
+            col = self.real[self.plan.place[k]]
+        return col
+
+    def complex_column(self, name: str) -> NDArray[np.complex128]:
+        """Outputs ``name.re`` and ``name.im`` as one complex column, a view."""
+        k = _INDEX[f"{name}.re"]
+        if self.plan.slots[k] < 0:
+            raise KeyError(name)
+        col: NDArray[np.complex128] = self.cplx[self.plan.place[k]]
+        return col
+
+    def matrix(self, rows: NDArray[np.intp] | None = None) -> NDArray[np.float64]:
+        """The outputs of the aircraft ``rows`` (default all), a row each: column ``slots[k]``
+        is output ``OUTPUTS[k]``."""
+        real = self.real if rows is None else self.real[:, rows]
+        cplx = self.cplx if rows is None else self.cplx[:, rows]
+        out = np.empty((real.shape[1], self.plan.n_real + 2 * self.plan.n_complex))
+        (rc, rr), (zc, zr), (ic, ir) = self.plan.gather
+        out[:, rc] = real[rr].T
+        out[:, zc] = cplx[zr].real.T
+        out[:, ic] = cplx[ir].imag.T
+        return out
+
+    def blank(self, rows: NDArray[np.intp]) -> None:
+        """NaN in every output of the aircraft ``rows``."""
+        self.real[:, rows] = np.nan
+        self.cplx[:, rows] = complex(np.nan, np.nan)
 
 
 _INDEX = {name: k for k, name in enumerate(OUTPUTS)}
+_RE = frozenset(
+    k for k, name in enumerate(OUTPUTS[:-1])
+    if name.endswith(".re") and OUTPUTS[k + 1] == f"{name[:-3]}.im"
+)  # fmt: skip
+"""The ``.re`` of each complex output; its ``.im`` is the next."""
+_IM = frozenset(k + 1 for k in _RE)
 
 
 def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
@@ -766,10 +835,10 @@ def solve(
         if hq is None
         else np.ascontiguousarray(hq, dtype=np.int64)
     )
-    slots, nslots, parts = _slots(methods, None if wanted is None else tuple(wanted), with_hq)
-    # Column-major: each output is one contiguous column, read as a whole by the columnar
-    # answer; a row is written to K streams at once, which the cache holds for any K here.
-    buf = np.empty((nslots, n))
+    p = plan(methods, None if wanted is None else tuple(wanted), with_hq)
+    # A row per output: each is one contiguous column for the columnar answer; an aircraft is
+    # written to K streams at once, which the cache holds for any K here.
+    buf = (np.empty((p.n_real, n)), np.empty((p.n_complex, n), dtype=np.complex128))
     status = np.empty(n, dtype=np.int64)
     need = np.empty(n, dtype=np.int64)
     mask = sum(1 << METHODS.index(m) for m in methods)
@@ -783,15 +852,18 @@ def solve(
         if use != threads:
             numba.set_num_threads(use)
         try:
-            _all_rows(raw, given, imperial, mask, slots, buf, status, need, codes, parts)
+            _all_rows(
+                raw, given, imperial, mask, p.place, buf[0], buf[1], status, need, codes, p.parts
+            )
             if need.any():
                 rows = np.flatnonzero(need)
                 w = _lapack_roots(raw, given, imperial, rows)
-                _some_rows(raw, given, imperial, mask, slots, buf, status, rows, w, codes, parts)
+                _some_rows(raw, given, imperial, mask, p.place, buf[0], buf[1], status, rows,
+                           w, codes, p.parts)  # fmt: skip
         finally:
             if use != threads:
                 numba.set_num_threads(threads)
-    return Solution(n=n, methods=methods, out=buf.T, slots=slots, status=status)
+    return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
 
 
 ROWS_PER_THREAD = 2000
@@ -799,14 +871,35 @@ ROWS_PER_THREAD = 2000
 
 
 @functools.lru_cache(maxsize=256)
-def _slots(
-    methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool = False
-) -> tuple[NDArray[np.int64], int, int]:
+def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool = False) -> Plan:
+    """Where :func:`solve` puts the outputs ``wanted`` (default :func:`default_outputs`)."""
     # A name asked for twice gets one slot: the matrix has a column per distinct output.
     names = default_outputs(methods, with_hq) if wanted is None else tuple(dict.fromkeys(wanted))
     slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
     for s, name in enumerate(names):
         slots[_INDEX[name]] = s
+    # A complex output is written whole when either part is wanted: both get a column.
+    for k in _RE:
+        if slots[k] >= 0 or slots[k + 1] >= 0:
+            for j in (k, k + 1):
+                if slots[j] < 0:
+                    slots[j] = slots.max() + 1
+    place = np.full(len(OUTPUTS), -1, dtype=np.int64)
+    n_real = n_complex = 0
+    gather: list[list[int]] = [[], [], [], [], [], []]
+    for k in np.flatnonzero(slots >= 0).tolist():
+        if k in _RE:
+            place[k] = n_complex
+            gather[2].append(int(slots[k]))
+            gather[3].append(n_complex)
+            gather[4].append(int(slots[k + 1]))
+            gather[5].append(n_complex)
+            n_complex += 1
+        elif k not in _IM:
+            place[k] = n_real
+            gather[0].append(int(slots[k]))
+            gather[1].append(n_real)
+            n_real += 1
     parts = 0
     for m, bit in (("exact", PART_SENS_EXACT), ("improved", PART_SENS_IMPROVED)):
         k = offset(m) + SENS
@@ -814,7 +907,9 @@ def _slots(
             parts |= bit
     if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
         parts |= PART_HQ
-    return slots, int((slots >= 0).sum()), parts
+    ix = [np.array(g, dtype=np.intp) for g in gather]
+    return Plan(slots, place, n_real, n_complex, parts,
+                ((ix[0], ix[1]), (ix[2], ix[3]), (ix[4], ix[5])))  # fmt: skip
 
 
 def _lapack_roots(

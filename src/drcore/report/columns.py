@@ -5,9 +5,9 @@ does not exist is masked (``numpy.ma.MaskedArray``, zeros under the mask, never 
 
 Which columns a group has depends on the request (methods, ``fields``), never on the data: a
 warning is a boolean column that is always there. The arrays are views of the solution's
-matrix (the complex ones its two columns joined): nothing else is copied but the masks, and a
-column without gaps has no mask array
-(``numpy.ma.nomask``; ``numpy.ma.getmaskarray`` still gives one).
+buffers (the kernel writes a complex output as complex): nothing is copied but the masks, and
+a column without gaps has no mask array (``numpy.ma.nomask``; ``numpy.ma.getmaskarray`` still
+gives one).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import METHODS, OUTPUTS, Solution
+from drcore.kernel import METHODS, Solution
 from drcore.report.table import (
     COLUMN_GROUPS,
     HQ_COLUMNS,
@@ -121,33 +121,26 @@ def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[s
     check (``sol.status`` not 0) is masked in every float and complex column and False in
     every boolean one.
     """
-    index = {name: int(s) for name, s in zip(OUTPUTS, sol.slots.tolist(), strict=True) if s >= 0}
-    out = sol.out
     bad = np.flatnonzero(sol.status)
     if bad.size:
-        out[bad] = np.nan
+        sol.blank(bad)
     wrap = _masked if masked else _plain
     answer: dict[str, dict[str, NDArray[Any]]] = {}
-    bits: dict[int, NDArray[np.int64]] = {}
+    bits: dict[str, NDArray[np.int64]] = {}
     for g, cols in lay.items():
         res: dict[str, NDArray[Any]] = {}
         for c in cols:
             if c.kind == "complex":
-                s = index[f"{c.output}.re"]
-                z = np.empty(sol.n, dtype=np.complex128)
-                z.real = out[:, s]
-                z.imag = out[:, s + 1]
-                res[c.name] = wrap(z)
+                res[c.name] = wrap(sol.complex_column(c.output))
             elif c.kind == "warning":
-                s = index[c.output]
-                if s not in bits:
-                    col = out[:, s]
-                    bits[s] = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
-                res[c.name] = (bits[s] >> c.bit & 1).astype(bool)
+                if c.output not in bits:
+                    col = sol.column(c.output)
+                    bits[c.output] = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
+                res[c.name] = (bits[c.output] >> c.bit & 1).astype(bool)
             elif c.kind == "bool":
-                res[c.name] = out[:, index[c.output]] == 1.0
+                res[c.name] = sol.column(c.output) == 1.0
             else:
-                res[c.name] = wrap(out[:, index[c.output]])
+                res[c.name] = wrap(sol.column(c.output))
         answer[g] = res
     return answer
 

@@ -226,7 +226,7 @@ def reports(
     """The reports of the aircraft ``rows`` of ``sol`` (default all), in order."""
     build = builder(sol)
     idx = range(sol.n) if rows is None else rows
-    values = python_rows(sol.out if rows is None else sol.out[np.asarray(idx, dtype=np.intp)])
+    values = python_rows(sol.matrix(None if rows is None else np.asarray(idx, dtype=np.intp)))
     # Hundreds of small acyclic dicts per report: the cyclic collector would only rescan the
     # growing heap again and again (most of the time of a large batch).
     enabled = gc.isenabled()
