@@ -531,7 +531,7 @@ def _row(
     c = improved.components(r)
     imp = improved.roots(r, c)
     # Exact also for the approximations' agreement with it, when only they are asked for.
-    codes = hq[i]
+    codes = hq[i] if hq.shape[0] > 1 else hq[0]  # one row: every aircraft's
     if methods & 7 or codes[0] >= 0:
         sol_e, good = _exact_roots(r1, _estimate(imp, trad), use_w, w[0])
         if not good:
@@ -641,6 +641,34 @@ def _some_rows(
         )
 
 
+@njit(cache=True, parallel=True, error_model="numpy")
+def _unset(
+    real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
+    anywhere: np.ndarray,
+) -> None:  # fmt: skip
+    """:meth:`Solution.unset`, a column at a time in parallel (``cplx`` as floats: re, im)."""
+    nr = real.shape[0]
+    for k in prange(nr + cplx.shape[0]):
+        found = False
+        if k < nr:
+            for i in range(real.shape[1]):
+                bad = not math.isfinite(real[k, i])
+                if bad:
+                    real[k, i] = 0.0
+                    found = True
+                missing[k, i] = bad
+        else:
+            c = k - nr
+            for i in range(missing_c.shape[1]):
+                bad = not (math.isfinite(cplx[c, 2 * i]) and math.isfinite(cplx[c, 2 * i + 1]))
+                if bad:
+                    cplx[c, 2 * i] = 0.0
+                    cplx[c, 2 * i + 1] = 0.0
+                    found = True
+                missing_c[c, i] = bad
+        anywhere[k] = found
+
+
 @njit(cache=True, error_model="numpy")
 def _matrices(
     raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, rows: np.ndarray, a: np.ndarray
@@ -690,10 +718,12 @@ class Plan:
     ``slots[k]`` is output ``OUTPUTS[k]``'s column in :meth:`Solution.matrix` (-1: not wanted).
     ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
     both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
-    ``parts``: the ``PART_*`` bits of the optional groups wanted. ``gather``: the matrix's
+    ``methods``: the methods' bits (1 << METHODS.index); ``parts``: the ``PART_*`` bits of the
+    optional groups wanted. ``gather``: the matrix's
     columns from real rows, from complex rows' real parts, from their imaginary parts.
     """
 
+    methods: int
     slots: NDArray[np.int64]
     place: NDArray[np.int64]
     n_real: int
@@ -739,6 +769,16 @@ class Solution:
             col = self.real[self.plan.place[k]]
         return col
 
+    def row_of(self, name: str) -> tuple[bool, int]:
+        """Whether output ``name`` is (a part of) a complex one, and its row in ``cplx`` if so,
+        else in ``real``."""
+        k = _INDEX[name]
+        if self.plan.slots[k] < 0:
+            raise KeyError(name)
+        if k in _IM:
+            return True, int(self.plan.place[k - 1])
+        return k in _RE, int(self.plan.place[k])
+
     def complex_column(self, name: str) -> NDArray[np.complex128]:
         """Outputs ``name.re`` and ``name.im`` as one complex column, a view."""
         k = _INDEX[f"{name}.re"]
@@ -758,6 +798,16 @@ class Solution:
         out[:, zc] = cplx[zr].real.T
         out[:, ic] = cplx[ir].imag.T
         return out
+
+    def unset(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
+        """Where each output does not exist (not finite), a row per row of ``real`` and of
+        ``cplx``, with those values set to 0 in place; and whether each row has any."""
+        missing = (np.empty(self.real.shape, dtype=np.bool_),
+                   np.empty(self.cplx.shape, dtype=np.bool_))  # fmt: skip
+        anywhere = np.empty(self.real.shape[0] + self.cplx.shape[0], dtype=np.bool_)
+        with _LOCK:
+            _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere)
+        return missing[0], missing[1], anywhere
 
     def blank(self, rows: NDArray[np.intp]) -> None:
         """NaN in every output of the aircraft ``rows``."""
@@ -830,18 +880,13 @@ def solve(
     """
     n = raw.shape[0]
     with_hq = hq is not None and bool((hq[:, 0] >= 0).any())
-    codes = (
-        np.full((n, 3), -1, dtype=np.int64)
-        if hq is None
-        else np.ascontiguousarray(hq, dtype=np.int64)
-    )
+    codes = _NO_HQ if hq is None else np.ascontiguousarray(hq, dtype=np.int64)
     p = plan(methods, None if wanted is None else tuple(wanted), with_hq)
     # A row per output: each is one contiguous column for the columnar answer; an aircraft is
     # written to K streams at once, which the cache holds for any K here.
     buf = (np.empty((p.n_real, n)), np.empty((p.n_complex, n), dtype=np.complex128))
     status = np.empty(n, dtype=np.int64)
     need = np.empty(n, dtype=np.int64)
-    mask = sum(1 << METHODS.index(m) for m in methods)
     raw = np.ascontiguousarray(raw, dtype=np.float64)
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
@@ -852,13 +897,12 @@ def solve(
         if use != threads:
             numba.set_num_threads(use)
         try:
-            _all_rows(
-                raw, given, imperial, mask, p.place, buf[0], buf[1], status, need, codes, p.parts
-            )
+            _all_rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need,
+                      codes, p.parts)  # fmt: skip
             if need.any():
                 rows = np.flatnonzero(need)
                 w = _lapack_roots(raw, given, imperial, rows)
-                _some_rows(raw, given, imperial, mask, p.place, buf[0], buf[1], status, rows,
+                _some_rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, rows,
                            w, codes, p.parts)  # fmt: skip
         finally:
             if use != threads:
@@ -866,6 +910,8 @@ def solve(
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
 
 
+_NO_HQ = np.full((1, 3), -1, dtype=np.int64)
+"""No aircraft asked for handling qualities (one row, read for every aircraft)."""
 ROWS_PER_THREAD = 2000
 """Aircraft per thread at the least: a batch of fewer than twice this runs on one thread."""
 
@@ -908,7 +954,8 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
     if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
         parts |= PART_HQ
     ix = [np.array(g, dtype=np.intp) for g in gather]
-    return Plan(slots, place, n_real, n_complex, parts,
+    bits = sum(1 << METHODS.index(m) for m in methods)
+    return Plan(bits, slots, place, n_real, n_complex, parts,
                 ((ix[0], ix[1]), (ix[2], ix[3]), (ix[4], ix[5])))  # fmt: skip
 
 

@@ -99,39 +99,44 @@ def outputs(lay: Layout) -> list[str]:
     return list(names)
 
 
-def _masked(x: NDArray[Any]) -> np.ma.MaskedArray[Any, Any]:
-    """Not finite to a mask over zeros, in place: the solution is not used again."""
-    missing = ~np.isfinite(x)
-    if missing.any():
-        np.copyto(x, 0, where=missing)
-        return np.ma.MaskedArray(x, mask=missing)
-    return np.ma.MaskedArray(x, mask=np.ma.nomask)
-
-
-def _plain(x: NDArray[Any]) -> NDArray[Any]:
-    return x
-
-
 def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[str, NDArray[Any]]]:
     """``{group: {column: array}}`` of ``lay`` from ``sol`` (solved with :func:`outputs`); with
     ``masked`` False, plain arrays with NaN where a quantity does not exist (for a serializer
     that writes NaN as null).
 
-    Consumes ``sol``: its matrix becomes the answer's arrays. A row whose inputs failed their
+    Consumes ``sol``: its buffers become the answer's arrays. A row whose inputs failed their
     check (``sol.status`` not 0) is masked in every float and complex column and False in
     every boolean one.
     """
     bad = np.flatnonzero(sol.status)
     if bad.size:
         sol.blank(bad)
-    wrap = _masked if masked else _plain
+    if masked:
+        # Every gap found and zeroed in one pass over the buffers (a column at a time, on every
+        # core); a column without gaps gets no mask array.
+        missing, missing_c, anywhere = sol.unset()
+        nr = missing.shape[0]
+
+        def mask(name: str) -> Any:
+            part, k = sol.row_of(name)
+            if part:
+                return missing_c[k] if anywhere[nr + k] else np.ma.nomask
+            return missing[k] if anywhere[k] else np.ma.nomask
+
+        def real(name: str) -> NDArray[Any]:
+            return np.ma.MaskedArray(sol.column(name), mask=mask(name))
+
+        def cplx(name: str) -> NDArray[Any]:
+            return np.ma.MaskedArray(sol.complex_column(name), mask=mask(f"{name}.re"))
+    else:
+        real, cplx = sol.column, sol.complex_column
     answer: dict[str, dict[str, NDArray[Any]]] = {}
     bits: dict[str, NDArray[np.int64]] = {}
     for g, cols in lay.items():
         res: dict[str, NDArray[Any]] = {}
         for c in cols:
             if c.kind == "complex":
-                res[c.name] = wrap(sol.complex_column(c.output))
+                res[c.name] = cplx(c.output)
             elif c.kind == "warning":
                 if c.output not in bits:
                     col = sol.column(c.output)
@@ -140,7 +145,7 @@ def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[s
             elif c.kind == "bool":
                 res[c.name] = sol.column(c.output) == 1.0
             else:
-                res[c.name] = wrap(sol.column(c.output))
+                res[c.name] = real(c.output)
         answer[g] = res
     return answer
 
