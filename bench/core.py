@@ -4,6 +4,9 @@ repeats, interleaved, so that the machine's drift cancels). Prints one JSON line
 - ``columns_vs_eigvals``: ``evaluate_columns`` on 100,000 aircraft (exact, traditional, improved,
   eigenvectors included) on one thread, against ``numpy.linalg.eigvals`` on the same
   (100000, 6, 6) stack. Target <= 0.15.
+- ``roots_vectors_vs_eigvals``: the same with ``fields=["eigenvalue", "eigenvector"]``, the
+  scope of the prototype the first target came from (the roots and eigenvectors, no dimensional
+  quantities, errors, components or warnings).
 - ``batch_one_vs_evaluate``: ``evaluate_batch([a])`` against ``evaluate(a)``. Target <= 1.2.
 - ``threads_2_vs_1``: ``evaluate_columns`` on 1,000,000 aircraft on two threads against one.
   Target <= 0.65.
@@ -96,8 +99,13 @@ def main() -> None:
     drcore.evaluate_columns(cols, "imperial", methods)  # compile or load, warm caches
 
     numba.set_num_threads(1)
-    t_core, t_lapack = best(
-        [lambda: drcore.evaluate_columns(cols, "imperial", methods), lambda: np.linalg.eigvals(a)],
+    fields = ["eigenvalue", "eigenvector"]
+    t_core, t_lapack, t_roots = best(
+        [
+            lambda: drcore.evaluate_columns(cols, "imperial", methods),
+            lambda: np.linalg.eigvals(a),
+            lambda: drcore.evaluate_columns(cols, "imperial", methods, fields=fields),
+        ],
         args.repeat,
     )
     res = drcore.evaluate_columns(cols, "imperial", methods)
@@ -140,6 +148,7 @@ def main() -> None:
                 "benchmark": "drcore core",
                 "columns_vs_eigvals": round(t_core / t_lapack, 3),
                 "columns_s": round(t_core, 4),
+                "roots_vectors_vs_eigvals": round(t_roots / t_lapack, 3),
                 "eigvals_s": round(t_lapack, 4),
                 "n": args.n,
                 "exact_vs_lapack_max_rel": float(f"{worst:.2g}"),

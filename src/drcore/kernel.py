@@ -524,7 +524,7 @@ def _row(
     sol_e = none
     sol_f = none
     r1 = eq1(r)
-    rp = primed(r)
+    rp = primed(r) if methods & 8 else r1  # the full model's ratios, only for it
     # The closed forms, once: the approximations, and the estimate that seeds exact (neither
     # uses R_Y,pbar or I_xz, so Eq. 1's ratios give the same).
     trad = traditional.roots(r)
@@ -555,7 +555,7 @@ def _row(
     _put(out, zout, slots, RATIO_BASE + 9, i, r.nr)
     _put(out, zout, slots, RATIO_BASE + 10, i, r.ts)
     abs_lp = abs(r.lp)
-    q_e = quantities(sol_e.dutch, 1.0 / r.ts)
+    q_e = quantities(none.dutch, 1.0)  # exact's, written below when it runs
     if methods & 1:
         q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
                     W_COUPLED if sol_e.coupled else 0, NAN, codes, parts)  # fmt: skip
