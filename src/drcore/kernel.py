@@ -4,17 +4,18 @@
 numba's ``prange`` (every core by default; ``NUMBA_NUM_THREADS`` sets how many). One aircraft and
 ten million take the same compiled code. The few aircraft whose exact roots Newton-Bairstow does
 not settle are gathered, solved by LAPACK (``numpy.linalg.eigvals``) in one stacked call, and
-passed through the same per-aircraft function again with those roots.
+passed through the same per-aircraft function, in the same loop, again with those roots.
 
-The results are columns of one float matrix, a row per aircraft and a column per output named
-in :data:`OUTPUTS` (NaN where a
-quantity does not exist, 0/1 for booleans, a bit per warning code); ``slots`` says which outputs
-a caller wants and where each goes, so that a caller that wants two fields of a million aircraft
-holds two columns, not two hundred.
+The results are contiguous columns, N values per output named in :data:`OUTPUTS` (NaN where a
+quantity does not exist, 0/1 for booleans, a bit per warning code): a float buffer with a row
+per real output and a complex one with a row per complex output, so that every column of the
+columnar answer is a view. :func:`plan` says which outputs a caller wants and where each goes,
+so that a caller that wants two fields of a million aircraft holds two columns, not two hundred.
 
 Compiled functions are cached on disk (numba's ``cache=True``; ``NUMBA_CACHE_DIR`` moves the
 cache). numba checks only the file of the function it caches: after editing a module of
-``drcore.physics`` in a source checkout, delete ``src/drcore/__pycache__`` (``make clean``).
+``drcore.physics`` in a source checkout, delete the ``*.nbi`` and ``*.nbc`` files under
+``src/drcore`` (``make clean`` does, and removes the virtual environments too).
 """
 
 from __future__ import annotations
@@ -600,7 +601,7 @@ def _row(
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _all_rows(
+def _rows(
     raw: np.ndarray,
     given: np.ndarray,
     imperial: np.ndarray,
@@ -610,35 +611,21 @@ def _all_rows(
     zout: np.ndarray,
     status: np.ndarray,
     need: np.ndarray,
-    hq: np.ndarray,
-    parts: int,
-) -> None:
-    w = np.zeros((2, 4), dtype=np.complex128)
-    for i in prange(raw.shape[0]):
-        need[i] = _row(
-            raw, given, imperial, methods, slots, out, zout, status, i, False, w, hq, parts
-        )
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def _some_rows(
-    raw: np.ndarray,
-    given: np.ndarray,
-    imperial: np.ndarray,
-    methods: int,
-    slots: np.ndarray,
-    out: np.ndarray,
-    zout: np.ndarray,
-    status: np.ndarray,
     rows: np.ndarray,
     w: np.ndarray,
     hq: np.ndarray,
     parts: int,
 ) -> None:
-    for t in prange(rows.shape[0]):
-        _row(
-            raw, given, imperial, methods, slots, out, zout, status, rows[t], True, w[t], hq, parts
-        )
+    """:func:`_row` for every aircraft (``rows`` empty), ``need`` set where LAPACK's roots are
+    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again."""
+    again = rows.shape[0] > 0
+    m = rows.shape[0] if again else raw.shape[0]
+    for t in prange(m):
+        # numba's prange index is unsigned: both made int64, or they would unify to a float.
+        i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+        wt = w[t] if again else w[0]
+        need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt, hq,
+                       parts)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -897,19 +884,22 @@ def solve(
         if use != threads:
             numba.set_num_threads(use)
         try:
-            _all_rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need,
-                      codes, p.parts)  # fmt: skip
+            _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
+                  _NO_ROOTS, codes, p.parts)  # fmt: skip
             if need.any():
-                rows = np.flatnonzero(need)
+                rows = np.flatnonzero(need).astype(np.int64)
                 w = _lapack_roots(raw, given, imperial, rows)
-                _some_rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, rows,
-                           w, codes, p.parts)  # fmt: skip
+                _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows,
+                      w, codes, p.parts)  # fmt: skip
         finally:
             if use != threads:
                 numba.set_num_threads(threads)
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
 
 
+_ALL = np.empty(0, dtype=np.int64)
+"""No rows given to :func:`_rows`: every aircraft."""
+_NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
 _NO_HQ = np.full((1, 3), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""
 ROWS_PER_THREAD = 2000
