@@ -17,10 +17,11 @@ from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
+from drcore.kernel import parallel
 from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
 from drcore.physics.checks import GRAVITY, RAW, resolve
@@ -159,9 +160,9 @@ def input_error(code: int, raw: F64, i: int, index: int | None) -> InputError:
     return InputError(param, _EXPECTED[kind], got, index=index)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, parallel=True, error_model="numpy")
 def _check(raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray) -> None:
-    for i in range(raw.shape[0]):
+    for i in prange(raw.shape[0]):
         status[i] = resolve(raw[i], given[i], imperial[i])[0]
 
 
@@ -526,7 +527,8 @@ def normalize(
         batch = Batch(batch.raw, batch.given, batch.imperial, batch.names, batch.units,
                       batch.errors, hq, batch.body_axes)  # fmt: skip
     status = np.empty(batch.n, dtype=np.int64)
-    _check(batch.raw, batch.given, batch.imperial, status)
+    with parallel(batch.n):
+        _check(batch.raw, batch.given, batch.imperial, status)
     multi = batch.n > 1
     for i in np.flatnonzero(status).tolist():
         if i not in batch.errors:

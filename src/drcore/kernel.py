@@ -24,7 +24,7 @@ import contextlib
 import functools
 import math
 import threading
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numba
@@ -64,6 +64,7 @@ __all__ = [
     "free_response",
     "jacobian_columns",
     "offset",
+    "parallel",
     "solve",
     "written",
 ]
@@ -694,8 +695,24 @@ def free_response(
 
 
 _LOCK = threading.Lock()
-"""One evaluation at a time: numba's fallback threading layer (workqueue) is not safe for
-parallel regions launched from several threads at once, and the kernel uses every core anyway."""
+"""One parallel region at a time: numba's fallback threading layer (workqueue) is not safe for
+parallel regions launched from several threads at once, and each uses every core anyway."""
+
+
+@contextlib.contextmanager
+def parallel(n: int) -> Iterator[None]:
+    """Around a compiled parallel loop over ``n`` items: one such loop at a time, and a small
+    one on fewer threads (waking an idle thread costs more than its share of a few rows)."""
+    with _LOCK:
+        threads = numba.get_num_threads()
+        use = max(1, min(threads, n // ROWS_PER_THREAD))
+        if use != threads:
+            numba.set_num_threads(use)
+        try:
+            yield
+        finally:
+            if use != threads:
+                numba.set_num_threads(threads)
 
 
 @dataclass(frozen=True, slots=True)
@@ -792,7 +809,7 @@ class Solution:
         missing = (np.empty(self.real.shape, dtype=np.bool_),
                    np.empty(self.cplx.shape, dtype=np.bool_))  # fmt: skip
         anywhere = np.empty(self.real.shape[0] + self.cplx.shape[0], dtype=np.bool_)
-        with _LOCK:
+        with parallel(self.n):
             _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere)
         return missing[0], missing[1], anywhere
 
@@ -877,23 +894,14 @@ def solve(
     raw = np.ascontiguousarray(raw, dtype=np.float64)
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
-    with _LOCK:
-        # A small batch on fewer threads: waking an idle thread costs more than its rows.
-        threads = numba.get_num_threads()
-        use = max(1, min(threads, n // ROWS_PER_THREAD))
-        if use != threads:
-            numba.set_num_threads(use)
-        try:
-            _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-                  _NO_ROOTS, codes, p.parts)  # fmt: skip
-            if need.any():
-                rows = np.flatnonzero(need).astype(np.int64)
-                w = _lapack_roots(raw, given, imperial, rows)
-                _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows,
-                      w, codes, p.parts)  # fmt: skip
-        finally:
-            if use != threads:
-                numba.set_num_threads(threads)
+    with parallel(n):
+        _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
+              _NO_ROOTS, codes, p.parts)  # fmt: skip
+        if need.any():
+            rows = np.flatnonzero(need).astype(np.int64)
+            w = _lapack_roots(raw, given, imperial, rows)
+            _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
+                  codes, p.parts)  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
 
 
