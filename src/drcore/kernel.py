@@ -791,9 +791,9 @@ class Solution:
         col: NDArray[np.complex128] = self.cplx[self.plan.place[k]]
         return col
 
-    def matrix(self, rows: NDArray[np.intp] | None = None) -> NDArray[np.float64]:
-        """The outputs of the aircraft ``rows`` (default all), a row each: column ``slots[k]``
-        is output ``OUTPUTS[k]``."""
+    def matrix(self, rows: NDArray[np.intp] | slice | None = None) -> NDArray[np.float64]:
+        """The outputs of the aircraft ``rows`` (an index array or a slice; default all), a row
+        each: column ``slots[k]`` is output ``OUTPUTS[k]``."""
         real = self.real if rows is None else self.real[:, rows]
         cplx = self.cplx if rows is None else self.cplx[:, rows]
         out = np.empty((real.shape[1], self.plan.n_real + 2 * self.plan.n_complex))
