@@ -159,7 +159,7 @@ def memory_mb(pid: int, key: str = "VmHWM") -> float:
 
 @contextlib.contextmanager
 def server(cmd: list[str], port: int, ready: str = "/healthz") -> Iterator[subprocess.Popen[bytes]]:
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join((str(ROOT / "src"), str(ROOT)))}
     proc = subprocess.Popen(
         cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
     )
@@ -293,7 +293,7 @@ def _start_time(cmd: list[str], ready: str) -> float:
     """Seconds from exec to the first 200 on ``ready`` (polled every 5 ms), then stopped."""
     port = free_port()
     cmd = [part if part != "PORT" else str(port) for part in cmd]
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join((str(ROOT / "src"), str(ROOT)))}
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)  # fmt: skip

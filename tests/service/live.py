@@ -65,7 +65,7 @@ class LiveServer:
         self.workers = workers
         base_env = {k: v for k, v in os.environ.items() if not k.startswith("DRCORE_")}
         base_env.pop("PROMETHEUS_MULTIPROC_DIR", None)
-        base_env["PYTHONPATH"] = str(ROOT)
+        base_env["PYTHONPATH"] = os.pathsep.join((str(ROOT / "src"), str(ROOT)))
         self.env = {**base_env, **(env or {})}
         self.out: IO[bytes] = tempfile.TemporaryFile()  # noqa: SIM115 (closed in __exit__)
         self._final_log = ""
