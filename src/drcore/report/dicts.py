@@ -37,12 +37,15 @@ Builder = Callable[[list[Any], str | None, str], dict[str, Any]]
 
 
 def python_rows(out: NDArray[np.float64]) -> list[list[Any]]:
-    """The rows of ``out`` as lists of Python floats, None where not finite."""
-    obj = out.astype(object)
-    bad = ~np.isfinite(out)
-    if bad.any():
-        obj[bad] = None
-    rows: list[list[Any]] = obj.tolist()
+    """The rows of ``out`` (C- or F-ordered) as lists of Python floats, None where not finite.
+
+    The floats come straight from ``tolist``; only the entries that are not finite (about one
+    in ten) are then replaced, rather than every entry boxed once more through an object array.
+    """
+    rows: list[list[Any]] = out.tolist()
+    bad, at = np.nonzero(~np.isfinite(out))
+    for i, k in zip(bad.tolist(), at.tolist(), strict=True):
+        rows[i][k] = None
     return rows
 
 
@@ -172,13 +175,32 @@ class _Source:
         )
 
 
-def _warnings(lp: float, *bits: tuple[str, float]) -> list[dict[str, Any]]:
-    out = []
-    for j, code in enumerate(WARNING_CODES):
-        methods = [m for m, b in bits if int(b) >> j & 1]
-        if methods:
-            out.append({"code": code, "message": warning_message(code, lp), "methods": methods})
-    return out
+def _warning_writer(methods: tuple[str, ...]) -> Callable[..., list[dict[str, Any]]]:
+    """``warnings(lp, *bits)``: the report's warnings from each method's warning bits (in the
+    order of ``methods``), the codes and methods of each combination of bits worked out once."""
+    plans: dict[tuple[float, ...], tuple[tuple[str, tuple[str, ...]], ...]] = {}
+
+    def plan(bits: tuple[float, ...]) -> tuple[tuple[str, tuple[str, ...]], ...]:
+        out = []
+        for j, code in enumerate(WARNING_CODES):
+            which = tuple(m for m, b in zip(methods, bits, strict=True) if int(b) >> j & 1)
+            if which:
+                out.append((code, which))
+        if len(plans) >= 4096:  # a bound; a real fleet has a few dozen combinations
+            plans.clear()
+        plans[bits] = found = tuple(out)
+        return found
+
+    def warnings(lp: float, *bits: float) -> list[dict[str, Any]]:
+        found = plans.get(bits)
+        if found is None:
+            found = plan(bits)
+        return [
+            {"code": code, "message": warning_message(code, lp), "methods": list(which)}
+            for code, which in found
+        ]
+
+    return warnings
 
 
 @functools.lru_cache(maxsize=64)
@@ -189,20 +211,19 @@ def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
     modes = ", ".join(f"{m!r}: {src.mode(m)}" for m in methods)
     source = next((m for m in ("exact", "full") if m in methods), None)
     other = src.other(source) if source else "{}"
-    bits = [(m, src.at(f"{m}.warnings")) for m in methods]
-    any_bits = " or ".join(str(b) for _, b in bits)
-    pairs = ", ".join(f"({m!r}, {b})" for m, b in bits)
+    bits = [str(src.at(f"{m}.warnings")) for m in methods]
+    any_bits = " or ".join(bits)
     lp = src.at("ratios.R_l_pbar")
     code = (
         "def build(v, name, unit):\n"
         f"    return {{'name': name, 'units': unit, 'ratios': {{{ratios}}}, "
         f"'roll_damping_ratio': {lp}, 'time_scale_s': {src.at('ratios.time_scale_s')}, "
         f"'methods': {{{modes}}}, 'other_modes': {other}, "
-        f"'warnings': (_warnings({lp}, {pairs}) if {any_bits} else []), "
+        f"'warnings': (_warnings({lp}, {', '.join(bits)}) if {any_bits} else []), "
         f"'handling_qualities': {src.handling(methods)}}}\n"
     )
     namespace: dict[str, Any] = {
-        "_warnings": _warnings,
+        "_warnings": _warning_writer(methods),
         "_CLASSES": CLASSES,
         "_CATEGORIES": CATEGORIES,
         "_PHASES": (None, *PHASES[1:]),
@@ -212,9 +233,22 @@ def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
     return builder
 
 
+_BY_SLOTS: dict[tuple[tuple[str, ...], int], tuple[NDArray[np.int64], Builder]] = {}
+"""The builders by the identity of the kernel's (cached) slot arrays, each entry holding its
+array so that the identity stays its own: the lookup then hashes no bytes."""
+
+
 def builder(sol: Solution) -> Builder:
     """The function that builds a report from one row of ``sol`` (:func:`python_rows`)."""
-    return _builder(sol.methods, sol.slots.tobytes())
+    key = (sol.methods, id(sol.slots))
+    hit = _BY_SLOTS.get(key)
+    if hit is not None and hit[0] is sol.slots:
+        return hit[1]
+    build = _builder(sol.methods, sol.slots.tobytes())
+    if len(_BY_SLOTS) >= 64:
+        _BY_SLOTS.clear()
+    _BY_SLOTS[key] = (sol.slots, build)
+    return build
 
 
 def reports(
@@ -226,12 +260,17 @@ def reports(
     """The reports of the aircraft ``rows`` of ``sol`` (default all), in order."""
     build = builder(sol)
     idx = range(sol.n) if rows is None else rows
-    values = python_rows(sol.out if rows is None else sol.out[np.asarray(idx, dtype=np.intp)])
-    # Hundreds of small acyclic dicts per report: the cyclic collector would only rescan the
-    # growing heap again and again (most of the time of a large batch).
+    if isinstance(idx, range) and idx.step == 1:
+        out = sol.out[idx.start : idx.stop]  # a view, not a copy
+    else:
+        out = sol.out[np.asarray(idx, dtype=np.intp)]
+    # Hundreds of small acyclic dicts per report (and a list of floats per row): the cyclic
+    # collector would only rescan the growing heap again and again (most of the time of a
+    # large batch).
     enabled = gc.isenabled()
     gc.disable()
     try:
+        values = python_rows(out)
         return [build(v, names[i], units[i]) for v, i in zip(values, idx, strict=True)]
     finally:
         if enabled:
