@@ -13,7 +13,7 @@ from __future__ import annotations
 import difflib
 import itertools
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -165,16 +165,17 @@ def _check(raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.
         status[i] = resolve(raw[i], given[i], imperial[i])[0]
 
 
-def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
-    """One aircraft's fields, flat, with its units and name; its shape checked."""
+def _flatten(a: Any, i: int | None) -> tuple[list[Any], str, str | None]:
+    """One aircraft's values in the order of :data:`RAW` (None where not given), with its units
+    and name; its shape checked."""
     if isinstance(a, Aircraft):
-        return a.columns(), a.units, a.name
-    if not isinstance(a, Mapping):
+        return list(map(a.columns().get, RAW)), a.units, a.name
+    if not (type(a) is dict or isinstance(a, Mapping)):
         raise InputError("aircraft", "an object", _got(type(a).__name__), index=i)
     derivs = a.get("derivatives")
     if derivs is None:
         raise InputError("derivatives", "an object of the nine derivatives", "nothing", index=i)
-    if not isinstance(derivs, Mapping):
+    if not (type(derivs) is dict or isinstance(derivs, Mapping)):
         raise InputError("derivatives", "an object", _got(derivs), index=i)
     derivs = _unalias(derivs, "derivatives.", i)
     if not (_TOP_AND_DERIVATIVES.issuperset(a) and _DERIVATIVES.issuperset(derivs)):
@@ -194,7 +195,8 @@ def _flatten(a: Any, i: int | None) -> tuple[dict[str, Any], str, str | None]:
     name = a.get("name")
     if name is not None and not isinstance(name, str):
         raise InputError("name", "a string", _got(name), index=i)
-    return {**a, **derivs}, units, name
+    # The top level holds no derivative and ``derivs`` nothing else (checked above).
+    return [*map(a.get, TOP_FIELDS), *map(derivs.get, DERIVATIVES)], units, name
 
 
 def _unalias(data: Mapping[str, Any], prefix: str, i: int | None) -> Mapping[str, Any]:
@@ -257,10 +259,10 @@ def _number(value: Any) -> bool:
     )
 
 
-def _bad_value(flat: Mapping[str, Any], i: int | None) -> InputError | None:
-    """The first field of one aircraft that is not a number (nor absent), if any."""
-    for f in RAW:
-        value = flat.get(f)
+def _bad_value(values: Sequence[Any], i: int | None) -> InputError | None:
+    """The first field of one aircraft (its values in :data:`RAW` order) that is not a number
+    (nor absent), if any."""
+    for f, value in zip(RAW, values, strict=True):
         if value is None:
             continue
         if not _number(value):
@@ -272,37 +274,45 @@ def _bad_value(flat: Mapping[str, Any], i: int | None) -> InputError | None:
     return None
 
 
+_NOT_GIVEN = [None] * len(RAW)
+
+
 def _from_rows(items: Sequence[Any]) -> Batch:
     n = len(items)
     multi = n > 1
-    flats: list[dict[str, Any]] = []
+    values: list[list[Any]] = []
     units: list[str] = []
     names: list[str | None] = []
     errors: dict[int, InputError] = {}
-    keep: list[int] = []
-    hq = np.full((n, 3), -1, dtype=np.int64)
-    body = np.zeros(n, dtype=np.bool_)
-    alpha = np.full(n, np.nan)
+    # The options, of the aircraft that give them (most give none): MIL-F-8785C codes, and the
+    # trim angle of attack of those whose inertias are in body axes.
+    quality: dict[int, tuple[int, int, int]] = {}
+    body: dict[int, float] = {}
     for i, a in enumerate(items):
         try:
-            flat, unit, name = _flatten(a, i if multi else None)
-            if isinstance(a, Aircraft):
-                a = a.options()
-            if isinstance(a, Mapping):
-                hq[i] = _hq_codes(a.get("handling_qualities"), i if multi else None)
-                body[i] = _axes(a.get("inertia_axes"), i if multi else None)
-                alpha[i] = _alpha(a.get("alpha_deg"), body[i], i if multi else None)
+            vals, unit, name = _flatten(a, i if multi else None)
+            options = a.options() if isinstance(a, Aircraft) else a
+            hq = options.get("handling_qualities")
+            if hq is not None:
+                quality[i] = _hq_codes(hq, i if multi else None)
+            axes, angle = options.get("inertia_axes"), options.get("alpha_deg")
+            if axes is not None or angle is not None:
+                in_body = _axes(axes, i if multi else None)
+                alpha = _alpha(angle, in_body, i if multi else None)
+                if in_body:
+                    body[i] = alpha
         except InputError as exc:
             errors[i] = exc
-            flat, unit, name = {}, "imperial", None
-            hq[i] = -1
-            body[i] = False
-        else:
-            keep.append(i)
-        flats.append(flat)
+            vals, unit, name = _NOT_GIVEN, "imperial", None
+            quality.pop(i, None)
+        values.append(vals)
         units.append(unit)
         names.append(name)
-    values = [[flat.get(f) for f in RAW] for flat in flats]
+    codes = None
+    if quality:  # class -1 where not asked for (and -1 throughout for a malformed aircraft)
+        codes = np.array([_hq_codes(None, None)] * n, dtype=np.int64).reshape(n, 3)
+        codes[list(errors)] = -1
+        codes[list(quality)] = list(quality.values())
     kinds = set(map(type, itertools.chain.from_iterable(values)))
     try:
         if not kinds <= _NUMBERS | {type(None)}:
@@ -310,20 +320,29 @@ def _from_rows(items: Sequence[Any]) -> Batch:
         raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
     except (TypeError, ValueError, OverflowError):
         # A value that is not a plain number somewhere: find it, aircraft by aircraft.
-        for i in keep:
-            bad = _bad_value(flats[i], i if multi else None)
+        for i in range(n):
+            if i in errors:
+                continue
+            bad = _bad_value(values[i], i if multi else None)
             if bad is not None:
                 errors[i] = bad
-                values[i] = [None] * len(RAW)
+                values[i] = _NOT_GIVEN
             else:
                 values[i] = [None if v is None else float(v) for v in values[i]]
         raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
-    given = np.array([[v is not None for v in vals] for vals in values], dtype=bool)
-    given = given.reshape(n, len(RAW))
+    # Given: not None. A None became NaN in ``raw``; a NaN sent as a value is given.
+    given = ~np.isnan(raw)
+    for i, k in zip(*(ix.tolist() for ix in np.nonzero(~given)), strict=True):
+        given[i, k] = values[i][k] is not None
     imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
-    return _rotated(Batch(np.ascontiguousarray(raw), np.ascontiguousarray(given), imperial,
-                          names, units, errors, hq if (hq[:, 0] >= 0).any() else None,
-                          body if body.any() else None), alpha)  # fmt: skip
+    batch = Batch(raw, given, imperial, names, units, errors, codes)
+    if not body:
+        return batch
+    axes_given = np.zeros(n, dtype=np.bool_)
+    axes_given[list(body)] = True
+    alphas = np.full(n, np.nan)
+    alphas[list(body)] = list(body.values())
+    return _rotated(replace(batch, body_axes=axes_given), alphas)
 
 
 def _alpha(value: Any, body: bool, i: int | None) -> float:
@@ -610,7 +629,7 @@ class Aircraft:
         """
         normalize(data)  # every check, with its message, before the dataclass sees it
         flat, units, name = _flatten(data, None)
-        values = {k: v for k, v in flat.items() if k in _COLUMNS and v is not None}
+        values = {k: v for k, v in zip(RAW, flat, strict=True) if v is not None}
         options = {k: data[k] for k in OPTIONS if data.get(k) is not None}
         return cls(units=units, name=name, **values, **options)
 
