@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import Any
@@ -177,7 +178,9 @@ def evaluate_batch_blocks(
         _columns.layout(chosen, fields)  # the names checked before any work
         fields = tuple(fields)
     batch = normalize(aircraft, collect=errors == "collect", handling_qualities=handling_qualities)
-    good = [i for i in range(batch.n) if i not in batch.errors]
+    good = (
+        [i for i in range(batch.n) if i not in batch.errors] if batch.errors else [*range(batch.n)]
+    )
     sol = _solve(batch, chosen) if good else None
     return _blocks(batch, good, sol, block, chosen, fields)
 
@@ -193,18 +196,24 @@ def _blocks(
     done = 0  # aircraft of ``good`` whose reports are written
     for a in range(0, batch.n, block):
         b = min(a + block, batch.n)
-        upto = done
-        while upto < len(good) and good[upto] < b:
-            upto += 1
-        out: list[Any] = [batch.errors.get(i) for i in range(a, b)]
-        if sol is not None and upto > done:
-            rows = good[done:upto]
-            for i, rep in zip(rows, reports(sol, batch.names, batch.units, rows), strict=True):
-                if batch.body_axes is not None and batch.body_axes[i]:
-                    # The stability-axis inertias used, echoed.
-                    ixx, izz, ixz = (float(batch.raw[i, RAW.index(k)]) for k in _INERTIAS)
-                    rep["inertia_stability_axes"] = {"ixx": ixx, "izz": izz, "ixz": ixz}
-                out[i - a] = rep
+        upto = bisect.bisect_left(good, b, done)
+        if sol is None or upto == done:
+            out: list[Any] = [batch.errors.get(i) for i in range(a, b)]
+        else:
+            # ``good`` increases: when every aircraft of the block is good, they are a range.
+            rows = range(a, b) if upto - done == b - a else good[done:upto]
+            reps = reports(sol, batch.names, batch.units, rows)
+            if batch.body_axes is not None:
+                for i, rep in zip(rows, reps, strict=True):
+                    if batch.body_axes[i]:  # the stability-axis inertias used, echoed
+                        ixx, izz, ixz = (float(batch.raw[i, RAW.index(k)]) for k in _INERTIAS)
+                        rep["inertia_stability_axes"] = {"ixx": ixx, "izz": izz, "ixz": ixz}
+            if len(reps) == b - a:
+                out = reps
+            else:
+                out = [batch.errors.get(i) for i in range(a, b)]
+                for i, rep in zip(rows, reps, strict=True):
+                    out[i - a] = rep
         done = upto
         yield out if fields is None else _columns.narrow(out, methods, fields)
 
