@@ -57,7 +57,7 @@ class _Source:
 
     def at(self, name: str) -> str | None:
         i = self.positions.get(name)
-        return None if i is None else f"v[{i}]"
+        return None if i is None else f"v{i}"
 
     def complex(self, path: str) -> str:
         re, im = self.at(f"{path}.re"), self.at(f"{path}.im")
@@ -214,8 +214,12 @@ def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
     bits = [str(src.at(f"{m}.warnings")) for m in methods]
     any_bits = " or ".join(bits)
     lp = src.at("ratios.R_l_pbar")
+    # The row's values unpacked into locals once: each use is then one load, not a subscript.
+    width = max(layout, default=-1) + 1
+    unpack = "".join(f"v{i}, " for i in range(width)) + "= v\n" if width else ""
     code = (
         "def build(v, name, unit):\n"
+        f"    {unpack}"
         f"    return {{'name': name, 'units': unit, 'ratios': {{{ratios}}}, "
         f"'roll_damping_ratio': {lp}, 'time_scale_s': {src.at('ratios.time_scale_s')}, "
         f"'methods': {{{modes}}}, 'other_modes': {other}, "
