@@ -12,6 +12,7 @@ from enum import StrEnum
 from typing import Annotated, Any, Literal, NotRequired
 
 from pydantic import (
+    AfterValidator,
     BeforeValidator,
     ConfigDict,
     Field,
@@ -100,6 +101,7 @@ __all__ = [
     "TraditionalColumns",
     "ValidAircraft",
     "ValidBatchEnvelope",
+    "ValidBatchRead",
     "ValidDutchRollRequest",
 ]
 
@@ -371,7 +373,7 @@ class Aircraft(TypedDict):
 class DutchRollRequest(Aircraft):
     """One aircraft, and the solvers to run on it."""
 
-    methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    methods: NotRequired[Annotated[Methods, Field(default=tuple(DEFAULT_METHODS))]]
 
 
 def _custom(loc: tuple[str | int, ...], code: str, message: str, value: Any) -> InitErrorDetails:
@@ -391,12 +393,29 @@ def _exactly_one(
     return [_custom((*prefix, key), "exactly_one", message, data.get(key)) for key in (a, b)]
 
 
-def _check_aircraft(value: Any, handler: Any) -> Any:
-    # A wrap validator leaves the JSON schema the TypedDict's own. Raising a ValidationError
-    # here lets pydantic place each error at its field, below wherever the aircraft is.
-    data = handler(value)
-    problems = _exactly_one(data, "weight", "mass") + _exactly_one(data, "density", "altitude")
+_ALIASES = frozenset(AVL_ALIASES)
+_NAMED = frozenset(n for n in AVL_ALIASES.values() if n != "CY_pbar")
+_RULED_OPTIONS = frozenset(("inertia_axes", "alpha_deg", "handling_qualities"))
+
+
+def _check_aircraft(data: Any) -> Any:
+    # Run after the TypedDict's own validation, which leaves the JSON schema the TypedDict's
+    # (an after validator costs less than a wrap one: no handler called back per aircraft).
+    # Raising a ValidationError here lets pydantic place each error at its field, below
+    # wherever the aircraft is.
     derivs = data.get("derivatives", {})
+    # The usual aircraft passes every rule below in a few operations: one of each pair, every
+    # derivative by its name and a number, and none of the options the rules are about.
+    if (
+        (data.get("weight") is None) is not (data.get("mass") is None)
+        and (data.get("density") is None) is not (data.get("altitude") is None)
+        and _ALIASES.isdisjoint(derivs)
+        and _NAMED.issubset(derivs)
+        and None not in derivs.values()
+        and _RULED_OPTIONS.isdisjoint(data)
+    ):
+        return data
+    problems = _exactly_one(data, "weight", "mass") + _exactly_one(data, "density", "altitude")
     for alias, name in AVL_ALIASES.items():
         if alias in derivs and derivs.get(name) is not None:
             message = f"Give '{name}' or its AVL alias '{alias}', not both."
@@ -420,9 +439,9 @@ def _check_aircraft(value: Any, handler: Any) -> Any:
     return data
 
 
-ValidAircraft = Annotated[Aircraft, WrapValidator(_check_aircraft)]
+ValidAircraft = Annotated[Aircraft, AfterValidator(_check_aircraft)]
 """An :class:`Aircraft` with its exactly-one rules checked."""
-ValidDutchRollRequest = Annotated[DutchRollRequest, WrapValidator(_check_aircraft)]
+ValidDutchRollRequest = Annotated[DutchRollRequest, AfterValidator(_check_aircraft)]
 
 
 _COLUMN_LIST = TypeAdapter(list[FiniteNumber])
@@ -551,7 +570,7 @@ class BatchRequest(TypedDict):
     units: NotRequired[
         Annotated[Units, Field(description="Units of the columnar form; required with columns.")]
     ]
-    methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    methods: NotRequired[Annotated[Methods, Field(default=tuple(DEFAULT_METHODS))]]
     handling_qualities: NotRequired[
         Annotated[
             HandlingQualitiesRequest,
@@ -605,6 +624,17 @@ def _batch_rules(value: Any, handler: Any) -> Any:
 
 
 ValidBatchEnvelope = Annotated[_BatchEnvelope, WrapValidator(_batch_rules)]
+"""The batch request with its aircraft left as JSON values, each to be read on its own."""
+
+_BatchRead = with_config(_FORBID)(
+    TypedDict(  # type: ignore[operator]
+        "_BatchRead",
+        {**_BatchEnvelope.__annotations__, "aircraft": NotRequired[list[ValidAircraft]]},
+    )
+)
+ValidBatchRead = Annotated[_BatchRead, WrapValidator(_batch_rules)]
+"""The batch request with every aircraft read too, in the same pass (the envelope's fields
+otherwise as :data:`ValidBatchEnvelope`'s): a batch that passes needs no other reading."""
 
 
 def _whole(value: Any) -> Any:
@@ -674,7 +704,7 @@ class SweepRequest(TypedDict):
         SweepParameter, Field(description="The swept input: a derivative name or a field.")
     ]
     values: SweepValues
-    methods: NotRequired[Annotated[Methods, Field(default=list(DEFAULT_METHODS))]]
+    methods: NotRequired[Annotated[Methods, Field(default=tuple(DEFAULT_METHODS))]]
     handling_qualities: NotRequired[
         Annotated[HandlingQualitiesRequest, Field(description="MIL-F-8785C class, category.")]
     ]
@@ -689,7 +719,7 @@ class SensitivityRequest(Aircraft):
     methods: NotRequired[SensitivityMethods]  # type: ignore[misc]
 
 
-ValidSensitivityRequest = Annotated[SensitivityRequest, WrapValidator(_check_aircraft)]
+ValidSensitivityRequest = Annotated[SensitivityRequest, AfterValidator(_check_aircraft)]
 
 
 @with_config(_AIRCRAFT_CONFIG)
@@ -699,7 +729,7 @@ class ModeShapeRequest(Aircraft):
     method: NotRequired[Annotated[Method, Field(description="Default exact.")]]
 
 
-ValidModeShapeRequest = Annotated[ModeShapeRequest, WrapValidator(_check_aircraft)]
+ValidModeShapeRequest = Annotated[ModeShapeRequest, AfterValidator(_check_aircraft)]
 
 
 @with_config(_FORBID)
@@ -737,7 +767,7 @@ class ResponseRequest(Aircraft):
     ]
 
 
-ValidResponseRequest = Annotated[ResponseRequest, WrapValidator(_check_aircraft)]
+ValidResponseRequest = Annotated[ResponseRequest, AfterValidator(_check_aircraft)]
 
 
 # ---------------------------------------------------------------------------------------------

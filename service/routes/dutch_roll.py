@@ -9,7 +9,7 @@ the time limit is answered 503.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -40,13 +40,17 @@ __all__ = ["router"]
 router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
 
 BLOCK = 1000
-"""Reports serialized at a time; a batch of more aircraft is streamed block by block."""
+"""Aircraft per piece of a streamed answer; a batch of more aircraft is streamed."""
+BUILD = 100
+"""Reports built, serialized and let go at a time: a hundred reports' objects (some 2 MB) stay
+in the processor's cache between the three, where a thousand did not (a tenth less time in all)."""
 INLINE_BYTES = 16384
 """A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
 
 _REQUEST = TypeAdapter(schemas.ValidDutchRollRequest)
 _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
+_BATCH_READ = TypeAdapter(schemas.ValidBatchRead)
 _AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
 _AIRCRAFT_LIST = TypeAdapter(list[schemas.ValidAircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)
@@ -185,7 +189,16 @@ def _valid_items(items: list[Any]) -> tuple[list[dict[str, Any]], list[int], dic
 
 
 def _batch(body: bytes, limit: int, state: State) -> Response:
-    data = _parse(_BATCH, body)
+    try:
+        # The envelope and every aircraft read in one pass: a batch whose aircraft are all
+        # valid (the usual one) is read once.
+        data = _BATCH_READ.validate_json(body)
+        checked = True
+    except ValidationError:
+        # Something is wrong: read the envelope alone (its problems fail the request), then
+        # each aircraft on its own (their problems go in their places).
+        data = _parse(_BATCH, body)
+        checked = False
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     if "columns" in data:
         return _columns(data, limit, state, methods)
@@ -195,14 +208,17 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         detail = f"A batch takes at most {limit} aircraft; got {n}."
         raise ProblemException(too_large_problem(["body", "aircraft"], detail))
     observe_batch("rows", n)
-    valid, rows, errors = _valid_items(items)
+    if checked:
+        valid, rows, errors = items, range(n), {}
+    else:
+        valid, rows, errors = _valid_items(items)
     hq = data.get("handling_qualities")
     fields = data.get("fields")
     del items, data
     # drcore checks and solves every valid aircraft at once; its reports are built and written
     # a block at a time, so that a large answer is never held whole, as dicts or as text.
     blocks = drcore.evaluate_batch_blocks(
-        valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BLOCK
+        valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BUILD
     )
     parts = _results(n, rows, errors, blocks)
     if n <= BLOCK:
@@ -211,27 +227,50 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
 
 
 def _results(
-    n: int, rows: list[int], errors: dict[int, Any], blocks: Iterator[list[Any]]
+    n: int, rows: Sequence[int], errors: dict[int, Any], blocks: Iterator[list[Any]]
 ) -> Iterator[bytes]:
     """``{"results": [...]}``: drcore's blocks of reports for the aircraft at ``rows``, and the
-    schema's problems in their places, in request order."""
-    yield b'{"results":['
-    lead = b""
+    schema's problems in their places, in request order, in pieces of some :data:`BLOCK`
+    aircraft."""
+    texts: list[Any] = [b'{"results":[']  # the piece being gathered
+    held = 0  # the aircraft in it
+    first = True  # no answer written yet
     pos = 0  # the next position of the request to write
     place = iter(rows)
+
+    def gather(items: list[Any]) -> None:
+        # A block's JSON array without its brackets (a view, not a copy), joined once a piece.
+        nonlocal held, first
+        if items:
+            if not first:
+                texts.append(b",")
+            texts.append(memoryview(dumps(items))[1:-1])
+            held += len(items)
+            first = False
+
     for block in blocks:
-        items: list[Any] = []
-        for rep in block:
-            i = next(place)
-            items += [errors[p] for p in range(pos, i)]
-            items.append(_item_error(i, rep) if isinstance(rep, drcore.InputError) else rep)
-            pos = i + 1
-        yield lead + dumps(items)[1:-1]
-        lead = b","
-    tail = [errors[p] for p in range(pos, n)]
-    if tail:
-        yield lead + dumps(tail)[1:-1]
-    yield b"]}"
+        items: list[Any]
+        if errors:
+            items = []
+            for rep in block:
+                i = next(place)
+                items += [errors[p] for p in range(pos, i)]
+                items.append(_item_error(i, rep) if isinstance(rep, drcore.InputError) else rep)
+                pos = i + 1
+        else:  # every aircraft passed the schema: the block is the next aircraft's answers
+            items = [
+                _item_error(pos + k, rep) if isinstance(rep, drcore.InputError) else rep
+                for k, rep in enumerate(block)
+            ]
+            pos += len(items)
+        gather(items)
+        if held >= BLOCK:
+            yield b"".join(texts)
+            texts.clear()
+            held = 0
+    gather([errors[p] for p in range(pos, n)])
+    texts.append(b"]}")
+    yield b"".join(texts)
 
 
 def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Response:
