@@ -284,14 +284,16 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
         raise ProblemException(too_large_problem(["body", "columns"], detail))
     state.input_shape = "columns"
     observe_batch("columns", n)
-    # The contract's columns hold numbers only: no null for a value not given.
+    # The contract's columns hold numbers only: no null for a value not given. Plain arrays,
+    # NaN where a quantity does not exist, which the serializer writes as null (masked arrays
+    # cost some 10 us each to make and read, more than a small batch's whole evaluation).
     result: dict[str, Any] = drcore.evaluate_columns(
         columns, data["units"], methods, nulls=False, fields=data.get("fields"),
         errors="collect", handling_qualities=data.get("handling_qualities"),
-        jacobian=data.get("jacobian"),
+        jacobian=data.get("jacobian"), masked=False,
     )  # fmt: skip
     errors: dict[int, drcore.InputError] = result.pop("errors")
-    bad = np.fromiter(errors, dtype=np.intp, count=len(errors))
+    bad = list(errors)
     groups = {g: _encode_group(cols, bad) for g, cols in result.items()}
     answer: dict[str, Any] = {
         "columns": {m: groups.pop(m) for m in list(groups) if m in drcore.METHODS},
@@ -305,31 +307,30 @@ def _row_error(row: int, exc: drcore.InputError) -> dict[str, Any]:
     return {"row": row, "loc": input_error_loc(exc, "columns"), "msg": str(exc)}
 
 
-def _encode_column(column: Any) -> Any:
-    """A column as JSON: null where masked (NaN, which the serializer writes as null), a complex
-    one split in two, each contiguous for the serializer."""
-    data = np.ma.getdata(column)
-    if np.ma.isMaskedArray(column) and column.mask is not np.ma.nomask:
-        gap = complex(np.nan, np.nan) if np.iscomplexobj(data) else np.nan
-        data = np.where(np.ma.getmaskarray(column), gap, data)
-    if np.iscomplexobj(data):
-        return {"re": np.ascontiguousarray(data.real), "im": np.ascontiguousarray(data.imag)}
-    return np.ascontiguousarray(data)
+def _encode_column(column: Any, bad: list[int]) -> Any:
+    """A column as JSON: null where a quantity does not exist (NaN or infinite, which the
+    serializer writes as null; both parts of a complex one), a complex column split in two,
+    each contiguous for the serializer; a boolean one null in the rows that could not be
+    evaluated."""
+    if column.dtype == np.bool_:
+        if not bad:
+            return column
+        listed: list[Any] = column.tolist()
+        for i in bad:
+            listed[i] = None
+        return listed
+    if column.dtype.kind == "c":
+        re, im = column.real, column.imag
+        gap = ~np.isfinite(column)
+        if gap.any():  # not a number as a whole: null in both parts
+            re, im = np.where(gap, np.nan, re), np.where(gap, np.nan, im)
+        return {"re": np.ascontiguousarray(re), "im": np.ascontiguousarray(im)}
+    return np.ascontiguousarray(column)
 
 
-def _encode_group(fields: dict[str, Any], bad: Any) -> dict[str, Any]:
-    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two,
-    and a boolean null in the rows that could not be evaluated."""
-    out: dict[str, Any] = {}
-    for name, column in fields.items():
-        if bad.size and not np.ma.isMaskedArray(column):
-            listed: list[Any] = column.tolist()
-            for i in bad.tolist():
-                listed[i] = None
-            out[name] = listed
-        else:
-            out[name] = _encode_column(column)
-    return out
+def _encode_group(fields: dict[str, Any], bad: list[int]) -> dict[str, Any]:
+    """drcore's column arrays as JSON columns (:func:`_encode_column`)."""
+    return {name: _encode_column(column, bad) for name, column in fields.items()}
 
 
 @router.post(
