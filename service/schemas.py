@@ -626,10 +626,22 @@ def _batch_rules(value: Any, handler: Any) -> Any:
 ValidBatchEnvelope = Annotated[_BatchEnvelope, WrapValidator(_batch_rules)]
 """The batch request with its aircraft left as JSON values, each to be read on its own."""
 
+
+def _check_each(aircraft: list[Any]) -> list[Any]:
+    # One call for the list rather than one per aircraft (pydantic's call into Python costs
+    # more than the usual aircraft's checks); any problem sends the route to the careful way.
+    for data in aircraft:
+        _check_aircraft(data)
+    return aircraft
+
+
 _BatchRead = with_config(_FORBID)(
     TypedDict(  # type: ignore[operator]
         "_BatchRead",
-        {**_BatchEnvelope.__annotations__, "aircraft": NotRequired[list[ValidAircraft]]},
+        {
+            **_BatchEnvelope.__annotations__,
+            "aircraft": NotRequired[Annotated[list[Aircraft], AfterValidator(_check_each)]],
+        },
     )
 )
 ValidBatchRead = Annotated[_BatchRead, WrapValidator(_batch_rules)]

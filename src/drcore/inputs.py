@@ -330,10 +330,13 @@ def _from_rows(items: Sequence[Any]) -> Batch:
             else:
                 values[i] = [None if v is None else float(v) for v in values[i]]
         raw = np.array(values, dtype=np.float64).reshape(n, len(RAW))
-    # Given: not None. A None became NaN in ``raw``; a NaN sent as a value is given.
-    given = ~np.isnan(raw)
-    for i, k in zip(*(ix.tolist() for ix in np.nonzero(~given)), strict=True):
-        given[i, k] = values[i][k] is not None
+    # Given: not None. A None became NaN in ``raw``; a NaN sent as a value is given (when
+    # there are more NaN than None, find them).
+    missing = np.isnan(raw)
+    given = ~missing
+    if np.count_nonzero(missing) != sum(v.count(None) for v in values):
+        for i, k in zip(*(ix.tolist() for ix in np.nonzero(missing)), strict=True):
+            given[i, k] = values[i][k] is not None
     imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
     batch = Batch(raw, given, imperial, names, units, errors, codes)
     if not body:
@@ -547,7 +550,7 @@ def normalize(
     status = np.empty(batch.n, dtype=np.int64)
     _check(batch.raw, batch.given, batch.imperial, status)
     multi = batch.n > 1
-    for i in np.flatnonzero(status).tolist():
+    for i in np.flatnonzero(status).tolist() if status.any() else ():
         if i not in batch.errors:
             batch.errors[i] = input_error(int(status[i]), batch.raw, i, i if multi else None)
     if batch.errors and not collect:

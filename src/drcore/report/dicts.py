@@ -43,9 +43,9 @@ def python_rows(out: NDArray[np.float64]) -> list[list[Any]]:
     in ten) are then replaced, rather than every entry boxed once more through an object array.
     """
     rows: list[list[Any]] = out.tolist()
-    bad, at = np.nonzero(~np.isfinite(out))
-    for i, k in zip(bad.tolist(), at.tolist(), strict=True):
-        rows[i][k] = None
+    width = out.shape[1]
+    for at in np.flatnonzero(~np.isfinite(out)).tolist():  # row-major positions
+        rows[at // width][at % width] = None
     return rows
 
 
