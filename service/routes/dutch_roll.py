@@ -312,14 +312,17 @@ def _encode_column(column: Any, bad: list[int]) -> Any:
     serializer writes as null; both parts of a complex one), a complex column split in two,
     each contiguous for the serializer; a boolean one null in the rows that could not be
     evaluated."""
-    if column.dtype == np.bool_:
+    kind = column.dtype.kind
+    if kind == "f":  # most columns
+        return np.ascontiguousarray(column)
+    if kind == "b":
         if not bad:
             return column
         listed: list[Any] = column.tolist()
         for i in bad:
             listed[i] = None
         return listed
-    if column.dtype.kind == "c":
+    if kind == "c":
         re, im = column.real, column.imag
         gap = ~np.isfinite(column)
         if gap.any():  # not a number as a whole: null in both parts

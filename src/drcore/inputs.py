@@ -474,10 +474,24 @@ def _from_columns(
     if n == 0:
         raise InputError("columns", "at least one aircraft", "empty columns")
     imperial, unit_list = _units(units, n)
+    values: list[Any] = [columns.get(name) for name in RAW]
+    lists = [v for v in values if v is not None]
+    if (
+        all(type(v) is list and len(v) == n for v in lists)
+        and set(map(type, itertools.chain.from_iterable(lists))) <= _NUMBERS
+    ):
+        # The usual columns, lists of plain numbers of one length: converted at once.
+        try:
+            given_row = np.array([v is not None for v in values])
+            raw = np.array([[np.nan] * n if v is None else v for v in values], dtype=np.float64)
+            return Batch(np.ascontiguousarray(raw.T), np.tile(given_row, (n, 1)), imperial,
+                         [None] * n, unit_list)  # fmt: skip
+        except OverflowError:
+            pass  # a number too large: found and named below
     raw = np.empty((n, len(RAW)))
     given = np.empty((n, len(RAW)), dtype=bool)
     for k, name in enumerate(RAW):
-        raw[:, k], given[:, k] = _column(name, columns.get(name), n, nulls)
+        raw[:, k], given[:, k] = _column(name, values[k], n, nulls)
     return Batch(raw, given, imperial, [None] * n, unit_list)
 
 
