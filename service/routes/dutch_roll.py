@@ -9,6 +9,8 @@ the time limit is answered 503.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 from collections.abc import Iterator, Sequence
 from typing import Annotated, Any, Literal
 
@@ -248,7 +250,8 @@ def _results(
             held += len(items)
             first = False
 
-    for block in blocks:
+    def write(block: list[Any]) -> None:
+        nonlocal pos
         items: list[Any]
         if errors:
             items = []
@@ -264,6 +267,18 @@ def _results(
             ]
             pos += len(items)
         gather(items)
+
+    each = iter(blocks)
+    while True:
+        # A block's reports are made, written and let go with the cyclic collector paused:
+        # they are hundreds of acyclic containers each, which it would otherwise walk (and
+        # move to older generations, and walk again) between their making and their freeing.
+        with _collector_paused():
+            block = next(each, None)
+            if block is None:
+                break
+            write(block)
+            del block
         if held >= BLOCK:
             yield b"".join(texts)
             texts.clear()
@@ -271,6 +286,18 @@ def _results(
     gather([errors[p] for p in range(pos, n)])
     texts.append(b"]}")
     yield b"".join(texts)
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """The cyclic garbage collector paused, then restored as it was."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Response:
