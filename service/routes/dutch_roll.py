@@ -45,7 +45,8 @@ BLOCK = 1000
 """Aircraft per piece of a streamed answer; a batch of more aircraft is streamed."""
 BUILD = 100
 """Reports built, serialized and let go at a time: a hundred reports' objects (some 2 MB) stay
-in the processor's cache between the three, where a thousand did not (a tenth less time in all)."""
+in the processor's cache between the three, where a thousand did not (for 10,000 aircraft,
+20-40% less time in those three on this machine)."""
 INLINE_BYTES = 16384
 """A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
