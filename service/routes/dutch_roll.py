@@ -9,7 +9,9 @@ the time limit is answered 503.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import contextlib
+import gc
+from collections.abc import Iterator, Sequence
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -40,13 +42,18 @@ __all__ = ["router"]
 router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
 
 BLOCK = 1000
-"""Reports serialized at a time; a batch of more aircraft is streamed block by block."""
+"""Aircraft per piece of a streamed answer; a batch of more aircraft is streamed."""
+BUILD = 100
+"""Reports built, serialized and let go at a time: a hundred reports' objects (some 2 MB) stay
+in the processor's cache between the three, where a thousand did not (for 10,000 aircraft,
+20-40% less time in those three on this machine)."""
 INLINE_BYTES = 16384
 """A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
 
 _REQUEST = TypeAdapter(schemas.ValidDutchRollRequest)
 _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
+_BATCH_READ = TypeAdapter(schemas.ValidBatchRead)
 _AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
 _AIRCRAFT_LIST = TypeAdapter(list[schemas.ValidAircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)
@@ -185,7 +192,16 @@ def _valid_items(items: list[Any]) -> tuple[list[dict[str, Any]], list[int], dic
 
 
 def _batch(body: bytes, limit: int, state: State) -> Response:
-    data = _parse(_BATCH, body)
+    try:
+        # The envelope and every aircraft read in one pass: a batch whose aircraft are all
+        # valid (the usual one) is read once.
+        data = _BATCH_READ.validate_json(body)
+        checked = True
+    except ValidationError:
+        # Something is wrong: read the envelope alone (its problems fail the request), then
+        # each aircraft on its own (their problems go in their places).
+        data = _parse(_BATCH, body)
+        checked = False
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     if "columns" in data:
         return _columns(data, limit, state, methods)
@@ -195,14 +211,17 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         detail = f"A batch takes at most {limit} aircraft; got {n}."
         raise ProblemException(too_large_problem(["body", "aircraft"], detail))
     observe_batch("rows", n)
-    valid, rows, errors = _valid_items(items)
+    if checked:
+        valid, rows, errors = items, range(n), {}
+    else:
+        valid, rows, errors = _valid_items(items)
     hq = data.get("handling_qualities")
     fields = data.get("fields")
     del items, data
     # drcore checks and solves every valid aircraft at once; its reports are built and written
     # a block at a time, so that a large answer is never held whole, as dicts or as text.
     blocks = drcore.evaluate_batch_blocks(
-        valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BLOCK
+        valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BUILD
     )
     parts = _results(n, rows, errors, blocks)
     if n <= BLOCK:
@@ -211,27 +230,75 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
 
 
 def _results(
-    n: int, rows: list[int], errors: dict[int, Any], blocks: Iterator[list[Any]]
+    n: int, rows: Sequence[int], errors: dict[int, Any], blocks: Iterator[list[Any]]
 ) -> Iterator[bytes]:
     """``{"results": [...]}``: drcore's blocks of reports for the aircraft at ``rows``, and the
-    schema's problems in their places, in request order."""
-    yield b'{"results":['
-    lead = b""
+    schema's problems in their places, in request order, in pieces of some :data:`BLOCK`
+    aircraft."""
+    texts: list[Any] = [b'{"results":[']  # the piece being gathered
+    held = 0  # the aircraft in it
+    first = True  # no answer written yet
     pos = 0  # the next position of the request to write
     place = iter(rows)
-    for block in blocks:
-        items: list[Any] = []
-        for rep in block:
-            i = next(place)
-            items += [errors[p] for p in range(pos, i)]
-            items.append(_item_error(i, rep) if isinstance(rep, drcore.InputError) else rep)
-            pos = i + 1
-        yield lead + dumps(items)[1:-1]
-        lead = b","
-    tail = [errors[p] for p in range(pos, n)]
-    if tail:
-        yield lead + dumps(tail)[1:-1]
-    yield b"]}"
+
+    def gather(items: list[Any]) -> None:
+        # A block's JSON array without its brackets (a view, not a copy), joined once a piece.
+        nonlocal held, first
+        if items:
+            if not first:
+                texts.append(b",")
+            texts.append(memoryview(dumps(items))[1:-1])
+            held += len(items)
+            first = False
+
+    def write(block: list[Any]) -> None:
+        nonlocal pos
+        items: list[Any]
+        if errors:
+            items = []
+            for rep in block:
+                i = next(place)
+                items += [errors[p] for p in range(pos, i)]
+                items.append(_item_error(i, rep) if isinstance(rep, drcore.InputError) else rep)
+                pos = i + 1
+        else:  # every aircraft passed the schema: the block is the next aircraft's answers
+            items = [
+                _item_error(pos + k, rep) if isinstance(rep, drcore.InputError) else rep
+                for k, rep in enumerate(block)
+            ]
+            pos += len(items)
+        gather(items)
+
+    each = iter(blocks)
+    while True:
+        # A block's reports are made, written and let go with the cyclic collector paused:
+        # they are hundreds of acyclic containers each, which it would otherwise walk (and
+        # move to older generations, and walk again) between their making and their freeing.
+        with _collector_paused():
+            block = next(each, None)
+            if block is None:
+                break
+            write(block)
+            del block
+        if held >= BLOCK:
+            yield b"".join(texts)
+            texts.clear()
+            held = 0
+    gather([errors[p] for p in range(pos, n)])
+    texts.append(b"]}")
+    yield b"".join(texts)
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """The cyclic garbage collector paused, then restored as it was."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Response:
@@ -245,14 +312,16 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
         raise ProblemException(too_large_problem(["body", "columns"], detail))
     state.input_shape = "columns"
     observe_batch("columns", n)
-    # The contract's columns hold numbers only: no null for a value not given.
+    # The contract's columns hold numbers only: no null for a value not given. Plain arrays,
+    # NaN where a quantity does not exist, which the serializer writes as null (masked arrays
+    # cost some 10 us each to make and read, more than a small batch's whole evaluation).
     result: dict[str, Any] = drcore.evaluate_columns(
         columns, data["units"], methods, nulls=False, fields=data.get("fields"),
         errors="collect", handling_qualities=data.get("handling_qualities"),
-        jacobian=data.get("jacobian"),
+        jacobian=data.get("jacobian"), masked=False,
     )  # fmt: skip
     errors: dict[int, drcore.InputError] = result.pop("errors")
-    bad = np.fromiter(errors, dtype=np.intp, count=len(errors))
+    bad = list(errors)
     groups = {g: _encode_group(cols, bad) for g, cols in result.items()}
     answer: dict[str, Any] = {
         "columns": {m: groups.pop(m) for m in list(groups) if m in drcore.METHODS},
@@ -266,31 +335,33 @@ def _row_error(row: int, exc: drcore.InputError) -> dict[str, Any]:
     return {"row": row, "loc": input_error_loc(exc, "columns"), "msg": str(exc)}
 
 
-def _encode_column(column: Any) -> Any:
-    """A column as JSON: null where masked (NaN, which the serializer writes as null), a complex
-    one split in two, each contiguous for the serializer."""
-    data = np.ma.getdata(column)
-    if np.ma.isMaskedArray(column) and column.mask is not np.ma.nomask:
-        gap = complex(np.nan, np.nan) if np.iscomplexobj(data) else np.nan
-        data = np.where(np.ma.getmaskarray(column), gap, data)
-    if np.iscomplexobj(data):
-        return {"re": np.ascontiguousarray(data.real), "im": np.ascontiguousarray(data.imag)}
-    return np.ascontiguousarray(data)
+def _encode_column(column: Any, bad: list[int]) -> Any:
+    """A column as JSON: null where a quantity does not exist (NaN or infinite, which the
+    serializer writes as null; both parts of a complex one), a complex column split in two,
+    each contiguous for the serializer; a boolean one null in the rows that could not be
+    evaluated."""
+    kind = column.dtype.kind
+    if kind == "f":  # most columns
+        return np.ascontiguousarray(column)
+    if kind == "b":
+        if not bad:
+            return column
+        listed: list[Any] = column.tolist()
+        for i in bad:
+            listed[i] = None
+        return listed
+    if kind == "c":
+        re, im = column.real, column.imag
+        gap = ~np.isfinite(column)
+        if gap.any():  # not a number as a whole: null in both parts
+            re, im = np.where(gap, np.nan, re), np.where(gap, np.nan, im)
+        return {"re": np.ascontiguousarray(re), "im": np.ascontiguousarray(im)}
+    return np.ascontiguousarray(column)
 
 
-def _encode_group(fields: dict[str, Any], bad: Any) -> dict[str, Any]:
-    """drcore's column arrays as JSON columns: masked entries null, complex ones split in two,
-    and a boolean null in the rows that could not be evaluated."""
-    out: dict[str, Any] = {}
-    for name, column in fields.items():
-        if bad.size and not np.ma.isMaskedArray(column):
-            listed: list[Any] = column.tolist()
-            for i in bad.tolist():
-                listed[i] = None
-            out[name] = listed
-        else:
-            out[name] = _encode_column(column)
-    return out
+def _encode_group(fields: dict[str, Any], bad: list[int]) -> dict[str, Any]:
+    """drcore's column arrays as JSON columns (:func:`_encode_column`)."""
+    return {name: _encode_column(column, bad) for name, column in fields.items()}
 
 
 @router.post(
