@@ -81,9 +81,16 @@ def observe_request(method: str, route: str, status: int, seconds: float) -> Non
     pair[1].observe(seconds)
 
 
+_batch_children: dict[str, Any] = {}
+"""The batch-size histogram's child per form (three of them), resolved once."""
+
+
 def observe_batch(form: str, size: int) -> None:
     """Record the size of a batch (``form`` ``rows`` or ``columns``) or a sweep (``sweep``)."""
-    _BATCH.labels(form).observe(size)
+    child = _batch_children.get(form)
+    if child is None:
+        child = _batch_children[form] = _BATCH.labels(form)
+    child.observe(size)
 
 
 def observe_timeout() -> None:
