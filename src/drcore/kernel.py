@@ -723,8 +723,8 @@ class Plan:
     ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
     both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
     ``methods``: the methods' bits (1 << METHODS.index); ``parts``: the ``PART_*`` bits of the
-    optional groups wanted. ``gather``: the matrix's
-    columns from real rows, from complex rows' real parts, from their imaginary parts.
+    optional groups wanted. ``gather``: the matrix's columns from real rows, from complex rows'
+    real parts, from their imaginary parts.
     """
 
     methods: int
