@@ -761,16 +761,14 @@ class Solution:
 
     def column(self, name: str) -> NDArray[np.float64]:
         """Output ``name`` (one of :data:`OUTPUTS`), a view of N floats."""
-        k = _INDEX[name]
-        if self.plan.slots[k] < 0:
-            raise KeyError(name)
+        part, row = self.row_of(name)
         col: NDArray[np.float64]
-        if k in _IM:
-            col = self.cplx[self.plan.place[k - 1]].imag
-        elif k in _RE:
-            col = self.cplx[self.plan.place[k]].real
+        if not part:
+            col = self.real[row]
+        elif _INDEX[name] in _IM:
+            col = self.cplx[row].imag
         else:
-            col = self.real[self.plan.place[k]]
+            col = self.cplx[row].real
         return col
 
     def row_of(self, name: str) -> tuple[bool, int]:

@@ -40,6 +40,9 @@ ANCHOR = 1e8
 """A closed-form component (beta = 1) this large: beta hardly moves, use the null vector."""
 NAN = math.nan
 LN2 = math.log(2.0)
+SAFE_SQUARE = (1e-290, 1e290)
+"""A squared modulus in this open range neither over- nor underflowed, and its square root
+and reciprocal are exact to rounding: |z| and 1/z are then formed from it."""
 
 Vector = tuple[complex, complex, complex, complex, complex, complex]
 """(beta, pbar, rbar, xi, phi, psi)."""
@@ -73,11 +76,17 @@ def pair_from_quadratic(center: float, radicand: float, ok: bool) -> Pair:
 
 
 @njit(cache=True, error_model="numpy")
+def _safe(q: float) -> bool:
+    """Whether the squared modulus ``q`` is in :data:`SAFE_SQUARE`."""
+    return q > SAFE_SQUARE[0] and q < SAFE_SQUARE[1]
+
+
+@njit(cache=True, error_model="numpy")
 def modulus(z: complex) -> float:
     """|z|: the square root of the squares where they can neither over- nor underflow (hypot,
     the costly part of every norm here, only beyond)."""
-    q = z.real * z.real + z.imag * z.imag
-    if q > 1e-290 and q < 1e290:
+    q = _square(z)
+    if _safe(q):
         return math.sqrt(q)
     return abs(z)
 
@@ -85,8 +94,8 @@ def modulus(z: complex) -> float:
 @njit(cache=True, error_model="numpy")
 def reciprocal(z: complex) -> complex:
     """1 / z, as conj(z) / |z|^2 where the square is safe (complex division beyond)."""
-    q = z.real * z.real + z.imag * z.imag
-    if q > 1e-290 and q < 1e290:
+    q = _square(z)
+    if _safe(q):
         s = 1.0 / q
         return complex(z.real * s, -z.imag * s)
     return 1.0 / z
@@ -205,7 +214,7 @@ def normalize(v: Vector) -> tuple[Vector, bool]:
         best, k = q4, 4
     if q5 > best:
         best, k = q5, 5
-    if best > 1e-290 and best < 1e290:
+    if _safe(best):
         # No square over- or underflows: the norm from the squares as they are. Scaling by a
         # power of two (below) would change no digit of the result here.
         return _rotated(v, k, q0 + q1 + q2 + q3 + q4 + q5, best), True
