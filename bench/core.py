@@ -13,6 +13,9 @@ repeats, interleaved, so that the machine's drift cancels). Prints one JSON line
 - ``peak_vs_result``: peak memory (tracemalloc: NumPy's allocations are traced) of
   ``evaluate_columns`` on 1,000,000 aircraft against the bytes of the arrays it returns.
   Target <= 1.5.
+- ``structs_vs_dicts``: 10,000 reports made, written as JSON and let go, twenty at a time (as
+  the service's batch does), as the Structs of ``drcore.report.encoded`` written by msgspec,
+  against the same reports as dicts written by orjson. It decided the service's writer.
 
     python bench/core.py [--n 100000] [--big 1000000] [--repeat 7]
 """
@@ -86,6 +89,45 @@ def result_bytes(res: dict[str, dict[str, Any]]) -> int:
     return sum(seen.values())
 
 
+def report_writers(n: int, repeat: int) -> tuple[float, float]:
+    """Seconds to make, write and let go ``n`` reports twenty at a time, as Structs written by
+    msgspec and as dicts written by orjson (the best of ``repeat`` interleaved rounds)."""
+    import gc
+
+    import orjson
+
+    from drcore.evaluate import _solve
+    from drcore.report.dicts import reports
+    from drcore.report.encoded import encode
+
+    cols = random_fleet(n, seed=2)
+    rows = [
+        {"units": "imperial", "derivatives": {k: float(v[i]) for k, v in cols.items() if
+         k.startswith("C")}, **{k: float(v[i]) for k, v in cols.items() if not k.startswith("C")}}
+        for i in range(n)
+    ]  # fmt: skip
+    batch = normalize(rows)
+    sol = _solve(batch, ("exact", "traditional", "improved"))
+
+    def write(structs: bool) -> int:
+        dump = encode if structs else orjson.dumps
+        size = 0
+        for a in range(0, n, 20):
+            block = reports(sol, batch.names, batch.units, range(a, min(a + 20, n)), structs)
+            size += len(dump(block))
+            del block
+        return size
+
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        t_structs, t_dicts = best([lambda: write(True), lambda: write(False)], repeat)
+    finally:
+        if enabled:
+            gc.enable()
+    return t_structs, t_dicts
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--n", type=int, default=100_000)
@@ -134,6 +176,8 @@ def main() -> None:
     else:
         t1 = t2 = float("nan")
 
+    t_structs, t_dicts = report_writers(10_000, args.repeat)
+
     tracemalloc.start()
     tracemalloc.reset_peak()
     before = tracemalloc.get_traced_memory()[0]
@@ -157,6 +201,9 @@ def main() -> None:
                 "threads_2_vs_1": round(t2 / t1, 3),
                 "big_n": args.big,
                 "big_1_thread_s": round(t1, 3),
+                "structs_vs_dicts": round(t_structs / t_dicts, 3),
+                "structs_s": round(t_structs, 3),
+                "dicts_s": round(t_dicts, 3),
                 "peak_vs_result": round(peak / kept, 3),
                 "peak_mb": round(peak / 1e6, 1),
                 "result_mb": round(kept / 1e6, 1),

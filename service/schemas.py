@@ -601,8 +601,10 @@ class _BatchEnvelope(TypedDict):
     fields: NotRequired[Fields]
 
 
-def _batch_rules(value: Any, handler: Any) -> Any:
-    data = handler(value)
+def _batch_rules(data: Any) -> Any:
+    # After the TypedDict's own validation, not around it: a wrap validator would have the JSON
+    # turned into Python objects first and then validated from them (for 10,000 aircraft, some
+    # 40% more time than validating the JSON directly).
     problems: list[InitErrorDetails] = []
     if ("aircraft" in data) == ("columns" in data):
         got = "both" if "aircraft" in data else "neither"
@@ -623,7 +625,7 @@ def _batch_rules(value: Any, handler: Any) -> Any:
     return data
 
 
-ValidBatchEnvelope = Annotated[_BatchEnvelope, WrapValidator(_batch_rules)]
+ValidBatchEnvelope = Annotated[_BatchEnvelope, AfterValidator(_batch_rules)]
 """The batch request with its aircraft left as JSON values, each to be read on its own."""
 
 
@@ -644,7 +646,7 @@ _BatchRead = with_config(_FORBID)(
         },
     )
 )
-ValidBatchRead = Annotated[_BatchRead, WrapValidator(_batch_rules)]
+ValidBatchRead = Annotated[_BatchRead, AfterValidator(_batch_rules)]
 """The batch request with every aircraft read too, in the same pass (the envelope's fields
 otherwise as :data:`ValidBatchEnvelope`'s): a batch that passes needs no other reading."""
 

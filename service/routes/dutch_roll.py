@@ -21,6 +21,7 @@ from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
 
 import drcore
+from drcore.report.encoded import encode
 from service import schemas
 from service.compute import evaluate_bounded
 from service.errors import (
@@ -43,10 +44,11 @@ router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
 
 BLOCK = 1000
 """Aircraft per piece of a streamed answer; a batch of more aircraft is streamed."""
-BUILD = 100
-"""Reports built, serialized and let go at a time: a hundred reports' objects (some 2 MB) stay
-in the processor's cache between the three, where a thousand did not (for 10,000 aircraft,
-20-40% less time in those three on this machine)."""
+BUILD = 20
+"""Reports built, serialized and let go at a time: a few reports' objects stay in the
+processor's cache between the three. For 10,000 aircraft on this machine (1 MB of L2 a core)
+the route's work took 0.73 s so, 0.74 s by tens, 0.73 s by fifties, 0.79 s by hundreds (as
+dicts, before they were Structs: 0.88, 0.91, 1.10 and 1.41 s)."""
 INLINE_BYTES = 16384
 """A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
@@ -121,7 +123,10 @@ async def evaluate_dutch_roll(request: Request) -> Response:
     modes and the warnings that apply."""
     data = _parse(_REQUEST, await request.body())
     methods = data.pop("methods", schemas.DEFAULT_METHODS)
-    return JSONResponse(drcore.evaluate(data, methods))
+    # drcore.evaluate's report, made for drcore's JSON writer as a batch's item is: the same
+    # JSON, byte for byte.
+    (report,) = next(drcore.evaluate_batch_blocks([data], methods, encodable=True))
+    return JSONResponse(encode(report))
 
 
 @router.post(
@@ -194,8 +199,10 @@ def _valid_items(items: list[Any]) -> tuple[list[dict[str, Any]], list[int], dic
 def _batch(body: bytes, limit: int, state: State) -> Response:
     try:
         # The envelope and every aircraft read in one pass: a batch whose aircraft are all
-        # valid (the usual one) is read once.
-        data = _BATCH_READ.validate_json(body)
+        # valid (the usual one) is read once. It makes a few containers per aircraft, all
+        # acyclic and kept: the cyclic collector, paused, does not walk them again and again.
+        with _collector_paused():
+            data = _BATCH_READ.validate_json(body)
         checked = True
     except ValidationError:
         # Something is wrong: read the envelope alone (its problems fail the request), then
@@ -220,9 +227,11 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
     del items, data
     # drcore checks and solves every valid aircraft at once; its reports are built and written
     # a block at a time, so that a large answer is never held whole, as dicts or as text.
-    blocks = drcore.evaluate_batch_blocks(
-        valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BUILD
-    )
+    with _collector_paused():  # the aircraft read into arrays: more acyclic containers
+        blocks = drcore.evaluate_batch_blocks(
+            valid, methods, errors="collect", handling_qualities=hq, fields=fields, block=BUILD,
+            encodable=True,
+        )  # fmt: skip
     parts = _results(n, rows, errors, blocks)
     if n <= BLOCK:
         return JSONResponse(b"".join(parts))
@@ -247,7 +256,7 @@ def _results(
         if items:
             if not first:
                 texts.append(b",")
-            texts.append(memoryview(dumps(items))[1:-1])
+            texts.append(memoryview(encode(items))[1:-1])
             held += len(items)
             first = False
 
@@ -318,7 +327,7 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
     result: dict[str, Any] = drcore.evaluate_columns(
         columns, data["units"], methods, nulls=False, fields=data.get("fields"),
         errors="collect", handling_qualities=data.get("handling_qualities"),
-        jacobian=data.get("jacobian"), masked=False,
+        jacobian=data.get("jacobian"), masked=False, complex_parts=True,
     )  # fmt: skip
     errors: dict[int, drcore.InputError] = result.pop("errors")
     bad = list(errors)
@@ -337,25 +346,17 @@ def _row_error(row: int, exc: drcore.InputError) -> dict[str, Any]:
 
 def _encode_column(column: Any, bad: list[int]) -> Any:
     """A column as JSON: null where a quantity does not exist (NaN or infinite, which the
-    serializer writes as null; both parts of a complex one), a complex column split in two,
-    each contiguous for the serializer; a boolean one null in the rows that could not be
-    evaluated."""
-    kind = column.dtype.kind
-    if kind == "f":  # most columns
-        return np.ascontiguousarray(column)
-    if kind == "b":
+    serializer writes as null; drcore gives a complex one as its two parts, each NaN where the
+    value does not exist); a boolean one null in the rows that could not be evaluated."""
+    if type(column) is dict:  # a complex column's parts
+        return column
+    if column.dtype.kind == "b":
         if not bad:
             return column
         listed: list[Any] = column.tolist()
         for i in bad:
             listed[i] = None
         return listed
-    if kind == "c":
-        re, im = column.real, column.imag
-        gap = ~np.isfinite(column)
-        if gap.any():  # not a number as a whole: null in both parts
-            re, im = np.where(gap, np.nan, re), np.where(gap, np.nan, im)
-        return {"re": np.ascontiguousarray(re), "im": np.ascontiguousarray(im)}
     return np.ascontiguousarray(column)
 
 

@@ -30,6 +30,7 @@ from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.physics.sensitivity import ranking as rank_by_effect
 from drcore.report import columns as _columns
 from drcore.report.dicts import reports
+from drcore.report.encoded import AXES_FIELD
 from drcore.report.table import HQ_GROUP, HQ_LEVEL_COLUMN, warning_message
 from drcore.report.types import DutchRollReport
 
@@ -153,12 +154,16 @@ def evaluate_batch_blocks(
     handling_qualities: Mapping[str, Any] | None = None,
     fields: Iterable[str] | None = None,
     block: int = 1000,
+    encodable: bool = False,
 ) -> Iterator[list[Any]]:
     """:func:`evaluate_batch`, its answer a block of ``block`` aircraft at a time.
 
     Every aircraft is checked and solved at once, before the first block; each block's report
     dicts are built only when it is asked for, so that a writer that serializes a block and
-    lets it go never holds the reports of a large batch all at once.
+    lets it go never holds the reports of a large batch all at once. With ``encodable`` the
+    reports are made for :func:`drcore.report.encoded.encode` to write (msgspec Structs with
+    the dicts' fields in order; dicts still where ``fields`` narrows them): the same JSON as
+    the dicts', in less time.
 
     Examples
     --------
@@ -182,7 +187,7 @@ def evaluate_batch_blocks(
         [i for i in range(batch.n) if i not in batch.errors] if batch.errors else [*range(batch.n)]
     )
     sol = _solve(batch, chosen) if good else None
-    return _blocks(batch, good, sol, block, chosen, fields)
+    return _blocks(batch, good, sol, block, chosen, fields, encodable and fields is None)
 
 
 def _blocks(
@@ -192,6 +197,7 @@ def _blocks(
     block: int,
     methods: tuple[str, ...],
     fields: tuple[str, ...] | None,
+    structs: bool = False,
 ) -> Iterator[list[Any]]:
     done = 0  # aircraft of ``good`` whose reports are written
     for a in range(0, batch.n, block):
@@ -202,12 +208,16 @@ def _blocks(
         else:
             # ``good`` increases: when every aircraft of the block is good, they are a range.
             rows = range(a, b) if upto - done == b - a else good[done:upto]
-            reps = reports(sol, batch.names, batch.units, rows)
+            reps = reports(sol, batch.names, batch.units, rows, structs)
             if batch.body_axes is not None:
                 for i, rep in zip(rows, reps, strict=True):
                     if batch.body_axes[i]:  # the stability-axis inertias used, echoed
                         ixx, izz, ixz = (float(batch.raw[i, RAW.index(k)]) for k in _INERTIAS)
-                        rep["inertia_stability_axes"] = {"ixx": ixx, "izz": izz, "ixz": ixz}
+                        axes = {"ixx": ixx, "izz": izz, "ixz": ixz}
+                        if structs:
+                            setattr(rep, AXES_FIELD, axes)
+                        else:
+                            rep[AXES_FIELD] = axes
             if len(reps) == b - a:
                 out = reps
             else:
@@ -232,6 +242,7 @@ def evaluate_columns(
     jacobian: Iterable[str] | None = None,
     fields: Iterable[str] | None = None,
     errors: str = "raise",
+    complex_parts: bool = False,
 ) -> dict[str, Any]:
     """Evaluate many aircraft given as columns; answer in columns.
 
@@ -271,6 +282,9 @@ def evaluate_columns(
         ``"raise"``: the first bad row raises :class:`InputError`. ``"collect"``: a bad row is
         masked in every column (False in the boolean ones) and its error kept under the
         answer's key ``"errors"``, ``{row: InputError}``; the other rows are still evaluated.
+    complex_parts : bool
+        With ``masked`` False: each complex column as ``{"re": floats, "im": floats}``, both
+        NaN where the value does not exist (the HTTP contract's form).
 
     Returns
     -------
@@ -327,7 +341,7 @@ def evaluate_columns(
         params = _check_parameters(jacobian)
         wanted += jacobian_outputs(tuple(m for m in chosen if m in SENSITIVE), params)
     sol = _solve(batch, chosen, wanted)
-    answer: dict[str, Any] = _columns.columns(sol, lay, masked)
+    answer: dict[str, Any] = _columns.columns(sol, lay, masked, complex_parts and not masked)
     for m in chosen:
         if m in SENSITIVE:
             for q in SENSITIVITY_QUANTITIES:

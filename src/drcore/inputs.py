@@ -21,7 +21,7 @@ from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import parallel
+from drcore.kernel import SERIAL_ROWS, parallel
 from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
 from drcore.physics.checks import GRAVITY, RAW, resolve
@@ -162,8 +162,12 @@ def input_error(code: int, raw: F64, i: int, index: int | None) -> InputError:
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def _check(raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray) -> None:
-    for i in prange(raw.shape[0]):
-        status[i] = resolve(raw[i], given[i], imperial[i])[0]
+    if raw.shape[0] < SERIAL_ROWS:  # a few aircraft: on this thread (as kernel._rows)
+        for i in range(raw.shape[0]):
+            status[i] = resolve(raw[i], given[i], imperial[i])[0]
+    else:
+        for i in prange(raw.shape[0]):
+            status[i] = resolve(raw[i], given[i], imperial[i])[0]
 
 
 def _flatten(a: Any, i: int | None) -> tuple[list[Any], str, str | None]:
@@ -566,7 +570,7 @@ def normalize(
     with parallel(batch.n):
         _check(batch.raw, batch.given, batch.imperial, status)
     multi = batch.n > 1
-    for i in np.flatnonzero(status).tolist() if status.any() else ():
+    for i in np.flatnonzero(status).tolist() if np.count_nonzero(status) else ():
         if i not in batch.errors:
             batch.errors[i] = input_error(int(status[i]), batch.raw, i, i if multi else None)
     if batch.errors and not collect:

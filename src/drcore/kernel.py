@@ -201,6 +201,12 @@ AGREEMENT_LIMIT = 0.1
 """An approximation agrees with exact when its root is within this relative distance of the
 exact one and its damping rate has the same sign."""
 NRAW = len(RAW)
+ROWS_PER_THREAD = 2000
+"""Aircraft per thread at the least: a batch of fewer than twice this runs on one thread."""
+SERIAL_ROWS = 2 * ROWS_PER_THREAD
+"""The compiled loops run fewer aircraft than this serially, on the calling thread: the
+parallel region's launch (some 6 us, and 7 us more to change numba's thread count around it)
+is then more than the work it would share."""
 # Which optional groups of outputs a call wants at all (bits of ``parts``), decided once per
 # call from the slots rather than by testing every slot of the group for every aircraft.
 PART_SENS_EXACT = 1
@@ -621,12 +627,21 @@ def _rows(
     needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again."""
     again = rows.shape[0] > 0
     m = rows.shape[0] if again else raw.shape[0]
-    for t in prange(m):
-        # numba's prange index is unsigned: both made int64, or they would unify to a float.
-        i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-        wt = w[t] if again else w[0]
-        need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt, hq,
-                       parts)  # fmt: skip
+    # The same body twice: a few aircraft run on this thread, with no parallel region to launch
+    # (the body is one call: a shared function around it would be one more call an aircraft).
+    if m < SERIAL_ROWS:
+        for t in range(m):
+            i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+            wt = w[t] if again else w[0]
+            need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
+                           hq, parts)  # fmt: skip
+    else:
+        for t in prange(m):
+            # numba's prange index is unsigned: both made int64, or they would unify to a float.
+            j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+            wt = w[t] if again else w[0]
+            need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
+                           hq, parts)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -635,26 +650,40 @@ def _unset(
     anywhere: np.ndarray,
 ) -> None:  # fmt: skip
     """:meth:`Solution.unset`, a column at a time in parallel (``cplx`` as floats: re, im)."""
+    columns = real.shape[0] + cplx.shape[0]
+    if real.shape[1] < SERIAL_ROWS:  # a few aircraft: on this thread
+        for k in range(columns):
+            _unset_column(k, real, cplx, missing, missing_c, anywhere)
+    else:
+        for k in prange(columns):
+            _unset_column(k, real, cplx, missing, missing_c, anywhere)
+
+
+@njit(cache=True, error_model="numpy")
+def _unset_column(
+    k: int, real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
+    anywhere: np.ndarray,
+) -> None:  # fmt: skip
+    """Column ``k`` of :func:`_unset`: a row of ``real``, then the rows of ``cplx``."""
     nr = real.shape[0]
-    for k in prange(nr + cplx.shape[0]):
-        found = False
-        if k < nr:
-            for i in range(real.shape[1]):
-                bad = not math.isfinite(real[k, i])
-                if bad:
-                    real[k, i] = 0.0
-                    found = True
-                missing[k, i] = bad
-        else:
-            c = k - nr
-            for i in range(missing_c.shape[1]):
-                bad = not (math.isfinite(cplx[c, 2 * i]) and math.isfinite(cplx[c, 2 * i + 1]))
-                if bad:
-                    cplx[c, 2 * i] = 0.0
-                    cplx[c, 2 * i + 1] = 0.0
-                    found = True
-                missing_c[c, i] = bad
-        anywhere[k] = found
+    found = False
+    if k < nr:
+        for i in range(real.shape[1]):
+            bad = not math.isfinite(real[k, i])
+            if bad:
+                real[k, i] = 0.0
+                found = True
+            missing[k, i] = bad
+    else:
+        c = k - nr
+        for i in range(missing_c.shape[1]):
+            bad = not (math.isfinite(cplx[c, 2 * i]) and math.isfinite(cplx[c, 2 * i + 1]))
+            if bad:
+                cplx[c, 2 * i] = 0.0
+                cplx[c, 2 * i + 1] = 0.0
+                found = True
+            missing_c[c, i] = bad
+    anywhere[k] = found
 
 
 @njit(cache=True, error_model="numpy")
@@ -699,10 +728,18 @@ _LOCK = threading.Lock()
 parallel regions launched from several threads at once, and each uses every core anyway."""
 
 
-@contextlib.contextmanager
-def parallel(n: int) -> Iterator[None]:
+def parallel(n: int) -> contextlib.AbstractContextManager[None]:
     """Around a compiled parallel loop over ``n`` items: one such loop at a time, and a small
-    one on fewer threads (waking an idle thread costs more than its share of a few rows)."""
+    one on fewer threads (waking an idle thread costs more than its share of a few rows).
+    Fewer than :data:`SERIAL_ROWS` run on the calling thread, which this leaves alone."""
+    return _SERIAL if n < SERIAL_ROWS else _threads(n)
+
+
+_SERIAL = contextlib.nullcontext()
+
+
+@contextlib.contextmanager
+def _threads(n: int) -> Iterator[None]:
     with _LOCK:
         threads = numba.get_num_threads()
         use = max(1, min(threads, n // ROWS_PER_THREAD))
@@ -723,8 +760,8 @@ class Plan:
     ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
     both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
     ``methods``: the methods' bits (1 << METHODS.index); ``parts``: the ``PART_*`` bits of the
-    optional groups wanted. ``gather``: the matrix's columns from real rows, from complex rows'
-    real parts, from their imaginary parts.
+    optional groups wanted. ``position[k]``: output ``OUTPUTS[k]``'s column in
+    :meth:`Solution.matrix` (-1: not wanted).
     """
 
     methods: int
@@ -733,7 +770,7 @@ class Plan:
     n_real: int
     n_complex: int
     parts: int
-    gather: tuple[tuple[NDArray[np.intp], NDArray[np.intp]], ...]
+    position: NDArray[np.int64]
 
 
 @dataclass(frozen=True, slots=True)
@@ -791,14 +828,13 @@ class Solution:
 
     def matrix(self, rows: NDArray[np.intp] | slice | None = None) -> NDArray[np.float64]:
         """The outputs of the aircraft ``rows`` (an index array or a slice; default all), a row
-        each: column ``slots[k]`` is output ``OUTPUTS[k]``."""
+        each (the array F-ordered): column ``plan.position[k]`` is output ``OUTPUTS[k]``.
+
+        The columns are the real buffer's rows, then the complex buffer's real parts, then its
+        imaginary parts, so that one copy gathers them."""
         real = self.real if rows is None else self.real[:, rows]
         cplx = self.cplx if rows is None else self.cplx[:, rows]
-        out = np.empty((real.shape[1], self.plan.n_real + 2 * self.plan.n_complex))
-        (rc, rr), (zc, zr), (ic, ir) = self.plan.gather
-        out[:, rc] = real[rr].T
-        out[:, zc] = cplx[zr].real.T
-        out[:, ic] = cplx[ir].imag.T
+        out: NDArray[np.float64] = np.concatenate((real, cplx.real, cplx.imag)).T
         return out
 
     def unset(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
@@ -881,7 +917,7 @@ def solve(
     array([-0.00963,  0.11127])
     """
     n = raw.shape[0]
-    with_hq = hq is not None and bool((hq[:, 0] >= 0).any())
+    with_hq = hq is not None and bool(np.count_nonzero(hq[:, 0] >= 0))
     codes = _NO_HQ if hq is None else np.ascontiguousarray(hq, dtype=np.int64)
     p = plan(methods, None if wanted is None else tuple(wanted), with_hq)
     # A row per output: each is one contiguous column for the columnar answer; an aircraft is
@@ -895,7 +931,7 @@ def solve(
     with parallel(n):
         _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
               _NO_ROOTS, codes, p.parts)  # fmt: skip
-        if need.any():
+        if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
             _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
@@ -908,8 +944,6 @@ _ALL = np.empty(0, dtype=np.int64)
 _NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
 _NO_HQ = np.full((1, 3), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""
-ROWS_PER_THREAD = 2000
-"""Aircraft per thread at the least: a batch of fewer than twice this runs on one thread."""
 
 
 @functools.lru_cache(maxsize=256)
@@ -928,20 +962,21 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
                     slots[j] = slots.max() + 1
     place = np.full(len(OUTPUTS), -1, dtype=np.int64)
     n_real = n_complex = 0
-    gather: list[list[int]] = [[], [], [], [], [], []]
     for k in np.flatnonzero(slots >= 0).tolist():
         if k in _RE:
             place[k] = n_complex
-            gather[2].append(int(slots[k]))
-            gather[3].append(n_complex)
-            gather[4].append(int(slots[k + 1]))
-            gather[5].append(n_complex)
             n_complex += 1
         elif k not in _IM:
             place[k] = n_real
-            gather[0].append(int(slots[k]))
-            gather[1].append(n_real)
             n_real += 1
+    # The matrix's columns: the real rows, then the complex rows' real parts, then their
+    # imaginary parts.
+    position = np.full(len(OUTPUTS), -1, dtype=np.int64)
+    for k in np.flatnonzero(slots >= 0).tolist():
+        if k in _IM:
+            position[k] = n_real + n_complex + place[k - 1]
+        else:
+            position[k] = place[k] + (n_real if k in _RE else 0)
     parts = 0
     for m, bit in (("exact", PART_SENS_EXACT), ("improved", PART_SENS_IMPROVED)):
         k = offset(m) + SENS
@@ -949,10 +984,8 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
             parts |= bit
     if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
         parts |= PART_HQ
-    ix = [np.array(g, dtype=np.intp) for g in gather]
     bits = sum(1 << METHODS.index(m) for m in methods)
-    return Plan(bits, slots, place, n_real, n_complex, parts,
-                ((ix[0], ix[1]), (ix[2], ix[3]), (ix[4], ix[5])))  # fmt: skip
+    return Plan(bits, slots, place, n_real, n_complex, parts, position)
 
 
 def _lapack_roots(

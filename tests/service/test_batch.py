@@ -9,6 +9,7 @@ import httpx
 import pytest
 
 import drcore
+from drcore.report.encoded import encode
 
 from .conftest import ClientFactory
 from .helpers import assert_close, assert_finite, assert_problem, assert_problem_body, locs
@@ -303,6 +304,7 @@ async def test_a_batch_item_is_the_single_answer_to_the_byte(client: httpx.Async
         single = await client.post("/v1/dutch-roll", json={**items[i], "methods": drcore.METHODS})
         assert single.status_code == 200
         assert single.json() == results[i]
+        assert single.content == encode(results[i])  # the item's text, key order and digits
 
 
 @pytest.mark.parametrize(

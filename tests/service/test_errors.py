@@ -280,7 +280,7 @@ async def test_an_unexpected_failure_is_a_bare_logged_500(
     def broken(*args: Any, **kwargs: Any) -> Any:
         raise RuntimeError("secret detail at /srv/drcore/kernel.py")
 
-    monkeypatch.setattr(drcore, "evaluate", broken)
+    monkeypatch.setattr(drcore, "evaluate_batch_blocks", broken)
     with caplog.at_level(logging.ERROR, logger="service"):
         response = await post(client, jet)
     problem = assert_problem(response, 500)

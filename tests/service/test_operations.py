@@ -110,7 +110,7 @@ async def test_an_unexpected_error_is_logged_with_its_request_id(
     def broken(*args: Any, **kwargs: Any) -> Any:
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(drcore, "evaluate", broken)
+    monkeypatch.setattr(drcore, "evaluate_batch_blocks", broken)
     with caplog.at_level(logging.INFO):
         response = await client.post("/v1/dutch-roll", json=jet, headers={"X-Request-ID": "r-500"})
     assert_problem(response, 500)

@@ -13,6 +13,7 @@ gives one).
 from __future__ import annotations
 
 import difflib
+import functools
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -20,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import METHODS, Solution
+from drcore.kernel import METHODS, WARNING_CODES, Solution
 from drcore.report.table import (
     COLUMN_GROUPS,
     HQ_COLUMNS,
@@ -37,6 +38,7 @@ Layout = dict[str, tuple[Column, ...]]
 """The columns of each group of an answer, in order."""
 
 _FIELD_NAMES = frozenset(field_names())
+_BITS = np.arange(len(WARNING_CODES), dtype=np.int64)[:, None]
 
 
 def _check_fields(fields: Iterable[str] | str) -> frozenset[str]:
@@ -64,6 +66,13 @@ def layout(
     full. ``with_hq``: each method's ``hq_level`` and the ``handling_qualities`` group too.
     """
     chosen = None if fields is None else _check_fields(fields)
+    return _layout(tuple(methods), chosen, with_hq)
+
+
+@functools.lru_cache(maxsize=256)
+def _layout(methods: tuple[str, ...], chosen: frozenset[str] | None, with_hq: bool) -> Layout:
+    # One layout object per request shape, shared (callers read it): the kernel's plan and
+    # outputs() are then found by its identity.
     out: Layout = {}
     groups = [*methods, *(g for g in COLUMN_GROUPS if g != "other_modes" or _other(methods))]
     if with_hq:
@@ -89,6 +98,9 @@ def _other(methods: Sequence[str]) -> bool:
 
 def outputs(lay: Layout) -> list[str]:
     """The kernel outputs the columns of ``lay`` are made of."""
+    hit = _OUTPUTS.get(id(lay))
+    if hit is not None and hit[0] is lay:
+        return list(hit[1])
     names: dict[str, None] = {}
     for cols in lay.values():
         for c in cols:
@@ -96,13 +108,23 @@ def outputs(lay: Layout) -> list[str]:
                 names[f"{c.output}.re"] = names[f"{c.output}.im"] = None
             else:
                 names[c.output] = None
+    if len(_OUTPUTS) >= 256:
+        _OUTPUTS.clear()
+    _OUTPUTS[id(lay)] = (lay, tuple(names))
     return list(names)
 
 
-def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[str, NDArray[Any]]]:
+_OUTPUTS: dict[int, tuple[Layout, tuple[str, ...]]] = {}
+"""outputs() by the identity of the (cached) layout, each entry holding its layout."""
+
+
+def columns(
+    sol: Solution, lay: Layout, masked: bool = True, complex_parts: bool = False
+) -> dict[str, dict[str, Any]]:
     """``{group: {column: array}}`` of ``lay`` from ``sol`` (solved with :func:`outputs`); with
     ``masked`` False, plain arrays with NaN where a quantity does not exist (for a serializer
-    that writes NaN as null).
+    that writes NaN as null), and with ``complex_parts`` too, each complex column as
+    ``{"re": floats, "im": floats}``, contiguous, both NaN where the value does not exist.
 
     Consumes ``sol``: its buffers become the answer's arrays. A row whose inputs failed their
     check (``sol.status`` not 0) is masked in every float and complex column and False in
@@ -126,22 +148,34 @@ def columns(sol: Solution, lay: Layout, masked: bool = True) -> dict[str, dict[s
         def real(name: str) -> NDArray[Any]:
             return np.ma.MaskedArray(sol.column(name), mask=mask(name))
 
-        def cplx(name: str) -> NDArray[Any]:
+        def cplx(name: str) -> Any:
             return np.ma.MaskedArray(sol.complex_column(name), mask=mask(f"{name}.re"))
+    elif complex_parts:
+        # Every complex output's parts made contiguous at once, a part NaN where the other is.
+        re, im = np.ascontiguousarray(sol.cplx.real), np.ascontiguousarray(sol.cplx.imag)
+        gap = ~(np.isfinite(re) & np.isfinite(im))
+        if np.count_nonzero(gap):
+            re[gap] = im[gap] = np.nan
+        real = sol.column
+
+        def cplx(name: str) -> Any:
+            k = sol.row_of(f"{name}.re")[1]
+            return {"re": re[k], "im": im[k]}
     else:
         real, cplx = sol.column, sol.complex_column
-    answer: dict[str, dict[str, NDArray[Any]]] = {}
-    bits: dict[str, NDArray[np.int64]] = {}
+    answer: dict[str, dict[str, Any]] = {}
+    bits: dict[str, NDArray[np.bool_]] = {}  # a method's warnings: a row per bit
     for g, cols in lay.items():
-        res: dict[str, NDArray[Any]] = {}
+        res: dict[str, Any] = {}
         for c in cols:
             if c.kind == "complex":
                 res[c.name] = cplx(c.output)
             elif c.kind == "warning":
                 if c.output not in bits:
                     col = sol.column(c.output)
-                    bits[c.output] = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
-                res[c.name] = (bits[c.output] >> c.bit & 1).astype(bool)
+                    word = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
+                    bits[c.output] = (word >> _BITS & 1).astype(bool)
+                res[c.name] = bits[c.output][c.bit]
             elif c.kind == "bool":
                 res[c.name] = sol.column(c.output) == 1.0
             else:

@@ -8,6 +8,7 @@ is then only the dict literals, with no walk over the table per aircraft.
 
 from __future__ import annotations
 
+import ast
 import functools
 import gc
 from collections.abc import Callable, Sequence
@@ -20,6 +21,7 @@ from drcore.kernel import OUTPUTS, WARNING_CODES, Solution
 from drcore.physics.handling import CATEGORIES, CLASSES, PHASES
 from drcore.physics.modes import STATES
 from drcore.physics.ratios import RATIO_NAMES
+from drcore.report import encoded
 from drcore.report.table import (
     EIGEN_PARTS,
     HQ_OTHER_MODES,
@@ -33,7 +35,7 @@ from drcore.report.table import (
 
 __all__ = ["python_rows", "reports"]
 
-Builder = Callable[[list[Any], str | None, str], dict[str, Any]]
+Builder = Callable[[list[Any], str | None, str], Any]
 
 
 def python_rows(out: NDArray[np.float64]) -> list[list[Any]]:
@@ -204,8 +206,8 @@ def _warning_writer(methods: tuple[str, ...]) -> Callable[..., list[dict[str, An
 
 
 @functools.lru_cache(maxsize=64)
-def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
-    layout = np.frombuffer(slots, dtype=np.int64).tolist()
+def _builder(methods: tuple[str, ...], position: bytes, structs: bool = False) -> Builder:
+    layout = np.frombuffer(position, dtype=np.int64).tolist()
     src = _Source({name: s for name, s in zip(OUTPUTS, layout, strict=True) if s >= 0})
     ratios = ", ".join(f"{k!r}: {src.at(f'ratios.{k}')}" for k in RATIO_NAMES)
     modes = ", ".join(f"{m!r}: {src.mode(m)}" for m in methods)
@@ -232,26 +234,29 @@ def _builder(methods: tuple[str, ...], slots: bytes) -> Builder:
         "_CATEGORIES": CATEGORIES,
         "_PHASES": (None, *PHASES[1:]),
     }
-    exec(compile(code, f"<drcore.report.dicts {','.join(methods)}>", "exec"), namespace)
+    text: str | ast.Module = encoded.as_structs(code, namespace) if structs else code
+    exec(compile(text, f"<drcore.report.dicts {','.join(methods)}>", "exec"), namespace)
     builder: Builder = namespace["build"]
     return builder
 
 
-_BY_SLOTS: dict[tuple[tuple[str, ...], int], tuple[NDArray[np.int64], Builder]] = {}
-"""The builders by the identity of the kernel's (cached) slot arrays, each entry holding its
-array so that the identity stays its own: the lookup then hashes no bytes."""
+_BY_POSITION: dict[tuple[tuple[str, ...], int, bool], tuple[NDArray[np.int64], Builder]] = {}
+"""The builders by the identity of the kernel's (cached) position arrays, each entry holding
+its array so that the identity stays its own: the lookup then hashes no bytes."""
 
 
-def builder(sol: Solution) -> Builder:
-    """The function that builds a report from one row of ``sol`` (:func:`python_rows`)."""
-    key = (sol.methods, id(sol.slots))
-    hit = _BY_SLOTS.get(key)
-    if hit is not None and hit[0] is sol.slots:
+def builder(sol: Solution, structs: bool = False) -> Builder:
+    """The function that builds a report from one row of ``sol`` (:func:`python_rows`), as
+    dicts or (``structs``) as the Structs of :mod:`drcore.report.encoded`."""
+    position = sol.plan.position
+    key = (sol.methods, id(position), structs)
+    hit = _BY_POSITION.get(key)
+    if hit is not None and hit[0] is position:
         return hit[1]
-    build = _builder(sol.methods, sol.slots.tobytes())
-    if len(_BY_SLOTS) >= 64:
-        _BY_SLOTS.clear()
-    _BY_SLOTS[key] = (sol.slots, build)
+    build = _builder(sol.methods, position.tobytes(), structs)
+    if len(_BY_POSITION) >= 64:
+        _BY_POSITION.clear()
+    _BY_POSITION[key] = (position, build)
     return build
 
 
@@ -260,9 +265,11 @@ def reports(
     names: Sequence[str | None],
     units: Sequence[str],
     rows: Sequence[int] | None = None,
-) -> list[dict[str, Any]]:
-    """The reports of the aircraft ``rows`` of ``sol`` (default all), in order."""
-    build = builder(sol)
+    structs: bool = False,
+) -> list[Any]:
+    """The reports of the aircraft ``rows`` of ``sol`` (default all), in order: dicts, or
+    (``structs``) the Structs of :mod:`drcore.report.encoded` with the same fields."""
+    build = builder(sol, structs)
     idx = range(sol.n) if rows is None else rows
     if isinstance(idx, range) and idx.step == 1:
         out = sol.matrix(slice(idx.start, idx.stop))  # views of the buffers, gathered once
