@@ -38,7 +38,10 @@ Layout = dict[str, tuple[Column, ...]]
 """The columns of each group of an answer, in order."""
 
 _FIELD_NAMES = frozenset(field_names())
-_BITS = np.arange(len(WARNING_CODES), dtype=np.int64)[:, None]
+_WORD: type[np.signedinteger[Any]] = np.int16 if len(WARNING_CODES) < 15 else np.int64
+_BITS: NDArray[np.signedinteger[Any]] = np.arange(len(WARNING_CODES), dtype=_WORD)[:, None]
+"""Each warning's bit, a row each: a method's warning word shifted by them gives its columns
+(int16, while it holds the words, keeps the shifted copies small: 18 MB for a million rows)."""
 
 
 def _check_fields(fields: Iterable[str] | str) -> frozenset[str]:
@@ -173,7 +176,9 @@ def columns(
             elif c.kind == "warning":
                 if c.output not in bits:
                     col = sol.column(c.output)
-                    word = np.where(np.isfinite(col), col, 0.0).astype(np.int64)
+                    word: NDArray[np.signedinteger[Any]] = np.where(
+                        np.isfinite(col), col, 0.0
+                    ).astype(_WORD)
                     bits[c.output] = (word >> _BITS & 1).astype(bool)
                 res[c.name] = bits[c.output][c.bit]
             elif c.kind == "bool":
