@@ -13,6 +13,10 @@ repeats, interleaved, so that the machine's drift cancels). Prints one JSON line
 - ``peak_vs_result``: peak memory (tracemalloc: NumPy's allocations are traced) of
   ``evaluate_columns`` on 1,000,000 aircraft against the bytes of the arrays it returns.
   Target <= 1.5.
+- ``write_floor_vs_eigvals``: a compiled loop that does nothing but write the columns'
+  buffers (one float row per real output, one complex row per complex output, as the kernel
+  lays them out for ``evaluate_columns``) for the same 100,000 aircraft, against the same
+  ``eigvals``: what writing the answer costs by itself.
 - ``structs_vs_dicts``: 10,000 reports made, written as JSON and let go, twenty at a time (as
   the service's batch does), as the Structs of ``drcore.report.encoded`` written by msgspec,
   against the same reports as dicts written by orjson. It decided the service's writer.
@@ -89,6 +93,32 @@ def result_bytes(res: dict[str, dict[str, Any]]) -> int:
     return sum(seen.values())
 
 
+@numba.njit(parallel=True)
+def _write_only(out: np.ndarray, zout: np.ndarray, x: np.ndarray) -> None:
+    for i in numba.prange(out.shape[1]):
+        v = x[i]
+        for k in range(out.shape[0]):
+            out[k, i] = v + k
+        for k in range(zout.shape[0]):
+            zout[k, i] = complex(v, k)
+
+
+def write_floor(n: int) -> Callable[[], None]:
+    """A call that allocates and writes the columns' buffers for ``n`` aircraft."""
+    from drcore.kernel import plan
+    from drcore.report import columns as report_columns
+
+    methods = ("exact", "traditional", "improved")
+    p = plan(methods, tuple(report_columns.outputs(report_columns.layout(methods))))
+    x = np.random.default_rng(0).random(n)
+
+    def call() -> None:
+        _write_only(np.empty((p.n_real, n)), np.empty((p.n_complex, n), dtype=complex), x)
+
+    call()  # compiled
+    return call
+
+
 def report_writers(n: int, repeat: int) -> tuple[float, float]:
     """Seconds to make, write and let go ``n`` reports twenty at a time, as Structs written by
     msgspec and as dicts written by orjson (the best of ``repeat`` interleaved rounds)."""
@@ -140,13 +170,15 @@ def main() -> None:
     a = matrices(cols)
     drcore.evaluate_columns(cols, "imperial", methods)  # compile or load, warm caches
 
+    floor = write_floor(args.n)
     numba.set_num_threads(1)
     fields = ["eigenvalue", "eigenvector"]
-    t_core, t_lapack, t_roots = best(
+    t_core, t_lapack, t_roots, t_floor = best(
         [
             lambda: drcore.evaluate_columns(cols, "imperial", methods),
             lambda: np.linalg.eigvals(a),
             lambda: drcore.evaluate_columns(cols, "imperial", methods, fields=fields),
+            floor,
         ],
         args.repeat,
     )
@@ -194,6 +226,7 @@ def main() -> None:
                 "columns_s": round(t_core, 4),
                 "roots_vectors_vs_eigvals": round(t_roots / t_lapack, 3),
                 "eigvals_s": round(t_lapack, 4),
+                "write_floor_vs_eigvals": round(t_floor / t_lapack, 3),
                 "n": args.n,
                 "exact_vs_lapack_max_rel": float(f"{worst:.2g}"),
                 "batch_one_vs_evaluate": round(t_batch / t_single, 3),
