@@ -1,4 +1,5 @@
-"""Response classes that serialize with orjson, straight from drcore's plain dicts."""
+"""Response classes that serialize with orjson, straight from drcore's plain dicts (or pass
+through bytes already written, as drcore writes its reports)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ _OPTIONS = orjson.OPT_SERIALIZE_NUMPY
 
 
 def dumps(content: Any) -> bytes:
-    """Serialize ``content`` to JSON bytes as every response of the service does."""
+    """Serialize ``content`` to JSON bytes as the service's answers other than reports are
+    (drcore writes those itself: ``drcore.report.encoded.encode``)."""
     return orjson.dumps(content, option=_OPTIONS)
 
 

@@ -1,10 +1,11 @@
 """``/v1/dutch-roll``: one aircraft, a batch, a sweep.
 
 Every body is read by the schema (``service.schemas``, a pydantic ``TypeAdapter`` validating the
-JSON in one pass) and handed to drcore as the plain dicts it yields; answers are drcore's dicts
-or columns serialized by orjson. The work of a batch or a sweep runs in the thread pool of the
-compute bound (``service.compute``), so a large one does not stall the event loop and one over
-the time limit is answered 503.
+JSON in one pass) and handed to drcore as the plain dicts it yields. A report (the single
+answer, a batch item) is written by drcore's JSON writer (``drcore.report.encoded``, msgspec),
+so that both are the same text; columns and every other answer by orjson. The work of a batch
+or a sweep runs in the thread pool of the compute bound (``service.compute``), so a large one
+does not stall the event loop and one over the time limit is answered 503.
 """
 
 from __future__ import annotations

@@ -435,8 +435,7 @@ def sweep(
     # eigenvector's and the warnings' (the sweep lists its warnings once, with their points).
     lay = _columns.layout(chosen, fields, handling_qualities is not None)
     if fields is None:
-        lay = {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
-               for g, group in lay.items()}  # fmt: skip
+        lay = _sweep_layout(lay)
     chosen_outputs = [
         *_columns.outputs(lay),
         *(f"{m}.warnings" for m in chosen),
@@ -484,6 +483,23 @@ def sweep(
     if answer_hq is not None:
         result[HQ_GROUP] = {name: _levels(s) for name, s in _series(answer_hq).items()}
     return result
+
+
+def _sweep_layout(lay: _columns.Layout) -> _columns.Layout:
+    """The sweep's default columns: ``lay``'s but the eigenvector's and the warnings', made once
+    per (cached, shared) layout."""
+    hit = _SWEEP_LAYOUTS.get(id(lay))
+    if hit is not None and hit[0] is lay:
+        return hit[1]
+    out = {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
+           for g, group in lay.items()}  # fmt: skip
+    if len(_SWEEP_LAYOUTS) >= 64:
+        _SWEEP_LAYOUTS.clear()
+    _SWEEP_LAYOUTS[id(lay)] = (lay, out)
+    return out
+
+
+_SWEEP_LAYOUTS: dict[int, tuple[_columns.Layout, _columns.Layout]] = {}
 
 
 def _levels(series: list[Any]) -> list[int | None]:

@@ -21,7 +21,7 @@ from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import SERIAL_ROWS, parallel
+from drcore.kernel import parallel, serial_for
 from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
 from drcore.physics.checks import GRAVITY, RAW, resolve
@@ -161,8 +161,10 @@ def input_error(code: int, raw: F64, i: int, index: int | None) -> InputError:
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _check(raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray) -> None:
-    if raw.shape[0] < SERIAL_ROWS:  # a few aircraft: on this thread (as kernel._rows)
+def _check(
+    raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray, serial: bool
+) -> None:
+    if serial:  # a few aircraft: on this thread (kernel.serial_for)
         for i in range(raw.shape[0]):
             status[i] = resolve(raw[i], given[i], imperial[i])[0]
     else:
@@ -568,7 +570,7 @@ def normalize(
                       batch.errors, hq, batch.body_axes)  # fmt: skip
     status = np.empty(batch.n, dtype=np.int64)
     with parallel(batch.n):
-        _check(batch.raw, batch.given, batch.imperial, status)
+        _check(batch.raw, batch.given, batch.imperial, status, serial_for(batch.n))
     multi = batch.n > 1
     for i in np.flatnonzero(status).tolist() if np.count_nonzero(status) else ():
         if i not in batch.errors:

@@ -65,6 +65,7 @@ __all__ = [
     "jacobian_columns",
     "offset",
     "parallel",
+    "serial_for",
     "solve",
     "written",
 ]
@@ -622,14 +623,16 @@ def _rows(
     w: np.ndarray,
     hq: np.ndarray,
     parts: int,
+    serial: bool,
 ) -> None:
     """:func:`_row` for every aircraft (``rows`` empty), ``need`` set where LAPACK's roots are
-    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again."""
+    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again. ``serial``
+    (:func:`serial_for`): on the calling thread, with no parallel region."""
     again = rows.shape[0] > 0
     m = rows.shape[0] if again else raw.shape[0]
     # The same body twice: a few aircraft run on this thread, with no parallel region to launch
     # (the body is one call: a shared function around it would be one more call an aircraft).
-    if m < SERIAL_ROWS:
+    if serial:
         for t in range(m):
             i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
             wt = w[t] if again else w[0]
@@ -647,11 +650,12 @@ def _rows(
 @njit(cache=True, parallel=True, error_model="numpy")
 def _unset(
     real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
-    anywhere: np.ndarray,
+    anywhere: np.ndarray, serial: bool,
 ) -> None:  # fmt: skip
-    """:meth:`Solution.unset`, a column at a time in parallel (``cplx`` as floats: re, im)."""
+    """:meth:`Solution.unset`, a column at a time in parallel (``cplx`` as floats: re, im), or
+    with ``serial`` on the calling thread."""
     columns = real.shape[0] + cplx.shape[0]
-    if real.shape[1] < SERIAL_ROWS:  # a few aircraft: on this thread
+    if serial:
         for k in range(columns):
             _unset_column(k, real, cplx, missing, missing_c, anywhere)
     else:
@@ -728,11 +732,17 @@ _LOCK = threading.Lock()
 parallel regions launched from several threads at once, and each uses every core anyway."""
 
 
+def serial_for(n: int) -> bool:
+    """Whether a compiled loop over ``n`` items runs on the calling thread: its ``serial``
+    argument, decided here once so that it and :func:`parallel` never disagree."""
+    return n < SERIAL_ROWS
+
+
 def parallel(n: int) -> contextlib.AbstractContextManager[None]:
     """Around a compiled parallel loop over ``n`` items: one such loop at a time, and a small
     one on fewer threads (waking an idle thread costs more than its share of a few rows).
-    Fewer than :data:`SERIAL_ROWS` run on the calling thread, which this leaves alone."""
-    return _SERIAL if n < SERIAL_ROWS else _threads(n)
+    Where :func:`serial_for` (the loop then runs on the calling thread) this does nothing."""
+    return _SERIAL if serial_for(n) else _threads(n)
 
 
 _SERIAL = contextlib.nullcontext()
@@ -756,7 +766,8 @@ def _threads(n: int) -> Iterator[None]:
 class Plan:
     """Where the kernel puts the outputs a call wants (:func:`plan`).
 
-    ``slots[k]`` is output ``OUTPUTS[k]``'s column in :meth:`Solution.matrix` (-1: not wanted).
+    ``slots[k]`` is output ``OUTPUTS[k]``'s place in the order the caller wanted the outputs
+    (-1: not wanted).
     ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
     both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
     ``methods``: the methods' bits (1 << METHODS.index); ``parts``: the ``PART_*`` bits of the
@@ -793,7 +804,8 @@ class Solution:
 
     @property
     def slots(self) -> NDArray[np.int64]:
-        """Output ``OUTPUTS[k]``'s column in :meth:`matrix`, -1 where not wanted."""
+        """Output ``OUTPUTS[k]``'s place among the wanted outputs, -1 where not wanted (its
+        column in :meth:`matrix` is ``plan.position[k]``)."""
         return self.plan.slots
 
     def column(self, name: str) -> NDArray[np.float64]:
@@ -844,7 +856,8 @@ class Solution:
                    np.empty(self.cplx.shape, dtype=np.bool_))  # fmt: skip
         anywhere = np.empty(self.real.shape[0] + self.cplx.shape[0], dtype=np.bool_)
         with parallel(self.n):
-            _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere)
+            _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere,
+                   serial_for(self.n))  # fmt: skip
         return missing[0], missing[1], anywhere
 
     def blank(self, rows: NDArray[np.intp]) -> None:
@@ -930,12 +943,12 @@ def solve(
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
     with parallel(n):
         _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-              _NO_ROOTS, codes, p.parts)  # fmt: skip
+              _NO_ROOTS, codes, p.parts, serial_for(n))  # fmt: skip
         if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
             _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
-                  codes, p.parts)  # fmt: skip
+                  codes, p.parts, serial_for(rows.size))  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
 
 

@@ -64,3 +64,15 @@ def test_errors_and_narrowed_fields_stay_dicts() -> None:
     want = drcore.evaluate_batch(items[:3], fields=["damping_ratio"])
     assert narrowed == want
     assert orjson.loads(encode(narrowed)) == want
+
+
+@pytest.mark.parametrize(
+    "value", [1e16, 1.5e300, -2.5e-7, 5e-324, -0.0, 0.1, 123456789012345680.0, 1 / 3]
+)
+def test_every_float_reads_back_as_itself(value: float) -> None:
+    """The writer's floats read back exactly (orjson, json); only the exponent's sign differs
+    from orjson's text (``1e16`` for its ``1e+16``)."""
+    text = encode({"x": value})
+    assert orjson.loads(text)["x"] == value
+    assert str(orjson.loads(text)["x"]) == str(value)  # -0.0 kept
+    assert orjson.dumps({"x": value}).replace(b"e+", b"e") == text

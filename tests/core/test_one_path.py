@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import drcore
-from drcore.kernel import SERIAL_ROWS
+from drcore import kernel
 from drcore.physics.modes import STATES
 
 from .reference import random_columns, row
@@ -76,27 +76,30 @@ def test_single_batch_item_and_column_row_are_the_same_numbers(seed: int) -> Non
 
 
 @pytest.mark.parametrize("ixz", [False, True])
-def test_the_parallel_loop_answers_as_the_serial_one(ixz: bool) -> None:
-    """A fleet of SERIAL_ROWS aircraft or more runs the compiled loops' parallel branch, a
-    smaller one the serial branch: each aircraft gets the same numbers and masks from both, bit
-    for bit (the LAPACK rows among them), from every entry point."""
-    small = random_columns(300, seed=4, ixz=ixz)
-    copies = -(-SERIAL_ROWS // 300)  # enough copies to reach the parallel branch
-    big = {k: np.tile(v, copies) for k, v in small.items()}
+def test_the_parallel_loop_answers_as_the_serial_one(
+    ixz: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The compiled loops' parallel branch (from SERIAL_ROWS aircraft on, here from one, on
+    every thread) and their serial branch give each aircraft the same numbers and masks, bit
+    for bit, from every entry point, LAPACK's rows (the second pass) among them."""
+    fleet = random_columns(300, seed=4, ixz=ixz)
     methods = ("exact", "traditional", "improved", "full")
-    want = drcore.evaluate_columns(small, "imperial", methods)
-    got = drcore.evaluate_columns(big, "imperial", methods)
-    assert len(big["span"]) >= SERIAL_ROWS > len(small["span"])
+    items = [row(fleet, i) for i in range(300)]
+    assert kernel.serial_for(300)
+    want = drcore.evaluate_columns(fleet, "imperial", methods)
+    want_rows = drcore.evaluate_batch(items, methods)
+    monkeypatch.setattr(kernel, "SERIAL_ROWS", 1)
+    monkeypatch.setattr(kernel, "ROWS_PER_THREAD", 1)
+    assert not kernel.serial_for(2)
+    got = drcore.evaluate_columns(fleet, "imperial", methods)
+    got_rows = drcore.evaluate_batch(items, methods)
+    assert got["exact"]["warn_roll_spiral_coupled"].any()  # LAPACK's rows were there
     for group, cols in want.items():
         for name, col in cols.items():
-            for c in (0, copies - 1):
-                part = got[group][name][c * 300 : (c + 1) * 300]
-                np.testing.assert_array_equal(np.ma.getmaskarray(part), np.ma.getmaskarray(col))
-                np.testing.assert_array_equal(np.ma.getdata(part), np.ma.getdata(col))
-    items = [row(small, i) for i in range(300)]
-    last = drcore.evaluate_batch(items * copies, methods)[-300:]
-    first = drcore.evaluate_batch(items, methods)
-    assert all(_same(a, b) for a, b in zip(last, first, strict=True))
+            part = got[group][name]
+            np.testing.assert_array_equal(np.ma.getmaskarray(part), np.ma.getmaskarray(col))
+            np.testing.assert_array_equal(np.ma.getdata(part), np.ma.getdata(col))
+    assert all(_same(a, b) for a, b in zip(got_rows, want_rows, strict=True))
 
 
 def test_the_fleet_takes_every_path() -> None:

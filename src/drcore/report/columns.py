@@ -4,10 +4,11 @@
 does not exist is masked (``numpy.ma.MaskedArray``, zeros under the mask, never NaN).
 
 Which columns a group has depends on the request (methods, ``fields``), never on the data: a
-warning is a boolean column that is always there. The arrays are views of the solution's
-buffers (the kernel writes a complex output as complex): nothing is copied but the masks, and
-a column without gaps has no mask array (``numpy.ma.nomask``; ``numpy.ma.getmaskarray`` still
-gives one).
+warning is a boolean column that is always there. The float and complex arrays are views of
+the solution's buffers (the kernel writes a complex output as complex): nothing is copied but
+the masks, and a column without gaps has no mask array (``numpy.ma.nomask``;
+``numpy.ma.getmaskarray`` still gives one). The booleans are computed from the kernel's
+outputs, and with ``complex_parts`` (for JSON) each complex column's parts are copies.
 """
 
 from __future__ import annotations
@@ -67,6 +68,8 @@ def layout(
     A column is kept when ``fields`` names it, its report field or its group. The errors against
     exact are columns only when exact is among the methods; ``other_modes`` only with exact or
     full. ``with_hq``: each method's ``hq_level`` and the ``handling_qualities`` group too.
+
+    The layout of a request shape is made once and shared: read it, do not change it.
     """
     chosen = None if fields is None else _check_fields(fields)
     return _layout(tuple(methods), chosen, with_hq)

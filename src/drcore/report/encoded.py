@@ -27,7 +27,8 @@ _ENCODER = msgspec.json.Encoder()
 def encode(obj: Any) -> bytes:
     """JSON text of reports (Structs or dicts), lists and plain values.
 
-    A float is written as the shortest text that reads back as the same float; a NaN or an
+    A float is written as the shortest text that reads back as the same float (an exponent
+    without its sign when positive: ``1e16``, where orjson writes ``1e+16``); a NaN or an
     infinity, which a report never holds, as null.
 
     Examples
