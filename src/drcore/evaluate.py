@@ -485,21 +485,12 @@ def sweep(
     return result
 
 
+@_columns.by_identity
 def _sweep_layout(lay: _columns.Layout) -> _columns.Layout:
     """The sweep's default columns: ``lay``'s but the eigenvector's and the warnings', made once
     per (cached, shared) layout."""
-    hit = _SWEEP_LAYOUTS.get(id(lay))
-    if hit is not None and hit[0] is lay:
-        return hit[1]
-    out = {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
-           for g, group in lay.items()}  # fmt: skip
-    if len(_SWEEP_LAYOUTS) >= 64:
-        _SWEEP_LAYOUTS.clear()
-    _SWEEP_LAYOUTS[id(lay)] = (lay, out)
-    return out
-
-
-_SWEEP_LAYOUTS: dict[int, tuple[_columns.Layout, _columns.Layout]] = {}
+    return {g: tuple(c for c in group if c.field not in ("eigenvector", "warnings"))
+            for g, group in lay.items()}  # fmt: skip
 
 
 def _levels(series: list[Any]) -> list[int | None]:

@@ -21,7 +21,7 @@ from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import parallel, serial_for
+from drcore.kernel import parallel
 from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
 from drcore.physics.checks import GRAVITY, RAW, resolve
@@ -164,7 +164,7 @@ def input_error(code: int, raw: F64, i: int, index: int | None) -> InputError:
 def _check(
     raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, status: np.ndarray, serial: bool
 ) -> None:
-    if serial:  # a few aircraft: on this thread (kernel.serial_for)
+    if serial:  # a few aircraft: on this thread (kernel.parallel)
         for i in range(raw.shape[0]):
             status[i] = resolve(raw[i], given[i], imperial[i])[0]
     else:
@@ -569,8 +569,8 @@ def normalize(
         batch = Batch(batch.raw, batch.given, batch.imperial, batch.names, batch.units,
                       batch.errors, hq, batch.body_axes)  # fmt: skip
     status = np.empty(batch.n, dtype=np.int64)
-    with parallel(batch.n):
-        _check(batch.raw, batch.given, batch.imperial, status, serial_for(batch.n))
+    with parallel(batch.n) as serial:
+        _check(batch.raw, batch.given, batch.imperial, status, serial)
     multi = batch.n > 1
     for i in np.flatnonzero(status).tolist() if np.count_nonzero(status) else ():
         if i not in batch.errors:

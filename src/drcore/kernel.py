@@ -65,7 +65,6 @@ __all__ = [
     "jacobian_columns",
     "offset",
     "parallel",
-    "serial_for",
     "solve",
     "written",
 ]
@@ -627,7 +626,7 @@ def _rows(
 ) -> None:
     """:func:`_row` for every aircraft (``rows`` empty), ``need`` set where LAPACK's roots are
     needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again. ``serial``
-    (:func:`serial_for`): on the calling thread, with no parallel region."""
+    (as :func:`parallel` says): on the calling thread, with no parallel region."""
     again = rows.shape[0] > 0
     m = rows.shape[0] if again else raw.shape[0]
     # The same body twice: a few aircraft run on this thread, with no parallel region to launch
@@ -732,31 +731,26 @@ _LOCK = threading.Lock()
 parallel regions launched from several threads at once, and each uses every core anyway."""
 
 
-def serial_for(n: int) -> bool:
-    """Whether a compiled loop over ``n`` items runs on the calling thread: its ``serial``
-    argument, decided here once so that it and :func:`parallel` never disagree."""
-    return n < SERIAL_ROWS
+def parallel(n: int) -> contextlib.AbstractContextManager[bool]:
+    """Around a compiled loop over ``n`` items, giving its ``serial`` argument: True for fewer
+    than :data:`SERIAL_ROWS` (the loop runs on the calling thread, and this does nothing
+    else); otherwise False, with one parallel loop at a time and a small one on fewer threads
+    (waking an idle thread costs more than its share of a few rows)."""
+    return _SERIAL if n < SERIAL_ROWS else _threads(n)
 
 
-def parallel(n: int) -> contextlib.AbstractContextManager[None]:
-    """Around a compiled parallel loop over ``n`` items: one such loop at a time, and a small
-    one on fewer threads (waking an idle thread costs more than its share of a few rows).
-    Where :func:`serial_for` (the loop then runs on the calling thread) this does nothing."""
-    return _SERIAL if serial_for(n) else _threads(n)
-
-
-_SERIAL = contextlib.nullcontext()
+_SERIAL = contextlib.nullcontext(True)
 
 
 @contextlib.contextmanager
-def _threads(n: int) -> Iterator[None]:
+def _threads(n: int) -> Iterator[bool]:
     with _LOCK:
         threads = numba.get_num_threads()
         use = max(1, min(threads, n // ROWS_PER_THREAD))
         if use != threads:
             numba.set_num_threads(use)
         try:
-            yield
+            yield False
         finally:
             if use != threads:
                 numba.set_num_threads(threads)
@@ -855,9 +849,9 @@ class Solution:
         missing = (np.empty(self.real.shape, dtype=np.bool_),
                    np.empty(self.cplx.shape, dtype=np.bool_))  # fmt: skip
         anywhere = np.empty(self.real.shape[0] + self.cplx.shape[0], dtype=np.bool_)
-        with parallel(self.n):
+        with parallel(self.n) as serial:
             _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere,
-                   serial_for(self.n))  # fmt: skip
+                   serial)  # fmt: skip
         return missing[0], missing[1], anywhere
 
     def blank(self, rows: NDArray[np.intp]) -> None:
@@ -941,14 +935,14 @@ def solve(
     raw = np.ascontiguousarray(raw, dtype=np.float64)
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
-    with parallel(n):
+    with parallel(n) as serial:
         _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-              _NO_ROOTS, codes, p.parts, serial_for(n))  # fmt: skip
+              _NO_ROOTS, codes, p.parts, serial)  # fmt: skip
         if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
             _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
-                  codes, p.parts, serial_for(rows.size))  # fmt: skip
+                  codes, p.parts, serial)  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
 
 

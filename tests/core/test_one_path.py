@@ -85,12 +85,14 @@ def test_the_parallel_loop_answers_as_the_serial_one(
     fleet = random_columns(300, seed=4, ixz=ixz)
     methods = ("exact", "traditional", "improved", "full")
     items = [row(fleet, i) for i in range(300)]
-    assert kernel.serial_for(300)
+    with kernel.parallel(300) as serial:
+        assert serial
     want = drcore.evaluate_columns(fleet, "imperial", methods)
     want_rows = drcore.evaluate_batch(items, methods)
     monkeypatch.setattr(kernel, "SERIAL_ROWS", 1)
     monkeypatch.setattr(kernel, "ROWS_PER_THREAD", 1)
-    assert not kernel.serial_for(2)
+    with kernel.parallel(2) as serial:
+        assert not serial
     got = drcore.evaluate_columns(fleet, "imperial", methods)
     got_rows = drcore.evaluate_batch(items, methods)
     assert got["exact"]["warn_roll_spiral_coupled"].any()  # LAPACK's rows were there

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import difflib
 import functools
-from collections.abc import Iterable, Sequence
-from typing import Any
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,10 +33,11 @@ from drcore.report.table import (
     hq_level_column,
 )
 
-__all__ = ["Layout", "columns", "layout", "narrow", "outputs"]
+__all__ = ["Layout", "by_identity", "columns", "layout", "narrow", "outputs"]
 
 Layout = dict[str, tuple[Column, ...]]
 """The columns of each group of an answer, in order."""
+R = TypeVar("R")
 
 _FIELD_NAMES = frozenset(field_names())
 _WORD: type[np.signedinteger[Any]] = np.int16 if len(WARNING_CODES) < 15 else np.int64
@@ -102,11 +103,32 @@ def _other(methods: Sequence[str]) -> bool:
     return "exact" in methods or "full" in methods
 
 
+def by_identity(make: Callable[[Any], R]) -> Callable[[Any], R]:
+    """``make(obj)`` remembered by the identity of ``obj`` (a cached, shared object such as a
+    layout; it need not be hashable), each entry holding its ``obj`` so that the identity stays
+    its own."""
+    made: dict[int, tuple[Any, R]] = {}
+
+    def remembered(obj: Any) -> R:
+        hit = made.get(id(obj))
+        if hit is not None and hit[0] is obj:
+            return hit[1]
+        value = make(obj)
+        if len(made) >= 256:
+            made.clear()
+        made[id(obj)] = (obj, value)
+        return value
+
+    return remembered
+
+
 def outputs(lay: Layout) -> list[str]:
     """The kernel outputs the columns of ``lay`` are made of."""
-    hit = _OUTPUTS.get(id(lay))
-    if hit is not None and hit[0] is lay:
-        return list(hit[1])
+    return list(_outputs(lay))
+
+
+@by_identity
+def _outputs(lay: Layout) -> tuple[str, ...]:
     names: dict[str, None] = {}
     for cols in lay.values():
         for c in cols:
@@ -114,14 +136,7 @@ def outputs(lay: Layout) -> list[str]:
                 names[f"{c.output}.re"] = names[f"{c.output}.im"] = None
             else:
                 names[c.output] = None
-    if len(_OUTPUTS) >= 256:
-        _OUTPUTS.clear()
-    _OUTPUTS[id(lay)] = (lay, tuple(names))
-    return list(names)
-
-
-_OUTPUTS: dict[int, tuple[Layout, tuple[str, ...]]] = {}
-"""outputs() by the identity of the (cached) layout, each entry holding its layout."""
+    return tuple(names)
 
 
 def columns(

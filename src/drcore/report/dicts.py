@@ -17,11 +17,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.kernel import OUTPUTS, WARNING_CODES, Solution
+from drcore.kernel import OUTPUTS, WARNING_CODES, Plan, Solution
 from drcore.physics.handling import CATEGORIES, CLASSES, PHASES
 from drcore.physics.modes import STATES
 from drcore.physics.ratios import RATIO_NAMES
 from drcore.report import encoded
+from drcore.report.columns import by_identity
 from drcore.report.table import (
     EIGEN_PARTS,
     HQ_OTHER_MODES,
@@ -240,23 +241,20 @@ def _builder(methods: tuple[str, ...], position: bytes, structs: bool = False) -
     return builder
 
 
-_BY_POSITION: dict[tuple[tuple[str, ...], int, bool], tuple[NDArray[np.int64], Builder]] = {}
-"""The builders by the identity of the kernel's (cached) position arrays, each entry holding
-its array so that the identity stays its own: the lookup then hashes no bytes."""
+@by_identity
+def _builders(plan: Plan) -> dict[bool, Builder]:
+    # A (cached) plan's builders, dicts (False) and Structs (True), found by its identity: the
+    # lookup then hashes no bytes.
+    return {}
 
 
 def builder(sol: Solution, structs: bool = False) -> Builder:
     """The function that builds a report from one row of ``sol`` (:func:`python_rows`), as
     dicts or (``structs``) as the Structs of :mod:`drcore.report.encoded`."""
-    position = sol.plan.position
-    key = (sol.methods, id(position), structs)
-    hit = _BY_POSITION.get(key)
-    if hit is not None and hit[0] is position:
-        return hit[1]
-    build = _builder(sol.methods, position.tobytes(), structs)
-    if len(_BY_POSITION) >= 64:
-        _BY_POSITION.clear()
-    _BY_POSITION[key] = (position, build)
+    made = _builders(sol.plan)
+    build = made.get(structs)
+    if build is None:
+        build = made[structs] = _builder(sol.methods, sol.plan.position.tobytes(), structs)
     return build
 
 
