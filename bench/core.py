@@ -7,6 +7,9 @@ repeats, interleaved, so that the machine's drift cancels). Prints one JSON line
 - ``roots_vectors_vs_eigvals``: the same with ``fields=["eigenvalue", "eigenvector"]``, the
   scope of the prototype the first target came from (the roots and eigenvectors, no dimensional
   quantities, errors, components or warnings).
+- ``narrow_vs_eigvals``: the same with ``fields=["damping_ratio", "natural_frequency_rad_s"]``
+  (:data:`NARROW`): what a column needs is all that is computed (no eigenvectors here, and
+  exact's roots because exact is asked for).
 - ``batch_one_vs_evaluate``: ``evaluate_batch([a])`` against ``evaluate(a)``. Target <= 1.2.
 - ``threads_2_vs_1``: ``evaluate_columns`` on 1,000,000 aircraft on two threads against one.
   Target <= 0.65.
@@ -41,6 +44,9 @@ import drcore
 from drcore.inputs import normalize
 from drcore.physics.checks import resolve
 from drcore.physics.ratios import eq1, state4
+
+NARROW = ["damping_ratio", "natural_frequency_rad_s"]
+"""What an optimiser of the Dutch roll's handling qualities asks of each method."""
 
 
 def random_fleet(n: int, seed: int = 0) -> dict[str, np.ndarray]:
@@ -173,11 +179,12 @@ def main() -> None:
     floor = write_floor(args.n)
     numba.set_num_threads(1)
     fields = ["eigenvalue", "eigenvector"]
-    t_core, t_lapack, t_roots, t_floor = best(
+    t_core, t_lapack, t_roots, t_narrow, t_floor = best(
         [
             lambda: drcore.evaluate_columns(cols, "imperial", methods),
             lambda: np.linalg.eigvals(a),
             lambda: drcore.evaluate_columns(cols, "imperial", methods, fields=fields),
+            lambda: drcore.evaluate_columns(cols, "imperial", methods, fields=NARROW),
             floor,
         ],
         args.repeat,
@@ -225,6 +232,7 @@ def main() -> None:
                 "columns_vs_eigvals": round(t_core / t_lapack, 3),
                 "columns_s": round(t_core, 4),
                 "roots_vectors_vs_eigvals": round(t_roots / t_lapack, 3),
+                "narrow_vs_eigvals": round(t_narrow / t_lapack, 3),
                 "eigvals_s": round(t_lapack, 4),
                 "write_floor_vs_eigvals": round(t_floor / t_lapack, 3),
                 "n": args.n,

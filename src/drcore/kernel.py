@@ -10,7 +10,9 @@ The results are contiguous columns, N values per output named in :data:`OUTPUTS`
 quantity does not exist, 0/1 for booleans, a bit per warning code): a float buffer with a row
 per real output and a complex one with a row per complex output, so that every column of the
 columnar answer is a view. :func:`plan` says which outputs a caller wants and where each goes,
-so that a caller that wants two fields of a million aircraft holds two columns, not two hundred.
+so that a caller that wants two fields of a million aircraft holds two columns, not two hundred;
+and which parts of the work they need (a method's result, its eigenvector, exact's roots), so
+that the rest is not computed.
 
 Compiled functions are cached on disk (numba's ``cache=True``; ``NUMBA_CACHE_DIR`` moves the
 cache). numba checks only the file of the function it caches: after editing a module of
@@ -182,6 +184,9 @@ NSENS = len(sensitivity.QUANTITIES) * len(sensitivity.PARAMETERS)
 SENSITIVE = ("exact", "improved")
 """The methods with sensitivities (SPEC section 9)."""
 WARNINGS = _M["warnings"]
+_VECTOR_END = _M["eigenvector.psi.phase_deg"] + 1
+_ERRORS_END = _M["error_vs_exact.damped_frequency"] + 1
+_HQ_END = _M["hq.omega_n2_phi_beta"] + 1
 _O = {name: i + len(METHODS) * _NM for i, name in enumerate(OTHER_OUTPUTS)}
 OTHER_OK = _O["ok"]
 OTHER_COUPLED = _O["coupled"]
@@ -212,6 +217,14 @@ is then more than the work it would share."""
 PART_SENS_EXACT = 1
 PART_SENS_IMPROVED = 2
 PART_HQ = 4
+PART_EXACT = 8
+"""Exact's roots are wanted: for its own outputs, the other modes it gives, or an
+approximation's agreement, errors or warnings."""
+PART_MODE = 16
+"""Shifted by the method's index in :data:`METHODS`: the method has a wanted output."""
+PART_VECTOR = 256
+"""Shifted likewise: the method's eigenvector is wanted (the vector itself, |phi/beta|, the
+handling qualities that use it, or the warnings, one of which says whether it exists)."""
 
 
 def offset(method: str) -> int:
@@ -271,10 +284,11 @@ def _mode(
     agreement: float,
     hq: np.ndarray,
     parts: int,
+    vector: bool,
 ) -> Quantities:
     """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
-    ``agreement`` is :func:`agrees` against exact (NaN for exact and full themselves). Returns
-    the pair's quantities."""
+    ``agreement`` is :func:`agrees` against exact (NaN for exact and full themselves); the
+    eigenvector only where ``vector`` says it is wanted. Returns the pair's quantities."""
     inv_ts = 1.0 / r.ts
     q = quantities(p, inv_ts)
     _put(out, zout, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
@@ -306,7 +320,7 @@ def _mode(
     vok = False
     ratio = NAN
     vec = (0j, 0j, 0j, 0j, 0j, 0j)
-    if p.ok:
+    if p.ok and vector:
         if kind == TRADITIONAL:
             v, vok = traditional.eigenvector(r, p.lam)
         else:
@@ -540,7 +554,7 @@ def _row(
     imp = improved.roots(r, c)
     # Exact also for the approximations' agreement with it, when only they are asked for.
     codes = hq[i] if hq.shape[0] > 1 else hq[0]  # one row: every aircraft's
-    if methods & 7 or codes[0] >= 0:
+    if parts & PART_EXACT or codes[0] >= 0:
         sol_e, good = _exact_roots(r1, _estimate(imp, trad), use_w, w[0])
         if not good:
             need |= 1
@@ -563,23 +577,31 @@ def _row(
     _put(out, zout, slots, RATIO_BASE + 9, i, r.nr)
     _put(out, zout, slots, RATIO_BASE + 10, i, r.ts)
     abs_lp = abs(r.lp)
-    q_e = quantities(none.dutch, 1.0)  # exact's, written below when it runs
-    if methods & 1:
+    # Only the methods with a wanted output are written (``methods`` still says which solver
+    # the other modes come from).
+    if methods & 1 and parts & (PART_MODE << EXACT):
         q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
-                    W_COUPLED if sol_e.coupled else 0, NAN, codes, parts)  # fmt: skip
-    if methods & 2:
+                    W_COUPLED if sol_e.coupled else 0, NAN, codes, parts,
+                    parts & (PART_VECTOR << EXACT) != 0)  # fmt: skip
+    else:  # for the approximations' errors (NaN where exact did not run)
+        q_e = quantities(sol_e.dutch, 1.0 / r1.ts)
+    if methods & 2 and parts & (PART_MODE << TRADITIONAL):
         within = abs_lp >= traditional.VALIDITY_LIMIT
         q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
-                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts)  # fmt: skip
+                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts,
+                  parts & (PART_VECTOR << TRADITIONAL) != 0)  # fmt: skip
         if methods & 1:
             _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
-    if methods & 4:
+    if methods & 4 and parts & (PART_MODE << IMPROVED):
         within = abs_lp >= improved.VALIDITY_LIMIT
         flags = 0 if within else W_IMP
-        if imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
+        # A Newton step from the improved root, for its warning alone.
+        warned = slots[IMPROVED * _NM + WARNINGS] >= 0
+        if warned and imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
         q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
-                  flags, agrees(imp, sol_e.dutch), codes, parts)  # fmt: skip
+                  flags, agrees(imp, sol_e.dutch), codes, parts,
+                  parts & (PART_VECTOR << IMPROVED) != 0)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, zout, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -595,9 +617,10 @@ def _row(
     if methods & 4 and parts & PART_SENS_IMPROVED:
         _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], given[i], imperial[i], r, imp,
                        IMPROVED)  # fmt: skip
-    if methods & 8:
+    if methods & 8 and parts & (PART_MODE << FULL):
         _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
-              W_COUPLED if sol_f.coupled else 0, NAN, codes, parts)  # fmt: skip
+              W_COUPLED if sol_f.coupled else 0, NAN, codes, parts,
+              parts & (PART_VECTOR << FULL) != 0)  # fmt: skip
     if methods & 1:
         _other(out, zout, slots, i, r1, sol_e)
     elif methods & 8:
@@ -991,8 +1014,29 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
             parts |= bit
     if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
         parts |= PART_HQ
+    parts |= _needs(methods, slots)
     bits = sum(1 << METHODS.index(m) for m in methods)
     return Plan(bits, slots, place, n_real, n_complex, parts, position)
+
+
+def _needs(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
+    """The ``PART_EXACT``, ``PART_MODE`` and ``PART_VECTOR`` bits of the wanted ``slots``."""
+    parts = 0
+    exact_wanted = False
+    for j, m in enumerate(METHODS):
+        if m not in methods:
+            continue
+        block = slots[offset(m) : offset(m) + _NM] >= 0
+        if block.any():
+            parts |= PART_MODE << j
+        vector = block[VECTOR:_VECTOR_END].any() or block[HQ:_HQ_END].any()
+        if vector or block[[PHI_BETA, WARNINGS]].any():
+            parts |= PART_VECTOR << j
+        if m == "exact":
+            exact_wanted |= bool(block.any() or (slots[OTHER_OK:RATIO_BASE] >= 0).any())
+        elif m in APPROXIMATIONS:
+            exact_wanted |= bool(block[[AGREES, WARNINGS]].any() or block[ERRORS:_ERRORS_END].any())
+    return parts | (PART_EXACT if exact_wanted else 0)
 
 
 def _lapack_roots(

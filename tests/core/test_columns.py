@@ -14,6 +14,8 @@ from drcore.kernel import OUTPUTS
 from drcore.report import columns as report_columns
 from drcore.report.table import METHOD_COLUMNS, OTHER_MODE_COLUMNS, RATIO_COLUMNS
 
+from .reference import random_columns
+
 
 def _columns(n: int, **changes: Any) -> dict[str, Any]:
     jet = drcore.examples()["jet-transport"]
@@ -135,3 +137,50 @@ def test_batch_and_sweep_fields() -> None:
         "exact": {"damping_ratio": small["methods"]["exact"]["damping_ratio"]}
     }
     assert "other_modes" not in small and "ratios" not in small
+
+
+_OPTIONS = {"handling_qualities": {"class": "IV", "category": "A"}, "jacobian": ["Cn_beta", "ixx"]}
+ALONE = [
+    (("exact", "traditional", "improved", "full"), _OPTIONS),
+    (("exact", "traditional", "improved", "full"), {}),
+    (("traditional",), {}),
+    (("improved", "full"), {}),
+    (("full",), {}),
+]
+
+
+@pytest.mark.parametrize(
+    ("methods", "options"), ALONE, ids=[f"{'+'.join(m)}{'-hq' if o else ''}" for m, o in ALONE]
+)
+def test_each_column_alone_is_the_column_of_the_whole_answer(
+    methods: tuple[str, ...], options: dict[str, Any]
+) -> None:
+    """``fields`` computes only what a column needs (exact's roots only for what uses them, an
+    eigenvector only where it, |phi/beta|, its handling qualities or the warnings are asked
+    for): every column asked for alone is, bit for bit and mask for mask, the column of the
+    whole answer, over a fleet that takes every path (LAPACK's rows, real roots, coupling, an
+    eigenvector that cannot be formed)."""
+    cols = random_columns(300, seed=0)
+    # Rows where a method's eigenvector cannot be formed (beta a poor anchor, D vanishing).
+    for k in ("Cn_beta", "Cn_rbar"):
+        cols[k][0::10] = 0.0
+    for k in ("Cl_beta", "Cl_rbar", "Cn_beta", "CY_rbar"):
+        cols[k][1::10] = 0.0
+    for k in ("Cn_beta", "Cl_rbar", "Cn_rbar", "CY_pbar"):
+        cols[k][2::10] = 0.0
+    whole = drcore.evaluate_columns(cols, "imperial", methods, **options)
+    assert all(whole[m]["warn_eigenvector_unavailable"].any() for m in methods)
+    # (a jacobian column cannot be named in ``fields``: it comes with every call, and is
+    # compared in each)
+    names = {n: None for group in whole.values() for n in group if not n.startswith("d_")}
+    assert len(names) > 40
+    for name in names:
+        alone = drcore.evaluate_columns(cols, "imperial", methods, fields=[name], **options)
+        assert any(name in group for group in alone.values()), name
+        for group, columns in alone.items():
+            for key, got in columns.items():
+                want = whole[group][key]
+                np.testing.assert_array_equal(np.ma.getmaskarray(got), np.ma.getmaskarray(want))
+                np.testing.assert_array_equal(
+                    np.ma.getdata(got), np.ma.getdata(want), err_msg=f"{group}.{key} of {name}"
+                )

@@ -9,10 +9,10 @@ Two checks of schemathesis's defaults are left out where the contract deliberate
 * ``positive_data_acceptance`` is replaced by :func:`accepted_but_for_domain_rules`: the
   schema states the exactly-one rules (``oneOf``), but JSON Schema cannot state drcore's domain
   rules (``DOMAIN_RULES``: the altitude range, the inertia coupling, a mass or ratios that
-  overflow, equal column lengths, a swept value outside its input's domain, a flight phase of
-  Category A, alpha_deg with body axes, a derivative and its AVL alias) nor the
-  configured limits (413), so a schema-valid request may get a 422 naming one of those and
-  nothing else (and a 404 for an example id that does not exist);
+  overflow, equal column lengths, columns of no aircraft, a swept value outside its input's
+  domain, a flight phase of Category A, alpha_deg with body axes, a derivative and its AVL
+  alias) nor the configured limits (413), so a schema-valid request may get a 422 naming one
+  of those and nothing else (and a 404 for an example id that does not exist);
 * ``negative_data_rejection`` on ``POST /v1/dutch-roll/batch``: a batch with an invalid aircraft
   is answered 200 with a problem in that aircraft's place, as API.md requires.
 
@@ -70,6 +70,7 @@ DOMAIN_RULES = (
     "a value giving a finite mass",
     "dimensionless ratios and time scale",
     "Every column must have the same length",
+    "Give at least one aircraft.",  # columns whose arrays are all empty (scalars beside them)
     "Parameter 'values' must be",
     "must be given only with category 'A'",
     "a duration over which the response stays finite",
