@@ -800,6 +800,16 @@ class Plan:
     parts: int
     position: NDArray[np.int64]
 
+    def where(self, name: str) -> tuple[str, int]:
+        """Where output ``name`` is written: ``("real", row)`` in the real buffer, or ``("re",
+        row)`` / ``("im", row)`` for a part of row ``row`` of the complex buffer."""
+        k = _INDEX[name]
+        if self.slots[k] < 0:
+            raise KeyError(name)
+        if k in _IM:
+            return "im", int(self.place[k - 1])
+        return "re" if k in _RE else "real", int(self.place[k])
+
 
 @dataclass(frozen=True, slots=True)
 class Solution:
@@ -827,25 +837,15 @@ class Solution:
 
     def column(self, name: str) -> NDArray[np.float64]:
         """Output ``name`` (one of :data:`OUTPUTS`), a view of N floats."""
-        part, row = self.row_of(name)
+        where, row = self.plan.where(name)
         col: NDArray[np.float64]
-        if not part:
+        if where == "real":
             col = self.real[row]
-        elif _INDEX[name] in _IM:
+        elif where == "im":
             col = self.cplx[row].imag
         else:
             col = self.cplx[row].real
         return col
-
-    def row_of(self, name: str) -> tuple[bool, int]:
-        """Whether output ``name`` is (a part of) a complex one, and its row in ``cplx`` if so,
-        else in ``real``."""
-        k = _INDEX[name]
-        if self.plan.slots[k] < 0:
-            raise KeyError(name)
-        if k in _IM:
-            return True, int(self.plan.place[k - 1])
-        return k in _RE, int(self.plan.place[k])
 
     def complex_column(self, name: str) -> NDArray[np.complex128]:
         """Outputs ``name.re`` and ``name.im`` as one complex column, a view."""

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import METHODS, WARNING_CODES, Solution
+from drcore.kernel import METHODS, WARNING_CODES, Plan, Solution
 from drcore.report.table import (
     COLUMN_GROUPS,
     HQ_COLUMNS,
@@ -38,6 +38,7 @@ __all__ = ["Layout", "by_identity", "columns", "layout", "narrow", "outputs"]
 Layout = dict[str, tuple[Column, ...]]
 """The columns of each group of an answer, in order."""
 R = TypeVar("R")
+_Entry = tuple[str, str, str, int, int]
 
 _FIELD_NAMES = frozenset(field_names())
 _WORD: type[np.signedinteger[Any]] = np.int16 if len(WARNING_CODES) < 15 else np.int64
@@ -103,20 +104,21 @@ def _other(methods: Sequence[str]) -> bool:
     return "exact" in methods or "full" in methods
 
 
-def by_identity(make: Callable[[Any], R]) -> Callable[[Any], R]:
-    """``make(obj)`` remembered by the identity of ``obj`` (a cached, shared object such as a
-    layout; it need not be hashable), each entry holding its ``obj`` so that the identity stays
-    its own."""
-    made: dict[int, tuple[Any, R]] = {}
+def by_identity(make: Callable[..., R]) -> Callable[..., R]:
+    """``make(*objs)`` remembered by the identities of ``objs`` (cached, shared objects such as
+    a layout or a plan; they need not be hashable), each entry holding its ``objs`` so that the
+    identities stay their own."""
+    made: dict[tuple[int, ...], tuple[tuple[Any, ...], R]] = {}
 
-    def remembered(obj: Any) -> R:
-        hit = made.get(id(obj))
-        if hit is not None and hit[0] is obj:
+    def remembered(*objs: Any) -> R:
+        key = tuple(map(id, objs))
+        hit = made.get(key)
+        if hit is not None and all(a is b for a, b in zip(hit[0], objs, strict=True)):
             return hit[1]
-        value = make(obj)
+        value = make(*objs)
         if len(made) >= 256:
             made.clear()
-        made[id(obj)] = (obj, value)
+        made[key] = (objs, value)
         return value
 
     return remembered
@@ -154,57 +156,71 @@ def columns(
     bad = np.flatnonzero(sol.status)
     if bad.size:
         sol.blank(bad)
+    real, cplx = sol.real, sol.cplx
+    buffers: dict[str, Any] = {"real": real, "re": cplx.real, "im": cplx.imag, "complex": cplx}
     if masked:
         # Every gap found and zeroed in one pass over the buffers (a column at a time, on every
         # core); a column without gaps gets no mask array.
         missing, missing_c, anywhere = sol.unset()
         nr = missing.shape[0]
 
-        def mask(name: str) -> Any:
-            part, k = sol.row_of(name)
-            if part:
-                return missing_c[k] if anywhere[nr + k] else np.ma.nomask
-            return missing[k] if anywhere[k] else np.ma.nomask
-
-        def real(name: str) -> NDArray[Any]:
-            return np.ma.MaskedArray(sol.column(name), mask=mask(name))
-
-        def cplx(name: str) -> Any:
-            return np.ma.MaskedArray(sol.complex_column(name), mask=mask(f"{name}.re"))
+        def value(where: str, k: int) -> Any:
+            if where == "real":
+                return np.ma.MaskedArray(real[k], mask=missing[k] if anywhere[k] else np.ma.nomask)
+            mask = missing_c[k] if anywhere[nr + k] else np.ma.nomask
+            return np.ma.MaskedArray(buffers[where][k], mask=mask)
     elif complex_parts:
         # Every complex output's parts made contiguous at once, a part NaN where the other is.
-        re, im = np.ascontiguousarray(sol.cplx.real), np.ascontiguousarray(sol.cplx.imag)
+        re, im = np.ascontiguousarray(cplx.real), np.ascontiguousarray(cplx.imag)
         gap = ~(np.isfinite(re) & np.isfinite(im))
         if np.count_nonzero(gap):
             re[gap] = im[gap] = np.nan
-        real = sol.column
 
-        def cplx(name: str) -> Any:
-            k = sol.row_of(f"{name}.re")[1]
-            return {"re": re[k], "im": im[k]}
+        def value(where: str, k: int) -> Any:
+            if where == "complex":
+                return {"re": re[k], "im": im[k]}
+            return buffers[where][k]
     else:
-        real, cplx = sol.column, sol.complex_column
+
+        def value(where: str, k: int) -> Any:
+            return buffers[where][k]
+
     answer: dict[str, dict[str, Any]] = {}
-    bits: dict[str, NDArray[np.bool_]] = {}  # a method's warnings: a row per bit
-    for g, cols in lay.items():
+    bits: dict[int, NDArray[np.bool_]] = {}  # a warning word (by its row): a row per bit
+    for g, entries in _recipe(lay, sol.plan):
         res: dict[str, Any] = {}
-        for c in cols:
-            if c.kind == "complex":
-                res[c.name] = cplx(c.output)
-            elif c.kind == "warning":
-                if c.output not in bits:
-                    col = sol.column(c.output)
-                    word: NDArray[np.signedinteger[Any]] = np.where(
-                        np.isfinite(col), col, 0.0
-                    ).astype(_WORD)
-                    bits[c.output] = (word >> _BITS & 1).astype(bool)
-                res[c.name] = bits[c.output][c.bit]
-            elif c.kind == "bool":
-                res[c.name] = sol.column(c.output) == 1.0
+        for name, kind, where, k, bit in entries:
+            if kind == "warning":
+                flags = bits.get(k)
+                if flags is None:
+                    word = np.where(np.isfinite(real[k]), real[k], 0.0).astype(_WORD)
+                    flags = bits[k] = (word >> _BITS & 1).astype(bool)
+                res[name] = flags[bit]
+            elif kind == "bool":
+                res[name] = real[k] == 1.0
             else:
-                res[c.name] = real(c.output)
+                res[name] = value(where, k)
         answer[g] = res
     return answer
+
+
+@by_identity
+def _recipe(lay: Layout, plan: Plan) -> tuple[tuple[str, tuple[_Entry, ...]], ...]:
+    """Each group of ``lay`` with its columns as (name, kind, buffer, row, bit): where
+    ``plan`` has the kernel write each (the buffer ``"real"``, ``"re"`` or ``"im"`` of
+    :meth:`Plan.where`, or ``"complex"`` for a complex column's row), found once per layout
+    and plan rather than once per column and call."""
+    groups: list[tuple[str, tuple[_Entry, ...]]] = []
+    for g, cols in lay.items():
+        entries: list[_Entry] = []
+        for c in cols:
+            if c.kind == "complex":
+                entries.append((c.name, c.kind, "complex", plan.where(f"{c.output}.re")[1], -1))
+            else:
+                where, k = plan.where(c.output)
+                entries.append((c.name, c.kind, where, k, c.bit))
+        groups.append((g, tuple(entries)))
+    return tuple(groups)
 
 
 def narrow(reports: list[Any], methods: Sequence[str], fields: Iterable[str] | str) -> list[Any]:
