@@ -13,6 +13,9 @@ repeats, interleaved, so that the machine's drift cancels). Prints one JSON line
 - ``batch_one_vs_evaluate``: ``evaluate_batch([a])`` against ``evaluate(a)``. Target <= 1.2.
 - ``threads_2_vs_1``: ``evaluate_columns`` on 1,000,000 aircraft on two threads against one.
   Target <= 0.65.
+- ``arithmetic_2_vs_1``: a parallel compiled loop of arithmetic alone (no memory written but
+  its result), two threads against one, timed beside ``threads_2_vs_1``: what two threads can
+  gain on the machine at that moment.
 - ``peak_vs_result``: peak memory (tracemalloc: NumPy's allocations are traced) of
   ``evaluate_columns`` on 1,000,000 aircraft against the bytes of the arrays it returns.
   Target <= 1.5.
@@ -107,6 +110,28 @@ def _write_only(out: np.ndarray, zout: np.ndarray, x: np.ndarray) -> None:
             out[k, i] = v + k
         for k in range(zout.shape[0]):
             zout[k, i] = complex(v, k)
+
+
+@numba.njit(parallel=True)
+def _arithmetic(x: np.ndarray, out: np.ndarray) -> None:
+    for i in numba.prange(x.shape[0]):
+        v = x[i]
+        for _ in range(200):
+            v = np.sqrt(v + 1.0)
+        out[i] = v
+
+
+def arithmetic(n: int) -> Callable[[], None]:
+    """A parallel compiled loop of arithmetic alone over ``n`` numbers, into a buffer written
+    before: what two threads gain on this machine where memory is not the limit."""
+    x = np.random.default_rng(0).random(n)
+    out = np.empty(n)
+
+    def call() -> None:
+        _arithmetic(x, out)
+
+    call()  # compiled
+    return call
 
 
 def write_floor(n: int) -> Callable[[], None]:
@@ -206,14 +231,15 @@ def main() -> None:
     numba.set_num_threads(threads)
 
     big = random_fleet(args.big, seed=1)
+    spin = arithmetic(2_000_000)
     if threads >= 2:
         numba.set_num_threads(2)
-        t2 = best([lambda: drcore.evaluate_columns(big, "imperial", methods)], 3)[0]
+        t2, s2 = best([lambda: drcore.evaluate_columns(big, "imperial", methods), spin], 3)
         numba.set_num_threads(1)
-        t1 = best([lambda: drcore.evaluate_columns(big, "imperial", methods)], 3)[0]
+        t1, s1 = best([lambda: drcore.evaluate_columns(big, "imperial", methods), spin], 3)
         numba.set_num_threads(threads)
     else:
-        t1 = t2 = float("nan")
+        t1 = t2 = s1 = s2 = float("nan")
 
     t_structs, t_dicts = report_writers(10_000, args.repeat)
 
@@ -240,6 +266,7 @@ def main() -> None:
                 "batch_one_vs_evaluate": round(t_batch / t_single, 3),
                 "evaluate_us": round(t_single / 200 * 1e6, 1),
                 "threads_2_vs_1": round(t2 / t1, 3),
+                "arithmetic_2_vs_1": round(s2 / s1, 3),
                 "big_n": args.big,
                 "big_1_thread_s": round(t1, 3),
                 "structs_vs_dicts": round(t_structs / t_dicts, 3),
