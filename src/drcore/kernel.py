@@ -218,8 +218,9 @@ PART_SENS_EXACT = 1
 PART_SENS_IMPROVED = 2
 PART_HQ = 4
 PART_EXACT = 8
-"""Exact's roots are wanted: for its own outputs, the other modes it gives, or an
-approximation's agreement, errors or warnings."""
+"""Exact's roots are wanted: for its own outputs, the other modes it gives, an approximation's
+agreement, errors or warnings, or full's outputs beside another method (a row that either
+solver hands to LAPACK is solved again with LAPACK's roots for both)."""
 PART_MODE = 16
 """Shifted by the method's index in :data:`METHODS`: the method has a wanted output."""
 PART_VECTOR = 256
@@ -339,14 +340,14 @@ def _mode(
     _put(out, zout, slots, base + WARNINGS, i, float(bits))
     if parts & PART_HQ:
         _handling(out, zout, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
-    k = base + VECTOR
-    polar = slots[k + 2] >= 0  # magnitudes and phases wanted (the report's, not the columns')
     for j in range(6):  # each component: re and im, and where wanted magnitude and phase
+        k = base + VECTOR + 4 * j
         z = vec[j] if vok else complex(NAN, NAN)
-        _put_complex(out, zout, slots, k + 4 * j, i, z)
-        if polar:
-            _put(out, zout, slots, k + 4 * j + 2, i, modulus(z) if vok else NAN)
-            _put(out, zout, slots, k + 4 * j + 3, i, phase_degrees(z) if vok else NAN)
+        _put_complex(out, zout, slots, k, i, z)
+        if slots[k + 2] >= 0:  # (the report's, not the columns')
+            _put(out, zout, slots, k + 2, i, modulus(z) if vok else NAN)
+        if slots[k + 3] >= 0:
+            _put(out, zout, slots, k + 3, i, phase_degrees(z) if vok else NAN)
     return q
 
 
@@ -1023,6 +1024,7 @@ def _needs(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
     """The ``PART_EXACT``, ``PART_MODE`` and ``PART_VECTOR`` bits of the wanted ``slots``."""
     parts = 0
     exact_wanted = False
+    others = bool((slots[OTHER_OK:RATIO_BASE] >= 0).any())
     for j, m in enumerate(METHODS):
         if m not in methods:
             continue
@@ -1033,9 +1035,14 @@ def _needs(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
         if vector or block[[PHI_BETA, WARNINGS]].any():
             parts |= PART_VECTOR << j
         if m == "exact":
-            exact_wanted |= bool(block.any() or (slots[OTHER_OK:RATIO_BASE] >= 0).any())
+            exact_wanted |= bool(block.any() or others)
         elif m in APPROXIMATIONS:
             exact_wanted |= bool(block[[AGREES, WARNINGS]].any() or block[ERRORS:_ERRORS_END].any())
+    # A row where either solver needs LAPACK is solved again with LAPACK's roots for both: full's
+    # outputs (and the other modes it gives without exact) are the whole answer's only when
+    # exact runs as it would there, that is whenever another method is asked for.
+    if "full" in methods and len(methods) > 1:
+        exact_wanted |= bool(parts & (PART_MODE << FULL) or ("exact" not in methods and others))
     return parts | (PART_EXACT if exact_wanted else 0)
 
 

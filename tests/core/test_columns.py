@@ -141,26 +141,31 @@ def test_batch_and_sweep_fields() -> None:
 
 _OPTIONS = {"handling_qualities": {"class": "IV", "category": "A"}, "jacobian": ["Cn_beta", "ixx"]}
 ALONE = [
-    (("exact", "traditional", "improved", "full"), _OPTIONS),
-    (("exact", "traditional", "improved", "full"), {}),
-    (("traditional",), {}),
-    (("improved", "full"), {}),
-    (("full",), {}),
+    (("exact", "traditional", "improved", "full"), _OPTIONS, False),
+    (("exact", "traditional", "improved", "full"), {}, False),
+    (("exact", "traditional", "improved", "full"), {}, True),
+    (("traditional",), {}, False),
+    (("improved", "full"), {}, True),
+    (("traditional", "full"), {}, True),
+    (("full",), {}, True),
 ]
 
 
 @pytest.mark.parametrize(
-    ("methods", "options"), ALONE, ids=[f"{'+'.join(m)}{'-hq' if o else ''}" for m, o in ALONE]
+    ("methods", "options", "ixz"),
+    ALONE,
+    ids=[f"{'+'.join(m)}{'-hq' if o else ''}{'-ixz' if x else ''}" for m, o, x in ALONE],
 )
 def test_each_column_alone_is_the_column_of_the_whole_answer(
-    methods: tuple[str, ...], options: dict[str, Any]
+    methods: tuple[str, ...], options: dict[str, Any], ixz: bool
 ) -> None:
     """``fields`` computes only what a column needs (exact's roots only for what uses them, an
     eigenvector only where it, |phi/beta|, its handling qualities or the warnings are asked
     for): every column asked for alone is, bit for bit and mask for mask, the column of the
     whole answer, over a fleet that takes every path (LAPACK's rows, real roots, coupling, an
-    eigenvector that cannot be formed)."""
-    cols = random_columns(300, seed=0)
+    eigenvector that cannot be formed; with ``ixz``, rows where exact and full differ in
+    whether they need LAPACK, whose second pass takes both)."""
+    cols = random_columns(300, seed=0, ixz=ixz)
     # Rows where a method's eigenvector cannot be formed (beta a poor anchor, D vanishing).
     for k in ("Cn_beta", "Cn_rbar"):
         cols[k][0::10] = 0.0

@@ -151,3 +151,32 @@ def test_no_numbers_are_computed_outside_the_physics(path: Path) -> None:
         ):
             found.append(f"line {node.lineno}: {node.func.id}()")
     assert not found, f"{path}: {found}"
+
+
+@pytest.mark.parametrize(
+    "methods", [kernel.METHODS, ("traditional", "full"), ("improved",)], ids="+".join
+)
+def test_each_output_alone_is_the_output_of_the_whole_solution(methods: tuple[str, ...]) -> None:
+    """The kernel computes only what the wanted outputs need: each output it writes (the
+    sensitivities, handling qualities and eigenvector polar parts among them, which ``fields``
+    cannot select alone) asked for alone is the same as with every output wanted, bit for bit,
+    over a fleet where exact and full differ in which rows need LAPACK and only some aircraft
+    ask for handling qualities."""
+    from drcore.inputs import normalize
+
+    cols = random_columns(200, seed=3, ixz=True)
+    batch = normalize(cols, "imperial")
+    hq = np.full((200, 3), -1, dtype=np.int64)
+    hq[::3] = (3, 0, 0)  # class IV, category A, for every third aircraft
+    # Every output the kernel writes for these methods: default_outputs, and the sensitivities.
+    sensitive = [m for m in kernel.SENSITIVE if m in methods]
+    names = kernel.default_outputs(methods, with_hq=True) + [
+        k for k in kernel.OUTPUTS if k.split(".")[0] in sensitive and ".d." in k
+    ]
+    args = (batch.raw, batch.given, batch.imperial, methods)
+    whole = kernel.solve(*args, names, hq)
+    level = whole.column(f"{methods[0]}.hq.level")
+    assert 0 < np.count_nonzero(np.isfinite(level)) < 200  # some aircraft asked, not all
+    for name in names:
+        alone = kernel.solve(*args, [name], hq)
+        np.testing.assert_array_equal(alone.column(name), whole.column(name), err_msg=name)
