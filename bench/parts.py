@@ -47,19 +47,22 @@ from service import schemas  # noqa: E402
 from service.routes import dutch_roll  # noqa: E402
 
 sys.path.append(str(HERE))
-from core import random_fleet  # noqa: E402
+from core import best, random_fleet  # noqa: E402
 
 
-def best(calls: dict[str, Callable[[], Any]], repeat: int, number: int = 1) -> dict[str, float]:
-    """Seconds per call of each, the best of ``repeat`` interleaved rounds of ``number``."""
-    times: dict[str, float] = dict.fromkeys(calls, float("inf"))
-    for _ in range(repeat):
-        for name, call in calls.items():
-            t0 = time.perf_counter()
+def per_call(calls: dict[str, Callable[[], Any]], repeat: int, number: int = 1) -> dict[str, float]:
+    """Seconds per call of each, by :func:`core.best` (the best of ``repeat`` interleaved
+    rounds) of ``number`` calls in a row."""
+
+    def rounds(call: Callable[[], Any]) -> Callable[[], None]:
+        def run() -> None:
             for _ in range(number):
                 call()
-            times[name] = min(times[name], (time.perf_counter() - t0) / number)
-    return times
+
+        return run
+
+    times = best([rounds(call) for call in calls.values()], repeat)
+    return {name: t / number for name, t in zip(calls, times, strict=True)}
 
 
 def kernel_parts(n: int = 100_000) -> dict[str, Any]:
@@ -79,8 +82,8 @@ def kernel_parts(n: int = 100_000) -> dict[str, Any]:
     numba.set_num_threads(1)
     try:
         calls = {k: (lambda w=w: kernel.solve(*args, w)) for k, w in wanted.items()}
-        best(calls, 3)  # a first round of each is slower in a new process, for every call
-        t = best(calls, 7)
+        per_call(calls, 3)  # a first round of each is slower in a new process, for every call
+        t = per_call(calls, 7)
     finally:
         numba.set_num_threads(threads)
     return {"part": "kernel", "n": n, **{f"{k}_ms": round(v * 1e3, 1) for k, v in t.items()},
@@ -92,7 +95,7 @@ def evaluate_parts() -> dict[str, Any]:
     m = drcore.DEFAULT_METHODS
     batch = normalize([jet])
     sol = kernel.solve(batch.raw, batch.given, batch.imperial, m)
-    t = best(
+    t = per_call(
         {
             "evaluate": lambda: drcore.evaluate(jet),
             "normalize": lambda: normalize([jet]),
@@ -170,7 +173,7 @@ def in_process() -> dict[str, Any]:
     data.pop("methods", None)
     m = schemas.DEFAULT_METHODS
     (report,) = next(drcore.evaluate_batch_blocks([data], m, encodable=True))
-    parts = best(
+    parts = per_call(
         {
             "read_body": lambda: dutch_roll._parse(dutch_roll._REQUEST, single),
             "evaluate": lambda: next(drcore.evaluate_batch_blocks([data], m, encodable=True)),
@@ -192,7 +195,7 @@ def rows_batch(n: int = 10_000) -> dict[str, Any]:
     items = data["aircraft"]
     batch = normalize(items)
     m = drcore.DEFAULT_METHODS
-    t = best(
+    t = per_call(
         {
             "schema": lambda: dutch_roll._parse(dutch_roll._BATCH, body),
             "inputs": lambda: normalize(items),

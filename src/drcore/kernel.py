@@ -285,11 +285,11 @@ def _mode(
     agreement: float,
     hq: np.ndarray,
     parts: int,
-    vector: bool,
 ) -> Quantities:
     """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
     ``agreement`` is :func:`agrees` against exact (NaN for exact and full themselves); the
-    eigenvector only where ``vector`` says it is wanted. Returns the pair's quantities."""
+    eigenvector only where ``parts`` has the method's ``PART_VECTOR`` bit (``kind`` is its index
+    in :data:`METHODS`). Returns the pair's quantities."""
     inv_ts = 1.0 / r.ts
     q = quantities(p, inv_ts)
     _put(out, zout, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
@@ -321,7 +321,7 @@ def _mode(
     vok = False
     ratio = NAN
     vec = (0j, 0j, 0j, 0j, 0j, 0j)
-    if p.ok and vector:
+    if p.ok and parts & (PART_VECTOR << kind):
         if kind == TRADITIONAL:
             v, vok = traditional.eigenvector(r, p.lam)
         else:
@@ -582,15 +582,13 @@ def _row(
     # the other modes come from).
     if methods & 1 and parts & (PART_MODE << EXACT):
         q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
-                    W_COUPLED if sol_e.coupled else 0, NAN, codes, parts,
-                    parts & (PART_VECTOR << EXACT) != 0)  # fmt: skip
+                    W_COUPLED if sol_e.coupled else 0, NAN, codes, parts)  # fmt: skip
     else:  # for the approximations' errors (NaN where exact did not run)
         q_e = quantities(sol_e.dutch, 1.0 / r1.ts)
     if methods & 2 and parts & (PART_MODE << TRADITIONAL):
         within = abs_lp >= traditional.VALIDITY_LIMIT
         q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
-                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts,
-                  parts & (PART_VECTOR << TRADITIONAL) != 0)  # fmt: skip
+                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts)  # fmt: skip
         if methods & 1:
             _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
     if methods & 4 and parts & (PART_MODE << IMPROVED):
@@ -601,8 +599,7 @@ def _row(
         if warned and imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
         q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
-                  flags, agrees(imp, sol_e.dutch), codes, parts,
-                  parts & (PART_VECTOR << IMPROVED) != 0)  # fmt: skip
+                  flags, agrees(imp, sol_e.dutch), codes, parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, zout, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -620,8 +617,7 @@ def _row(
                        IMPROVED)  # fmt: skip
     if methods & 8 and parts & (PART_MODE << FULL):
         _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
-              W_COUPLED if sol_f.coupled else 0, NAN, codes, parts,
-              parts & (PART_VECTOR << FULL) != 0)  # fmt: skip
+              W_COUPLED if sol_f.coupled else 0, NAN, codes, parts)  # fmt: skip
     if methods & 1:
         _other(out, zout, slots, i, r1, sol_e)
     elif methods & 8:
@@ -848,14 +844,6 @@ class Solution:
             col = self.cplx[row].real
         return col
 
-    def complex_column(self, name: str) -> NDArray[np.complex128]:
-        """Outputs ``name.re`` and ``name.im`` as one complex column, a view."""
-        k = _INDEX[f"{name}.re"]
-        if self.plan.slots[k] < 0:
-            raise KeyError(name)
-        col: NDArray[np.complex128] = self.cplx[self.plan.place[k]]
-        return col
-
     def matrix(self, rows: NDArray[np.intp] | slice | None = None) -> NDArray[np.float64]:
         """The outputs of the aircraft ``rows`` (an index array or a slice; default all), a row
         each (the array F-ordered): column ``plan.position[k]`` is output ``OUTPUTS[k]``.
@@ -1008,6 +996,12 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
             position[k] = n_real + n_complex + place[k - 1]
         else:
             position[k] = place[k] + (n_real if k in _RE else 0)
+    bits = sum(1 << METHODS.index(m) for m in methods)
+    return Plan(bits, slots, place, n_real, n_complex, _parts(methods, slots), position)
+
+
+def _parts(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
+    """The ``PART_*`` bits of the wanted ``slots``: which parts of the work a call needs."""
     parts = 0
     for m, bit in (("exact", PART_SENS_EXACT), ("improved", PART_SENS_IMPROVED)):
         k = offset(m) + SENS
@@ -1015,14 +1009,6 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
             parts |= bit
     if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
         parts |= PART_HQ
-    parts |= _needs(methods, slots)
-    bits = sum(1 << METHODS.index(m) for m in methods)
-    return Plan(bits, slots, place, n_real, n_complex, parts, position)
-
-
-def _needs(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
-    """The ``PART_EXACT``, ``PART_MODE`` and ``PART_VECTOR`` bits of the wanted ``slots``."""
-    parts = 0
     exact_wanted = False
     others = bool((slots[OTHER_OK:RATIO_BASE] >= 0).any())
     for j, m in enumerate(METHODS):
@@ -1031,8 +1017,8 @@ def _needs(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
         block = slots[offset(m) : offset(m) + _NM] >= 0
         if block.any():
             parts |= PART_MODE << j
-        vector = block[VECTOR:_VECTOR_END].any() or block[HQ:_HQ_END].any()
-        if vector or block[[PHI_BETA, WARNINGS]].any():
+        vector = block[VECTOR:_VECTOR_END], block[HQ:_HQ_END], block[[PHI_BETA, WARNINGS]]
+        if any(part.any() for part in vector):
             parts |= PART_VECTOR << j
         if m == "exact":
             exact_wanted |= bool(block.any() or others)

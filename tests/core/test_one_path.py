@@ -13,6 +13,8 @@ import pytest
 
 import drcore
 from drcore import kernel
+from drcore.evaluate import SENSITIVITY_PARAMETERS, jacobian_outputs
+from drcore.inputs import normalize
 from drcore.physics.modes import STATES
 
 from .reference import random_columns, row
@@ -162,17 +164,15 @@ def test_each_output_alone_is_the_output_of_the_whole_solution(methods: tuple[st
     cannot select alone) asked for alone is the same as with every output wanted, bit for bit,
     over a fleet where exact and full differ in which rows need LAPACK and only some aircraft
     ask for handling qualities."""
-    from drcore.inputs import normalize
-
     cols = random_columns(200, seed=3, ixz=True)
     batch = normalize(cols, "imperial")
     hq = np.full((200, 3), -1, dtype=np.int64)
     hq[::3] = (3, 0, 0)  # class IV, category A, for every third aircraft
     # Every output the kernel writes for these methods: default_outputs, and the sensitivities.
-    sensitive = [m for m in kernel.SENSITIVE if m in methods]
-    names = kernel.default_outputs(methods, with_hq=True) + [
-        k for k in kernel.OUTPUTS if k.split(".")[0] in sensitive and ".d." in k
-    ]
+    sensitive = tuple(m for m in kernel.SENSITIVE if m in methods)
+    names = kernel.default_outputs(methods, with_hq=True) + jacobian_outputs(
+        sensitive, SENSITIVITY_PARAMETERS
+    )
     args = (batch.raw, batch.given, batch.imperial, methods)
     whole = kernel.solve(*args, names, hq)
     level = whole.column(f"{methods[0]}.hq.level")
