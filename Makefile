@@ -6,7 +6,7 @@ TEST_VENV := .venv-test
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: run test bench load audit openapi lint clean
+.PHONY: run test test-generic bench load audit openapi lint clean
 
 $(RUN_VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(RUN_VENV)
@@ -33,6 +33,12 @@ test: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/kubernetes-validate --strict --quiet deploy/k8s/*.yaml
 	$(TEST_VENV)/bin/python -m pytest
 
+# The core tests again with numba compiling for its baseline CPU (no AVX, no FMA), in a cache of
+# their own: a decision that turned on the host's last bits would show here, not on another
+# machine. (OPENBLAS_CORETYPE is left as the machine sets it.)
+test-generic: $(TEST_VENV)/.installed
+	NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=.numba-generic $(TEST_VENV)/bin/python -m pytest -q tests/core src/drcore
+
 bench: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/python bench/run_all.py
 
@@ -51,5 +57,5 @@ openapi: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/python scripts/write_openapi.py
 
 clean:
-	rm -rf $(RUN_VENV) $(TEST_VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis
+	rm -rf $(RUN_VENV) $(TEST_VENV) .numba-generic .pytest_cache .mypy_cache .ruff_cache .hypothesis
 	find src -name '*.nbi' -o -name '*.nbc' | xargs rm -f

@@ -116,6 +116,30 @@ def random_columns(n: int, seed: int = 0, ixz: bool = False) -> dict[str, np.nda
     return cols
 
 
+def degenerate_columns(n: int, seed: int = 0, ixz: bool = False) -> dict[str, np.ndarray]:
+    """:func:`random_columns` with rows that take the degenerate paths by construction: each
+    is an exact identity of the inputs, which drcore decides against the size of its terms
+    (drcore.physics.modes.ROUNDING, ZERO_ROOT), so that it holds on every machine:
+
+    - rows 0 mod 10, C_n,beta = C_n,rbar = 0: the traditional roots are R_Y,beta and 0 (its
+      root 0 has no eigenvector); Eq. 1's constant term R_lb R_nr - R_lr R_nb vanishes, so that
+      exact (and full, whose primed ratios keep the identity) has a zero root;
+    - rows 1 mod 10, C_l,beta = C_l,rbar = C_n,beta = C_Y,rbar = 0: R_Ds = R_Dc = R_Dp = 0, the
+      traditional and improved roots are R_Y,beta and R_n,rbar, real; where R_n,rbar is the
+      larger, lambda - R_n,rbar (traditional's Rz, improved's D) vanishes: no eigenvector;
+    - rows 2 mod 10, C_n,beta = C_l,rbar = C_n,rbar = C_Y,pbar = 0: a zero root again, which
+      exact and full identify as the Dutch roll's where the other root of the pair is negative.
+    """
+    cols = random_columns(n, seed=seed, ixz=ixz)
+    for k in ("Cn_beta", "Cn_rbar"):
+        cols[k][0::10] = 0.0
+    for k in ("Cl_beta", "Cl_rbar", "Cn_beta", "CY_rbar"):
+        cols[k][1::10] = 0.0
+    for k in ("Cn_beta", "Cl_rbar", "Cn_rbar", "CY_pbar"):
+        cols[k][2::10] = 0.0
+    return cols
+
+
 def row(cols: dict[str, np.ndarray], i: int, units: str = "imperial") -> dict[str, Any]:
     """Row i of columns, in the contract's request shape."""
     derivs = {k: float(v[i]) for k, v in cols.items() if k.startswith("C")}

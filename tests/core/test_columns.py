@@ -14,7 +14,7 @@ from drcore.kernel import OUTPUTS
 from drcore.report import columns as report_columns
 from drcore.report.table import METHOD_COLUMNS, OTHER_MODE_COLUMNS, RATIO_COLUMNS
 
-from .reference import random_columns
+from .reference import degenerate_columns
 
 
 def _columns(n: int, **changes: Any) -> dict[str, Any]:
@@ -165,14 +165,8 @@ def test_each_column_alone_is_the_column_of_the_whole_answer(
     whole answer, over a fleet that takes every path (LAPACK's rows, real roots, coupling, an
     eigenvector that cannot be formed; with ``ixz``, rows where exact and full differ in
     whether they need LAPACK, whose second pass takes both)."""
-    cols = random_columns(300, seed=0, ixz=ixz)
-    # Rows where a method's eigenvector cannot be formed (beta a poor anchor, D vanishing).
-    for k in ("Cn_beta", "Cn_rbar"):
-        cols[k][0::10] = 0.0
-    for k in ("Cl_beta", "Cl_rbar", "Cn_beta", "CY_rbar"):
-        cols[k][1::10] = 0.0
-    for k in ("Cn_beta", "Cl_rbar", "Cn_rbar", "CY_pbar"):
-        cols[k][2::10] = 0.0
+    # Rows where each method's eigenvector cannot be formed, by construction on any machine.
+    cols = degenerate_columns(300, seed=0, ixz=ixz)
     whole = drcore.evaluate_columns(cols, "imperial", methods, **options)
     assert all(whole[m]["warn_eigenvector_unavailable"].any() for m in methods)
     # (a jacobian column cannot be named in ``fields``: it comes with every call, and is

@@ -19,7 +19,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from drcore.physics.modes import Pair, modulus, reciprocal
+from drcore.physics.modes import ZERO_ROOT, Pair, block_scale, modulus, reciprocal, snap
 from drcore.physics.ratios import Ratios
 
 __all__ = ["MAX_STEPS", "Exact", "bairstow", "identify", "newton", "newton_step", "quartic"]
@@ -30,8 +30,17 @@ the improved formula; a poor seed, at small |R_l,pbar|, takes one or two more)."
 # The last Newton correction relative to the root; convergence is quadratic, so the error left is
 # of its square times a factor of order one for separated roots: ~1e-14.
 CONVERGED = 1e-7
-REAL = 1e-9
-"""|Im| below this fraction of the roots' size is a real root."""
+POLISH_STEPS = 3
+"""Newton steps at most that polish each of LAPACK's roots on the quartic (two suffice from a
+root good to rounding; the third where the first lands within rounding of a zero root)."""
+POLISH_LIMIT = 1e-6
+"""A polishing step larger than this fraction of the matrix's size is not taken."""
+REAL = 1e-6
+"""|Im| below this fraction of the state matrix's size (:func:`~drcore.physics.modes.block_scale`)
+is a real root. A double root (a Dutch roll at the edge of oscillating, roll meeting spiral)
+is computed split by up to sqrt(eps) ~ 1.5e-8 of that size, as two real roots or as a
+conjugate pair depending on the last bits (and on OpenBLAS's CPU-specific kernels): 1e-6
+lies well above that noise, and is a period of some 6e6 units of b / 2 V0."""
 
 
 class Exact(NamedTuple):
@@ -67,7 +76,9 @@ def quartic(r: Ratios) -> tuple[float, float, float, float]:
         + yr1 * (r.lb * r.np - r.lp * r.nb)
         - r.gy * r.lb
     )
-    a0 = r.gy * (r.lb * r.nr - r.lr * r.nb)
+    # Zero exactly when the spiral is neutral (R_lb R_nr = R_lr R_nb), and then a zero root,
+    # whatever rounding gives the difference (modes.ROUNDING).
+    a0 = r.gy * snap(r.lb * r.nr - r.lr * r.nb, abs(r.lb * r.nr) + abs(r.lr * r.nb))
     return a3, a2, a1, a0
 
 
@@ -131,6 +142,7 @@ def newton(r: Ratios, estimate: Pair) -> tuple[Exact, bool]:
             break
     prod = -v
     omega2 = prod - 0.25 * u * u
+    scale = block_scale(r)
     # Deflate: the remainder is x^2 + b1 x + b0; b0 from a0 = prod * b0 rather than from a2
     # keeps the small spiral root accurate.
     b1 = a3 + u
@@ -140,7 +152,7 @@ def newton(r: Ratios, estimate: Pair) -> tuple[Exact, bool]:
     small = b0 / big
     good = (
         converged
-        and omega2 > REAL * REAL * abs(prod)
+        and omega2 > REAL * REAL * scale * scale
         and disc >= 0.0
         and math.isfinite(big)
         and math.isfinite(small)
@@ -148,7 +160,9 @@ def newton(r: Ratios, estimate: Pair) -> tuple[Exact, bool]:
     )
     if not good:
         return none, False
-    lam = complex(0.5 * u, math.sqrt(abs(omega2)))
+    zero = ZERO_ROOT * scale
+    lam = complex(_zeroed(0.5 * u, zero), math.sqrt(abs(omega2)))
+    small = _zeroed(small, zero)
     # The Dutch roll is the pair nearer the estimate, as identify decides it: Newton may converge
     # on a complex pair that is the coupled roll-spiral mode, and how far it wanders must not
     # decide the answer.
@@ -160,6 +174,31 @@ def newton(r: Ratios, estimate: Pair) -> tuple[Exact, bool]:
         roll, spiral = big, small
     dutch = Pair(lam, lam.conjugate(), True, True)
     return Exact(dutch, complex(roll, 0.0), complex(spiral, 0.0), False), True
+
+
+@njit(cache=True, error_model="numpy")
+def _polish(a3: float, a2: float, a1: float, a0: float, x: complex, scale: float) -> complex:
+    """A root ``x`` of the quartic after up to :data:`POLISH_STEPS` Newton steps; as it is where
+    a step would move it by more than :data:`POLISH_LIMIT` of ``scale`` (a multiple root, where
+    Newton is slow and LAPACK's root is as good)."""
+    for _ in range(POLISH_STEPS):
+        p = (((x + a3) * x + a2) * x + a1) * x + a0
+        dp = ((4.0 * x + 3.0 * a3) * x + 2.0 * a2) * x + a1
+        if not modulus(dp) > 0.0:
+            break
+        step = p * reciprocal(dp)
+        if not modulus(step) <= POLISH_LIMIT * scale:
+            break
+        x = x - step
+        if modulus(step) <= CONVERGED * CONVERGED * modulus(x):
+            break
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def _zeroed(x: float, zero: float) -> float:
+    """``x``, or 0 within ``zero`` of it (:data:`~drcore.physics.modes.ZERO_ROOT`)."""
+    return 0.0 if abs(x) <= zero else x
 
 
 @njit(cache=True, error_model="numpy")
@@ -179,11 +218,20 @@ def identify(r: Ratios, estimate: Pair, w: np.ndarray) -> Exact:
     Dutch roll is the pair, real or conjugate, nearest the estimate; roll is the real root nearer
     R_l,pbar, unless the other two are a conjugate pair (coupled roll-spiral)."""
     none = Exact(Pair(0j, 0j, False, False), 0j, 0j, False)
-    scale = 1.0
     for j in range(4):
         if not (math.isfinite(w[j].real) and math.isfinite(w[j].imag)):
             return none
-        scale = max(scale, 1.0 + abs(w[j]))
+    scale = block_scale(r)
+    # Each root polished on the quartic, so that what LAPACK's CPU-specific kernels leave in
+    # its last bits is gone; then a part within ZERO_ROOT of the scale is zero (the rounding of
+    # an exact zero), a part within REAL of it real (a double root's split): neither decides
+    # anything.
+    a3, a2, a1, a0 = quartic(r)
+    zero = ZERO_ROOT * scale
+    w = w.copy()
+    for j in range(4):
+        x = _polish(a3, a2, a1, a0, w[j], scale)
+        w[j] = complex(_zeroed(x.real, zero), _zeroed(x.imag, REAL * scale))
     e1 = estimate.lam if estimate.ok else 0j
     e2 = estimate.lam2 if estimate.ok else 0j
     tol = REAL * scale

@@ -11,7 +11,13 @@ from typing import NamedTuple
 
 from numba import njit
 
-from drcore.physics.modes import Pair, Vector, closed_form_eigenvector, pair_from_quadratic
+from drcore.physics.modes import (
+    ROUNDING,
+    Pair,
+    Vector,
+    closed_form_eigenvector,
+    pair_from_quadratic,
+)
 from drcore.physics.ratios import Ratios
 
 __all__ = ["VALIDITY_LIMIT", "Components", "components", "eigenvector", "roots"]
@@ -69,13 +75,16 @@ def roots(r: Ratios, c: Components) -> Pair:
     center = 0.5 * (r.Yb + r.nr - c.R_Dc + c.R_Dp)
     half = 0.5 * (r.Yb + r.nr)
     radicand = (1.0 - r.Yr) * r.nb + r.Yb * r.nr + c.R_Ds - half * half
+    center_size = 0.5 * (abs(r.Yb) + abs(r.nr) + abs(c.R_Dc) + abs(c.R_Dp))
+    size = abs((1.0 - r.Yr) * r.nb) + abs(r.Yb * r.nr) + abs(c.R_Ds) + half * half
+    # Eq. 31's denominator R_nb + R_Yb R_nr against its terms (ROUNDING), not against zero.
     ok = (
         abs(r.lp) > 0.0
-        and abs(r.nb + r.Yb * r.nr) > 0.0
+        and abs(r.nb + r.Yb * r.nr) > ROUNDING * (abs(r.nb) + abs(r.Yb * r.nr))
         and abs(c.coupling) < 1e308
         and abs(c.phase) < 1e308
     )
-    return pair_from_quadratic(center, radicand, ok)
+    return pair_from_quadratic(center, center_size, radicand, size, ok)
 
 
 @njit(cache=True, error_model="numpy")

@@ -14,12 +14,16 @@ from drcore.physics.ratios import Ratios
 __all__ = [
     "ANCHOR",
     "NAN",
+    "PARALLEL",
+    "ROUNDING",
     "SINGULAR_D",
     "STATES",
     "TINY",
+    "ZERO_ROOT",
     "Pair",
     "Quantities",
     "Vector",
+    "block_scale",
     "closed_form_eigenvector",
     "modulus",
     "normalize",
@@ -28,14 +32,37 @@ __all__ = [
     "phase_degrees",
     "quantities",
     "reciprocal",
+    "snap",
 ]
 
 STATES = ("beta", "pbar", "rbar", "xi", "phi", "psi")
 
+ROUNDING = 1e-12
+"""A sum or difference within this fraction of the size of its terms is zero. Such a quantity
+can be exactly zero for the aircraft given (C_n,beta = C_n,rbar = 0 makes the traditional
+radicand a square, Eq. 1's constant term and one root zero): the computed value is then a few
+ulps (2.2e-16) of the terms, with a sign that depends on the order of the operations and on
+the instruction set (a fused multiply-add or not), that is on the machine. Every decision that
+a zero would turn (oscillatory or not, divergent or not, a vanishing denominator) compares the
+value with its terms' size, never with zero: 1e-12 is some 4,500 ulps, so that rounding cannot
+cross it, and a quantity that small against its own terms is zero to the data's precision
+(inputs carry no more than 12 digits)."""
 SINGULAR_D = 1e-12
-"""|D| of Eqs. 12-13 below this fraction of its terms: the closed form does not hold."""
+"""|D| of Eqs. 12-13 below this fraction of the size of its factors: the closed form does not
+hold (:data:`ROUNDING`; the factors' size, (|R_lp| + |lambda|)(|R_nr| + |lambda|) +
+|R_lr R_np|, not their computed product, since R_nr - lambda itself can cancel)."""
+ZERO_ROOT = 1e-9
+"""A root within this fraction of the state matrix's size (:func:`block_scale`) is zero. LAPACK's
+roots carry an absolute error of a few ulps of the matrix's size (times the root's condition
+number), which OpenBLAS's CPU-specific kernels change; a root of exactly zero (a neutral
+spiral, a Dutch-roll pair with a zero root) then comes out as +-1e-17 or so, and its sign would
+decide divergence. 1e-9 leaves a margin of some 10^6 over that, and is a time constant of
+10^9 units of b / 2 V0 (centuries): neutral for every purpose."""
+PARALLEL = 1e-9
+"""Rows of the state matrix whose angle's sine is below this are parallel (:func:`null_vector`):
+two rows that are exactly parallel come out at a few ulps times the rows' condition."""
 TINY = 1e-300
-"""A root or denominator this small is zero."""
+"""A denominator this small is zero."""
 ANCHOR = 1e8
 """A closed-form component (beta = 1) this large: beta hardly moves, use the null vector."""
 NAN = math.nan
@@ -64,15 +91,36 @@ class Pair(NamedTuple):
 
 
 @njit(cache=True, error_model="numpy")
-def pair_from_quadratic(center: float, radicand: float, ok: bool) -> Pair:
-    """Roots center +- i sqrt(radicand), or center +- sqrt(-radicand) when radicand < 0."""
+def snap(x: float, size: float) -> float:
+    """``x``, or 0 where it is within :data:`ROUNDING` of ``size``, the size of the terms it was
+    summed from: an exact zero's rounding noise, whose sign the machine decides."""
+    return 0.0 if abs(x) <= ROUNDING * size else x
+
+
+@njit(cache=True, error_model="numpy")
+def pair_from_quadratic(
+    center: float, center_size: float, radicand: float, radicand_size: float, ok: bool
+) -> Pair:
+    """Roots center +- i sqrt(radicand), or center +- sqrt(-radicand) when radicand < 0.
+
+    ``center_size`` and ``radicand_size`` are the sizes of the terms each was summed from: a
+    value within :data:`ROUNDING` of them is zero (a double root, a zero real part, a zero
+    root), whatever the sign rounding gave it."""
+    center = snap(center, center_size)
+    radicand = snap(radicand, radicand_size)
     root = math.sqrt(abs(radicand))
     ok = ok and math.isfinite(center) and math.isfinite(root)
     if not ok:
         return Pair(0j, 0j, False, False)
     if radicand > 0.0:
         return Pair(complex(center, root), complex(center, -root), True, True)
-    return Pair(complex(center + root, 0.0), complex(center - root, 0.0), False, True)
+    size = abs(center) + root
+    return Pair(
+        complex(snap(center + root, size), 0.0),
+        complex(snap(center - root, size), 0.0),
+        False,
+        True,
+    )
 
 
 @njit(cache=True, error_model="numpy")
@@ -102,6 +150,17 @@ def reciprocal(z: complex) -> complex:
 
 
 @njit(cache=True, error_model="numpy")
+def block_scale(r: Ratios) -> float:
+    """The size of Eq. 1's (beta, pbar, rbar, phi) block: a root this much smaller than it
+    (:data:`ZERO_ROOT`) is zero, whichever solver gave it (the block's entries bound its roots,
+    and LAPACK's error is relative to them)."""
+    return 1.0 + max(
+        abs(r.Yb), abs(r.Yp), abs(r.Yr), r.gy, abs(r.lb), abs(r.lp), abs(r.lr), abs(r.nb),
+        abs(r.np), abs(r.nr),
+    )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
 def _kinematics(beta: complex, pbar: complex, rbar: complex, lam: complex) -> Vector:
     """The whole eigenvector from its rates: phi = pbar / lambda, psi = rbar / lambda,
     xi = (beta + psi) / lambda (the last three rows of Eq. 1)."""
@@ -124,9 +183,10 @@ def closed_form_eigenvector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     a = r.lp - lam
     c = r.nr - lam
     coupling = r.lr * r.np
-    ac = a * c
-    d = ac - coupling
-    if not (modulus(d) > SINGULAR_D * (modulus(ac) + abs(coupling)) and modulus(lam) > TINY):
+    d = a * c - coupling
+    size = modulus(lam)
+    factors = (abs(r.lp) + size) * (abs(r.nr) + size) + abs(coupling)
+    if not (modulus(d) > SINGULAR_D * factors and size > ZERO_ROOT * block_scale(r)):
         return (0j, 0j, 0j, 0j, 0j, 0j), False
     inv_d = reciprocal(d)
     rx = (r.nb * r.lr - r.lb * c) * inv_d
@@ -156,7 +216,7 @@ def null_vector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     anchor: with phi = pbar/lambda the sideslip, roll and yaw rows of (A - lambda I) act on
     (beta, pbar, rbar) alone; their null vector is the cross product of the two rows that are
     farthest from parallel (that of the roll and yaw rows is Eqs. 12-13 times D)."""
-    if not modulus(lam) > TINY:
+    if not modulus(lam) > ZERO_ROOT * block_scale(r):
         return (0j, 0j, 0j, 0j, 0j, 0j), False
     y0, y1, y2 = r.Yb - lam, r.Yp + r.gy * reciprocal(lam), complex(r.Yr - 1.0, 0.0)
     l0, l1, l2 = complex(r.lb, 0.0), r.lp - lam, complex(r.lr, 0.0)
@@ -165,7 +225,7 @@ def null_vector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     for cand in (_cross(y0, y1, y2, n0, n1, n2), _cross(y0, y1, y2, l0, l1, l2)):
         if cand[3] > best[3]:
             best = cand
-    if not best[3] > 0.0:
+    if not best[3] > PARALLEL:
         return (0j, 0j, 0j, 0j, 0j, 0j), False
     return _kinematics(best[0], best[1], best[2], lam), True
 

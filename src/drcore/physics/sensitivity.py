@@ -17,7 +17,15 @@ import math
 import numpy as np
 from numba import njit
 
-from drcore.physics.modes import TINY, closed_form_eigenvector, null_vector
+from drcore.physics.modes import (
+    ROUNDING,
+    TINY,
+    ZERO_ROOT,
+    block_scale,
+    closed_form_eigenvector,
+    null_vector,
+    snap,
+)
 from drcore.physics.ratios import Ratios
 
 __all__ = [
@@ -59,8 +67,9 @@ def exact_dlam(r: Ratios, lam: complex, g: np.ndarray) -> bool:
     # beta and rbar columns: lb b + nb c = lambda - Yb, lr b + (nr - lambda) c = 1 - Yr (a = 1);
     # phi column: gy a = lambda d.
     det = r.lb * (r.nr - lam) - r.nb * r.lr
-    scale = abs(r.lb) * abs(r.nr - lam) + abs(r.nb * r.lr)
-    if not (abs(det) > 1e-12 * scale and abs(lam) > TINY):
+    # Against the terms' size (modes.ROUNDING): R_nr - lambda itself can cancel.
+    scale = abs(r.lb) * (abs(r.nr) + abs(lam)) + abs(r.nb * r.lr)
+    if not (abs(det) > ROUNDING * scale and abs(lam) > ZERO_ROOT * block_scale(r)):
         return False
     yr1 = 1.0 - r.Yr
     b = ((lam - r.Yb) * (r.nr - lam) - r.nb * yr1) / det
@@ -93,7 +102,7 @@ def improved_dlam(r: Ratios, g: np.ndarray) -> bool:
     if not (abs(r.lp) > TINY):
         return False
     s = r.nb + r.Yb * r.nr
-    if not (abs(s) > TINY):
+    if not (abs(s) > ROUNDING * (abs(r.nb) + abs(r.Yb * r.nr))):  # as improved.roots decides
         return False
     yr1 = 1.0 - r.Yr
     n = r.lb * (r.gy - yr1 * r.np) - r.Yb * r.lr * r.np
@@ -103,7 +112,7 @@ def improved_dlam(r: Ratios, g: np.ndarray) -> bool:
     dc = r.lr * r.np / r.lp
     half = 0.5 * (r.Yb + r.nr)
     rad = yr1 * r.nb + r.Yb * r.nr + ds - half * half
-    if not rad > 0.0:
+    if not snap(rad, abs(yr1 * r.nb) + abs(r.Yb * r.nr) + abs(ds) + half * half) > 0.0:
         return False
     im = math.sqrt(rad)
     # R_Ds

@@ -4,7 +4,16 @@ from __future__ import annotations
 
 from numba import njit
 
-from drcore.physics.modes import TINY, Pair, Vector, modulus, pair_from_quadratic, reciprocal
+from drcore.physics.modes import (
+    ROUNDING,
+    ZERO_ROOT,
+    Pair,
+    Vector,
+    block_scale,
+    modulus,
+    pair_from_quadratic,
+    reciprocal,
+)
 from drcore.physics.ratios import Ratios
 
 __all__ = ["VALIDITY_LIMIT", "eigenvector", "roots"]
@@ -26,15 +35,18 @@ def roots(r: Ratios) -> Pair:
     """
     center = 0.5 * (r.Yb + r.nr)
     radicand = (1.0 - r.Yr) * r.nb + r.Yb * r.nr - center * center
-    return pair_from_quadratic(center, radicand, True)
+    size = abs((1.0 - r.Yr) * r.nb) + abs(r.Yb * r.nr) + center * center
+    return pair_from_quadratic(center, 0.5 * (abs(r.Yb) + abs(r.nr)), radicand, size, True)
 
 
 @njit(cache=True, error_model="numpy")
 def eigenvector(r: Ratios, lam: complex) -> tuple[Vector, bool]:
     """Eq. 7: (beta, pbar, rbar, xi, phi, psi) = (1, 0, Rz, 1/lambda + Rz/lambda^2, 0, Rz/lambda),
-    Rz = R_nb / (lambda - R_nr); and whether it exists (no vanishing denominator)."""
+    Rz = R_nb / (lambda - R_nr); and whether it exists (neither lambda nor lambda - R_nr zero,
+    the latter against its terms, :data:`~drcore.physics.modes.ROUNDING`)."""
     den = lam - r.nr
-    ok = modulus(den) > TINY and modulus(lam) > TINY
+    size = modulus(lam)
+    ok = modulus(den) > ROUNDING * (size + abs(r.nr)) and size > ZERO_ROOT * block_scale(r)
     if not ok:
         return (0j, 0j, 0j, 0j, 0j, 0j), False
     inv = reciprocal(lam)
