@@ -25,10 +25,12 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
+from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
 from drcore.report.table import (
     HQ_COLUMNS,
     METHOD_COLUMNS,
     OTHER_MODE_COLUMNS,
+    PLAUSIBILITY_COLUMNS,
     RATIO_COLUMNS,
     Column,
     field_names,
@@ -905,12 +907,25 @@ class OtherModes(TypedDict, total=False):
     neutral: NeutralModes
 
 
-class ReportWarning(TypedDict):
-    """A condition the caller should know of, and the methods it concerns."""
+_WARNING_CODES = (
+    "The warning's code: a method's ("
+    + ", ".join(f"`{c}`" for c in drcore.WARNING_CODES)
+    + ") or the aircraft's plausibility ("
+    + ", ".join(f"`{c}`" for c in PLAUSIBILITY_CODES)
+    + ")."
+)
 
-    code: str
+
+class ReportWarning(TypedDict):
+    """A condition the caller should know of, and the methods it concerns; a plausibility
+    warning (codes `implausible_input` ... `cy_pbar_ignored`) also names the inputs."""
+
+    code: Annotated[str, Field(description=_WARNING_CODES)]
     message: str
     methods: list[str]
+    inputs: NotRequired[
+        Annotated[list[str], Field(description="The inputs a plausibility warning concerns.")]
+    ]
 
 
 class Ratios(TypedDict):
@@ -1085,7 +1100,7 @@ class ComplexColumn(TypedDict):
 def _column_type(c: Column, series: bool = False) -> Any:
     if c.kind == "complex":
         tp: Any = list[Complex | None] if series else ComplexColumn
-    elif c.kind in ("bool", "warning"):
+    elif c.kind in ("bool", "warning", "flag"):
         tp = list[bool | None]
     else:
         tp = list[float | None]
@@ -1133,6 +1148,13 @@ OtherModeColumns = _group_type(
 RatioColumns = _group_type(
     "RatioColumns", RATIO_COLUMNS, "The dimensionless ratios of Eq. 4 and the time scale."
 )
+PlausibilityColumns = _group_type(
+    "PlausibilityColumns",
+    PLAUSIBILITY_COLUMNS,
+    "The aircraft's plausibility: the checked combinations (Mach number, radii of gyration "
+    "over the span, wing loading, lift coefficient) and a `warn_<code>` column per "
+    "plausibility warning.",
+)
 
 
 class MethodColumns(TypedDict, total=False):
@@ -1169,6 +1191,7 @@ class ColumnsResponse(TypedDict):
     columns: MethodColumns
     other_modes: NotRequired[OtherModeColumns]
     ratios: NotRequired[RatioColumns]
+    plausibility: NotRequired[PlausibilityColumns]
     handling_qualities: NotRequired[HandlingQualityColumns]
     row_errors: list[RowError]
 
@@ -1190,6 +1213,12 @@ SweepOtherModes = _group_type(
     "SweepOtherModes", OTHER_MODE_COLUMNS, "The other modes' series.", series=True
 )
 SweepRatios = _group_type("SweepRatios", RATIO_COLUMNS, "The ratios' series.", series=True)
+SweepPlausibility = _group_type(
+    "SweepPlausibility",
+    [c for c in PLAUSIBILITY_COLUMNS if c.kind != "flag"],
+    "The checked combinations' series.",
+    series=True,
+)
 
 
 class SweepWarning(ReportWarning):
@@ -1207,6 +1236,7 @@ class SweepResult(TypedDict):
     methods: dict[str, SweepSeries]
     other_modes: NotRequired[SweepOtherModes]
     ratios: NotRequired[SweepRatios]
+    plausibility: NotRequired[SweepPlausibility]
     warnings: list[SweepWarning]
     handling_qualities: NotRequired[dict[str, list[int | None]]]
 

@@ -112,7 +112,8 @@ def format_table(report: DutchRollReport) -> str:
     if report["warnings"]:
         lines.append("")
         lines += [
-            f"warning [{', '.join(w['methods'])}] {w['code']}: {w['message']}"
+            f"warning [{', '.join(w['methods'] or w.get('inputs', []))}] {w['code']}: "
+            f"{w['message']}"
             for w in report["warnings"]
         ]
     return "\n".join(lines)

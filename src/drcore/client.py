@@ -170,12 +170,12 @@ def _decode_column(value: Any) -> NDArray[Any]:
     return np.ma.MaskedArray(floats, mask=missing)
 
 
-_GROUPS = ("other_modes", "ratios")
+_GROUPS = ("other_modes", "ratios", "plausibility")
 
 
 def _decode_columns(answer: Any) -> dict[str, dict[str, NDArray[Any]]]:
     """The answer's groups as the library's: the methods' (under ``columns``), then the other
-    modes' and the ratios' (beside it)."""
+    modes', the ratios' and the plausibility's (beside it)."""
     groups = {**answer["columns"], **{g: answer[g] for g in _GROUPS if g in answer}}
     return {
         group: {name: _decode_column(col) for name, col in fields.items()}

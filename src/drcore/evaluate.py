@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from drcore.errors import InputError
 from drcore.inputs import DERIVATIVES, RAW, Aircraft, Batch, normalize
 from drcore.kernel import (
+    AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
     SENSITIVE,
     WARNING_CODES,
@@ -25,13 +26,20 @@ from drcore.kernel import (
     jacobian_columns,
     solve,
 )
+from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
 from drcore.physics.sensitivity import PARAMETERS
 from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.physics.sensitivity import ranking as rank_by_effect
 from drcore.report import columns as _columns
 from drcore.report.dicts import reports
 from drcore.report.encoded import AXES_FIELD
-from drcore.report.table import HQ_GROUP, HQ_LEVEL_COLUMN, warning_message
+from drcore.report.table import (
+    HQ_GROUP,
+    HQ_LEVEL_COLUMN,
+    PLAUSIBILITY_QUOTED,
+    plausibility_warnings,
+    warning_message,
+)
 from drcore.report.types import DutchRollReport
 
 __all__ = [
@@ -440,6 +448,7 @@ def sweep(
         *_columns.outputs(lay),
         *(f"{m}.warnings" for m in chosen),
         "ratios.R_l_pbar",
+        *(f"aircraft.{name}" for name in AIRCRAFT_OUTPUTS),
     ]
     try:
         batch = normalize(cols, ac.units, handling_qualities=handling_qualities)
@@ -466,6 +475,7 @@ def sweep(
                 "points": int(hit.sum()),
             }
         )
+    warnings += _sweep_plausibility(sol, chosen, ac.units)
     answer = _columns.columns(sol, lay)
     series = {m: _series(answer.pop(m)) for m in chosen}
     for m in chosen:  # the Levels as whole numbers
@@ -483,6 +493,27 @@ def sweep(
     if answer_hq is not None:
         result[HQ_GROUP] = {name: _levels(s) for name, s in _series(answer_hq).items()}
     return result
+
+
+def _sweep_plausibility(sol: Solution, methods: tuple[str, ...], unit: str) -> list[dict[str, Any]]:
+    """The sweep's plausibility warnings: each code once, with the first point's message, the
+    inputs of every point's and the number of points."""
+    words = np.stack([sol.column(f"aircraft.{c}") for c in PLAUSIBILITY_CODES])
+    hit = np.flatnonzero(np.nan_to_num(words).any(axis=0))
+    if not hit.size or sol.inputs is None:
+        return []
+    quoted = np.stack([sol.column(f"aircraft.{q}") for q in PLAUSIBILITY_QUOTED])
+    found: dict[str, dict[str, Any]] = {}
+    for i in hit.tolist():
+        q = [None if not np.isfinite(v) else float(v) for v in quoted[:, i]]
+        for w in plausibility_warnings(words[:, i].tolist(), q, sol.inputs[i], unit, methods):
+            seen = found.get(w["code"])
+            if seen is None:
+                found[w["code"]] = {**w, "points": 1}
+            else:
+                seen["points"] += 1
+                seen["inputs"] = list(dict.fromkeys([*seen["inputs"], *w["inputs"]]))
+    return list(found.values())
 
 
 @_columns.by_identity

@@ -21,6 +21,7 @@ from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
+from drcore.input_table import AVL_ALIASES, DERIVATIVES, TOP_FIELDS
 from drcore.kernel import parallel
 from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
@@ -41,21 +42,7 @@ __all__ = [
 ]
 
 UNITS = ("imperial", "si")
-DERIVATIVES = RAW[11:]
-TOP_FIELDS = RAW[:11]
-AVL_ALIASES = {
-    "CYb": "CY_beta",
-    "CYp": "CY_pbar",
-    "CYr": "CY_rbar",
-    "Clb": "Cl_beta",
-    "Clp": "Cl_pbar",
-    "Clr": "Cl_rbar",
-    "Cnb": "Cn_beta",
-    "Cnp": "Cn_pbar",
-    "Cnr": "Cn_rbar",
-}
 _ALIAS_KEYS = frozenset(AVL_ALIASES)
-"""AVL's stability-axis derivative names, accepted for the contract's."""
 OPTIONS = ("handling_qualities", "inertia_axes", "alpha_deg")
 """Per-aircraft options beside its numbers: MIL-F-8785C class and category, inertia axes."""
 INERTIA_AXES = ("stability", "body")

@@ -35,8 +35,16 @@ from numba import njit, prange
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.physics import exact, handling, improved, response, sensitivity, traditional
-from drcore.physics.checks import RAW, _resolve, resolve
+from drcore.physics import (
+    exact,
+    handling,
+    improved,
+    plausibility,
+    response,
+    sensitivity,
+    traditional,
+)
+from drcore.physics.checks import RAW, _resolve, resolve, resolve_condition
 from drcore.physics.modes import (
     LN2,
     NAN,
@@ -53,6 +61,7 @@ from drcore.physics.modes import (
 from drcore.physics.ratios import RATIO_NAMES, Ratios, eq1, primed, state4
 
 __all__ = [
+    "AIRCRAFT_OUTPUTS",
     "APPROXIMATIONS",
     "DEFAULT_METHODS",
     "METHODS",
@@ -156,14 +165,19 @@ OTHER_OUTPUTS = (
 )  # fmt: skip
 """The other lateral modes, from the exact solver (or the full one without it)."""
 RATIO_OUTPUTS = (*RATIO_NAMES, "time_scale_s")
+AIRCRAFT_OUTPUTS = (*plausibility.CODES, *plausibility.VALUES, *plausibility.QUOTED)
+"""The aircraft's plausibility (:mod:`drcore.physics.plausibility`): a word per warning code,
+the combinations' values, and what its messages quote."""
 
 _NM = len(MODE_OUTPUTS)
 OUTPUTS = (
     *(f"{m}.{name}" for m in METHODS for name in MODE_OUTPUTS),
     *(f"other.{name}" for name in OTHER_OUTPUTS),
     *(f"ratios.{name}" for name in RATIO_OUTPUTS),
+    *(f"aircraft.{name}" for name in AIRCRAFT_OUTPUTS),
 )
-"""Every output the kernel can write, in slot order: method blocks, other modes, ratios."""
+"""Every output the kernel can write, in slot order: method blocks, other modes, ratios, the
+aircraft's plausibility."""
 
 _M = {name: i for i, name in enumerate(MODE_OUTPUTS)}
 EVALUABLE = _M["evaluable"]
@@ -195,6 +209,7 @@ SPIRAL = _O["spiral.eigenvalue"]
 ROLL_SPIRAL = _O["roll_spiral.eigenvalue.re"]
 HQ_OTHER = _O["hq.class"]
 RATIO_BASE = len(METHODS) * _NM + len(OTHER_OUTPUTS)
+AIRCRAFT_BASE = RATIO_BASE + len(RATIO_OUTPUTS)
 EXACT, TRADITIONAL, IMPROVED, FULL = range(4)
 (W_TRAD, W_IMP, W_NONOSC, W_DIVERGENT, W_NOT_EVALUABLE, W_COUPLED, W_VECTOR, W_DISAGREES,
  W_UNRELIABLE) = (1 << j for j in range(len(WARNING_CODES)))  # fmt: skip
@@ -206,6 +221,7 @@ AGREEMENT_LIMIT = 0.1
 """An approximation agrees with exact when its root is within this relative distance of the
 exact one and its damping rate has the same sign."""
 NRAW = len(RAW)
+_IXX = RAW.index("ixx")
 ROWS_PER_THREAD = 2000
 """Aircraft per thread at the least: a batch of fewer than twice this runs on one thread."""
 SERIAL_ROWS = 2 * ROWS_PER_THREAD
@@ -226,6 +242,8 @@ PART_MODE = 16
 PART_VECTOR = 256
 """Shifted likewise: the method's eigenvector is wanted (the vector itself, |phi/beta|, the
 handling qualities that use it, or the warnings, one of which says whether it exists)."""
+PART_PLAUSIBLE = 4096
+"""The aircraft's plausibility is wanted (:data:`AIRCRAFT_OUTPUTS`)."""
 
 
 def offset(method: str) -> int:
@@ -538,7 +556,7 @@ def _row(
     """Everything for aircraft ``i`` (``parts``: the optional groups wanted, ``PART_*`` bits).
     Returns 0, or (without writing a result) the bits of the exact (1) and full (2) solutions
     that need LAPACK's roots ``w`` (2, 4)."""
-    code, r = resolve(raw[i], given[i], imperial[i])
+    code, r, cond = resolve_condition(raw[i], given[i], imperial[i])
     status[i] = code
     if code != 0:
         return 0
@@ -624,6 +642,25 @@ def _row(
         _other(out, zout, slots, i, rp, sol_f)
     if parts & PART_HQ:
         _handling_other(out, zout, slots, i, codes, r1, sol_e)
+    if parts & PART_PLAUSIBLE:
+        # Roll and spiral from the solver the other modes come from.
+        src = sol_f if (methods & 9) == 8 else sol_e
+        single = src.dutch.ok and not src.coupled
+        roll = src.roll.real / r.ts if single else NAN
+        spiral = src.spiral.real / r.ts if single else NAN
+        mass, rho, grav = cond
+        pl = plausibility.check(raw[i], given[i], imperial[i], mass, rho, grav,
+                                r.ex * raw[i, _IXX], methods, roll, spiral)  # fmt: skip
+        for j in range(len(pl.words)):
+            _put(out, zout, slots, AIRCRAFT_BASE + j, i, pl.words[j])
+        at = AIRCRAFT_BASE + len(pl.words)
+        for j in range(len(pl.values)):
+            v = pl.values[j]
+            _put(out, zout, slots, at + j, i, v if math.isfinite(v) else NAN)
+        at += len(pl.values)
+        for j in range(len(pl.quoted)):
+            v = pl.quoted[j]
+            _put(out, zout, slots, at + j, i, v if math.isfinite(v) else NAN)
     return 0
 
 
@@ -825,6 +862,8 @@ class Solution:
     cplx: NDArray[np.complex128]
     plan: Plan
     status: NDArray[np.int64]
+    inputs: NDArray[np.float64] | None = None
+    """The input rows solved (:func:`solve`'s ``raw``), which the plausibility warnings quote."""
 
     @property
     def slots(self) -> NDArray[np.int64]:
@@ -955,7 +994,8 @@ def solve(
             w = _lapack_roots(raw, given, imperial, rows)
             _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
                   codes, p.parts, serial)  # fmt: skip
-    return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status)
+    return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status,
+                    inputs=raw)  # fmt: skip
 
 
 _ALL = np.empty(0, dtype=np.int64)
@@ -1029,6 +1069,11 @@ def _parts(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
     # exact runs as it would there, that is whenever another method is asked for.
     if "full" in methods and len(methods) > 1:
         exact_wanted |= bool(parts & (PART_MODE << FULL) or ("exact" not in methods and others))
+    if (slots[AIRCRAFT_BASE:] >= 0).any():
+        parts |= PART_PLAUSIBLE
+        # Its roll and spiral come from exact, or from full alone (beside another method, full
+        # runs as it would with exact: above).
+        exact_wanted |= methods != ("full",)
     return parts | (PART_EXACT if exact_wanted else 0)
 
 
@@ -1077,8 +1122,8 @@ def written(method: str, methods: tuple[str, ...], with_hq: bool = False) -> tup
 
 
 def default_outputs(methods: Iterable[str], with_hq: bool = False) -> list[str]:
-    """Every output of ``methods``, of the other modes when exact or full is among them, and
-    the ratios (and the handling qualities, ``with_hq``)."""
+    """Every output of ``methods``, of the other modes when exact or full is among them, the
+    ratios and the aircraft's plausibility (and the handling qualities, ``with_hq``)."""
     chosen = tuple(methods)
     names = [f"{m}.{name}" for m in chosen for name in written(m, chosen, with_hq)]
     if "exact" in chosen or "full" in chosen:
@@ -1086,4 +1131,5 @@ def default_outputs(methods: Iterable[str], with_hq: bool = False) -> list[str]:
     if with_hq:
         names += [f"other.{name}" for name in OTHER_OUTPUTS if name.startswith("hq.")]
     names += [f"ratios.{name}" for name in RATIO_OUTPUTS]
+    names += [f"aircraft.{name}" for name in AIRCRAFT_OUTPUTS]
     return names

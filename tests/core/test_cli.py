@@ -30,6 +30,14 @@ def test_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "traditional_outside_validity" in out
 
 
+def test_a_unit_mistake_is_shown(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, {**drcore.examples()["jet-transport"], "density": 1.225})
+    assert main([str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "warning [density] implausible_input: density 1.225 slug/ft^3" in out
+    assert "is it in kg/m^3?" in out
+
+
 def test_json_and_methods(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _write(tmp_path, drcore.examples()["light-airplane"])
     assert main([str(path), "--json", "--methods", "exact,full"]) == 0

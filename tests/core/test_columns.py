@@ -36,7 +36,7 @@ def test_the_keys_do_not_depend_on_the_data() -> None:
     # Cn_beta < 0: some rows diverge or stop oscillating; the keys stay.
     wild = drcore.evaluate_columns(_columns(3, Cn_beta=np.array([0.1, -0.2, -2.0])), "imperial")
     assert _names(calm) == _names(wild)
-    assert list(calm) == [*drcore.DEFAULT_METHODS, "other_modes", "ratios"]
+    assert list(calm) == [*drcore.DEFAULT_METHODS, "other_modes", "ratios", "plausibility"]
     for m in drcore.DEFAULT_METHODS:
         assert list(calm[m]) == [c.name for c in METHOD_COLUMNS[m]]
         assert all(f"warn_{code}" in calm[m] for code in drcore.WARNING_CODES)

@@ -136,3 +136,25 @@ async def test_an_unevaluable_method_is_reported_in_the_result(
         w["code"] == "not_evaluable" and w["methods"] == ["improved"] for w in report["warnings"]
     )
     assert_finite(report)
+
+
+async def test_a_unit_mistake_is_a_plausibility_warning(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    """density in kg/m^3 under imperial units: 200, with a warning that names the input, the
+    value, the range and a hint; in the row batch and the columns too."""
+    body = {**jet, "density": 1.225}
+    rep = await evaluate(client, body)
+    [w] = [w for w in rep["warnings"] if w["code"] == "implausible_input"]
+    assert w["inputs"] == ["density"] and w["methods"] == []
+    assert "1.225 slug/ft^3" in w["message"] and "is it in kg/m^3?" in w["message"]
+    assert all("inputs" not in w for w in rep["warnings"] if w["code"].startswith("trad"))
+    batch = await client.post("/v1/dutch-roll/batch", json={"aircraft": [jet, body]})
+    codes = [[w["code"] for w in r["warnings"]] for r in batch.json()["results"]]
+    assert "implausible_input" not in codes[0] and "implausible_input" in codes[1]
+    top = {k: [v, body[k]] for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    cols = {**top, **{k: [v, v] for k, v in jet["derivatives"].items()}}
+    answer = (await client.post("/v1/dutch-roll/batch", json={"columns": cols,
+                                "units": "imperial"})).json()  # fmt: skip
+    assert answer["plausibility"]["warn_implausible_input"] == [False, True]
+    assert answer["plausibility"]["mach_number"][0] == pytest.approx(0.8, abs=1e-3)

@@ -9,7 +9,16 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["ALTITUDE_RANGE_M", "FT", "SLUG_PER_FT3", "density_many", "density_si"]
+__all__ = [
+    "ALTITUDE_RANGE_M",
+    "FT",
+    "SLUG_PER_FT3",
+    "density_many",
+    "density_si",
+    "speed_of_sound_si",
+    "temperature_of_density",
+    "temperature_si",
+]
 
 FT = 0.3048
 """Metres per foot (exact)."""
@@ -41,6 +50,9 @@ def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
 
 
 T_BASE, P_BASE = _layer_bases()
+RHO_BASE = tuple(p / (R_AIR * t) for p, t in zip(P_BASE, T_BASE, strict=True))
+"""Density at each layer's base, kg/m^3."""
+GAMMA = 1.4
 
 
 @njit(cache=True, error_model="numpy")
@@ -66,3 +78,43 @@ def density_many(z: np.ndarray, out: np.ndarray) -> None:
     """:func:`density_si` of each altitude of ``z`` into ``out``."""
     for i in range(z.shape[0]):
         out[i] = density_si(z[i])
+
+
+@njit(cache=True, error_model="numpy")
+def temperature_si(z: float) -> float:
+    """Temperature (K) at geometric altitude ``z`` (m)."""
+    h = R_EARTH * z / (R_EARTH + z)
+    k = 0
+    for j in range(len(H_BASE)):
+        if h >= H_BASE[j]:
+            k = j
+    return T_BASE[k] + LAPSE[k] * (h - H_BASE[k])
+
+
+@njit(cache=True, error_model="numpy")
+def temperature_of_density(rho: float) -> float:
+    """Temperature (K) where the standard atmosphere has density ``rho`` (kg/m^3): each layer's
+    density formula solved for its temperature (below sea level the first layer's continues,
+    above 86 km the last one's)."""
+    k = 0
+    for j in range(len(H_BASE)):
+        if rho <= RHO_BASE[j]:
+            k = j
+    lapse = LAPSE[k]
+    if lapse == 0.0:
+        return T_BASE[k]
+    # rho = rho_b (T / T_b)^(-g / (R L) - 1)
+    t: float = T_BASE[k] * (rho / RHO_BASE[k]) ** (1.0 / (-G0 / (R_AIR * lapse) - 1.0))
+    return t
+
+
+@njit(cache=True, error_model="numpy")
+def speed_of_sound_si(t: float) -> float:
+    """sqrt(gamma R T), m/s.
+
+    Examples
+    --------
+    >>> round(speed_of_sound_si(288.15), 2), round(speed_of_sound_si(temperature_si(15000.0)), 2)
+    (340.29, 295.07)
+    """
+    return math.sqrt(GAMMA * R_AIR * t)

@@ -13,40 +13,27 @@ import math
 import numpy as np
 from numba import njit
 
+from drcore.input_table import INPUTS, RAW
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT, SLUG_PER_FT3, density_si
 from drcore.physics.ratios import Ratios, ratios
 
-__all__ = ["GRAVITY", "RAW", "resolve"]
+__all__ = ["GRAVITY", "RAW", "resolve", "resolve_condition"]
 
-RAW = (
-    "wing_area",
-    "span",
-    "weight",
-    "mass",
-    "ixx",
-    "izz",
-    "ixz",
-    "airspeed",
-    "density",
-    "altitude",
-    "gravity",
-    "CY_beta",
-    "CY_pbar",
-    "CY_rbar",
-    "Cl_beta",
-    "Cl_pbar",
-    "Cl_rbar",
-    "Cn_beta",
-    "Cn_pbar",
-    "Cn_rbar",
-)
-"""The input fields, in the order of an input row."""
 GRAVITY = {"imperial": 32.174, "si": 9.80665}
 
-(AREA, SPAN, WEIGHT, MASS, IXX, IZZ, IXZ, SPEED, DENSITY, ALTITUDE, G) = range(11)
-CY_PBAR = 12
-POSITIVE = (AREA, SPAN, IXX, IZZ, SPEED)
-DERIVATIVE = tuple(range(11, 20))
+(AREA, SPAN, WEIGHT, MASS, IXX, IZZ, IXZ, SPEED, DENSITY, ALTITUDE, G) = map(RAW.index, (
+    "wing_area", "span", "weight", "mass", "ixx", "izz", "ixz", "airspeed", "density", "altitude",
+    "gravity",
+))  # fmt: skip
+CY_PBAR = RAW.index("CY_pbar")
+POSITIVE = tuple(k for k, i in enumerate(INPUTS) if i.domain == "positive" and i.required)
+"""The positive inputs that must be given (the others are one of a pair, or have a default)."""
+DERIVATIVE = tuple(k for k, i in enumerate(INPUTS) if i.derivative)
+_D = tuple(RAW.index(n) for n in (
+    "CY_beta", "CY_pbar", "CY_rbar", "Cl_beta", "Cl_pbar", "Cl_rbar", "Cn_beta", "Cn_pbar",
+    "Cn_rbar",
+))  # fmt: skip
+(D_YB, D_YP, D_YR, D_LB, D_LP, D_LR, D_NB, D_NP, D_NR) = _D
 
 # Kinds of failure; the field is the code's low five bits.
 MISSING = 1
@@ -77,21 +64,31 @@ def resolve(x: np.ndarray, given: np.ndarray, imperial: bool) -> tuple[int, Rati
     density, gravity and the defaults (C_Y,pbar and I_xz 0), and form the ratios of Eq. 4.
     Returns 0 and the ratios, or the code of the first failed check in the order of the
     contract's fields (and placeholder ratios)."""
+    code, r, _ = resolve_condition(x, given, imperial)
+    return code, r
+
+
+@njit(cache=True, error_model="numpy")
+def resolve_condition(
+    x: np.ndarray, given: np.ndarray, imperial: bool
+) -> tuple[int, Ratios, tuple[float, float, float]]:
+    """:func:`resolve`, and the resolved (mass, density, gravity)."""
     code, mass, rho, g, ixz = _resolve(x, given, imperial)
+    cond = (mass, rho, g)
     if code != 0:
-        return code, _NONE
+        return code, _NONE, cond
     cy_pbar = x[CY_PBAR] if given[CY_PBAR] else 0.0
     r = ratios(
         x[AREA], x[SPAN], mass, x[IXX], x[IZZ], ixz, x[SPEED], rho, g,
-        x[11], cy_pbar, x[13], x[14], x[15], x[16], x[17], x[18], x[19],
+        x[D_YB], cy_pbar, x[D_YR], x[D_LB], x[D_LP], x[D_LR], x[D_NB], x[D_NP], x[D_NR],
     )  # fmt: skip
     # Every derived quantity stays finite when the ratios and the time scale do, either way up.
     for v in (r.Yb, r.Yp, r.Yr, r.gy, r.lb, r.lp, r.lr, r.nb, r.np, r.nr, r.ts, r.ex, r.ez):
         if not abs(v) <= RANGE:
-            return RATIO_RANGE * 32, _NONE
+            return RATIO_RANGE * 32, _NONE, cond
     if not r.ts >= 1.0 / RANGE:
-        return RATIO_RANGE * 32, _NONE
-    return 0, r
+        return RATIO_RANGE * 32, _NONE, cond
+    return 0, r, cond
 
 
 @njit(cache=True, error_model="numpy")

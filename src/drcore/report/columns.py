@@ -198,6 +198,8 @@ def columns(
                 res[name] = flags[bit]
             elif kind == "bool":
                 res[name] = real[k] == 1.0
+            elif kind == "flag":
+                res[name] = (real[k] != 0.0) & np.isfinite(real[k])
             else:
                 res[name] = value(where, k)
         answer[g] = res

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.kernel import OUTPUTS, WARNING_CODES, Plan, Solution
+from drcore.physics import plausibility
 from drcore.physics.handling import CATEGORIES, CLASSES, PHASES
 from drcore.physics.modes import STATES
 from drcore.physics.ratios import RATIO_NAMES
@@ -28,15 +29,17 @@ from drcore.report.table import (
     HQ_OTHER_MODES,
     HQ_REQUIREMENTS,
     OTHER_MODE_FIELDS,
+    PLAUSIBILITY_QUOTED,
     SINGLE_MODE_FIELDS,
     Field,
     mode_fields,
+    plausibility_warnings,
     warning_message,
 )
 
 __all__ = ["python_rows", "reports"]
 
-Builder = Callable[[list[Any], str | None, str], Any]
+Builder = Callable[[list[Any], str | None, str, Any, int], Any]
 
 
 def python_rows(out: NDArray[np.float64]) -> list[list[Any]]:
@@ -217,20 +220,30 @@ def _builder(methods: tuple[str, ...], position: bytes, structs: bool = False) -
     bits = [str(src.at(f"{m}.warnings")) for m in methods]
     any_bits = " or ".join(bits)
     lp = src.at("ratios.R_l_pbar")
+    warnings = f"(_warnings({lp}, {', '.join(bits)}) if {any_bits} else [])"
+    words = [src.at(f"aircraft.{c}") for c in plausibility.CODES]
+    if all(w is not None for w in words):
+        quoted = ", ".join(str(src.at(f"aircraft.{q}")) for q in PLAUSIBILITY_QUOTED)
+        plausible = (
+            f"(_plausible(({', '.join(map(str, words))}), ({quoted}), inputs[i], unit) "
+            f"if {' or '.join(map(str, words))} else [])"
+        )
+        warnings = f"{warnings} + {plausible}"
     # The row's values unpacked into locals once: each use is then one load, not a subscript.
     width = max(layout, default=-1) + 1
     unpack = "".join(f"v{i}, " for i in range(width)) + "= v\n" if width else ""
     code = (
-        "def build(v, name, unit):\n"
+        "def build(v, name, unit, inputs, i):\n"
         f"    {unpack}"
         f"    return {{'name': name, 'units': unit, 'ratios': {{{ratios}}}, "
         f"'roll_damping_ratio': {lp}, 'time_scale_s': {src.at('ratios.time_scale_s')}, "
         f"'methods': {{{modes}}}, 'other_modes': {other}, "
-        f"'warnings': (_warnings({lp}, {', '.join(bits)}) if {any_bits} else []), "
+        f"'warnings': {warnings}, "
         f"'handling_qualities': {src.handling(methods)}}}\n"
     )
     namespace: dict[str, Any] = {
         "_warnings": _warning_writer(methods),
+        "_plausible": functools.partial(plausibility_warnings, methods=methods),
         "_CLASSES": CLASSES,
         "_CATEGORIES": CATEGORIES,
         "_PHASES": (None, *PHASES[1:]),
@@ -280,7 +293,8 @@ def reports(
     gc.disable()
     try:
         values = python_rows(out)
-        return [build(v, names[i], units[i]) for v, i in zip(values, idx, strict=True)]
+        x = sol.inputs
+        return [build(v, names[i], units[i], x, i) for v, i in zip(values, idx, strict=True)]
     finally:
         if enabled:
             gc.enable()

@@ -11,10 +11,14 @@ output of the same dotted path (:data:`drcore.kernel.MODE_OUTPUTS`); a complex l
 from __future__ import annotations
 
 import functools
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
+from drcore.input_table import COMBINATIONS, INPUTS, PER_DEGREE, RAW, by_name
 from drcore.kernel import APPROXIMATIONS, METHODS, WARNING_CODES
-from drcore.physics import improved, traditional
+from drcore.physics import improved, plausibility, traditional
 from drcore.physics.modes import STATES
 
 __all__ = [
@@ -26,6 +30,9 @@ __all__ = [
     "MODE_FIELDS",
     "OTHER_MODE_COLUMNS",
     "OTHER_MODE_FIELDS",
+    "PLAUSIBILITY_COLUMNS",
+    "PLAUSIBILITY_GROUP",
+    "PLAUSIBILITY_QUOTED",
     "RATIO_COLUMNS",
     "SINGLE_MODE_FIELDS",
     "WARNING_COLUMNS",
@@ -34,6 +41,7 @@ __all__ = [
     "field_names",
     "group_columns",
     "mode_fields",
+    "plausibility_warnings",
     "warning_message",
 ]
 
@@ -227,6 +235,100 @@ _MESSAGES = {
 }
 
 
+PLAUSIBILITY_QUOTED = (*plausibility.VALUES, *plausibility.QUOTED)
+"""The kernel's ``aircraft.*`` values that the plausibility messages quote, in order."""
+_NEGLECTING = ("exact", "traditional", "improved")
+
+
+def _g(x: float | None) -> str:
+    return "not finite" if x is None else format(x, ".4g")
+
+
+def _other_units(i: int, value: float, imperial: bool) -> str:
+    """A hint where ``value`` of input ``i`` is plausible in the other unit system."""
+    spec = INPUTS[i]
+    if spec.plausible is None or not spec.units[0]:
+        return ""
+    lo, hi = spec.plausible[1 if imperial else 0]
+    if not lo <= value <= hi:
+        return ""
+    other, units = spec.unit(not imperial), "imperial" if imperial else "si"
+    return f": is it in {other}? units is '{units}'"
+
+
+def plausibility_warnings(
+    words: Sequence[float], quoted: Sequence[Any], x: Any, unit: str, methods: Sequence[str]
+) -> list[dict[str, Any]]:
+    """The plausibility warnings of one aircraft from its words (the kernel's ``aircraft.*``
+    outputs in the order of :data:`drcore.physics.plausibility.CODES`), the values it quotes
+    (:data:`PLAUSIBILITY_QUOTED`), its input row ``x`` and its unit system ``unit``.
+
+    Each is ``{"code", "message", "methods", "inputs"}``: the message names the value, the
+    plausible range and a hint.
+    """
+    imperial = unit == "imperial"
+    system = 0 if imperial else 1
+    out: list[dict[str, Any]] = []
+
+    def add(code: str, message: str, inputs: list[str], which: Sequence[str] = ()) -> None:
+        out.append({"code": code, "message": message, "methods": list(which), "inputs": inputs})
+
+    w = dict(zip(plausibility.CODES, (int(v or 0) for v in words), strict=True))
+    q = dict(zip(PLAUSIBILITY_QUOTED, quoted, strict=True))
+    for k in range(len(RAW)):
+        if w["implausible_input"] >> k & 1:
+            spec, v = INPUTS[k], float(x[k])
+            lo, hi = spec.plausible[system] if spec.plausible else (-math.inf, math.inf)
+            u = f" {spec.unit(imperial)}" if spec.unit(imperial) else ""
+            extra = ""
+            if spec.name == "density":
+                extra = f" ({_g(q['density_ratio'])} times sea level)"
+            add("implausible_input", f"{spec.name} {v:.6g}{u}{extra} is outside the plausible "
+                f"{lo:g} .. {hi:g}{u} of real aircraft{_other_units(k, v, imperial)}",
+                [spec.name])  # fmt: skip
+    for j, c in enumerate(COMBINATIONS):
+        if w["implausible_combination"] >> j & 1:
+            lo, hi = c.plausible[system]
+            u = f" {c.units[system]}" if c.units[system] else ""
+            names = [n for n in c.inputs if not math.isnan(float(x[RAW.index(n)]))]
+            add("implausible_combination", f"{c.meaning} is {_g(q[c.name])}{u}, outside "
+                f"the plausible {lo:g} .. {hi:g}{u}: check the units of "
+                f"{', '.join(names)} (units is '{unit}')", names)  # fmt: skip
+    if w["derivative_per_degree"]:
+        names = [
+            n for j, n in enumerate(plausibility.DEGREES) if w["derivative_per_degree"] >> j & 1
+        ]
+        said = ", ".join(f"{n} = {_g(float(x[RAW.index(n)]))}" for n in names)
+        limits = " and ".join(f"|{n}| >= {lim:g}" for n, lim in PER_DEGREE.items())
+        add("derivative_per_degree", f"{said}: smaller than on any real aircraft, which have "
+            f"{limits} per radian: are they per degree? Derivatives are per radian (57.3 times "
+            "the per-degree value)", names)  # fmt: skip
+    for j, n in enumerate(plausibility.SIGNED):
+        if w["unusual_derivative_sign"] >> j & 1:
+            add("unusual_derivative_sign", f"{n} = {_g(float(x[RAW.index(n)]))} > 0: "
+                f"{by_name(n).meaning} is negative on conventional aircraft; check its sign",
+                [n])  # fmt: skip
+    source = ["full"] if "exact" not in methods and "full" in methods else ["exact"]
+    if w["roll_divergent"]:
+        add("roll_divergent", f"the roll mode diverges: its root is +{_g(q['roll_per_s'])} 1/s "
+            f"(time to double {_g(q['roll_time_to_double_s'])} s), an instability beside the "
+            "Dutch roll; a roll-damping sign error (Cl_pbar > 0) looks like this", ["Cl_pbar"],
+            source)  # fmt: skip
+    if w["spiral_divergent"]:
+        add("spiral_divergent", f"the spiral mode diverges: time to double "
+            f"{_g(q['spiral_time_to_double_s'])} s (common, and acceptable when slow: MIL-F-8785C "
+            "Table VIII)", [], source)  # fmt: skip
+    neglect = [m for m in methods if m in _NEGLECTING]
+    for code, name in (("ixz_ignored", "ixz"), ("cy_pbar_ignored", "CY_pbar")):
+        if w[code]:
+            spec, v = by_name(name), float(x[RAW.index(name)])
+            u = f" {spec.unit(imperial)}" if spec.unit(imperial) else ""
+            add(code, f"{name} = {v:.6g}{u} is not zero, but {', '.join(neglect)} neglect it: "
+                "add 'full' to methods for the full lateral model (SPEC section 5)", [name],
+                neglect)  # fmt: skip
+    return out
+
+
 # ---------------------------------------------------------------------------------------------
 # The columnar answer: the same fields, one column each, in groups (a method, other_modes,
 # ratios). The set of a group's columns depends on the request (methods, fields), never on data.
@@ -237,8 +339,9 @@ class Column:
     """One column of the columnar answer.
 
     ``kind``: ``float``, ``complex`` (the HTTP form splits it into ``re`` and ``im``), ``bool``
-    (never null but in a row that could not be evaluated) or ``warning`` (a boolean: bit ``bit``
-    of ``output``). ``output``: the kernel output it is read from (:data:`drcore.kernel.OUTPUTS`;
+    (never null but in a row that could not be evaluated), ``warning`` (a boolean: bit ``bit``
+    of ``output``) or ``flag`` (a boolean: ``output``, a word of bits, is not zero).
+    ``output``: the kernel output it is read from (:data:`drcore.kernel.OUTPUTS`;
     a complex one is ``output.re``, ``output.im``). ``field``: the report field it belongs to,
     which ``fields=`` selects it by (as do its own name and its group's).
     """
@@ -255,7 +358,8 @@ class Column:
     def description(self) -> str:
         """The column's description in the OpenAPI document."""
         unit = f" [{self.unit}]" if self.unit else ""
-        kind = {"complex": "Complex (re, im columns). ", "warning": "Boolean. "}.get(self.kind, "")
+        kind = {"complex": "Complex (re, im columns). ", "warning": "Boolean. ",
+                "flag": "Boolean. "}.get(self.kind, "")  # fmt: skip
         return f"{kind}{self.meaning}{unit}"
 
 
@@ -332,7 +436,19 @@ RATIO_COLUMNS: tuple[Column, ...] = (
 )  # fmt: skip
 """The dimensionless ratios of Eq. 4 and the time scale, group ``ratios``."""
 
-COLUMN_GROUPS = ("other_modes", "ratios")
+PLAUSIBILITY_GROUP = "plausibility"
+PLAUSIBILITY_COLUMNS: tuple[Column, ...] = (
+    *(Column("mach_number" if c.name == "mach" else c.name, "float",
+             "lbf/ft^2 or N/m^2" if c.name == "wing_loading" else "", c.meaning[0].upper() +
+             c.meaning[1:] + ".", f"aircraft.{c.name}", "mach_number" if c.name == "mach"
+             else c.name) for c in COMBINATIONS),
+    *(Column(f"warn_{code}", "flag", "", f"Warning {code!r} applies to this aircraft.",
+             f"aircraft.{code}", "warnings") for code in plausibility.CODES),
+)  # fmt: skip
+"""The aircraft's plausibility (:mod:`drcore.physics.plausibility`), group ``plausibility``:
+the checked combinations' values and a boolean per plausibility warning."""
+
+COLUMN_GROUPS = ("other_modes", "ratios", PLAUSIBILITY_GROUP)
 """The groups of the columnar answer beside the methods."""
 
 HQ_LEVEL_COLUMN = "hq_level"
@@ -362,6 +478,8 @@ def group_columns(group: str) -> tuple[Column, ...]:
         return OTHER_MODE_COLUMNS
     if group == "ratios":
         return RATIO_COLUMNS
+    if group == PLAUSIBILITY_GROUP:
+        return PLAUSIBILITY_COLUMNS
     return METHOD_COLUMNS[group]
 
 

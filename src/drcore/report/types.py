@@ -92,6 +92,7 @@ class Warning(TypedDict):
     code: str
     message: str
     methods: list[str]
+    inputs: NotRequired[list[str]]  # plausibility warnings: the inputs concerned
 
 
 class Ratios(TypedDict):
