@@ -25,7 +25,10 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
+import drcore.input_table
+from drcore.input_table import ALL_METHODS, INPUTS, Input
 from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
+from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
 from drcore.report.table import (
     HQ_COLUMNS,
     METHOD_COLUMNS,
@@ -153,7 +156,7 @@ def _exactly_one_of(*pairs: tuple[str, str], nullable: bool = True) -> dict[str,
     return {"allOf": [{"oneOf": [given(a), given(b)]} for a, b in pairs]}
 
 
-_PAIRS = (("weight", "mass"), ("density", "altitude"))
+_PAIRS = drcore.input_table.PAIRS
 _AIRCRAFT_CONFIG = ConfigDict(
     extra="forbid", use_enum_values=True, json_schema_extra=_exactly_one_of(*_PAIRS)
 )
@@ -195,71 +198,69 @@ Methods = Annotated[
 # Requests
 
 
-_DERIVATIVE_HELP = {
-    "CY_beta": "C_Y,beta: side force due to sideslip, 1/rad.",
-    "CY_pbar": "C_Y,pbar: side force due to roll rate (full only); default 0.",
-    "CY_rbar": "C_Y,rbar: side force due to yaw rate.",
-    "Cl_beta": "C_l,beta: rolling moment due to sideslip (dihedral effect), 1/rad.",
-    "Cl_pbar": "C_l,pbar: roll damping.",
-    "Cl_rbar": "C_l,rbar: rolling moment due to yaw rate.",
-    "Cn_beta": "C_n,beta: yawing moment due to sideslip (weathercock stability), 1/rad.",
-    "Cn_pbar": "C_n,pbar: yawing moment due to roll rate.",
-    "Cn_rbar": "C_n,rbar: yaw damping.",
-}
+def _describe(spec: Input, columns: bool = False) -> str:
+    """An input's description in the schema, from drcore's input table."""
+    unit = f" ({spec.units[0]} or {spec.units[1]})" if spec.units[0] != spec.units[1] else (
+        f" ({spec.units[0]})" if spec.units[0] else "")  # fmt: skip
+    text = f"{spec.symbol}, {spec.meaning}{unit}."
+    if spec.domain == "altitude":
+        text += " Within -5 km .. 86 km."
+    if spec.pair:
+        text += f" Or give {spec.pair}."
+    if spec.default == "units":
+        text += " Default 32.174 ft/s^2 or 9.80665 m/s^2."
+    elif spec.default is not None:
+        text += f" Default {spec.default:g}."
+    if spec.methods != ALL_METHODS:
+        text += f" Used by {', '.join(spec.methods)} only."
+    if spec.plausible and not columns:
+        (il, ih), (sl, sh) = spec.plausible
+        text += (f" Plausible {il:g} .. {ih:g} imperial, {sl:g} .. {sh:g} SI (outside: a "
+                 "warning, implausible_input).")  # fmt: skip
+    return text
 
 
-def _derivative(name: str) -> Any:
-    return NotRequired[Annotated[FiniteNumber | None, Field(description=_DERIVATIVE_HELP[name])]]
+def _derivative(spec: Input) -> Any:
+    return NotRequired[Annotated[FiniteNumber | None, Field(description=_describe(spec))]]
 
 
 def _alias(name: str) -> Any:
     return NotRequired[Annotated[FiniteNumber, Field(description=f"AVL's name for {name}.")]]
 
 
-AVL_ALIASES = {"CYb": "CY_beta", "CYp": "CY_pbar", "CYr": "CY_rbar", "Clb": "Cl_beta",
-               "Clp": "Cl_pbar", "Clr": "Cl_rbar", "Cnb": "Cn_beta", "Cnp": "Cn_pbar",
-               "Cnr": "Cn_rbar"}  # fmt: skip
+AVL_ALIASES = dict(drcore.input_table.AVL_ALIASES)
+DERIVATIVE_NAMES = drcore.input_table.DERIVATIVES
+_DERIVATIVE_SPECS = [i for i in INPUTS if i.derivative]
+_REQUIRED_DERIVATIVES = tuple(i.name for i in _DERIVATIVE_SPECS if i.required)
 
 
 def _by_name_or_alias() -> dict[str, Any]:
-    """The JSON Schema of the rule the validator applies: all derivatives but C_Y,pbar given,
-    by the name (with a number) or the AVL alias. (That not both may be given is left to the
+    """The JSON Schema of the rule the validator applies: every required derivative given, by
+    the name (with a number) or the AVL alias. (That not both may be given is left to the
     validator's message: fuzzers cannot generate from a ``not`` of ``required``.)"""
     rules: list[dict[str, Any]] = []
     for alias, name in AVL_ALIASES.items():
-        if name != "CY_pbar":
+        if name in _REQUIRED_DERIVATIVES:
             number = {"required": [name], "properties": {name: {"type": "number"}}}
             rules.append({"anyOf": [number, {"required": [alias]}]})
     return {"allOf": rules}
 
 
-@with_config(ConfigDict(extra="forbid", json_schema_extra=_by_name_or_alias()))
-class Derivatives(TypedDict):
-    """Lateral stability derivatives: rate derivatives per p b/2V0 and r b/2V0, angles in rad.
-    Each by its name or by AVL's (``CYb`` ... ``Cnr``), not both; all but ``CY_pbar`` required."""
-
-    CY_beta: _derivative("CY_beta")
-    CY_pbar: _derivative("CY_pbar")
-    CY_rbar: _derivative("CY_rbar")
-    Cl_beta: _derivative("Cl_beta")
-    Cl_pbar: _derivative("Cl_pbar")
-    Cl_rbar: _derivative("Cl_rbar")
-    Cn_beta: _derivative("Cn_beta")
-    Cn_pbar: _derivative("Cn_pbar")
-    Cn_rbar: _derivative("Cn_rbar")
-    CYb: _alias("CY_beta")
-    CYp: _alias("CY_pbar")
-    CYr: _alias("CY_rbar")
-    Clb: _alias("Cl_beta")
-    Clp: _alias("Cl_pbar")
-    Clr: _alias("Cl_rbar")
-    Cnb: _alias("Cn_beta")
-    Cnp: _alias("Cn_pbar")
-    Cnr: _alias("Cn_rbar")
-
-
-DERIVATIVE_NAMES = tuple(_DERIVATIVE_HELP)
-"""AVL's names (a test checks them against drcore's)."""
+Derivatives = with_config(ConfigDict(extra="forbid", json_schema_extra=_by_name_or_alias()))(
+    TypedDict(  # type: ignore[operator]
+        "Derivatives",
+        {
+            **{i.name: _derivative(i) for i in _DERIVATIVE_SPECS},
+            **{alias: _alias(name) for alias, name in AVL_ALIASES.items()},
+        },
+    )
+)
+Derivatives.__doc__ = (
+    "Lateral stability derivatives: rate derivatives per p b/2V0 and r b/2V0, angles in rad. "
+    "Each by its name or by AVL's (``CYb`` ... ``Cnr``), not both; all but "
+    + ", ".join(f"``{i.name}``" for i in _DERIVATIVE_SPECS if not i.required)
+    + " required."
+)
 
 HQClass = Literal["I", "II-C", "II-L", "III", "IV"]
 HQCategory = Literal["A", "B", "C"]
@@ -280,14 +281,11 @@ HandlingQualitiesRequest = with_config(_FORBID)(
 )
 """MIL-F-8785C class, category and optional flight phase."""
 
-SensitivityParameter = Literal[
-    "CY_beta", "CY_pbar", "CY_rbar", "Cl_beta", "Cl_pbar", "Cl_rbar", "Cn_beta", "Cn_pbar",
-    "Cn_rbar", "ixx", "izz", "ixz", "airspeed", "density", "weight", "mass", "wing_area", "span",
-]  # fmt: skip
+SensitivityParameter = Literal[SENSITIVITY_PARAMETERS]  # type: ignore[valid-type]
 SensitivityParameters = Annotated[
     list[SensitivityParameter],
-    Field(min_length=1, description="Inputs to differentiate with respect to; default the nine "
-          "derivatives, ixx, izz, airspeed, density."),
+    Field(min_length=1, description="Inputs to differentiate with respect to; default "
+          + ", ".join(drcore.input_table.SENSITIVITY_DEFAULT) + "."),
 ]  # fmt: skip
 SensitivityMethods = Annotated[
     list[Literal["exact", "improved"]],
@@ -296,79 +294,62 @@ SensitivityMethods = Annotated[
 ]  # fmt: skip
 
 
-_OptionalPositive = PositiveNumber | None
+def _input(spec: Input) -> Any:
+    """An aircraft's top-level input, typed and described from drcore's input table."""
+    number: Any = PositiveNumber if spec.domain == "positive" else FiniteNumber
+    if spec.required:
+        return Annotated[number, Field(description=_describe(spec))]
+    extra: dict[str, Any] = {}
+    if isinstance(spec.default, float):
+        extra["default"] = spec.default
+    return NotRequired[Annotated[number | None, Field(description=_describe(spec), **extra)]]
 
 
-@with_config(_AIRCRAFT_CONFIG)
-class Aircraft(TypedDict):
-    """One aircraft at one flight condition.
+_AIRCRAFT_DOC = """One aircraft at one flight condition.
 
-    Imperial units: ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3; SI: m, m^2, N, kg, kg m^2,
-    m/s, kg/m^3. Give exactly one of weight and mass, and exactly one of density and altitude.
-    """
-
-    name: NotRequired[
-        Annotated[
-            str | None,
-            Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
-        ]
-    ]
-    units: Annotated[Units, Field(description="Unit system of every dimensional field.")]
-    wing_area: _positive("A_w, wing reference area (ft^2 or m^2).")
-    span: _positive("b, wing span (ft or m).")
-    weight: NotRequired[
-        Annotated[_OptionalPositive, Field(description="W (lbf or N); or give mass.")]
-    ]
-    mass: NotRequired[
-        Annotated[_OptionalPositive, Field(description="m (slug or kg); or give weight.")]
-    ]
-    ixx: _positive("I_xx, rolling moment of inertia (slug ft^2 or kg m^2).")
-    izz: _positive("I_zz, yawing moment of inertia (slug ft^2 or kg m^2).")
-    ixz: NotRequired[
-        Annotated[
-            FiniteNumber | None,
-            Field(default=0.0, description="I_xz, product of inertia; used by 'full' only."),
-        ]
-    ]
-    airspeed: _positive("V0, true airspeed (ft/s or m/s).")
-    density: NotRequired[
-        Annotated[_OptionalPositive, Field(description="rho (slug/ft^3 or kg/m^3); or altitude.")]
-    ]
-    altitude: NotRequired[
-        Annotated[
-            FiniteNumber | None,
-            Field(
-                description="Geometric altitude in the 1976 standard atmosphere (ft or m), "
-                "-5 km .. 86 km; or give density.",
-            ),
-        ]
-    ]
-    gravity: NotRequired[
-        Annotated[
-            _OptionalPositive,
-            Field(description="g; default 32.174 ft/s^2 or 9.80665 m/s^2."),
-        ]
-    ]
-    derivatives: Derivatives
-    handling_qualities: NotRequired[
-        Annotated[
-            HandlingQualitiesRequest | None,
-            Field(description="MIL-F-8785C class and category: the report gives the Levels."),
-        ]
-    ]
-    inertia_axes: NotRequired[
-        Annotated[
-            Literal["stability", "body"] | None,
-            Field(description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them into "
-                  "the stability axes of the derivatives."),
-        ]
-    ]  # fmt: skip
-    alpha_deg: NotRequired[
-        Annotated[
-            FiniteNumber | None,
-            Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
-        ]
-    ]
+Imperial units: ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3; SI: m, m^2, N, kg, kg m^2,
+m/s, kg/m^3. Give exactly one of weight and mass, and exactly one of density and altitude.
+"""
+Aircraft = with_config(_AIRCRAFT_CONFIG)(
+    TypedDict(  # type: ignore[operator]
+        "Aircraft",
+        {
+            "name": NotRequired[
+                Annotated[
+                    str | None,
+                    Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
+                ]
+            ],
+            "units": Annotated[Units, Field(description="Unit system of every dimensional field.")],
+            **{i.name: _input(i) for i in INPUTS if not i.derivative},
+            "derivatives": Derivatives,
+            "handling_qualities": NotRequired[
+                Annotated[
+                    HandlingQualitiesRequest | None,
+                    Field(
+                        description="MIL-F-8785C class and category: the report gives the Levels."
+                    ),
+                ]
+            ],
+            "inertia_axes": NotRequired[
+                Annotated[
+                    Literal["stability", "body"] | None,
+                    Field(
+                        description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them "
+                        "into the stability axes of the derivatives."
+                    ),
+                ]
+            ],
+            "alpha_deg": NotRequired[
+                Annotated[
+                    FiniteNumber | None,
+                    Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
+                ]
+            ],
+        },
+    )
+)
+Aircraft.__doc__ = _AIRCRAFT_DOC
 
 
 @with_config(_AIRCRAFT_CONFIG)
@@ -396,7 +377,7 @@ def _exactly_one(
 
 
 _ALIASES = frozenset(AVL_ALIASES)
-_NAMED = frozenset(n for n in AVL_ALIASES.values() if n != "CY_pbar")
+_NAMED = frozenset(_REQUIRED_DERIVATIVES)
 _RULED_OPTIONS = frozenset(("inertia_axes", "alpha_deg", "handling_qualities"))
 
 
@@ -409,20 +390,19 @@ def _check_aircraft(data: Any) -> Any:
     # The usual aircraft passes every rule below in a few operations: one of each pair, every
     # derivative by its name and a number, and none of the options the rules are about.
     if (
-        (data.get("weight") is None) is not (data.get("mass") is None)
-        and (data.get("density") is None) is not (data.get("altitude") is None)
+        all((data.get(a) is None) is not (data.get(b) is None) for a, b in _PAIRS)
         and _ALIASES.isdisjoint(derivs)
         and _NAMED.issubset(derivs)
         and None not in derivs.values()
         and _RULED_OPTIONS.isdisjoint(data)
     ):
         return data
-    problems = _exactly_one(data, "weight", "mass") + _exactly_one(data, "density", "altitude")
+    problems = [e for a, b in _PAIRS for e in _exactly_one(data, a, b)]
     for alias, name in AVL_ALIASES.items():
         if alias in derivs and derivs.get(name) is not None:
             message = f"Give '{name}' or its AVL alias '{alias}', not both."
             problems.append(_custom(("derivatives", alias), "name_and_alias", message, None))
-        elif name != "CY_pbar" and alias not in derivs and derivs.get(name) is None:
+        elif name in _NAMED and alias not in derivs and derivs.get(name) is None:
             problems.append(InitErrorDetails(type="missing", loc=("derivatives", name),
                                              input=derivs))  # fmt: skip
     if data.get("inertia_axes") == "body" and data.get("alpha_deg") is None:
@@ -470,17 +450,10 @@ def _column(description: str, positive: bool = True) -> Any:
     ]
 
 
-_REQUIRED_COLUMNS = (
-    "wing_area",
-    "span",
-    "ixx",
-    "izz",
-    "airspeed",
-    *(d for d in DERIVATIVE_NAMES if d != "CY_pbar"),
-)
+_REQUIRED_COLUMNS = tuple(i.name for i in INPUTS if i.required)
 
 
-@with_config(
+Columns = with_config(
     ConfigDict(
         extra="forbid",
         json_schema_extra={
@@ -488,39 +461,19 @@ _REQUIRED_COLUMNS = (
             **_exactly_one_of(*_PAIRS, nullable=False),
         },
     )
+)(
+    TypedDict(  # type: ignore[operator]
+        "Columns",
+        {
+            **{i.name: _column(_describe(i, columns=True), i.domain == "positive") for i in INPUTS},
+            **{
+                alias: _column(f"AVL's name for {name}.", positive=False)
+                for alias, name in AVL_ALIASES.items()
+            },
+        },
+    )
 )
-class Columns(TypedDict):
-    """Many aircraft as equal-length columns, one per field, derivatives at top level."""
-
-    wing_area: _column("A_w of each aircraft.")
-    span: _column("b.")
-    weight: _column("W; or give mass.")
-    mass: _column("m; or give weight.")
-    ixx: _column("I_xx.")
-    izz: _column("I_zz.")
-    ixz: _column("I_xz; default 0.", positive=False)
-    airspeed: _column("V0.")
-    density: _column("rho; or give altitude.")
-    altitude: _column("Geometric altitude; or give density.", positive=False)
-    gravity: _column("g; default the units' standard gravity.")
-    CY_beta: _column("C_Y,beta.", positive=False)
-    CY_pbar: _column("C_Y,pbar; default 0.", positive=False)
-    CY_rbar: _column("C_Y,rbar.", positive=False)
-    Cl_beta: _column("C_l,beta.", positive=False)
-    Cl_pbar: _column("C_l,pbar.", positive=False)
-    Cl_rbar: _column("C_l,rbar.", positive=False)
-    Cn_beta: _column("C_n,beta.", positive=False)
-    Cn_pbar: _column("C_n,pbar.", positive=False)
-    Cn_rbar: _column("C_n,rbar.", positive=False)
-    CYb: _column("AVL's name for CY_beta.", positive=False)
-    CYp: _column("AVL's name for CY_pbar.", positive=False)
-    CYr: _column("AVL's name for CY_rbar.", positive=False)
-    Clb: _column("AVL's name for Cl_beta.", positive=False)
-    Clp: _column("AVL's name for Cl_pbar.", positive=False)
-    Clr: _column("AVL's name for Cl_rbar.", positive=False)
-    Cnb: _column("AVL's name for Cn_beta.", positive=False)
-    Cnp: _column("AVL's name for Cn_pbar.", positive=False)
-    Cnr: _column("AVL's name for Cn_rbar.", positive=False)
+Columns.__doc__ = "Many aircraft as equal-length columns, one per field, derivatives at top level."
 
 
 _ALIAS_OF = {name: alias for alias, name in AVL_ALIASES.items()}
@@ -536,8 +489,7 @@ def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
         if alias in columns and name in columns:
             message = f"Give '{name}' or its AVL alias '{alias}', not both."
             problems.append(_custom(("columns", alias), "name_and_alias", message, None))
-    problems += _exactly_one(columns, "weight", "mass", ("columns",))
-    problems += _exactly_one(columns, "density", "altitude", ("columns",))
+    problems += [e for a, b in _PAIRS for e in _exactly_one(columns, a, b, ("columns",))]
     lengths = {len(v) for v in columns.values() if isinstance(v, list)}
     if len(lengths) > 1:
         found = ", ".join(str(n) for n in sorted(lengths))
@@ -669,28 +621,7 @@ class SweepRange(TypedDict):
     num: Annotated[int, Field(strict=True, ge=1), BeforeValidator(_whole)]
 
 
-SweepParameter = Literal[
-    "CY_beta",
-    "CY_pbar",
-    "CY_rbar",
-    "Cl_beta",
-    "Cl_pbar",
-    "Cl_rbar",
-    "Cn_beta",
-    "Cn_pbar",
-    "Cn_rbar",
-    "ixx",
-    "izz",
-    "ixz",
-    "airspeed",
-    "density",
-    "altitude",
-    "wing_area",
-    "span",
-    "weight",
-    "mass",
-    "gravity",
-]
+SweepParameter = Literal[drcore.SWEEP_PARAMETERS]  # type: ignore[valid-type]
 
 _SWEEP_LIST = TypeAdapter(Annotated[list[FiniteNumber], Field(min_length=1)])
 _SWEEP_RANGE = TypeAdapter(SweepRange)

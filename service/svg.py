@@ -12,6 +12,8 @@ from collections.abc import Sequence
 from typing import Any
 from xml.sax.saxutils import escape
 
+from drcore.input_table import by_name
+
 __all__ = ["SVG_MEDIA_TYPE", "nice_ticks", "sweep_chart"]
 
 SVG_MEDIA_TYPE = "image/svg+xml"
@@ -30,34 +32,15 @@ _STYLE = {
 }
 _FALLBACK_STYLE = ("#7a4fa0", "")
 
-_UNITS = {
-    "imperial": {
-        "wing_area": "ft²",
-        "span": "ft",
-        "weight": "lbf",
-        "mass": "slug",
-        "ixx": "slug ft²",
-        "izz": "slug ft²",
-        "ixz": "slug ft²",
-        "airspeed": "ft/s",
-        "density": "slug/ft³",
-        "altitude": "ft",
-        "gravity": "ft/s²",
-    },
-    "si": {
-        "wing_area": "m²",
-        "span": "m",
-        "weight": "N",
-        "mass": "kg",
-        "ixx": "kg m²",
-        "izz": "kg m²",
-        "ixz": "kg m²",
-        "airspeed": "m/s",
-        "density": "kg/m³",
-        "altitude": "m",
-        "gravity": "m/s²",
-    },
-}
+
+def _unit(units: str, parameter: str) -> str:
+    """The swept input's unit for the abscissa's label, from drcore's input table, with the
+    exponents set as superscripts."""
+    try:
+        spec = by_name(parameter)
+    except KeyError:
+        return ""
+    return spec.unit(units == "imperial").replace("^2", "²").replace("^3", "³")
 
 
 def nice_ticks(lo: float, hi: float, target: int = 6) -> list[float]:
@@ -203,7 +186,7 @@ def sweep_chart(result: dict[str, Any], units: str = "imperial") -> str:
 
     name = result.get("name")
     title = f"Dutch-roll eigenvalue against {parameter}"
-    unit = _UNITS.get(units, {}).get(parameter)
+    unit = _unit(units, parameter)
     xlabel = f"{parameter} ({unit})" if unit else parameter
 
     out = [

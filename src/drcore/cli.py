@@ -17,6 +17,7 @@ from typing import Any
 from drcore.avl import merge_avl, read_avl_st
 from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import evaluate, evaluate_batch
+from drcore.input_table import INPUTS
 from drcore.inputs import suggest
 from drcore.kernel import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
@@ -143,12 +144,26 @@ def _aircraft_of(data: Any) -> tuple[list[Any], bool, Any]:
     return [data], False, None
 
 
+def _inputs_help() -> str:
+    """The aircraft's inputs, from the input table: name (imperial | SI unit), meaning."""
+    lines = ["the aircraft's inputs (derivatives under \"derivatives\"; AVL's names too):"]
+    for spec in INPUTS:
+        a, b = spec.units
+        unit = (f" ({a} | {b})" if a != b else f" ({a})") if a else ""
+        avl = f" [{spec.avl}]" if spec.avl else ""
+        need = "" if spec.required else (f", or {spec.pair}" if spec.pair else ", optional")
+        lines.append(f"  {spec.name}{avl}{unit}: {spec.meaning}{need}")
+    return "\n".join(lines)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     parser = argparse.ArgumentParser(
         prog="python -m drcore",
         description="Dutch-roll mode of an aircraft in a JSON file (the HTTP request shape): one "
         'aircraft, a JSON list of them, or a batch request {"aircraft": [...]}.',
+        epilog=_inputs_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("file", help="aircraft JSON file, or - for standard input")
     parser.add_argument(

@@ -13,7 +13,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.inputs import DERIVATIVES, RAW, Aircraft, Batch, normalize
+from drcore.input_table import SENSITIVITY_DEFAULT
+from drcore.inputs import RAW, Aircraft, Batch, normalize
 from drcore.kernel import (
     AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
@@ -529,7 +530,7 @@ def _levels(series: list[Any]) -> list[int | None]:
 
 
 SENSITIVITY_PARAMETERS = PARAMETERS
-DEFAULT_SENSITIVITY_PARAMETERS = (*DERIVATIVES, "ixx", "izz", "airspeed", "density")
+DEFAULT_SENSITIVITY_PARAMETERS = SENSITIVITY_DEFAULT
 
 
 def _check_parameters(parameters: Iterable[str] | None) -> tuple[str, ...]:

@@ -31,6 +31,7 @@ __all__ = [
     "Combination",
     "Input",
     "by_name",
+    "document",
     "markdown_table",
 ]
 
@@ -139,7 +140,7 @@ INPUTS: tuple[Input, ...] = (
           "positive", ((1e-4, 1e9), (1e-4, 1e9)), "inertia"),
     Input("ixz", "I_xz", "product of inertia (I_xx pdot - I_xz rdot = L)", ("slug ft^2", "kg m^2"),
           "inertia", "finite", None, "inertia", default=0.0, methods=_FULL),
-    Input("airspeed", "V0", "airspeed", ("ft/s", "m/s"), "condition", "positive",
+    Input("airspeed", "V0", "true airspeed", ("ft/s", "m/s"), "condition", "positive",
           ((10.0, 7000.0), (3.0, 2100.0)), "airspeed"),
     Input("density", "rho", "air density", ("slug/ft^3", "kg/m^3"), "condition", "positive",
           ((3.4e-5, 3.1e-3), (0.018, 1.6)), "density", pair="altitude"),
@@ -257,20 +258,19 @@ def markdown_table() -> str:
 
     Examples
     --------
-    >>> markdown_table().splitlines()[2].startswith("| `wing_area` |")
+    >>> markdown_table().splitlines()[2].startswith("| `wing_area` | A_w, wing reference area |")
     True
     """
     rows = [
-        "| input | AVL | imperial | SI | refused | plausible (imperial; SI) | default | used by |",
-        "|---|---|---|---|---|---|---|---|",
+        "| input | meaning | AVL | imperial | SI | refused | plausible (imperial; SI) | default "
+        "| used by |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for i in INPUTS:
         refused = {"positive": "<= 0, non-finite", "finite": "non-finite",
                    "altitude": "outside -5 .. 86 km"}[i.domain]  # fmt: skip
         plausible = (
-            "; ".join(f"{_fmt(lo)} .. {_fmt(hi)}" for lo, hi in i.plausible)
-            if i.plausible
-            else "(combinations)"
+            "; ".join(f"{_fmt(lo)} .. {_fmt(hi)}" for lo, hi in i.plausible) if i.plausible else "-"
         )
         default = (
             "units' standard"
@@ -279,7 +279,57 @@ def markdown_table() -> str:
         )
         methods = "all" if i.methods == ALL_METHODS else ", ".join(i.methods)
         rows.append(
-            f"| `{i.name}` | {f'`{i.avl}`' if i.avl else ''} | {i.units[0] or '-'} | "
+            f"| `{i.name}` | {i.symbol}, {i.meaning} | {f'`{i.avl}`' if i.avl else ''} | "
+            f"{i.units[0] or '-'} | "
             f"{i.units[1] or '-'} | {refused} | {plausible} | {default} | {methods} |"
         )
     return "\n".join(rows)
+
+
+def document() -> str:
+    """``docs/inputs.md``: the inputs, the checked combinations and the sources of the
+    plausible ranges, all from this table (a test holds the file to it;
+    ``scripts/write_docs.py`` writes it)."""
+    combos = [
+        "| combination | of | plausible (imperial; SI) | source |",
+        "|---|---|---|---|",
+    ]
+    for c in COMBINATIONS:
+        units = [f" {u}" if u else "" for u in c.units]
+        ranges = "; ".join(
+            f"{lo:g} .. {hi:g}{u}" for (lo, hi), u in zip(c.plausible, units, strict=True)
+        )
+        combos.append(f"| {c.meaning} | {', '.join(c.inputs)} | {ranges} | {c.source} |")
+    sources = [f"- **{kind}**: {text}." for kind, text in SOURCES.items()]
+    per_degree = ", ".join(f"|{n}| < {v:g}" for n, v in PER_DEGREE.items())
+    signs = ", ".join(f"{n} > 0" for n in UNUSUAL_SIGN)
+    return "\n".join([
+        "# The inputs",
+        "",
+        "Generated from `drcore.input_table` by `scripts/write_docs.py`;",
+        "a test fails when this file and the table differ. A value outside its plausible range",
+        "is answered, with a warning (`implausible_input`) that names it, the range and, where",
+        "the value is plausible in the other unit system, that hint. Rate derivatives are per",
+        "unit of p b/2V0 and r b/2V0; the others per radian.",
+        "",
+        markdown_table(),
+        "",
+        "## Combinations (`implausible_combination`)",
+        "",
+        *combos,
+        "",
+        "## Other checks",
+        "",
+        f"- `derivative_per_degree`: {per_degree} per radian (every real aircraft has more),"
+        " naming also the beta derivatives as small.",
+        f"- `unusual_derivative_sign`: {signs}.",
+        "- `roll_divergent`, `spiral_divergent`: the exact solver's roll or spiral root is"
+        " positive (its time to double quoted).",
+        "- `ixz_ignored`, `cy_pbar_ignored`: non-zero, and a method that neglects it"
+        " (exact, traditional, improved) reported; `full` keeps both.",
+        "",
+        "## Sources of the plausible ranges",
+        "",
+        *sources,
+        "",
+    ])  # fmt: skip

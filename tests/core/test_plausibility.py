@@ -223,3 +223,11 @@ def test_fields_that_do_not_ask_compute_no_plausibility() -> None:
 def row_columns(ac: dict[str, Any]) -> dict[str, float]:
     top = {k: v for k, v in ac.items() if k not in ("name", "units", "derivatives")}
     return {**top, **ac["derivatives"]}
+
+
+def test_the_readme_example_is_what_drcore_says() -> None:
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    [w] = _plausibility(drcore.evaluate({**JET, "density": 1.225}))["implausible_input"]
+    assert f'"message": "{w["message"]}"' in readme
