@@ -99,8 +99,7 @@ def format_table(report: DutchRollReport) -> str:
     om = report["other_modes"]
     if om:
         lines.append("")
-        for name in ("roll", "spiral"):
-            mode = om.get(name)
+        for mode, name in ((om.get("roll"), "roll"), (om.get("spiral"), "spiral")):
             if mode:
                 lam = mode["eigenvalue_per_s"]["re"]
                 tc = mode.get("time_constant_s")

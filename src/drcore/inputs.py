@@ -639,11 +639,16 @@ class Aircraft:
         >>> Aircraft.from_dict(examples()["jet-transport"]).span
         120.0
         """
-        normalize(data)  # every check, with its message, before the dataclass sees it
+        normalize(data)  # every check, with its message, once
         flat, units, name = _flatten(data, None)
-        values = {k: v for k, v in zip(RAW, flat, strict=True) if v is not None}
-        options = {k: data[k] for k in OPTIONS if data.get(k) is not None}
-        return cls(units=units, name=name, **values, **options)
+        given = {k: v for k, v in zip(RAW, flat, strict=True) if v is not None}
+        given |= {k: data[k] for k in OPTIONS if data.get(k) is not None}
+        given |= {"units": units, "name": name}
+        # Checked above: the fields are set as the constructor would, without its second check.
+        obj = object.__new__(cls)
+        for f in fields(cls):
+            object.__setattr__(obj, f.name, given.get(f.name, f.default))
+        return obj
 
     def to_dict(self) -> dict[str, Any]:
         """The contract's request shape, fields that were not given left out."""

@@ -44,7 +44,7 @@ from drcore.physics import (
     sensitivity,
     traditional,
 )
-from drcore.physics.checks import RAW, _resolve, resolve, resolve_condition
+from drcore.physics.checks import RAW, resolve, resolve_condition
 from drcore.physics.modes import (
     LN2,
     NAN,
@@ -372,9 +372,10 @@ def _mode(
 @njit(cache=True, error_model="numpy")
 def _sensitivities(
     out: np.ndarray, zout: np.ndarray, slots: np.ndarray, base: int, i: int, x: np.ndarray,
-    given: np.ndarray, imperial: bool, r: Ratios, p: Pair, kind: int,
+    cond: tuple[float, float, float], r: Ratios, p: Pair, kind: int,
 ) -> None:  # fmt: skip
-    """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted."""
+    """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted
+    (``cond``: the aircraft's resolved mass, density and gravity)."""
     k0 = base + SENS
     d = np.empty((4, len(sensitivity.PARAMETERS)))
     g = np.zeros(9, dtype=np.complex128)
@@ -385,7 +386,7 @@ def _sensitivities(
         else:
             ok = sensitivity.improved_dlam(r, g)
     if ok:
-        _, mass, rho, grav, _ = _resolve(x, given, imperial)
+        mass, rho, grav = cond
         jac = np.empty((9, len(sensitivity.PARAMETERS)))
         dts = np.empty(len(sensitivity.PARAMETERS))
         sensitivity.input_jacobian(r, mass, rho, grav, x, jac, dts)
@@ -628,11 +629,9 @@ def _row(
         if methods & 1:
             _errors(out, zout, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
     if methods & 1 and parts & PART_SENS_EXACT:
-        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], given[i], imperial[i], r1,
-                       sol_e.dutch, EXACT)  # fmt: skip
+        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], cond, r1, sol_e.dutch, EXACT)
     if methods & 4 and parts & PART_SENS_IMPROVED:
-        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], given[i], imperial[i], r, imp,
-                       IMPROVED)  # fmt: skip
+        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp, IMPROVED)
     if methods & 8 and parts & (PART_MODE << FULL):
         _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
               W_COUPLED if sol_f.coupled else 0, NAN, codes, parts)  # fmt: skip

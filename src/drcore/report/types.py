@@ -1,15 +1,24 @@
 """The types of drcore's reports: plain JSON-ready dicts named as in the HTTP contract (API.md).
 
-Every float in a report is finite; a quantity that does not exist is ``None``.
+Every float in a report is finite; a quantity that does not exist is ``None``. The service's
+response schemas are these same types (its OpenAPI components carry their docstrings), but for
+the warning and the report, which it annotates for its document.
 """
 
 from __future__ import annotations
 
-from typing import NotRequired, TypedDict
+import sys
+from typing import NotRequired
+
+if sys.version_info >= (3, 12):
+    from typing import TypedDict
+else:  # pydantic reads TypedDicts from typing_extensions only before 3.12
+    from typing_extensions import TypedDict
 
 __all__ = [
     "Complex",
     "Components",
+    "CoupledMode",
     "DutchRollLevel",
     "DutchRollReport",
     "EigenComponent",
@@ -18,21 +27,28 @@ __all__ = [
     "HandlingQualities",
     "InertiaAxes",
     "ModeResult",
+    "NeutralModes",
     "OtherMode",
+    "OtherModes",
     "Ratios",
     "RollLevel",
     "RollSpiralLevel",
+    "SingleMode",
     "SpiralLevel",
     "Warning",
 ]
 
 
 class Complex(TypedDict):
+    """A complex number."""
+
     re: float
     im: float
 
 
 class EigenComponent(TypedDict):
+    """One eigenvector component, also as magnitude and phase."""
+
     re: float
     im: float
     magnitude: float
@@ -40,12 +56,16 @@ class EigenComponent(TypedDict):
 
 
 class ErrorVsExact(TypedDict):
+    """Relative errors of an approximation against the exact solver."""
+
     eigenvalue: float | None
     damping_rate: float | None
     damped_frequency: float | None
 
 
 class Components(TypedDict):
+    """The improved approximation's ratios and damping components (Eqs. 33, 35), 1/s."""
+
     R_Ds: float
     R_Dc: float
     R_Dp: float
@@ -54,7 +74,11 @@ class Components(TypedDict):
     phase_damping_per_s: float
 
 
-class ModeResult(TypedDict, total=False):
+class ModeResult(TypedDict):
+    """The Dutch-roll mode by one method. Every field is always sent (null where the quantity
+    does not exist), but ``error_vs_exact`` (the approximations only) and ``components``
+    (improved only)."""
+
     evaluable: bool
     eigenvalue: Complex | None
     eigenvalue_per_s: Complex | None
@@ -70,12 +94,15 @@ class ModeResult(TypedDict, total=False):
     eigenvector: dict[str, EigenComponent] | None
     phi_beta_ratio: float | None
     within_validity: bool
-    agrees_with_exact: bool | None
-    error_vs_exact: ErrorVsExact | None
-    components: Components | None
+    agrees_with_exact: NotRequired[bool | None]
+    error_vs_exact: NotRequired[ErrorVsExact | None]
+    components: NotRequired[Components | None]
 
 
 class OtherMode(TypedDict, total=False):
+    """The roll or spiral mode (or their coupled pair) from the exact solver: the union of
+    :class:`SingleMode` and :class:`CoupledMode`, which the report refers to."""
+
     eigenvalue: Complex
     eigenvalue_per_s: Complex
     time_constant_s: float | None
@@ -88,14 +115,60 @@ class OtherMode(TypedDict, total=False):
     period_s: float | None
 
 
+class SingleMode(TypedDict):
+    """The roll or the spiral mode: a real root (as complex, Im 0)."""
+
+    eigenvalue: Complex
+    eigenvalue_per_s: Complex
+    time_constant_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+
+
+class CoupledMode(TypedDict):
+    """The coupled roll-spiral oscillation, when roll and spiral merge."""
+
+    eigenvalue: Complex
+    eigenvalue_per_s: Complex
+    damping_rate_per_s: float | None
+    damped_frequency_rad_s: float | None
+    natural_frequency_rad_s: float | None
+    damping_ratio: float | None
+    period_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+
+
+class NeutralModes(TypedDict):
+    """The two zero roots of the exact solver, and the states they belong to."""
+
+    eigenvalues: list[Complex]
+    states: list[str]
+
+
+class OtherModes(TypedDict, total=False):
+    """The exact (or full) solver's other lateral modes; empty when neither method was run."""
+
+    source: str | None
+    roll: SingleMode | None
+    spiral: SingleMode | None
+    roll_spiral: CoupledMode | None
+    neutral: NeutralModes
+
+
 class Warning(TypedDict):
+    """A condition the caller should know of, and the methods it concerns; a plausibility
+    warning also names the inputs."""
+
     code: str
     message: str
     methods: list[str]
-    inputs: NotRequired[list[str]]  # plausibility warnings: the inputs concerned
+    inputs: NotRequired[list[str]]
 
 
 class Ratios(TypedDict):
+    """The dimensionless ratios of Eq. 4."""
+
     R_Y_beta: float
     R_Y_pbar: float
     R_Y_rbar: float
@@ -174,13 +247,15 @@ class InertiaAxes(TypedDict):
 
 
 class DutchRollReport(TypedDict):
+    """The evaluation of one aircraft."""
+
     name: str | None
     units: str
     ratios: Ratios
     roll_damping_ratio: float
     time_scale_s: float
     methods: dict[str, ModeResult]
-    other_modes: dict[str, OtherMode | None]
+    other_modes: OtherModes
     warnings: list[Warning]
     handling_qualities: HandlingQualities | None
     inertia_stability_axes: NotRequired[InertiaAxes]
