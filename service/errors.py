@@ -238,11 +238,13 @@ def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str
 
 
 def input_error_problem(exc: InputError, loc: Loc) -> dict[str, Any]:
-    """The 422 problem for a drcore :class:`InputError` whose parameter sits at ``loc``."""
+    """The 422 problem for a drcore :class:`InputError` whose parameter sits at ``loc``; an
+    exactly-one rule (``weight/mass``) is an error at each of its two fields."""
     message = str(exc)
-    return problem(
-        422, "invalid-input", "Invalid input", message, [{"loc": list(loc), "msg": message}]
-    )
+    *prefix, last = loc
+    fields = last.split("/") if isinstance(last, str) and "/" in last else [last]
+    errors = [{"loc": [*prefix, f], "msg": message} for f in fields]
+    return problem(422, "invalid-input", "Invalid input", message, errors)
 
 
 def too_large_problem(loc: Loc, detail: str) -> dict[str, Any]:

@@ -396,54 +396,13 @@ def _exactly_one(
     return [_custom((*prefix, key), "exactly_one", message, data.get(key)) for key in (a, b)]
 
 
-_ALIASES = frozenset(AVL_ALIASES)
-_NAMED = frozenset(_REQUIRED_DERIVATIVES)
-_RULED_OPTIONS = frozenset(("inertia_axes", "alpha_deg", "handling_qualities"))
-
-
-def _check_aircraft(data: Any) -> Any:
-    # Run after the TypedDict's own validation, which leaves the JSON schema the TypedDict's
-    # (an after validator costs less than a wrap one: no handler called back per aircraft).
-    # Raising a ValidationError here lets pydantic place each error at its field, below
-    # wherever the aircraft is.
-    derivs = data.get("derivatives", {})
-    # The usual aircraft passes every rule below in a few operations: one of each pair, every
-    # derivative by its name and a number, and none of the options the rules are about.
-    if (
-        all((data.get(a) is None) is not (data.get(b) is None) for a, b in _PAIRS)
-        and _ALIASES.isdisjoint(derivs)
-        and _NAMED.issubset(derivs)
-        and None not in derivs.values()
-        and _RULED_OPTIONS.isdisjoint(data)
-    ):
-        return data
-    problems = [e for a, b in _PAIRS for e in _exactly_one(data, a, b)]
-    for alias, name in AVL_ALIASES.items():
-        if alias in derivs and derivs.get(name) is not None:
-            message = f"Give '{name}' or its AVL alias '{alias}', not both."
-            problems.append(_custom(("derivatives", alias), "name_and_alias", message, None))
-        elif name in _NAMED and alias not in derivs and derivs.get(name) is None:
-            problems.append(InitErrorDetails(type="missing", loc=("derivatives", name),
-                                             input=derivs))  # fmt: skip
-    if data.get("inertia_axes") == "body" and data.get("alpha_deg") is None:
-        message = "Give alpha_deg, the trim angle of attack, with inertia_axes 'body'."
-        problems.append(_custom(("alpha_deg",), "missing", message, None))
-    elif data.get("alpha_deg") is not None and data.get("inertia_axes") != "body":
-        message = "alpha_deg is given only with inertia_axes 'body'."
-        problems.append(_custom(("alpha_deg",), "alpha_without_body", message, None))
-    hq = data.get("handling_qualities")
-    if hq and hq.get("flight_phase") is not None and hq["category"] != "A":
-        message = "flight_phase CO and GA are Category A phases."
-        problems.append(_custom(("handling_qualities", "flight_phase"), "phase_category",
-                                message, None))  # fmt: skip
-    if problems:
-        raise ValidationError.from_exception_data("Aircraft", problems)
-    return data
-
-
-ValidAircraft = Annotated[Aircraft, AfterValidator(_check_aircraft)]
-"""An :class:`Aircraft` with its exactly-one rules checked."""
-ValidDutchRollRequest = Annotated[DutchRollRequest, AfterValidator(_check_aircraft)]
+# The aircraft's cross-field rules (one of each pair, a derivative by its name or its alias,
+# alpha_deg with body axes, a flight phase of Category A) are drcore's, checked once there: its
+# InputError is this service's 422 at the field (service.errors). The schema states the pairs
+# and the derivatives' names or aliases for clients (oneOf, anyOf), from drcore's input table.
+ValidAircraft = Aircraft
+"""An :class:`Aircraft` as the schema reads it; drcore checks the rest."""
+ValidDutchRollRequest = DutchRollRequest
 
 
 _COLUMN_LIST = TypeAdapter(list[FiniteNumber])
@@ -603,20 +562,12 @@ ValidBatchEnvelope = Annotated[_BatchEnvelope, AfterValidator(_batch_rules)]
 """The batch request with its aircraft left as JSON values, each to be read on its own."""
 
 
-def _check_each(aircraft: list[Any]) -> list[Any]:
-    # One call for the list rather than one per aircraft (pydantic's call into Python costs
-    # more than the usual aircraft's checks); any problem sends the route to the careful way.
-    for data in aircraft:
-        _check_aircraft(data)
-    return aircraft
-
-
 _BatchRead = with_config(_FORBID)(
     TypedDict(  # type: ignore[operator]
         "_BatchRead",
         {
             **_BatchEnvelope.__annotations__,
-            "aircraft": NotRequired[Annotated[list[Aircraft], AfterValidator(_check_each)]],
+            "aircraft": NotRequired[list[Aircraft]],
         },
     )
 )
@@ -686,7 +637,7 @@ class SensitivityRequest(Aircraft):
     methods: NotRequired[SensitivityMethods]  # type: ignore[misc]
 
 
-ValidSensitivityRequest = Annotated[SensitivityRequest, AfterValidator(_check_aircraft)]
+ValidSensitivityRequest = SensitivityRequest
 
 
 @with_config(_AIRCRAFT_CONFIG)
@@ -696,7 +647,7 @@ class ModeShapeRequest(Aircraft):
     method: NotRequired[Annotated[Method, Field(description="Default exact.")]]
 
 
-ValidModeShapeRequest = Annotated[ModeShapeRequest, AfterValidator(_check_aircraft)]
+ValidModeShapeRequest = ModeShapeRequest
 
 
 @with_config(_FORBID)
@@ -734,7 +685,7 @@ class ResponseRequest(Aircraft):
     ]
 
 
-ValidResponseRequest = Annotated[ResponseRequest, AfterValidator(_check_aircraft)]
+ValidResponseRequest = ResponseRequest
 
 
 # ---------------------------------------------------------------------------------------------

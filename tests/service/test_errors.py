@@ -55,20 +55,22 @@ async def test_non_finite_derivative(client: httpx.AsyncClient, jet: dict[str, A
 
 
 @pytest.mark.parametrize(
-    ("field", "loc"),
+    ("field", "loc", "says"),
     [
-        ("span", ["body", "span"]),
-        ("units", ["body", "units"]),
-        ("derivatives", ["body", "derivatives"]),
-        ("Cn_beta", ["body", "derivatives", "Cn_beta"]),
+        ("span", ["body", "span"], "Field required"),
+        ("units", ["body", "units"], "Field required"),
+        ("derivatives", ["body", "derivatives"], "Field required"),
+        # By its name or its AVL alias: drcore's rule, in drcore's words.
+        ("Cn_beta", ["body", "derivatives", "Cn_beta"],
+         "Parameter 'Cn_beta' must be present (a finite number); got nothing instead."),
     ],
-)
+)  # fmt: skip
 async def test_missing_field(
-    client: httpx.AsyncClient, jet: dict[str, Any], field: str, loc: list[str]
+    client: httpx.AsyncClient, jet: dict[str, Any], field: str, loc: list[str], says: str
 ) -> None:
     problem = assert_problem(await post(client, with_(jet, **{field: ...})), 422)
     assert locs(problem) == [loc]
-    assert problem["errors"][0]["msg"] == "Field required"
+    assert problem["errors"][0]["msg"] == says
 
 
 async def test_optional_fields_may_be_left_out(
@@ -150,10 +152,10 @@ async def test_zero_mass(client: httpx.AsyncClient, jet: dict[str, Any]) -> None
 @pytest.mark.parametrize(
     ("changes", "pair", "says"),
     [
-        ({"mass": 3900.0}, ("weight", "mass"), "not both"),
-        ({"weight": ...}, ("weight", "mass"), "neither"),
-        ({"altitude": 35000.0}, ("density", "altitude"), "not both"),
-        ({"density": ...}, ("density", "altitude"), "neither"),
+        ({"mass": 3900.0}, ("weight", "mass"), "got both"),
+        ({"weight": ...}, ("weight", "mass"), "got neither"),
+        ({"altitude": 35000.0}, ("density", "altitude"), "got both"),
+        ({"density": ...}, ("density", "altitude"), "got neither"),
     ],
 )
 async def test_exactly_one_of_weight_mass_and_density_altitude(

@@ -75,8 +75,8 @@ DOMAIN_RULES = (
     "must be given only with category 'A'",
     "a duration over which the response stays finite",
     "or its AVL alias",
-    "alpha_deg is given only with inertia_axes 'body'",
-    "Give alpha_deg, the trim angle of attack, with inertia_axes 'body'",
+    "given only with inertia_axes 'body'",
+    "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
 )

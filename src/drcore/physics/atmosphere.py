@@ -56,13 +56,20 @@ GAMMA = 1.4
 
 
 @njit(cache=True, error_model="numpy")
-def density_si(z: float) -> float:
-    """Density (kg/m^3) at geometric altitude ``z`` (m), inside :data:`ALTITUDE_RANGE_M`."""
+def _layer(z: float) -> tuple[int, float]:
+    """The layer of geometric altitude ``z`` (m) and its geopotential altitude (m)."""
     h = R_EARTH * z / (R_EARTH + z)
     k = 0
     for j in range(len(H_BASE)):
         if h >= H_BASE[j]:
             k = j
+    return k, h
+
+
+@njit(cache=True, error_model="numpy")
+def density_si(z: float) -> float:
+    """Density (kg/m^3) at geometric altitude ``z`` (m), inside :data:`ALTITUDE_RANGE_M`."""
+    k, h = _layer(z)
     lapse = LAPSE[k]
     dh = h - H_BASE[k]
     t = T_BASE[k] + lapse * dh
@@ -83,12 +90,9 @@ def density_many(z: np.ndarray, out: np.ndarray) -> None:
 @njit(cache=True, error_model="numpy")
 def temperature_si(z: float) -> float:
     """Temperature (K) at geometric altitude ``z`` (m)."""
-    h = R_EARTH * z / (R_EARTH + z)
-    k = 0
-    for j in range(len(H_BASE)):
-        if h >= H_BASE[j]:
-            k = j
-    return T_BASE[k] + LAPSE[k] * (h - H_BASE[k])
+    k, h = _layer(z)
+    t: float = T_BASE[k] + LAPSE[k] * (h - H_BASE[k])
+    return t
 
 
 @njit(cache=True, error_model="numpy")
