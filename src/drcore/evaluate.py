@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
 from drcore.input_table import SENSITIVITY_DEFAULT
-from drcore.inputs import RAW, Aircraft, Batch, normalize
+from drcore.inputs import RAW, Aircraft, Batch, in_stability_axes, normalize
 from drcore.kernel import (
     AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
@@ -457,6 +457,8 @@ def sweep(
         if exc.param in (parameter, "aircraft") or parameter in exc.param.split("/"):
             raise InputError("values", exc.expected, exc.got, index=exc.index) from None
         raise
+    if ac.inertia_axes == "body":  # every point's inertias into the stability axes, as evaluate's
+        batch = in_stability_axes(batch, np.full(batch.n, float(ac.alpha_deg or 0.0)))
     sol = _solve(batch, chosen, chosen_outputs)
     lp = sol.column("ratios.R_l_pbar")
     bits = {m: sol.column(f"{m}.warnings").astype(np.int64) for m in chosen}

@@ -180,9 +180,9 @@ class Combination:
 COMBINATIONS: tuple[Combination, ...] = (
     Combination(
         "mach", "Mach number V0 / a, a the standard atmosphere's speed of sound there",
-        ("airspeed", "density", "altitude"), ("", ""), ((0.03, 3.0), (0.03, 3.0)),
-        "slower than a hand-launched UAV or faster than any air-breathing aircraft in service "
-        "(the SR-71's Mach 3.3 aside)",
+        ("airspeed", "density", "altitude"), ("", ""), ((0.008, 3.0), (0.008, 3.0)),
+        "slower than a hand-launched UAV (3 m/s, Mach 0.009 at sea level) or faster than any "
+        "air-breathing aircraft in service (the SR-71's Mach 3.3 aside)",
     ),
     Combination(
         "radius_x", "k_x / b, the rolling radius of gyration sqrt(I_xx / m) over the span",

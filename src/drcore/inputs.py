@@ -36,6 +36,7 @@ __all__ = [
     "UNITS",
     "Aircraft",
     "Batch",
+    "in_stability_axes",
     "input_error",
     "normalize",
     "suggest",
@@ -354,6 +355,12 @@ def _alpha(value: Any, body: bool, i: int | None) -> float:
         raise InputError("alpha_deg", "a finite number of degrees in -90 .. 90", _got(value),
                          index=i)  # fmt: skip
     return float(value)
+
+
+def in_stability_axes(batch: Batch, alpha: F64) -> Batch:
+    """Every aircraft's inertias, given in body axes at the angles of attack ``alpha`` (deg),
+    turned into the stability axes (SPEC section 7), in place."""
+    return _rotated(replace(batch, body_axes=np.ones(batch.n, dtype=np.bool_)), alpha)
 
 
 def _rotated(batch: Batch, alpha: F64) -> Batch:

@@ -213,3 +213,14 @@ def test_an_inner_methods_key_is_refused_everywhere(entry: str) -> None:
     }[entry]
     with pytest.raises(InputError, match="Parameter 'methods' must be one of the aircraft's"):
         call()
+
+
+def test_a_sweep_in_body_axes_rotates_every_point() -> None:
+    """The sweep's points in body axes are the single evaluation's (SPEC section 7)."""
+    jet = {**drcore.examples()["jet-transport"], "inertia_axes": "body", "alpha_deg": 10.0}
+    s = drcore.sweep(jet, "Cn_beta", [0.129, 0.2], ["exact"])
+    for k, value in enumerate((0.129, 0.2)):
+        one = drcore.evaluate(
+            {**jet, "derivatives": {**jet["derivatives"], "Cn_beta": value}}, ["exact"]
+        )
+        assert s["methods"]["exact"]["eigenvalue"][k] == one["methods"]["exact"]["eigenvalue"]

@@ -78,7 +78,7 @@ def test_real_aircraft_trigger_only_what_is_true_of_them(
 def test_the_747_ixz_warning_names_the_methods_that_neglect_it() -> None:
     [w] = _plausibility(drcore.evaluate(B747, ["exact", "improved", "full"]))["ixz_ignored"]
     assert w["methods"] == ["exact", "improved"]
-    assert "ixz = 970000 slug ft^2" in w["message"] and "'full'" in w["message"]
+    assert "ixz (in stability axes) = 970000 slug ft^2" in w["message"] and "'full'" in w["message"]
 
 
 MISTAKES = [
@@ -114,7 +114,7 @@ MISTAKES = [
      ["weight", "density", "airspeed", "wing_area"], ["lift coefficient"]),
     # Mach 3.6
     ({**JET, "airspeed": 3500.0}, "implausible_combination", ["airspeed", "density"],
-     ["Mach number", "0.03 .. 3"]),
+     ["Mach number", "0.008 .. 3"]),
 ]  # fmt: skip
 
 
@@ -231,3 +231,12 @@ def test_the_readme_example_is_what_drcore_says() -> None:
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     [w] = _plausibility(drcore.evaluate({**JET, "density": 1.225}))["implausible_input"]
     assert f'"message": "{w["message"]}"' in readme
+
+
+def test_a_slow_uav_is_plausible() -> None:
+    """A hand-launched UAV at 6 m/s: Mach 0.018, inside the range (the review's case)."""
+    uav = {
+        "units": "si", "wing_area": 0.3, "span": 1.5, "mass": 0.6, "ixx": 0.03, "izz": 0.06,
+        "airspeed": 6.0, "altitude": 100.0, "derivatives": LIGHT["derivatives"],
+    }  # fmt: skip
+    assert "implausible_combination" not in _plausibility(drcore.evaluate(uav))

@@ -4,3 +4,44 @@ Every function here takes and returns plain floats, complexes and tuples for a s
 :mod:`drcore.kernel` runs them over columns. Nothing else in drcore computes a number of the
 report.
 """
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+_TABLE = Path(__file__).resolve().parent.parent / "input_table.py"
+
+
+def _drop_stale_cache() -> None:
+    """Drop drcore's compiled functions cached on disk when ``drcore/input_table.py`` changed.
+
+    numba checks only the file of the function it caches, but the physics and the kernel read
+    the input table when they compile (the row layout, the plausible ranges): an edited table
+    would leave them compiled against the old one. The table's digest is kept beside the cache;
+    when it differs, drcore's ``*.nbi`` and ``*.nbc`` files there are removed (and compiled
+    again on first use). A read-only installation keeps its cache as it is.
+    """
+    try:
+        digest = hashlib.sha256(_TABLE.read_bytes()).hexdigest()
+        cache_dir = os.environ.get("NUMBA_CACHE_DIR", "")  # numba's documented setting
+        if cache_dir:
+            root = Path(cache_dir)
+            dirs = [d for d in root.glob("*") if d.name.split("_")[0] in ("drcore", "physics")]
+        else:
+            root = _TABLE.parent / "__pycache__"
+            dirs = [root, _TABLE.parent / "physics" / "__pycache__"]
+        stamp = root / "drcore-input-table.sha256"
+        if stamp.is_file() and stamp.read_text() == digest:
+            return
+        for d in dirs:
+            for f in (*d.glob("*.nbi"), *d.glob("*.nbc")):
+                f.unlink()
+        root.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(digest)
+    except OSError:
+        pass
+
+
+_drop_stale_cache()

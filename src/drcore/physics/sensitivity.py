@@ -76,7 +76,9 @@ def exact_dlam(r: Ratios, lam: complex, g: np.ndarray) -> bool:
     c = (r.lb * yr1 - r.lr * (lam - r.Yb)) / det
     w = (1.0 + 0j, b, c, r.gy / lam)
     wv = w[0] * v[0] + w[1] * v[1] + w[2] * v[2] + w[3] * v[3]
-    if not abs(wv) > 0.0:
+    # w^H v vanishes at a double root: against its terms (modes.ROUNDING), not against zero.
+    terms = abs(w[0] * v[0]) + abs(w[1] * v[1]) + abs(w[2] * v[2]) + abs(w[3] * v[3])
+    if not abs(wv) > ROUNDING * terms:
         return False
     # Each ratio's place in A: Yb (0,0), Yr (0,2), gy (0,3), lb (1,0), lp (1,1), lr (1,2),
     # nb (2,0), np (2,1), nr (2,2).

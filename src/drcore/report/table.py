@@ -323,8 +323,9 @@ def plausibility_warnings(
         if w[code]:
             spec, v = by_name(name), float(x[RAW.index(name)])
             u = f" {spec.unit(imperial)}" if spec.unit(imperial) else ""
-            add(code, f"{name} = {v:.6g}{u} is not zero, but {', '.join(neglect)} neglect it: "
-                "add 'full' to methods for the full lateral model (SPEC section 5)", [name],
+            axes = " (in stability axes)" if name == "ixz" else ""
+            add(code, f"{name}{axes} = {v:.6g}{u} is not zero, but {', '.join(neglect)} neglect "
+                "it: add 'full' to methods for the full lateral model (SPEC section 5)", [name],
                 neglect)  # fmt: skip
     return out
 
