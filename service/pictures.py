@@ -61,7 +61,7 @@ def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
         lam = f"λ = {ev['re']:.5f} {sign} {abs(ev['im']):.5f}i"
         out.append(_text(width / 2, 68, lam.replace("-", "−")))
     top = max((comps[s]["magnitude"] or 0.0) for s in _PHASOR_STATES) or 1.0
-    ticks = [t for t in nice_ticks(0.0, top, 4) if t > 0.0]
+    ticks = [t for t in nice_ticks(0.0, top, 4) if t > 0.0] or [top]
     scale = radius / ticks[-1]
     for t in ticks:
         out.append(f'<circle cx="{cx}" cy="{cy}" r="{t * scale:.1f}" fill="none" class="grid"/>')

@@ -44,21 +44,32 @@ def _unit(units: str, parameter: str) -> str:
 
 
 def nice_ticks(lo: float, hi: float, target: int = 6) -> list[float]:
-    """Round tick values covering ``[lo, hi]``, about ``target`` of them (1, 2 or 5 times 10^k)."""
+    """Round tick values covering ``[lo, hi]``, about ``target`` of them (1, 2 or 5 times 10^k),
+    always at least two distinct finite ones: a range that is a point at double precision
+    (``hi - lo`` within 1e-9 of their size: a flat series) is widened around it, and a range
+    that cannot be divided into steps (not finite) gives its ends."""
     if not (math.isfinite(lo) and math.isfinite(hi)):
-        return [0.0]
+        return [0.0, 1.0]
     if hi < lo:
         lo, hi = hi, lo
-    if hi == lo:
-        pad = abs(lo) * 0.1 or 1.0
+    size = max(abs(lo), abs(hi))
+    if not hi - lo > 1e-9 * size:
+        pad = size * 0.1 or 1.0
         lo, hi = lo - pad, hi + pad
     raw = (hi - lo) / max(target - 1, 1)
+    if not (math.isfinite(raw) and raw > 0.0 and math.isfinite(lo) and math.isfinite(hi)):
+        return [lo, hi] if lo < hi else [0.0, 1.0]
     power = 10.0 ** math.floor(math.log10(raw))
     step = next(m * power for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * power >= raw)
     first = math.floor(lo / step + 1e-9)
     last = math.ceil(hi / step - 1e-9)
-    # Snap to the step grid, so 0.30000000000000004 prints as 0.3 and zero as 0.
-    return [round(k * step, 12) + 0.0 for k in range(first, last + 1)]
+    # Snap to the step grid, so 0.30000000000000004 prints as 0.3 and zero as 0 (to the step's
+    # own decimals: a fixed number of them would round a small step's ticks all to zero).
+    digits = 3 - math.floor(math.log10(step))
+    ticks = [round(k * step, digits) + 0.0 for k in range(first, last + 1)]
+    if len(set(ticks)) < 2 or not all(map(math.isfinite, ticks)):
+        return [lo, hi]
+    return ticks
 
 
 def _label(value: float, ticks: Sequence[float]) -> str:
@@ -75,11 +86,17 @@ def _label(value: float, ticks: Sequence[float]) -> str:
 
 
 class _Scale:
+    """Data ``lo .. hi`` onto ``start .. end``, in halves so that no difference overflows; a
+    range of no width maps every value to the middle."""
+
     def __init__(self, lo: float, hi: float, start: float, end: float) -> None:
         self.lo, self.hi, self.start, self.end = lo, hi, start, end
+        self.width = hi / 2 - lo / 2
 
     def __call__(self, v: float) -> float:
-        return self.start + (v - self.lo) / (self.hi - self.lo) * (self.end - self.start)
+        if not self.width > 0.0:
+            return (self.start + self.end) / 2
+        return self.start + (v / 2 - self.lo / 2) / self.width * (self.end - self.start)
 
 
 def _segments(xs: Sequence[float], ys: Sequence[float | None]) -> list[list[tuple[float, float]]]:
@@ -231,5 +248,10 @@ def sweep_chart(result: dict[str, Any], units: str = "imperial") -> str:
             fill="#555",
         )
     )
+    lo, hi = min(xs), max(xs)
+    if not hi - lo > 1e-9 * max(abs(lo), abs(hi)):  # as nice_ticks widens a flat range
+        note = f"the {len(xs)} values of {parameter} are one point at this precision"
+        out.append(_text(_LEGEND_X, y + 30, note, anchor="start", font_size="11", fill="#555",
+                         class_="note"))  # fmt: skip
     out.append("</svg>")
     return "\n".join(out) + "\n"
