@@ -25,6 +25,7 @@ __all__ = [
     "PER_DEGREE_ALSO",
     "PLAUSIBLE",
     "RAW",
+    "SENSITIVITY",
     "SENSITIVITY_DEFAULT",
     "TOP_FIELDS",
     "UNUSUAL_SIGN",
@@ -230,6 +231,10 @@ PAIRS = tuple(
     (i.name, i.pair) for k, i in enumerate(INPUTS) if i.pair is not None and RAW.index(i.pair) > k
 )
 """The exactly-one choices: (weight, mass), (density, altitude)."""
+SENSITIVITY = (*DERIVATIVES, "ixx", "izz", "ixz", "airspeed", "density", "weight", "mass",
+               "wing_area", "span")  # fmt: skip
+"""The inputs a sensitivity can be taken with respect to, in the order of a Jacobian row (the
+others, altitude and gravity, enter through density and the ratios' g only as given)."""
 SENSITIVITY_DEFAULT = (*DERIVATIVES, "ixx", "izz", "airspeed", "density")
 """The inputs a sensitivity is taken with respect to when none are named."""
 PLAUSIBLE = tuple(i.plausible for i in INPUTS)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from drcore.input_table import INPUTS, RAW
+from drcore.input_table import INPUTS, RAW, TOP_FIELDS
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT, SLUG_PER_FT3, density_si
 from drcore.physics.ratios import Ratios, ratios
 
@@ -21,19 +21,14 @@ __all__ = ["GRAVITY", "RAW", "resolve", "resolve_condition"]
 
 GRAVITY = {"imperial": 32.174, "si": 9.80665}
 
-(AREA, SPAN, WEIGHT, MASS, IXX, IZZ, IXZ, SPEED, DENSITY, ALTITUDE, G) = map(RAW.index, (
-    "wing_area", "span", "weight", "mass", "ixx", "izz", "ixz", "airspeed", "density", "altitude",
-    "gravity",
-))  # fmt: skip
-CY_PBAR = RAW.index("CY_pbar")
+# Each field's place in an input row, in the table's order of the top-level fields and of the
+# derivatives (tests/core/test_input_table.py holds each name to its place).
+(AREA, SPAN, WEIGHT, MASS, IXX, IZZ, IXZ, SPEED, DENSITY, ALTITUDE, G) = map(RAW.index, TOP_FIELDS)
 POSITIVE = tuple(k for k, i in enumerate(INPUTS) if i.domain == "positive" and i.required)
 """The positive inputs that must be given (the others are one of a pair, or have a default)."""
 DERIVATIVE = tuple(k for k, i in enumerate(INPUTS) if i.derivative)
-_D = tuple(RAW.index(n) for n in (
-    "CY_beta", "CY_pbar", "CY_rbar", "Cl_beta", "Cl_pbar", "Cl_rbar", "Cn_beta", "Cn_pbar",
-    "Cn_rbar",
-))  # fmt: skip
-(D_YB, D_YP, D_YR, D_LB, D_LP, D_LR, D_NB, D_NP, D_NR) = _D
+(D_YB, D_YP, D_YR, D_LB, D_LP, D_LR, D_NB, D_NP, D_NR) = DERIVATIVE
+CY_PBAR = D_YP
 
 # Kinds of failure; the field is the code's low five bits.
 MISSING = 1

@@ -17,6 +17,25 @@ import math
 import numpy as np
 from numba import njit
 
+from drcore.input_table import RAW, SENSITIVITY
+from drcore.physics.checks import (
+    AREA,
+    D_LB,
+    D_LP,
+    D_LR,
+    D_NB,
+    D_NP,
+    D_NR,
+    D_YB,
+    D_YR,
+    DENSITY,
+    IXX,
+    IZZ,
+    MASS,
+    SPAN,
+    SPEED,
+    WEIGHT,
+)
 from drcore.physics.modes import (
     ROUNDING,
     TINY,
@@ -41,11 +60,16 @@ __all__ = [
 RATIOS = ("Yb", "Yr", "gy", "lb", "lp", "lr", "nb", "np", "nr")
 """The ratios Eq. 1 and Eqs. 28-31 depend on, in the order of a gradient."""
 (YB, YR, GY, LB, LP, LR, NB, NP, NR) = range(9)
-PARAMETERS = (
-    "CY_beta", "CY_pbar", "CY_rbar", "Cl_beta", "Cl_pbar", "Cl_rbar", "Cn_beta", "Cn_pbar",
-    "Cn_rbar", "ixx", "izz", "ixz", "airspeed", "density", "weight", "mass", "wing_area", "span",
-)  # fmt: skip
+PARAMETERS = SENSITIVITY
 """The inputs a sensitivity can be taken with respect to, in the order of a Jacobian row."""
+_AT = {RAW.index(name): j for j, name in enumerate(PARAMETERS)}
+"""An input's column in a Jacobian row, by its place in an input row."""
+(C_YB, C_YR, C_LB, C_LP, C_LR, C_NB, C_NP, C_NR) = (
+    _AT[k] for k in (D_YB, D_YR, D_LB, D_LP, D_LR, D_NB, D_NP, D_NR)
+)
+(C_IXX, C_IZZ, C_SPEED, C_RHO, C_WEIGHT, C_MASS, C_AREA, C_SPAN) = (
+    _AT[k] for k in (IXX, IZZ, SPEED, DENSITY, WEIGHT, MASS, AREA, SPAN)
+)
 QUANTITIES = ("damping_rate_per_s", "damped_frequency_rad_s", "natural_frequency_rad_s",
               "damping_ratio")  # fmt: skip
 """The differentiated quantities, in the order of :func:`dimensional`'s rows."""
@@ -169,49 +193,49 @@ def input_jacobian(
     derivative's own ratio is linear in it, so d R / d C = the ratio's factor."""
     jac[:, :] = 0.0
     dts[:] = 0.0
-    area, span, ixx, izz, speed = x[0], x[1], x[4], x[5], x[7]
+    area, span, ixx, izz, speed = x[AREA], x[SPAN], x[IXX], x[IZZ], x[SPEED]
     side = rho * area * span / (4.0 * mass)
     lat = rho * area * span**3 / 8.0
     roll = lat / ixx
     yaw = lat / izz
-    # The derivatives (parameters 0-8): CY_pbar (1) and the ratios Eq. 1 drops stay 0.
-    jac[YB, 0] = side
-    jac[YR, 2] = side
-    jac[LB, 3] = roll
-    jac[LP, 4] = roll
-    jac[LR, 5] = roll
-    jac[NB, 6] = yaw
-    jac[NP, 7] = yaw
-    jac[NR, 8] = yaw
+    # The derivatives: C_Y,pbar and the ratios Eq. 1 drops stay 0.
+    jac[YB, C_YB] = side
+    jac[YR, C_YR] = side
+    jac[LB, C_LB] = roll
+    jac[LP, C_LP] = roll
+    jac[LR, C_LR] = roll
+    jac[NB, C_NB] = yaw
+    jac[NP, C_NP] = yaw
+    jac[NR, C_NR] = yaw
     ys = (YB, YR)
     ls = (LB, LP, LR)
     ns = (NB, NP, NR)
     vals = np.array([r.Yb, r.Yr, r.gy, r.lb, r.lp, r.lr, r.nb, r.np, r.nr])
-    # ixx (9), izz (10): R_l ~ 1/ixx, R_n ~ 1/izz; ixz (11): Eq. 1 neglects it.
+    # ixx, izz: R_l ~ 1/ixx, R_n ~ 1/izz; ixz: Eq. 1 neglects it.
     for k in ls:
-        jac[k, 9] = -vals[k] / ixx
+        jac[k, C_IXX] = -vals[k] / ixx
     for k in ns:
-        jac[k, 10] = -vals[k] / izz
-    # airspeed (12): only R_gy ~ 1/V^2 (and the time scale ~ 1/V).
-    jac[GY, 12] = -2.0 * r.gy / speed
-    dts[12] = -r.ts / speed
-    # density (13): every aerodynamic ratio ~ rho.
+        jac[k, C_IZZ] = -vals[k] / izz
+    # airspeed: only R_gy ~ 1/V^2 (and the time scale ~ 1/V).
+    jac[GY, C_SPEED] = -2.0 * r.gy / speed
+    dts[C_SPEED] = -r.ts / speed
+    # density: every aerodynamic ratio ~ rho.
     for k in (*ys, *ls, *ns):
-        jac[k, 13] = vals[k] / rho
-    # weight (14) and mass (15): R_Y ~ 1/m, with m = W / g.
+        jac[k, C_RHO] = vals[k] / rho
+    # weight and mass: R_Y ~ 1/m, with m = W / g.
     for k in ys:
-        jac[k, 15] = -vals[k] / mass
-        jac[k, 14] = -vals[k] / (mass * g)
-    # wing area (16): every aerodynamic ratio ~ A_w.
+        jac[k, C_MASS] = -vals[k] / mass
+        jac[k, C_WEIGHT] = -vals[k] / (mass * g)
+    # wing area: every aerodynamic ratio ~ A_w.
     for k in (*ys, *ls, *ns):
-        jac[k, 16] = vals[k] / area
-    # span (17): R_Y ~ b, R_l and R_n ~ b^3, R_gy ~ b, time scale ~ b.
+        jac[k, C_AREA] = vals[k] / area
+    # span: R_Y ~ b, R_l and R_n ~ b^3, R_gy ~ b, time scale ~ b.
     for k in ys:
-        jac[k, 17] = vals[k] / span
+        jac[k, C_SPAN] = vals[k] / span
     for k in (*ls, *ns):
-        jac[k, 17] = 3.0 * vals[k] / span
-    jac[GY, 17] = r.gy / span
-    dts[17] = r.ts / span
+        jac[k, C_SPAN] = 3.0 * vals[k] / span
+    jac[GY, C_SPAN] = r.gy / span
+    dts[C_SPAN] = r.ts / span
 
 
 @njit(cache=True, error_model="numpy")
