@@ -26,6 +26,7 @@ from service.responses import ProblemResponse
 
 __all__ = [
     "ECHO_LIMIT",
+    "LISTED_ERRORS",
     "InputShape",
     "ProblemException",
     "clip",
@@ -43,6 +44,9 @@ InputShape = Literal["aircraft", "batch", "columns", "sweep"]
 """The request shape a drcore :class:`InputError` is placed into (see :func:`input_error_loc`)."""
 
 _TYPE = "urn:drcore:problem:"
+
+LISTED_ERRORS = 50
+"""The most errors a validation problem lists; ``errors_not_listed`` counts the rest."""
 
 ECHO_LIMIT = 300
 """The most characters of a problem's ``detail``, of an error's ``msg`` and of a ``loc`` part:
@@ -86,10 +90,10 @@ class ProblemException(Exception):
         self.headers = headers
 
 
-def _summary(errors: list[dict[str, Any]]) -> str:
+def _summary(errors: list[dict[str, Any]], total: int) -> str:
     first = errors[0]
     where = ".".join(str(part) for part in first["loc"])
-    more = len(errors) - 1
+    more = total - 1
     tail = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
     return f"{where}: {first['msg']}{tail}"
 
@@ -200,8 +204,18 @@ def validation_problem(exc: ValidationError, prefix: Loc = ("body",)) -> dict[st
         message = next(e["msg"] for e in raw if e["type"] == "json_invalid")
         errors = [{"loc": list(prefix), "msg": message}]
         return problem(422, "malformed-json", "Malformed JSON", message, errors)
-    errors = [{"loc": [*prefix, *e["loc"]], "msg": _message(e)} for e in raw]
-    return problem(422, "invalid-input", "Invalid input", _summary(errors), errors)
+    return _listed(raw, prefix)
+
+
+def _listed(raw: Sequence[Any], prefix: Loc) -> dict[str, Any]:
+    """The 422 problem of pydantic's ``raw`` errors: the first :data:`LISTED_ERRORS`, each with
+    its message (and its did-you-mean search), the rest only counted, so that a body of
+    100,000 unknown fields is not answered with 100,000 messages."""
+    errors = [{"loc": [*prefix, *e["loc"]], "msg": _message(e)} for e in raw[:LISTED_ERRORS]]
+    doc = problem(422, "invalid-input", "Invalid input", _summary(errors, len(raw)), errors)
+    if len(raw) > len(errors):
+        doc["errors_not_listed"] = len(raw) - len(errors)
+    return doc
 
 
 def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str | int]:
@@ -280,9 +294,7 @@ async def _input_error(request: Request, exc: Exception) -> Response:
 
 async def _request_validation(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, RequestValidationError)
-    errors = [{"loc": list(e["loc"]), "msg": _message(e)} for e in exc.errors()]
-    body = problem(422, "invalid-input", "Invalid input", _summary(errors), errors)
-    return ProblemResponse(body, status_code=422)
+    return ProblemResponse(_listed(exc.errors(), ()), status_code=422)
 
 
 async def _http_exception(request: Request, exc: Exception) -> Response:

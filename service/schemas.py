@@ -743,6 +743,10 @@ class Problem(TypedDict):
     status: int
     detail: str
     errors: list[ProblemError]
+    errors_not_listed: NotRequired[
+        Annotated[int, Field(description="How many more errors were found than `errors` lists "
+                             "(it lists the first 50).")]
+    ]  # fmt: skip
 
 
 class BatchItemError(TypedDict):

@@ -51,24 +51,24 @@ def test_the_service_schema_is_the_tables() -> None:
 
 
 def test_each_compiled_index_is_its_fields_place() -> None:
-    """The compiled checks and the sensitivities name fields by their place in an input row,
-    unpacked from the table's order: each is held to its name here."""
-    named = {
+    """The compiled checks and the sensitivities name fields by their place in an input row (or
+    a Jacobian row), unpacked from the table's order: each is held to its name here."""
+    from drcore.physics import sensitivity
+
+    fields = {
         "AREA": "wing_area", "SPAN": "span", "WEIGHT": "weight", "MASS": "mass", "IXX": "ixx",
         "IZZ": "izz", "IXZ": "ixz", "SPEED": "airspeed", "DENSITY": "density",
         "ALTITUDE": "altitude", "G": "gravity", "D_YB": "CY_beta", "D_YP": "CY_pbar",
         "D_YR": "CY_rbar", "D_LB": "Cl_beta", "D_LP": "Cl_pbar", "D_LR": "Cl_rbar",
         "D_NB": "Cn_beta", "D_NP": "Cn_pbar", "D_NR": "Cn_rbar", "CY_PBAR": "CY_pbar",
     }  # fmt: skip
-    for constant, name in named.items():
-        assert RAW[getattr(checks, constant)] == name, constant
-    from drcore.physics import sensitivity
-
     columns = {
         "C_YB": "CY_beta", "C_YR": "CY_rbar", "C_LB": "Cl_beta", "C_LP": "Cl_pbar",
         "C_LR": "Cl_rbar", "C_NB": "Cn_beta", "C_NP": "Cn_pbar", "C_NR": "Cn_rbar",
         "C_IXX": "ixx", "C_IZZ": "izz", "C_SPEED": "airspeed", "C_RHO": "density",
         "C_WEIGHT": "weight", "C_MASS": "mass", "C_AREA": "wing_area", "C_SPAN": "span",
     }  # fmt: skip
-    for constant, name in columns.items():
-        assert sensitivity.PARAMETERS[getattr(sensitivity, constant)] == name, constant
+    for module, row, named in ((checks, RAW, fields), (sensitivity, sensitivity.PARAMETERS,
+                                                        columns)):  # fmt: skip
+        for constant, name in named.items():
+            assert row[getattr(module, constant)] == name, constant

@@ -357,3 +357,33 @@ async def test_a_misspelt_name_among_allowed_values_names_the_nearest(
     assert "did you mean 'Cl_pbar'?" in msgs["parameter"]
     assert "did you mean 'damping_ratio'?" in msgs["fields"]
     assert len(msgs["fields"]) < 200  # not the list of every name
+
+
+async def test_a_problem_lists_the_first_errors_and_counts_the_rest(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = {**jet, **{f"extra_{i}": 1 for i in range(200)}}
+    problem = assert_problem(await post(client, body), 422)
+    assert len(problem["errors"]) == 50 and problem["errors_not_listed"] == 150
+    assert problem["detail"].endswith("(and 199 more errors)")
+    assert "errors_not_listed" not in assert_problem(await post(client, {**jet, "x": 1}), 422)
+
+
+async def test_a_hundred_thousand_unknown_fields_are_answered_small_and_fast(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    """The reliability issue's 100,000 unknown fields took 11 s here and answered 9.3 MB (a
+    message and a did-you-mean search each); now 0.5 s and a few KB (bound 5 s, 64 KB)."""
+    import time
+
+    import orjson
+
+    body = orjson.dumps({**jet, **{f"x{i}": 1 for i in range(100_000)}})
+    start = time.perf_counter()
+    response = await client.post(
+        "/v1/dutch-roll", content=body, headers={"content-type": "application/json"}
+    )
+    took = time.perf_counter() - start
+    problem = assert_problem(response, 422)
+    assert problem["errors_not_listed"] == 100_000 - 50
+    assert len(response.content) < 64_000 and took < 5.0, (len(response.content), took)
