@@ -27,6 +27,8 @@ from typing_extensions import TypedDict
 import drcore
 import drcore.input_table
 from drcore.input_table import ALL_METHODS, INPUTS, Input
+from drcore.physics.atmosphere import ALTITUDE_RANGE_M
+from drcore.physics.checks import GRAVITY
 from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
 from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
 from drcore.report.table import (
@@ -124,10 +126,8 @@ __all__ = [
     "SweepSeries",
     "SweepWarning",
     "TraditionalColumns",
-    "ValidAircraft",
     "ValidBatchEnvelope",
     "ValidBatchRead",
-    "ValidDutchRollRequest",
 ]
 
 DEFAULT_METHODS = drcore.DEFAULT_METHODS
@@ -185,10 +185,6 @@ FiniteNumber = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 PositiveNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0)]
 
 
-def _positive(description: str) -> Any:
-    return Annotated[PositiveNumber, Field(description=description)]
-
-
 def _number(description: str) -> Any:
     return Annotated[FiniteNumber, Field(description=description)]
 
@@ -224,11 +220,12 @@ def _describe(spec: Input, columns: bool = False) -> str:
         f" ({spec.units[0]})" if spec.units[0] else "")  # fmt: skip
     text = f"{spec.symbol}, {spec.meaning}{unit}."
     if spec.domain == "altitude":
-        text += " Within -5 km .. 86 km."
+        lo, hi = ALTITUDE_RANGE_M
+        text += f" Within {lo / 1000:g} km .. {hi / 1000:g} km."
     if spec.pair:
         text += f" Or give {spec.pair}."
     if spec.default == "units":
-        text += " Default 32.174 ft/s^2 or 9.80665 m/s^2."
+        text += f" Default {GRAVITY['imperial']} ft/s^2 or {GRAVITY['si']} m/s^2."
     elif spec.default is not None:
         text += f" Default {spec.default:g}."
     if spec.methods != ALL_METHODS:
@@ -255,9 +252,9 @@ _REQUIRED_DERIVATIVES = tuple(i.name for i in _DERIVATIVE_SPECS if i.required)
 
 
 def _by_name_or_alias() -> dict[str, Any]:
-    """The JSON Schema of the rule the validator applies: every required derivative given, by
-    the name (with a number) or the AVL alias. (That not both may be given is left to the
-    validator's message: fuzzers cannot generate from a ``not`` of ``required``.)"""
+    """The JSON Schema of the rule drcore applies: every required derivative given, by the name
+    (with a number) or the AVL alias. (That not both may be given is left to drcore's message:
+    fuzzers cannot generate from a ``not`` of ``required``.)"""
     rules: list[dict[str, Any]] = []
     for alias, name in AVL_ALIASES.items():
         if name in _REQUIRED_DERIVATIVES:
@@ -400,9 +397,6 @@ def _exactly_one(
 # alpha_deg with body axes, a flight phase of Category A) are drcore's, checked once there: its
 # InputError is this service's 422 at the field (service.errors). The schema states the pairs
 # and the derivatives' names or aliases for clients (oneOf, anyOf), from drcore's input table.
-ValidAircraft = Aircraft
-"""An :class:`Aircraft` as the schema reads it; drcore checks the rest."""
-ValidDutchRollRequest = DutchRollRequest
 
 
 _COLUMN_LIST = TypeAdapter(list[FiniteNumber])
@@ -617,7 +611,7 @@ SweepValues = Annotated[
 class SweepRequest(TypedDict):
     """One aircraft with one input swept over a list or range of values."""
 
-    aircraft: ValidAircraft
+    aircraft: Aircraft
     parameter: Annotated[
         SweepParameter, Field(description="The swept input: a derivative name or a field.")
     ]
@@ -637,17 +631,11 @@ class SensitivityRequest(Aircraft):
     methods: NotRequired[SensitivityMethods]  # type: ignore[misc]
 
 
-ValidSensitivityRequest = SensitivityRequest
-
-
 @with_config(_AIRCRAFT_CONFIG)
 class ModeShapeRequest(Aircraft):
     """One aircraft and the method whose Dutch-roll eigenvector to draw."""
 
     method: NotRequired[Annotated[Method, Field(description="Default exact.")]]
-
-
-ValidModeShapeRequest = ModeShapeRequest
 
 
 @with_config(_FORBID)
@@ -683,9 +671,6 @@ class ResponseRequest(Aircraft):
             Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
         ]
     ]
-
-
-ValidResponseRequest = ResponseRequest
 
 
 # ---------------------------------------------------------------------------------------------

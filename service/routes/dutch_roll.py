@@ -54,15 +54,15 @@ INLINE_BYTES = 16384
 """A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
 
-_REQUEST = TypeAdapter(schemas.ValidDutchRollRequest)
+_REQUEST = TypeAdapter(schemas.DutchRollRequest)
 _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
 _BATCH_READ = TypeAdapter(schemas.ValidBatchRead)
-_AIRCRAFT = TypeAdapter(schemas.ValidAircraft)
-_AIRCRAFT_LIST = TypeAdapter(list[schemas.ValidAircraft])
+_AIRCRAFT = TypeAdapter(schemas.Aircraft)
+_AIRCRAFT_LIST = TypeAdapter(list[schemas.Aircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)
-_SENSITIVITY = TypeAdapter(schemas.ValidSensitivityRequest)
-_MODE_SHAPE = TypeAdapter(schemas.ValidModeShapeRequest)
-_RESPONSE = TypeAdapter(schemas.ValidResponseRequest)
+_SENSITIVITY = TypeAdapter(schemas.SensitivityRequest)
+_MODE_SHAPE = TypeAdapter(schemas.ModeShapeRequest)
+_RESPONSE = TypeAdapter(schemas.ResponseRequest)
 Format = Annotated[
     Literal["json", "svg"] | None,
     Query(description="svg: the picture, as with Accept: image/svg+xml; json: the numbers."),
@@ -405,6 +405,9 @@ async def sweep_dutch_roll(request: Request, format: Format = None) -> Response:
 
 def _sweep(body: bytes, limit: int, svg: bool) -> Response:
     data = _parse(_SWEEP, body)
+    # The aircraft checked by drcore first (its cross-field rules are drcore's), so that a bad
+    # aircraft is a 422 whatever the number of points; the sweep takes it checked.
+    aircraft = drcore.Aircraft.from_dict(data["aircraft"])
     values = data["values"]
     n = values["num"] if isinstance(values, dict) else len(values)
     if n > limit:
@@ -421,7 +424,6 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
             errors = [{"loc": ["body", "values"], "msg": detail}]
             raise ProblemException(problem(422, "invalid-input", "Invalid input", detail, errors))
         values = np.linspace(start, stop, values["num"])
-    aircraft = data["aircraft"]
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     fields = None if svg else data.get("fields")
     result = drcore.sweep(
@@ -429,7 +431,7 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         handling_qualities=data.get("handling_qualities"), fields=fields,
     )  # fmt: skip
     if svg:
-        return Response(sweep_chart(result, aircraft["units"]), media_type=SVG_MEDIA_TYPE)
+        return Response(sweep_chart(result, aircraft.units), media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 
 

@@ -425,9 +425,9 @@ def sweep(
     [-0.00963, -0.00839]
     """
     chosen = check_methods(methods)
-    if handling_qualities is None and isinstance(aircraft, Mapping):
-        handling_qualities = aircraft.get("handling_qualities")
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
+    if handling_qualities is None:  # the aircraft's own, a mapping's or an Aircraft's
+        handling_qualities = ac.handling_qualities
     if parameter not in SWEEP_PARAMETERS:
         raise InputError("parameter", "one of " + ", ".join(SWEEP_PARAMETERS), repr(parameter)[:60])
     try:

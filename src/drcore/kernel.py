@@ -221,7 +221,6 @@ AGREEMENT_LIMIT = 0.1
 """An approximation agrees with exact when its root is within this relative distance of the
 exact one and its damping rate has the same sign."""
 NRAW = len(RAW)
-_IXX = RAW.index("ixx")
 ROWS_PER_THREAD = 2000
 """Aircraft per thread at the least: a batch of fewer than twice this runs on one thread."""
 SERIAL_ROWS = 2 * ROWS_PER_THREAD
@@ -500,10 +499,9 @@ def agrees(p: Pair, e: Pair) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def _other(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exact
-) -> None:
-    """Roll, spiral and a coupled roll-spiral pair; a mode is reported whole or not at all."""
+def _roll_spiral(r: Ratios, sol: exact.Exact) -> tuple[float, float, bool]:
+    """The roll and spiral roots' real parts in 1/s, and whether the other modes exist (the
+    Dutch roll found, both roots finite)."""
     rs_roll = sol.roll.real / r.ts
     rs_spiral = sol.spiral.real / r.ts
     ok = (
@@ -513,6 +511,15 @@ def _other(
         and math.isfinite(sol.roll.imag / r.ts)
         and math.isfinite(sol.spiral.imag / r.ts)
     )
+    return rs_roll, rs_spiral, ok
+
+
+@njit(cache=True, error_model="numpy")
+def _other(
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exact
+) -> None:
+    """Roll, spiral and a coupled roll-spiral pair; a mode is reported whole or not at all."""
+    rs_roll, rs_spiral, ok = _roll_spiral(r, sol)
     coupled = ok and sol.coupled
     single = ok and not sol.coupled
     _put(out, zout, slots, OTHER_OK, i, 1.0 if ok else 0.0)
@@ -642,23 +649,17 @@ def _row(
     if parts & PART_HQ:
         _handling_other(out, zout, slots, i, codes, r1, sol_e)
     if parts & PART_PLAUSIBLE:
-        # Roll and spiral from the solver the other modes come from.
+        # Roll and spiral as the other modes report them, from the solver they come from.
         src = sol_f if (methods & 9) == 8 else sol_e
-        single = src.dutch.ok and not src.coupled
-        roll = src.roll.real / r.ts if single else NAN
-        spiral = src.spiral.real / r.ts if single else NAN
+        roll, spiral, ok = _roll_spiral(r, src)
+        single = ok and not src.coupled
         mass, rho, grav = cond
-        pl = plausibility.check(raw[i], given[i], imperial[i], mass, rho, grav,
-                                r.ex * raw[i, _IXX], methods, roll, spiral)  # fmt: skip
+        pl = plausibility.check(raw[i], given[i], imperial[i], mass, rho, grav, methods,
+                                roll if single else NAN, spiral if single else NAN)  # fmt: skip
         for j in range(len(pl.words)):
             _put(out, zout, slots, AIRCRAFT_BASE + j, i, pl.words[j])
         at = AIRCRAFT_BASE + len(pl.words)
-        for j in range(len(pl.values)):
-            v = pl.values[j]
-            _put(out, zout, slots, at + j, i, v if math.isfinite(v) else NAN)
-        at += len(pl.values)
-        for j in range(len(pl.quoted)):
-            v = pl.quoted[j]
+        for j, v in enumerate(pl.values + pl.quoted):  # NaN where not finite, as elsewhere
             _put(out, zout, slots, at + j, i, v if math.isfinite(v) else NAN)
     return 0
 

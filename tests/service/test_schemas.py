@@ -87,7 +87,7 @@ def test_sweeps_are_documented_exactly() -> None:
 
 
 def test_examples_are_valid_requests() -> None:
-    adapter = TypeAdapter(schemas.ValidAircraft)
+    adapter = TypeAdapter(schemas.Aircraft)
     for example in drcore.examples().values():
         adapter.validate_python(example)
 

@@ -30,6 +30,14 @@ from drcore.physics.atmosphere import (
     temperature_of_density,
     temperature_si,
 )
+from drcore.physics.checks import ALTITUDE as _ALTITUDE
+from drcore.physics.checks import AREA as _AREA
+from drcore.physics.checks import CY_PBAR as _CY_PBAR
+from drcore.physics.checks import IXX as _IXX
+from drcore.physics.checks import IXZ as _IXZ
+from drcore.physics.checks import IZZ as _IZZ
+from drcore.physics.checks import SPAN as _SPAN
+from drcore.physics.checks import SPEED as _SPEED
 
 __all__ = ["CODES", "DEGREES", "NEGLECTING", "QUOTED", "SIGNED", "VALUES", "Plausibility", "check"]
 
@@ -77,9 +85,6 @@ _N_PER_DEGREE = len(PER_DEGREE)
 _LN2 = math.log(2.0)
 _SIGNED = tuple(RAW.index(n) for n in SIGNED)
 _SIGN = tuple(UNUSUAL_SIGN.values())
-(_AREA, _SPAN, _IXX, _IZZ, _IXZ, _SPEED, _ALTITUDE, _CY_PBAR) = map(RAW.index, (
-    "wing_area", "span", "ixx", "izz", "ixz", "airspeed", "altitude", "CY_pbar",
-))  # fmt: skip
 
 
 class Plausibility(NamedTuple):
@@ -100,10 +105,10 @@ def _outside(v: float, lo: float, hi: float) -> bool:
 @njit(cache=True, error_model="numpy")
 def check(
     x: np.ndarray, given: np.ndarray, imperial: bool, mass: float, rho: float, g: float,
-    ixz: float, methods: int, roll_per_s: float, spiral_per_s: float,
+    methods: int, roll_per_s: float, spiral_per_s: float,
 ) -> Plausibility:  # fmt: skip
     """The plausibility words of one checked aircraft (``x`` its input row, ``mass``, ``rho``,
-    ``g`` and the stability-axis ``ixz`` as resolved; ``methods`` the bits of the methods
+    ``g`` as resolved (its inertias in stability axes); ``methods`` the bits of the methods
     reported; the roll and spiral roots in 1/s, NaN where not real).
 
     Examples
@@ -114,10 +119,10 @@ def check(
     >>> jet = examples()["jet-transport"]
     >>> b = normalize([jet, {**jet, "density": 1.225}])  # kg/m^3 typed as slug/ft^3
     >>> m = 126000.0 / 32.174
-    >>> p = check(b.raw[0], b.given[0], True, m, 0.0007382, 32.174, 0.0, 1, -1.0, -0.01)
+    >>> p = check(b.raw[0], b.given[0], True, m, 0.0007382, 32.174, 1, -1.0, -0.01)
     >>> p.words[0], round(p.values[0], 2)  # nothing implausible; Mach 0.8
     (0.0, 0.8)
-    >>> p = check(b.raw[1], b.given[1], True, m, 1.225, 32.174, 0.0, 1, -1.0, -0.01)
+    >>> p = check(b.raw[1], b.given[1], True, m, 1.225, 32.174, 1, -1.0, -0.01)
     >>> RAW[int(np.log2(p.words[0]))], round(p.quoted[0])  # density, 515 times sea level
     ('density', 515)
     """
@@ -162,6 +167,7 @@ def check(
     spiral = 1 if spiral_per_s > 0.0 else 0
     neglects = (methods & NEGLECTING) != 0
     inertia = math.sqrt(x[_IXX] * x[_IZZ])
+    ixz = x[_IXZ] if given[_IXZ] else 0.0
     ixz_bit = 1 if neglects and abs(ixz) > IGNORED * inertia else 0
     cyp = x[_CY_PBAR] if given[_CY_PBAR] else 0.0
     cyp_bit = 1 if neglects and abs(cyp) > IGNORED else 0
