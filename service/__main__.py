@@ -6,7 +6,7 @@ Defaults come from the settings (``DRCORE_HOST``, ``DRCORE_PORT``, ``DRCORE_WORK
 (``DRCORE_HEADER_TIMEOUT_S``, ``DRCORE_BODY_TIMEOUT_S``, ``DRCORE_WRITE_TIMEOUT_S``,
 ``DRCORE_KEEP_ALIVE_TIMEOUT_S``, ``DRCORE_SHUTDOWN_TIMEOUT_S``).
 
-The server runs uvicorn's h11 protocol with the client timeouts of :mod:`service.protocol`, logs
+The server runs uvicorn's h11 protocol with the connection bounds of :mod:`service.protocol`, logs
 one JSON line per request (stdout) and JSON for everything else (stderr), sends no ``Server``
 header, and on SIGTERM stops listening, lets the requests in flight finish (up to the shutdown
 timeout) and exits 0. With ``--workers`` above 1 it binds the socket itself and runs that many
@@ -32,6 +32,8 @@ from service.logs import log_config
 from service.supervisor import EXIT_STARTUP_FAILED, Supervisor, exit_quietly
 
 PROTOCOL = "service.protocol:GuardedH11Protocol"
+HEAD_LIMIT_BYTES = 16 * 1024
+"""The largest request head read (h11's default, stated): a larger one is a 400."""
 
 
 def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Namespace:
@@ -99,6 +101,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         log_config=log_config(args.log_level, settings.access_log),
         access_log=False,  # service.access replaces uvicorn's
         http=PROTOCOL,
+        h11_max_incomplete_event_size=HEAD_LIMIT_BYTES,
         timeout_keep_alive=settings.keep_alive_timeout_s,  # type: ignore[arg-type]
         timeout_graceful_shutdown=settings.shutdown_timeout_s,
         server_header=False,

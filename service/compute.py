@@ -21,9 +21,9 @@ from typing import Any, TypeVar
 import anyio
 from starlette.requests import Request
 
+from service.budget import ResponseBudget, busy_problem, reserve_answer
 from service.errors import ProblemException, problem
 from service.metrics import observe_timeout
-from service.middleware import ResponseBudget, busy_problem, reserve_answer
 
 __all__ = ["ComputeGate", "evaluate_bounded", "timeout_problem"]
 
@@ -71,19 +71,17 @@ class ComputeGate:
 
 
 async def evaluate_bounded(
-    request: Request, func: Callable[..., T], *args: Any, inline: bool = False
+    request: Request, func: Callable[..., T], body: bytes, *args: Any, inline: bool = False
 ) -> T:
-    """Run ``func(*args)`` under the compute bound of ``request``'s application, once its
-    expected answer fits in the worker's response budget (a 503 with ``Retry-After`` if it does
-    not within ``response_wait_s``). ``inline``: work as short as a single evaluation's, run
-    here on the event loop rather than in the pool (whose thread hop would cost it more)."""
+    """Run ``func(body, *args)`` under the compute bound of ``request``'s application, once the
+    expected answer to ``body`` fits in the worker's response budget (a 503 with
+    ``Retry-After`` if it does not within ``response_wait_s``). ``inline``: work as short as a
+    single evaluation's, run here on the event loop rather than in the pool (whose thread hop
+    would cost it more)."""
     budget: ResponseBudget | None = getattr(request.app.state, "response_budget", None)
-    if budget is not None:
-        declared = request.headers.get("content-length", "")
-        size = int(declared) if declared.isdigit() else budget.limit
-        if not await reserve_answer(budget, request.scope["state"], size):
-            raise ProblemException(busy_problem(), {"Retry-After": budget.retry_after()})
+    if budget is not None and not await reserve_answer(budget, request.scope["state"], len(body)):
+        raise ProblemException(busy_problem(), {"Retry-After": budget.retry_after()})
     if inline:
-        return func(*args)
+        return func(body, *args)
     gate: ComputeGate = request.app.state.compute
-    return await gate.run(func, *args)
+    return await gate.run(func, body, *args)

@@ -49,11 +49,11 @@ class Settings(BaseSettings):
     request_timeout_s: float = Field(30.0, gt=0)
     max_concurrent_evaluations: int = Field(4, ge=1, le=64)
 
-    # Client timeouts, enforced by the server's HTTP protocol (``service.protocol``): the request
-    # head (request line and headers) must arrive within ``header_timeout_s`` of the connection
-    # opening or of its first byte; the body within ``body_timeout_s`` of the head; a client that
-    # reads nothing of a response for ``write_timeout_s`` is dropped; an idle keep-alive
-    # connection is closed after ``keep_alive_timeout_s``.
+    # Client timeouts: a connection's first request head (request line and headers) must arrive
+    # within ``header_timeout_s`` of its opening, and a client that reads nothing of a response
+    # for ``write_timeout_s`` is dropped (the server's protocol, ``service.protocol``); the body
+    # must arrive within ``body_timeout_s`` of the head (the application); an idle keep-alive
+    # connection is closed after ``keep_alive_timeout_s`` (uvicorn).
     header_timeout_s: float = Field(10.0, gt=0)
     body_timeout_s: float = Field(60.0, gt=0)
     write_timeout_s: float = Field(60.0, gt=0)

@@ -318,8 +318,16 @@ async def _http_exception(request: Request, exc: Exception) -> Response:
     )
 
 
+async def _unexpected(request: Request, exc: Exception) -> Response:
+    # Starlette's outermost layer calls this for an exception that escaped every other (one
+    # outside service.middleware's last line: in the API-key or CORS layer), then re-raises
+    # it for the server to log.
+    return ProblemResponse(internal_problem(), status_code=500)
+
+
 def install_handlers(app: FastAPI) -> None:
     """Register the problem+json exception handlers on ``app``."""
+    app.add_exception_handler(Exception, _unexpected)
     app.add_exception_handler(ProblemException, _problem_exception)
     app.add_exception_handler(InputError, _input_error)
     app.add_exception_handler(RequestValidationError, _request_validation)

@@ -1,7 +1,7 @@
 """Structured logs: every line the server writes is one JSON object.
 
 ``service.access`` carries one line per request, built by
-:class:`~service.middleware.AccessMiddleware` and written as it is (stdout); every other logger
+:class:`~service.access.AccessMiddleware` and written as it is (stdout); every other logger
 (``service``, ``uvicorn``) goes through :class:`JsonFormatter` (stderr). :func:`log_config` is the
 ``logging.config.dictConfig`` that ``python -m service`` hands to uvicorn.
 """
@@ -124,6 +124,10 @@ def log_config(level: str, access_log: bool = True) -> dict[str, Any]:
             # Replaced by service.access, which knows the request id and the duration.
             "uvicorn.access": {"handlers": [], "level": "CRITICAL", "propagate": False},
             "service": {"handlers": ["default"], "level": name, "propagate": False},
+            # asyncio's errors as JSON too; its warnings (a write to a client that has gone,
+            # "socket.send() raised exception.", once per write) say nothing the access line
+            # does not.
+            "asyncio": {"handlers": ["default"], "level": "ERROR", "propagate": False},
             ACCESS_LOGGER: {"handlers": ["access"], "level": access_level, "propagate": False},
         },
     }

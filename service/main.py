@@ -9,21 +9,17 @@ from typing import Any
 
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
+from fastapi.telemetry import TelemetryConfig
 from starlette.middleware import Middleware
 from starlette.middleware.cors import CORSMiddleware
 
 import drcore
+from service.access import AccessMiddleware
+from service.budget import ResponseBudget
 from service.compute import ComputeGate
 from service.config import Settings
 from service.errors import install_handlers
-from service.middleware import (
-    AccessMiddleware,
-    BodyLimitMiddleware,
-    FlowMiddleware,
-    HttpEdgeMiddleware,
-    ResponseBudget,
-    UnexpectedErrorMiddleware,
-)
+from service.middleware import RequestMiddleware
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
 from service.routes import docs, dutch_roll, examples, health, metrics
@@ -52,6 +48,13 @@ _TAGS = [
     {"name": "operations", "description": "Metrics for operators."},
 ]
 
+TELEMETRY_OFF: TelemetryConfig = {
+    "tracing": False,
+    "metrics": False,
+    "logs": False,
+    "operation_spans": False,
+}
+
 _UNAUTHORIZED = problem_response(
     "No API key, or not a valid one (only when the service runs with API keys)."
 )
@@ -79,8 +82,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the application; ``settings`` default to those of the environment."""
     settings = Settings() if settings is None else settings
     # Outermost first. The access log sees every answer, CORS headers go on errors too, an
-    # unauthorized request is refused before its body is read, as are a body over the limit and
-    # one that is not JSON; every large answer is written with backpressure, within the budget.
+    # unauthorized request is refused before its body is read; then every rule of the request
+    # itself, in one layer (service.middleware).
     budget = ResponseBudget(settings.response_buffer_bytes, settings.response_wait_s)
     middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
@@ -93,14 +96,18 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 expose_headers=["X-Request-ID"],
             )
         )
-    middleware.append(Middleware(UnexpectedErrorMiddleware))
     if settings.api_keys:
         middleware.append(Middleware(ApiKeyMiddleware, keys=settings.api_keys))
-    middleware.append(Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes))
     post_paths: set[str] = set()  # filled once the routes are in
-    middleware.append(Middleware(HttpEdgeMiddleware, post_paths=post_paths))
-    # Innermost: only a request that is let in, of an acceptable size and type, waits for room.
-    middleware.append(Middleware(FlowMiddleware, budget=budget))
+    middleware.append(
+        Middleware(
+            RequestMiddleware,
+            post_paths=post_paths,
+            budget=budget,
+            max_body_bytes=settings.max_body_bytes,
+            body_timeout_s=settings.body_timeout_s,
+        )
+    )
 
     compute = ComputeGate(settings.request_timeout_s, settings.max_concurrent_evaluations)
 
@@ -114,6 +121,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             compute.close()
 
     app = FastAPI(
+        # FastAPI's native OpenTelemetry, off: the service's metrics are its Prometheus ones
+        # (/metrics), and the check whether a tracer is configured cost each request ~7 us.
+        telemetry=TELEMETRY_OFF,
         title="drcore",
         version=drcore.__version__,
         summary="Dutch-roll stability evaluation",

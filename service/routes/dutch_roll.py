@@ -37,11 +37,12 @@ from service.metrics import observe_batch
 from service.openapi import PROBLEM_RESPONSES, request_body
 from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
+from service.routing import RequestRoute
 from service.svg import SVG_MEDIA_TYPE, sweep_chart
 
 __all__ = ["router"]
 
-router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"])
+router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"], route_class=RequestRoute)
 
 BLOCK = 1000
 """Aircraft per piece of a streamed answer; a batch of more aircraft is streamed."""

@@ -93,3 +93,19 @@ def test_compose_runs_two_replicas_behind_the_proxy() -> None:
 @pytest.fixture
 def anyio_backend() -> str:
     return "asyncio"
+
+
+def _directive(conf: str, name: str) -> str:
+    (line,) = [ln.strip() for ln in conf.splitlines() if ln.strip().startswith(name + " ")]
+    return line.removeprefix(name).strip().rstrip(";")
+
+
+def test_the_proxy_bounds_slow_clients_as_the_service_does() -> None:
+    # The service times only a connection's first head (README, Reliability): the proxy bounds
+    # every head, with the service's own figures.
+    conf = (DEPLOY / "nginx.conf").read_text(encoding="utf-8")
+    s = Settings()
+    assert _directive(conf, "client_header_timeout") == f"{s.header_timeout_s:g}s"
+    assert _directive(conf, "client_body_timeout") == f"{s.body_timeout_s:g}s"
+    assert _directive(conf, "send_timeout") == f"{s.write_timeout_s:g}s"
+    assert _directive(conf, "large_client_header_buffers").endswith("16k")

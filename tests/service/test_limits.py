@@ -176,15 +176,20 @@ def test_a_client_that_does_not_read_is_dropped(server: LiveServer) -> None:
     ],
     ids=["garbage", "bad-header", "huge-header"],
 )
-def test_a_malformed_request_gets_a_problem(server: LiveServer, request_bytes: bytes) -> None:
+def test_a_malformed_request_gets_a_400_and_the_connection_closes(
+    server: LiveServer, request_bytes: bytes
+) -> None:
+    # uvicorn's own answer (text, not a problem document: the request never reached the
+    # application, and the protocol subclass does not replace uvicorn's answer; README,
+    # Reliability).
     with server.connect() as sock:
         with contextlib.suppress(BrokenPipeError, ConnectionResetError):
             for start in range(0, len(request_bytes), 4096):
                 sock.sendall(request_bytes[start : start + 4096])
                 time.sleep(0.002)
         status, headers, body = read_response(sock)
+        closed, rest = closed_within(sock, 3)
     assert status == 400
-    assert headers["content-type"] == "application/problem+json"
-    assert headers["connection"] == "close"
-    problem = json.loads(body)
-    assert problem["status"] == 400 and "uvicorn" not in body.decode().lower()
+    assert headers["connection"].lower() == "close"
+    assert closed and rest == b""
+    assert "server" not in headers and "uvicorn" not in body.decode().lower()

@@ -3,13 +3,15 @@ name starting with ``_`` from fastapi, starlette, uvicorn, pydantic or prometheu
 uses uvicorn's worker supervisor, its startup-failure constant, or prometheus_client's value
 class. Checked on the sources' syntax trees, so a string or a comment does not count.
 
-uvicorn's documented ``http=`` hook (``service.protocol`` subclasses ``H11Protocol`` and reads
-its public attributes) is allowed.
+uvicorn's ``http=`` hook is used (``service.protocol`` subclasses ``H11Protocol``) only through
+:class:`asyncio.Protocol`'s documented callbacks: the subclass overrides nothing else, calls
+uvicorn's own, and reads or sets no attribute of uvicorn's (checked below).
 """
 
 from __future__ import annotations
 
 import ast
+import asyncio
 from pathlib import Path
 
 import pytest
@@ -102,3 +104,49 @@ def test_the_scan_allows_public_names_and_own_privates() -> None:
         "        return self.conn, self._limits, self.__class__\n"
     )
     assert violations(source) == []
+
+
+# The callbacks asyncio documents for a streaming protocol: the only methods a subclass of a
+# server's protocol may override, and nothing of the instance but its own state is touched.
+PROTOCOL_CALLBACKS = frozenset(
+    name
+    for base in (asyncio.BaseProtocol, asyncio.Protocol)
+    for name in vars(base)
+    if not name.startswith("_")
+)
+
+
+def protocol_overreach(source: str, own: frozenset[str] = frozenset({"drcore_guard"})) -> list[str]:
+    """What a subclass of a uvicorn protocol in ``source`` does beyond asyncio's callbacks."""
+    found = []
+    for cls in (n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.ClassDef)):
+        if not any(isinstance(b, ast.Name) and b.id.endswith("Protocol") for b in cls.bases):
+            continue
+        for node in cls.body:
+            if isinstance(node, ast.FunctionDef) and node.name not in PROTOCOL_CALLBACKS:
+                found.append(f"line {node.lineno}: overrides {node.name}")
+        for node in ast.walk(cls):
+            if (
+                isinstance(node, ast.Attribute)
+                and isinstance(node.value, ast.Name)
+                and node.value.id == "self"
+                and node.attr not in own
+            ):
+                found.append(f"line {node.lineno}: self.{node.attr}")
+    return found
+
+
+def test_the_protocol_subclass_uses_only_asyncios_callbacks() -> None:
+    assert protocol_overreach((ROOT / "service" / "protocol.py").read_text()) == []
+
+
+@pytest.mark.parametrize(
+    "source",
+    [
+        "class P(H11Protocol):\n    def send_400_response(self, msg):\n        pass\n",
+        "class P(H11Protocol):\n    def data_received(self, d):\n        self.cycle = None\n",
+        "class P(H11Protocol):\n    def eof_received(self):\n        return self.flow\n",
+    ],
+)
+def test_the_protocol_check_finds_overreach(source: str) -> None:
+    assert protocol_overreach(source)

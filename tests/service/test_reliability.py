@@ -203,15 +203,23 @@ def test_a_negative_chunk_size_gets_400(edge: LiveServer) -> None:
         b"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
         b"Transfer-Encoding: chunked\r\n\r\n-5\r\n{}\r\n0\r\n\r\n"
     )
+    status, headers, _, _ = _exchange(edge, raw)
+    assert status == 400  # h11's refusal, answered by uvicorn (text/plain) and closed
+    assert headers["connection"].lower() == "close"
+
+
+def test_http_1_0_with_transfer_encoding_is_refused(edge: LiveServer) -> None:
+    raw = (
+        b"POST /v1/dutch-roll HTTP/1.0\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n"
+    )
     status, headers, body, _ = _exchange(edge, raw)
     assert status == 400
     _assert_protocol_problem(headers, body, 400)
+    assert b"HTTP/1.0 request may not have a Transfer-Encoding" in body
 
 
-def test_the_protocols_400_and_408_carry_a_request_id_and_a_date(edge: LiveServer) -> None:
-    status, headers, body, _ = _exchange(edge, b"GET /healthz HTTP/1.1\r\nBad Header\r\n\r\n")
-    assert status == 400
-    _assert_protocol_problem(headers, body, 400)
+def test_the_head_timeouts_408_carries_a_request_id_and_a_date(edge: LiveServer) -> None:
     with edge.connect() as sock:  # sends nothing: the head timeout (1 s)
         status, headers, body = read_response(sock)
     assert status == 408
@@ -239,3 +247,93 @@ def test_head_over_tcp_has_the_get_length_and_no_body(edge: LiveServer) -> None:
     )
     assert length > 100
     assert after.startswith(b"HTTP/1.1 200 ")  # no body between the two answers
+
+
+def _half_closed(server: LiveServer, path: str, body: bytes, rid: str) -> tuple[int, bytes]:
+    """POST ``body`` to ``path``, shut down the sending side, read the whole answer."""
+    head = (
+        f"POST {path} HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        f"X-Request-ID: {rid}\r\nContent-Length: {len(body)}\r\n\r\n"
+    ).encode()
+    with server.connect(timeout=30) as sock:
+        sock.sendall(head + body)
+        sock.shutdown(socket.SHUT_WR)
+        status, _, answer = read_response(sock)
+    return status, answer
+
+
+SWEEP = json.dumps(
+    {"aircraft": JET, "parameter": "Cn_beta", "values": {"start": 0.05, "stop": 0.3, "num": 200}}
+).encode()
+
+
+@pytest.mark.parametrize(
+    ("path", "body"),
+    [
+        ("/v1/dutch-roll/batch", json.dumps({"aircraft": [JET] * 60}).encode()),
+        ("/v1/dutch-roll/sweep", SWEEP),
+        ("/v1/dutch-roll", json.dumps(JET).encode()),
+    ],
+    ids=["batch-over-16KB", "sweep", "single"],
+)
+def test_a_half_closed_client_gets_its_whole_answer(
+    edge: LiveServer, path: str, body: bytes
+) -> None:
+    rid = f"half-{path.rsplit('/', 1)[-1]}"
+    status, answer = _half_closed(edge, path, body, rid)
+    assert status == 200
+    json.loads(answer)  # the whole answer, parsed
+    deadline = time.monotonic() + 5
+    while not (lines := [a for a in _access(edge) if a["request_id"] == rid]):
+        assert time.monotonic() < deadline, "no access line"
+        time.sleep(0.05)
+    (line,) = lines
+    assert line["status"] == 200 and "complete" not in line
+
+
+@pytest.mark.parametrize("chunked", [False, True], ids=["content-length", "chunked"])
+def test_an_announced_body_that_never_comes_holds_no_budget(
+    edge: LiveServer, chunked: bool
+) -> None:
+    # 60 MB announced and one byte sent: the batch beside it is answered at its usual speed.
+    framing = "Transfer-Encoding: chunked" if chunked else "Content-Length: 60000000"
+    first = b"1\r\n{\r\n" if chunked else b"{"
+    head = (
+        "POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        f"{framing}\r\n\r\n"
+    ).encode()
+    batch = json.dumps({"aircraft": [JET] * 20}).encode()
+    with httpx.Client(base_url=edge.base, timeout=30) as client:
+        usual = client.post("/v1/dutch-roll/batch", content=batch, headers=JSON_HEADERS)
+        with edge.connect(timeout=30) as hog:
+            hog.sendall(head + first)
+            time.sleep(0.2)
+            t0 = time.monotonic()
+            answer = client.post("/v1/dutch-roll/batch", content=batch, headers=JSON_HEADERS)
+            elapsed = time.monotonic() - t0
+    assert usual.status_code == 200
+    assert answer.status_code == 200 and len(answer.json()["results"]) == 20
+    assert elapsed < 1.0, elapsed  # a busy 503 came after the 5 s wait
+
+
+JSON_HEADERS = {"content-type": "application/json"}
+
+
+def test_a_client_that_half_closes_in_the_middle_of_its_body_is_dropped(edge: LiveServer) -> None:
+    # The body can never be complete: dropped at once, not held to the body timeout (60 s).
+    head = (
+        b"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"X-Request-ID: half-body\r\nContent-Length: 100000\r\n\r\n"
+    )
+    with edge.connect() as sock:
+        sock.sendall(head + b'{"aircraft": [')
+        time.sleep(0.2)
+        sock.shutdown(socket.SHUT_WR)
+        t0 = time.monotonic()
+        closed, _ = closed_within(sock, 5)
+    assert closed and time.monotonic() - t0 < 2
+    deadline = time.monotonic() + 5
+    while not (lines := [a for a in _access(edge) if a["request_id"] == "half-body"]):
+        assert time.monotonic() < deadline, "no access line"
+        time.sleep(0.05)
+    assert lines[0]["status"] == 499
