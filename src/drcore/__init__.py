@@ -28,7 +28,7 @@ from drcore.evaluate import (
 )
 from drcore.examples import examples
 from drcore.inputs import Aircraft
-from drcore.kernel import DEFAULT_METHODS, METHODS, WARNING_CODES
+from drcore.outputs import DEFAULT_METHODS, METHODS, WARNING_CODES
 
 __all__ = [
     "DEFAULT_METHODS",

@@ -19,7 +19,7 @@ from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import evaluate, evaluate_batch
 from drcore.input_table import INPUTS
 from drcore.inputs import suggest
-from drcore.kernel import DEFAULT_METHODS, METHODS
+from drcore.outputs import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
 
 __all__ = ["format_table", "main"]

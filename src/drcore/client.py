@@ -54,7 +54,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import DrcoreError, InputError
 from drcore.inputs import Aircraft
-from drcore.kernel import DEFAULT_METHODS, WARNING_CODES
+from drcore.outputs import DEFAULT_METHODS, WARNING_CODES
 
 try:
     import httpx

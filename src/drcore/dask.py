@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from drcore.errors import InputError
 from drcore.evaluate import evaluate_columns as library_columns
 from drcore.examples import examples
-from drcore.kernel import DEFAULT_METHODS, check_methods
+from drcore.outputs import DEFAULT_METHODS, check_methods
 
 __all__ = ["evaluate_columns", "is_dask"]
 

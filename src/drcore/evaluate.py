@@ -15,17 +15,15 @@ from numpy.typing import ArrayLike, NDArray
 from drcore.errors import InputError
 from drcore.input_table import SENSITIVITY_DEFAULT
 from drcore.inputs import RAW, Aircraft, Batch, in_stability_axes, normalize
-from drcore.kernel import (
+from drcore.kernel import Solution, free_response, solve
+from drcore.outputs import (
     AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
     SENSITIVE,
     WARNING_CODES,
-    Solution,
     check_methods,
     default_outputs,
-    free_response,
     jacobian_columns,
-    solve,
 )
 from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
 from drcore.physics.sensitivity import PARAMETERS
@@ -764,7 +762,7 @@ def warmup() -> None:
     >>> drcore.warmup()
     """
     from drcore.examples import examples
-    from drcore.kernel import METHODS
+    from drcore.outputs import METHODS
 
     light = examples()["light-airplane"]
     # Almost no roll damping: a poor seed, so the exact roots come from LAPACK's rows.

@@ -3,8 +3,9 @@
 :func:`solve` runs the per-aircraft physics of :mod:`drcore.physics` over the input columns with
 numba's ``prange`` (every core by default; ``NUMBA_NUM_THREADS`` sets how many). One aircraft and
 ten million take the same compiled code. The few aircraft whose exact roots Newton-Bairstow does
-not settle are gathered, solved by LAPACK (``numpy.linalg.eigvals``) in one stacked call, and
-passed through the same per-aircraft function, in the same loop, again with those roots.
+not settle are gathered, solved by LAPACK (``numpy.linalg.eigvals``, :mod:`drcore.lapack`) in one
+stacked call, and passed through the same per-aircraft function, in the same loop, again with
+those roots.
 
 The results are contiguous columns, N values per output named in :data:`OUTPUTS` (NaN where a
 quantity does not exist, 0/1 for booleans, a bit per warning code): a float buffer with a row
@@ -14,19 +15,24 @@ so that a caller that wants two fields of a million aircraft holds two columns, 
 and which parts of the work they need (a method's result, its eigenvector, exact's roots), so
 that the rest is not computed.
 
+Here are the loop (:func:`solve`, :class:`Solution`, :func:`parallel`) and one aircraft's free
+response. The output catalogue and :func:`plan` are in :mod:`drcore.outputs`, the compiled
+writers of one aircraft's outputs in :mod:`drcore.writers`, the LAPACK pass in
+:mod:`drcore.lapack`; this module re-exports their names, which it held before.
+
 Compiled functions are cached on disk (numba's ``cache=True``; ``NUMBA_CACHE_DIR`` moves the
 cache). numba checks only the file of the function it caches: after editing a module of
 ``drcore.physics`` in a source checkout, delete the ``*.nbi`` and ``*.nbc`` files under
-``src/drcore`` (``make clean`` does, and removes the virtual environments too).
+``src/drcore`` (``make clean`` does, and removes the virtual environments too). An edit to
+``drcore/outputs.py`` or ``drcore/writers.py`` drops the cache by itself (:mod:`drcore.physics`).
 """
 
 from __future__ import annotations
 
 import contextlib
-import functools
 import math
 import threading
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numba
@@ -34,31 +40,99 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from drcore.errors import InputError
-from drcore.physics import (
-    exact,
-    handling,
-    improved,
-    plausibility,
-    response,
-    sensitivity,
-    traditional,
+# A name imported as itself is re-exported: it was defined here before the output catalogue,
+# the writers and the LAPACK pass moved out, and callers import it from here. solve() calls
+# _lapack_roots through this module's name, so that what drcore.kernel holds is what runs.
+from drcore.lapack import _lapack_roots as _lapack_roots
+from drcore.lapack import _matrices as _matrices
+from drcore.outputs import _ERRORS_END as _ERRORS_END
+from drcore.outputs import _HQ_END as _HQ_END
+from drcore.outputs import _IM as _IM
+from drcore.outputs import _INDEX as _INDEX
+from drcore.outputs import _M as _M
+from drcore.outputs import _NM as _NM
+from drcore.outputs import _O as _O
+from drcore.outputs import _RE as _RE
+from drcore.outputs import _SINGLE as _SINGLE
+from drcore.outputs import _VECTOR_END as _VECTOR_END
+from drcore.outputs import AGREES as AGREES
+from drcore.outputs import AIRCRAFT_BASE as AIRCRAFT_BASE
+from drcore.outputs import (
+    AIRCRAFT_OUTPUTS,
+    APPROXIMATIONS,
+    DEFAULT_METHODS,
+    METHODS,
+    MODE_OUTPUTS,
+    OTHER_OUTPUTS,
+    OUTPUTS,
+    RATIO_OUTPUTS,
+    WARNING_CODES,
+    check_methods,
+    jacobian_columns,
+    offset,
+    written,
 )
+from drcore.outputs import COMPONENTS as COMPONENTS
+from drcore.outputs import ERRORS as ERRORS
+from drcore.outputs import EVALUABLE as EVALUABLE
+from drcore.outputs import EXACT as EXACT
+from drcore.outputs import FULL as FULL
+from drcore.outputs import HQ as HQ
+from drcore.outputs import HQ_OTHER as HQ_OTHER
+from drcore.outputs import HQ_QUANTITIES as HQ_QUANTITIES
+from drcore.outputs import IMPROVED as IMPROVED
+from drcore.outputs import LAM as LAM
+from drcore.outputs import LAM2 as LAM2
+from drcore.outputs import NSENS as NSENS
+from drcore.outputs import OSCILLATORY as OSCILLATORY
+from drcore.outputs import OTHER_COUPLED as OTHER_COUPLED
+from drcore.outputs import OTHER_OK as OTHER_OK
+from drcore.outputs import PART_EXACT as PART_EXACT
+from drcore.outputs import PART_HQ as PART_HQ
+from drcore.outputs import PART_MODE as PART_MODE
+from drcore.outputs import PART_PLAUSIBLE as PART_PLAUSIBLE
+from drcore.outputs import PART_SENS_EXACT as PART_SENS_EXACT
+from drcore.outputs import PART_SENS_IMPROVED as PART_SENS_IMPROVED
+from drcore.outputs import PART_VECTOR as PART_VECTOR
+from drcore.outputs import PER_S as PER_S
+from drcore.outputs import PHI_BETA as PHI_BETA
+from drcore.outputs import RATIO_BASE as RATIO_BASE
+from drcore.outputs import ROLL as ROLL
+from drcore.outputs import ROLL_SPIRAL as ROLL_SPIRAL
+from drcore.outputs import SENS as SENS
+from drcore.outputs import SENSITIVE as SENSITIVE
+from drcore.outputs import SIGMA as SIGMA
+from drcore.outputs import SPIRAL as SPIRAL
+from drcore.outputs import TRADITIONAL as TRADITIONAL
+from drcore.outputs import VECTOR as VECTOR
+from drcore.outputs import W_COUPLED as W_COUPLED
+from drcore.outputs import W_DISAGREES as W_DISAGREES
+from drcore.outputs import W_DIVERGENT as W_DIVERGENT
+from drcore.outputs import W_IMP as W_IMP
+from drcore.outputs import W_NONOSC as W_NONOSC
+from drcore.outputs import W_NOT_EVALUABLE as W_NOT_EVALUABLE
+from drcore.outputs import W_TRAD as W_TRAD
+from drcore.outputs import W_UNRELIABLE as W_UNRELIABLE
+from drcore.outputs import W_VECTOR as W_VECTOR
+from drcore.outputs import WARNINGS as WARNINGS
+from drcore.outputs import WITHIN as WITHIN
+from drcore.outputs import Plan as Plan
+from drcore.outputs import _parts as _parts
+from drcore.outputs import default_outputs as default_outputs
+from drcore.outputs import plan as plan
+from drcore.physics import exact, improved, plausibility, response, traditional
 from drcore.physics.checks import RAW, resolve, resolve_condition
-from drcore.physics.modes import (
-    LN2,
-    NAN,
-    STATES,
-    Pair,
-    Quantities,
-    closed_form_eigenvector,
-    modulus,
-    normalize,
-    null_vector,
-    phase_degrees,
-    quantities,
-)
-from drcore.physics.ratios import RATIO_NAMES, Ratios, eq1, primed, state4
+from drcore.physics.modes import NAN, Pair, modulus, quantities
+from drcore.physics.ratios import Ratios, eq1, primed
+from drcore.writers import _errors as _errors
+from drcore.writers import _handling as _handling
+from drcore.writers import _handling_other as _handling_other
+from drcore.writers import _mode as _mode
+from drcore.writers import _other as _other
+from drcore.writers import _put as _put
+from drcore.writers import _put_complex as _put_complex
+from drcore.writers import _roll_spiral as _roll_spiral
+from drcore.writers import _sensitivities as _sensitivities
 
 __all__ = [
     "AIRCRAFT_OUTPUTS",
@@ -80,139 +154,6 @@ __all__ = [
     "written",
 ]
 
-METHODS = ("exact", "traditional", "improved", "full")
-DEFAULT_METHODS = ("exact", "traditional", "improved")
-APPROXIMATIONS = ("traditional", "improved")
-WARNING_CODES = (
-    "traditional_outside_validity",
-    "improved_outside_validity",
-    "non_oscillatory",
-    "divergent",
-    "not_evaluable",
-    "roll_spiral_coupled",
-    "eigenvector_unavailable",
-    "approximation_disagrees",
-    "improved_unreliable",
-)
-
-HQ_QUANTITIES = ("damping_ratio", "zeta_omega_n", "natural_frequency")
-"""The Dutch-roll requirements of MIL-F-8785C Table VI, in report order."""
-
-MODE_OUTPUTS = (
-    "evaluable",
-    "oscillatory",
-    "eigenvalue.re",
-    "eigenvalue.im",
-    "other_root.re",
-    "other_root.im",
-    "eigenvalue_per_s.re",
-    "eigenvalue_per_s.im",
-    "damping_rate_per_s",
-    "damped_frequency_rad_s",
-    "natural_frequency_rad_s",
-    "damping_ratio",
-    "period_s",
-    "time_to_half_s",
-    "time_to_double_s",
-    "phi_beta_ratio",
-    "within_validity",
-    "agrees_with_exact",
-    *(f"eigenvector.{s}.{part}" for s in STATES for part in ("re", "im", "magnitude", "phase_deg")),
-    "error_vs_exact.eigenvalue",
-    "error_vs_exact.damping_rate",
-    "error_vs_exact.damped_frequency",
-    "components.R_Ds",
-    "components.R_Dc",
-    "components.R_Dp",
-    "components.yaw_damping_per_s",
-    "components.coupling_damping_per_s",
-    "components.phase_damping_per_s",
-    "hq.level",
-    *(f"hq.{q}.{part}" for q in HQ_QUANTITIES for part in ("value", "min1", "min2", "min3")),
-    "hq.omega_n2_phi_beta",
-    *(f"d.{q}.{p}" for q in sensitivity.QUANTITIES for p in sensitivity.PARAMETERS),
-    "warnings",
-)
-"""A method's outputs; ``warnings`` holds a bit per :data:`WARNING_CODES` entry."""
-_SINGLE = (
-    "eigenvalue",
-    "eigenvalue_per_s",
-    "time_constant_s",
-    "time_to_half_s",
-    "time_to_double_s",
-)
-OTHER_OUTPUTS = (
-    "ok",
-    "coupled",
-    *(f"{mode}.{key}" for mode in ("roll", "spiral") for key in _SINGLE),
-    "roll_spiral.eigenvalue.re",
-    "roll_spiral.eigenvalue.im",
-    "roll_spiral.eigenvalue_per_s.re",
-    "roll_spiral.eigenvalue_per_s.im",
-    "roll_spiral.damping_rate_per_s",
-    "roll_spiral.damped_frequency_rad_s",
-    "roll_spiral.natural_frequency_rad_s",
-    "roll_spiral.damping_ratio",
-    "roll_spiral.period_s",
-    "roll_spiral.time_to_half_s",
-    "roll_spiral.time_to_double_s",
-    "hq.class",
-    "hq.category",
-    "hq.phase",
-    *(f"hq.{mode}.{part}" for mode, value in (
-        ("roll", "time_constant_s"), ("spiral", "time_to_double_s"), ("roll_spiral", "value"),
-    ) for part in ("level", value, "limit1", "limit2", "limit3")),
-)  # fmt: skip
-"""The other lateral modes, from the exact solver (or the full one without it)."""
-RATIO_OUTPUTS = (*RATIO_NAMES, "time_scale_s")
-AIRCRAFT_OUTPUTS = (*plausibility.CODES, *plausibility.VALUES, *plausibility.QUOTED)
-"""The aircraft's plausibility (:mod:`drcore.physics.plausibility`): a word per warning code,
-the combinations' values, and what its messages quote."""
-
-_NM = len(MODE_OUTPUTS)
-OUTPUTS = (
-    *(f"{m}.{name}" for m in METHODS for name in MODE_OUTPUTS),
-    *(f"other.{name}" for name in OTHER_OUTPUTS),
-    *(f"ratios.{name}" for name in RATIO_OUTPUTS),
-    *(f"aircraft.{name}" for name in AIRCRAFT_OUTPUTS),
-)
-"""Every output the kernel can write, in slot order: method blocks, other modes, ratios, the
-aircraft's plausibility."""
-
-_M = {name: i for i, name in enumerate(MODE_OUTPUTS)}
-EVALUABLE = _M["evaluable"]
-OSCILLATORY = _M["oscillatory"]
-LAM = _M["eigenvalue.re"]
-LAM2 = _M["other_root.re"]
-PER_S = _M["eigenvalue_per_s.re"]
-SIGMA = _M["damping_rate_per_s"]
-PHI_BETA = _M["phi_beta_ratio"]
-WITHIN = _M["within_validity"]
-AGREES = _M["agrees_with_exact"]
-VECTOR = _M["eigenvector.beta.re"]
-ERRORS = _M["error_vs_exact.eigenvalue"]
-COMPONENTS = _M["components.R_Ds"]
-HQ = _M["hq.level"]
-SENS = _M[f"d.{sensitivity.QUANTITIES[0]}.{sensitivity.PARAMETERS[0]}"]
-NSENS = len(sensitivity.QUANTITIES) * len(sensitivity.PARAMETERS)
-SENSITIVE = ("exact", "improved")
-"""The methods with sensitivities (SPEC section 9)."""
-WARNINGS = _M["warnings"]
-_VECTOR_END = _M["eigenvector.psi.phase_deg"] + 1
-_ERRORS_END = _M["error_vs_exact.damped_frequency"] + 1
-_HQ_END = _M["hq.omega_n2_phi_beta"] + 1
-_O = {name: i + len(METHODS) * _NM for i, name in enumerate(OTHER_OUTPUTS)}
-OTHER_OK = _O["ok"]
-OTHER_COUPLED = _O["coupled"]
-ROLL = _O["roll.eigenvalue"]
-SPIRAL = _O["spiral.eigenvalue"]
-ROLL_SPIRAL = _O["roll_spiral.eigenvalue.re"]
-HQ_OTHER = _O["hq.class"]
-RATIO_BASE = len(METHODS) * _NM + len(OTHER_OUTPUTS)
-AIRCRAFT_BASE = RATIO_BASE + len(RATIO_OUTPUTS)
-EXACT, TRADITIONAL, IMPROVED, FULL = range(4)
-(W_TRAD, W_IMP, W_NONOSC, W_DIVERGENT, W_NOT_EVALUABLE, W_COUPLED, W_VECTOR, W_DISAGREES,
- W_UNRELIABLE) = (1 << j for j in range(len(WARNING_CODES)))  # fmt: skip
 UNRELIABLE_STEP = 0.07
 """The improved root is flagged unreliable when one Newton step on Eq. 1's quartic would move
 it by more than this fraction of its size (:func:`drcore.physics.exact.newton_step`): on wide
@@ -227,47 +168,6 @@ SERIAL_ROWS = 2 * ROWS_PER_THREAD
 """The compiled loops run fewer aircraft than this serially, on the calling thread: the
 parallel region's launch (some 6 us, and 7 us more to change numba's thread count around it)
 is then more than the work it would share."""
-# Which optional groups of outputs a call wants at all (bits of ``parts``), decided once per
-# call from the slots rather than by testing every slot of the group for every aircraft.
-PART_SENS_EXACT = 1
-PART_SENS_IMPROVED = 2
-PART_HQ = 4
-PART_EXACT = 8
-"""Exact's roots are wanted: for its own outputs, the other modes it gives, an approximation's
-agreement, errors or warnings, or full's outputs beside another method (a row that either
-solver hands to LAPACK is solved again with LAPACK's roots for both)."""
-PART_MODE = 16
-"""Shifted by the method's index in :data:`METHODS`: the method has a wanted output."""
-PART_VECTOR = 256
-"""Shifted likewise: the method's eigenvector is wanted (the vector itself, |phi/beta|, the
-handling qualities that use it, or the warnings, one of which says whether it exists)."""
-PART_PLAUSIBLE = 4096
-"""The aircraft's plausibility is wanted (:data:`AIRCRAFT_OUTPUTS`)."""
-
-
-def offset(method: str) -> int:
-    """Where ``method``'s block of :data:`MODE_OUTPUTS` starts among :data:`OUTPUTS`."""
-    return METHODS.index(method) * _NM
-
-
-@njit(cache=True, error_model="numpy")
-def _put(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, value: float
-) -> None:
-    """Real output ``k`` of aircraft ``i`` into its row of ``out``, if wanted."""
-    s = slots[k]
-    if s >= 0:
-        out[s, i] = value
-
-
-@njit(cache=True, error_model="numpy")
-def _put_complex(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, z: complex
-) -> None:
-    """Complex output ``k`` (the ``.re`` of a pair) into its row of ``zout``, if wanted."""
-    s = slots[k]
-    if s >= 0:
-        zout[s, i] = z
 
 
 @njit(cache=True, error_model="numpy")
@@ -288,202 +188,6 @@ def _exact_roots(r: Ratios, estimate: Pair, use_w: bool, w: np.ndarray) -> tuple
 
 
 @njit(cache=True, error_model="numpy")
-def _mode(
-    out: np.ndarray,
-    zout: np.ndarray,
-    slots: np.ndarray,
-    i: int,
-    base: int,
-    r: Ratios,
-    p: Pair,
-    within: bool,
-    kind: int,
-    flags: int,
-    agreement: float,
-    hq: np.ndarray,
-    parts: int,
-) -> Quantities:
-    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
-    ``agreement`` is :func:`agrees` against exact (NaN for exact and full themselves); the
-    eigenvector only where ``parts`` has the method's ``PART_VECTOR`` bit (``kind`` is its index
-    in :data:`METHODS`). Returns the pair's quantities."""
-    inv_ts = 1.0 / r.ts
-    q = quantities(p, inv_ts)
-    _put(out, zout, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
-    _put(out, zout, slots, base + OSCILLATORY, i, (1.0 if p.oscillatory else 0.0) if p.ok else NAN)
-    _put_complex(out, zout, slots, base + LAM, i, p.lam if p.ok else complex(NAN, NAN))
-    _put_complex(out, zout, slots, base + LAM2, i, p.lam2 if p.ok else complex(NAN, NAN))
-    _put_complex(out, zout, slots, base + PER_S, i, q.per_s)
-    _put(out, zout, slots, base + SIGMA, i, q.damping_rate)
-    _put(out, zout, slots, base + SIGMA + 1, i, q.damped_frequency)
-    _put(out, zout, slots, base + SIGMA + 2, i, q.natural_frequency)
-    _put(out, zout, slots, base + SIGMA + 3, i, q.damping_ratio)
-    _put(out, zout, slots, base + SIGMA + 4, i, q.period)
-    _put(out, zout, slots, base + SIGMA + 5, i, q.time_to_half)
-    _put(out, zout, slots, base + SIGMA + 6, i, q.time_to_double)
-    _put(out, zout, slots, base + WITHIN, i, 1.0 if within else 0.0)
-    _put(out, zout, slots, base + AGREES, i, agreement)
-    bits = flags
-    if agreement == 0.0:
-        bits |= W_DISAGREES
-    if not p.ok:
-        bits |= W_NOT_EVALUABLE
-    else:
-        if not p.oscillatory:
-            bits |= W_NONOSC
-        if p.lam.real > 0.0:
-            bits |= W_DIVERGENT
-    # The eigenvector: Eq. 7 (traditional), Eqs. 12-13 (improved), and for the exact roots
-    # Eqs. 12-13 or, where beta is a poor anchor, the null vector.
-    vok = False
-    ratio = NAN
-    vec = (0j, 0j, 0j, 0j, 0j, 0j)
-    if p.ok and parts & (PART_VECTOR << kind):
-        if kind == TRADITIONAL:
-            v, vok = traditional.eigenvector(r, p.lam)
-        else:
-            v, vok = closed_form_eigenvector(r, p.lam)
-            if not vok and (kind in (EXACT, FULL)):
-                v, vok = null_vector(r, p.lam)
-        if vok:
-            b = modulus(v[0])
-            # |phi / beta| before normalization, which scales both alike.
-            ratio = modulus(v[4]) / b if b > 0.0 else NAN
-            vec, vok = normalize(v)
-        if not vok:
-            bits |= W_VECTOR
-            ratio = NAN
-    _put(out, zout, slots, base + PHI_BETA, i, ratio)
-    _put(out, zout, slots, base + WARNINGS, i, float(bits))
-    if parts & PART_HQ:
-        _handling(out, zout, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
-    for j in range(6):  # each component: re and im, and where wanted magnitude and phase
-        k = base + VECTOR + 4 * j
-        z = vec[j] if vok else complex(NAN, NAN)
-        _put_complex(out, zout, slots, k, i, z)
-        if slots[k + 2] >= 0:  # (the report's, not the columns')
-            _put(out, zout, slots, k + 2, i, modulus(z) if vok else NAN)
-        if slots[k + 3] >= 0:
-            _put(out, zout, slots, k + 3, i, phase_degrees(z) if vok else NAN)
-    return q
-
-
-@njit(cache=True, error_model="numpy")
-def _sensitivities(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, base: int, i: int, x: np.ndarray,
-    cond: tuple[float, float, float], r: Ratios, p: Pair, kind: int,
-) -> None:  # fmt: skip
-    """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted
-    (``cond``: the aircraft's resolved mass, density and gravity)."""
-    k0 = base + SENS
-    d = np.empty((4, len(sensitivity.PARAMETERS)))
-    g = np.zeros(9, dtype=np.complex128)
-    ok = p.ok and p.oscillatory
-    if ok:
-        if kind == EXACT:
-            ok = sensitivity.exact_dlam(r, p.lam, g)
-        else:
-            ok = sensitivity.improved_dlam(r, g)
-    if ok:
-        mass, rho, grav = cond
-        jac = np.empty((9, len(sensitivity.PARAMETERS)))
-        dts = np.empty(len(sensitivity.PARAMETERS))
-        sensitivity.input_jacobian(r, mass, rho, grav, x, jac, dts)
-        sensitivity.dimensional(p.lam, r.ts, g, jac, dts, d)
-    else:
-        d[:, :] = NAN
-    n = len(sensitivity.PARAMETERS)
-    for q in range(4):
-        for j in range(n):
-            v = d[q, j]
-            _put(out, zout, slots, k0 + q * n + j, i, v if math.isfinite(v) else NAN)
-
-
-@njit(cache=True, error_model="numpy")
-def _handling(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, hq: np.ndarray,
-    zeta: float, wn: float, phi_beta: float,
-) -> None:  # fmt: skip
-    """MIL-F-8785C Table VI for one method's Dutch roll (``hq``: class, category, phase)."""
-    if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
-        for j in range(14):
-            _put(out, zout, slots, k + j, i, NAN)
-        return
-    ok = math.isfinite(zeta) and math.isfinite(wn) and math.isfinite(phi_beta)
-    m = handling.dutch_roll_minima(hq[0], hq[1], hq[2], wn, phi_beta)
-    _put(out, zout, slots, k, i, handling.dutch_roll_level(zeta, wn, m) if ok else NAN)
-    values = (zeta, zeta * wn, wn)
-    minima = (m.zeta, m.zeta_omega_n, m.omega_n)
-    for j in range(3):
-        _put(out, zout, slots, k + 1 + 4 * j, i, values[j] if ok else NAN)
-        for L in range(3):
-            _put(out, zout, slots, k + 2 + 4 * j + L, i, minima[j][L] if ok else NAN)
-    _put(out, zout, slots, k + 13, i, wn * wn * phi_beta if ok else NAN)
-
-
-@njit(cache=True, error_model="numpy")
-def _handling_other(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray, r: Ratios,
-    sol: exact.Exact,
-) -> None:  # fmt: skip
-    """MIL-F-8785C Tables VII-VIII and the roll-spiral rule, from the exact solver's modes."""
-    k = HQ_OTHER
-    if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
-        for j in range(18):
-            _put(out, zout, slots, k + j, i, NAN)
-        return
-    _put(out, zout, slots, k, i, float(hq[0]))
-    _put(out, zout, slots, k + 1, i, float(hq[1]))
-    _put(out, zout, slots, k + 2, i, float(hq[2]))
-    single = sol.dutch.ok and not sol.coupled
-    coupled = sol.dutch.ok and sol.coupled
-    # The roll mode: its time constant, where it converges.
-    rs = sol.roll.real / r.ts if single else NAN
-    tau = -1.0 / rs if rs < 0.0 else NAN
-    limits = handling.roll_maxima(hq[0], hq[1])
-    _put(out, zout, slots, k + 3, i, handling.level_at_most(tau, limits) if single else NAN)
-    _put(out, zout, slots, k + 4, i, tau)
-    for L in range(3):
-        _put(out, zout, slots, k + 5 + L, i, limits[L] if single else NAN)
-    # The spiral: its time to double, where it diverges (a convergent one meets Level 1).
-    limits = handling.spiral_minima(hq[1])
-    level, t2 = handling.spiral_level(sol.spiral.real / r.ts if single else NAN, limits)
-    _put(out, zout, slots, k + 8, i, level)
-    _put(out, zout, slots, k + 9, i, t2)
-    for L in range(3):
-        _put(out, zout, slots, k + 10 + L, i, limits[L] if single else NAN)
-    # The coupled roll-spiral oscillation: its zeta omega_n, the damping rate.
-    zw = -sol.roll.real / r.ts if coupled else NAN
-    limits = handling.ROLL_SPIRAL_MIN
-    _put(out, zout, slots, k + 13, i, handling.level_at_least(zw, limits) if coupled else NAN)
-    _put(out, zout, slots, k + 14, i, zw)
-    for L in range(3):
-        _put(out, zout, slots, k + 15 + L, i, limits[L] if coupled else NAN)
-
-
-@njit(cache=True, error_model="numpy")
-def _errors(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, base: int, p: Pair,
-    qa: Quantities, e: Pair, qe: Quantities,
-) -> None:  # fmt: skip
-    """Relative errors against exact: |d lambda| / |lambda|, and signed for sigma and omega_d
-    (``qa``, ``qe``: the quantities of the approximation's pair ``p`` and of exact's ``e``)."""
-    if not (p.ok and e.ok):
-        for j in range(3):
-            _put(out, zout, slots, base + ERRORS + j, i, NAN)
-        return
-    _put(out, zout, slots, base + ERRORS, i, modulus(p.lam - e.lam) / modulus(e.lam))
-    _put(
-        out, zout, slots, base + ERRORS + 1, i,
-        (qa.damping_rate - qe.damping_rate) / abs(qe.damping_rate),
-    )  # fmt: skip
-    _put(
-        out, zout, slots, base + ERRORS + 2, i,
-        (qa.damped_frequency - qe.damped_frequency) / abs(qe.damped_frequency),
-    )  # fmt: skip
-
-
-@njit(cache=True, error_model="numpy")
 def agrees(p: Pair, e: Pair) -> float:
     """1 when the approximate root ``p`` agrees with the exact ``e`` (relative error at most
     :data:`AGREEMENT_LIMIT`, damping of the same sign, a zero real part agreeing with either),
@@ -496,53 +200,6 @@ def agrees(p: Pair, e: Pair) -> float:
     close = modulus(p.lam - e.lam) <= AGREEMENT_LIMIT * size
     same_sign = p.lam.real * e.lam.real >= 0.0
     return 1.0 if close and same_sign else 0.0
-
-
-@njit(cache=True, error_model="numpy")
-def _roll_spiral(r: Ratios, sol: exact.Exact) -> tuple[float, float, bool]:
-    """The roll and spiral roots' real parts in 1/s, and whether the other modes exist (the
-    Dutch roll found, both roots finite)."""
-    rs_roll = sol.roll.real / r.ts
-    rs_spiral = sol.spiral.real / r.ts
-    ok = (
-        sol.dutch.ok
-        and math.isfinite(rs_roll)
-        and math.isfinite(rs_spiral)
-        and math.isfinite(sol.roll.imag / r.ts)
-        and math.isfinite(sol.spiral.imag / r.ts)
-    )
-    return rs_roll, rs_spiral, ok
-
-
-@njit(cache=True, error_model="numpy")
-def _other(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, r: Ratios, sol: exact.Exact
-) -> None:
-    """Roll, spiral and a coupled roll-spiral pair; a mode is reported whole or not at all."""
-    rs_roll, rs_spiral, ok = _roll_spiral(r, sol)
-    coupled = ok and sol.coupled
-    single = ok and not sol.coupled
-    _put(out, zout, slots, OTHER_OK, i, 1.0 if ok else 0.0)
-    _put(out, zout, slots, OTHER_COUPLED, i, 1.0 if coupled else 0.0)
-    for k, root, rs in ((ROLL, sol.roll, rs_roll), (SPIRAL, sol.spiral, rs_spiral)):
-        t = -1.0 / rs
-        decays = single and rs < 0.0
-        _put(out, zout, slots, k, i, root.real if single else NAN)
-        _put(out, zout, slots, k + 1, i, rs if single else NAN)
-        _put(out, zout, slots, k + 2, i, t if decays else NAN)
-        _put(out, zout, slots, k + 3, i, LN2 * t if decays else NAN)
-        _put(out, zout, slots, k + 4, i, -LN2 * t if single and rs > 0.0 else NAN)
-    pair = Pair(sol.roll, sol.spiral, coupled, coupled)
-    q = quantities(pair, 1.0 / r.ts)
-    _put_complex(out, zout, slots, ROLL_SPIRAL, i, sol.roll if coupled else complex(NAN, NAN))
-    _put_complex(out, zout, slots, ROLL_SPIRAL + 2, i, q.per_s)
-    _put(out, zout, slots, ROLL_SPIRAL + 4, i, q.damping_rate)
-    _put(out, zout, slots, ROLL_SPIRAL + 5, i, q.damped_frequency)
-    _put(out, zout, slots, ROLL_SPIRAL + 6, i, q.natural_frequency)
-    _put(out, zout, slots, ROLL_SPIRAL + 7, i, q.damping_ratio)
-    _put(out, zout, slots, ROLL_SPIRAL + 8, i, q.period)
-    _put(out, zout, slots, ROLL_SPIRAL + 9, i, q.time_to_half)
-    _put(out, zout, slots, ROLL_SPIRAL + 10, i, q.time_to_double)
 
 
 @njit(cache=True, error_model="numpy")
@@ -747,19 +404,6 @@ def _unset_column(
 
 
 @njit(cache=True, error_model="numpy")
-def _matrices(
-    raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, rows: np.ndarray, a: np.ndarray
-) -> None:
-    """The (beta, pbar, rbar, phi) blocks of Eq. 1 (a[t, 0]) and of the full model (a[t, 1])
-    for the aircraft ``rows``."""
-    for t in range(rows.shape[0]):
-        i = rows[t]
-        _, r = resolve(raw[i], given[i], imperial[i])
-        state4(eq1(r), a[t, 0])
-        state4(primed(r), a[t, 1])
-
-
-@njit(cache=True, error_model="numpy")
 def _response(
     raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray, dt: float,
     out: np.ndarray,
@@ -811,38 +455,6 @@ def _threads(n: int) -> Iterator[bool]:
         finally:
             if use != threads:
                 numba.set_num_threads(threads)
-
-
-@dataclass(frozen=True, slots=True)
-class Plan:
-    """Where the kernel puts the outputs a call wants (:func:`plan`).
-
-    ``slots[k]`` is output ``OUTPUTS[k]``'s place in the order the caller wanted the outputs
-    (-1: not wanted).
-    ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
-    both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
-    ``methods``: the methods' bits (1 << METHODS.index); ``parts``: the ``PART_*`` bits of the
-    optional groups wanted. ``position[k]``: output ``OUTPUTS[k]``'s column in
-    :meth:`Solution.matrix` (-1: not wanted).
-    """
-
-    methods: int
-    slots: NDArray[np.int64]
-    place: NDArray[np.int64]
-    n_real: int
-    n_complex: int
-    parts: int
-    position: NDArray[np.int64]
-
-    def where(self, name: str) -> tuple[str, int]:
-        """Where output ``name`` is written: ``("real", row)`` in the real buffer, or ``("re",
-        row)`` / ``("im", row)`` for a part of row ``row`` of the complex buffer."""
-        k = _INDEX[name]
-        if self.slots[k] < 0:
-            raise KeyError(name)
-        if k in _IM:
-            return "im", int(self.place[k - 1])
-        return "re" if k in _RE else "real", int(self.place[k])
 
 
 @dataclass(frozen=True, slots=True)
@@ -909,31 +521,6 @@ class Solution:
         """NaN in every output of the aircraft ``rows``."""
         self.real[:, rows] = np.nan
         self.cplx[:, rows] = complex(np.nan, np.nan)
-
-
-_INDEX = {name: k for k, name in enumerate(OUTPUTS)}
-_RE = frozenset(
-    k for k, name in enumerate(OUTPUTS[:-1])
-    if name.endswith(".re") and OUTPUTS[k + 1] == f"{name[:-3]}.im"
-)  # fmt: skip
-"""The ``.re`` of each complex output; its ``.im`` is the next."""
-_IM = frozenset(k + 1 for k in _RE)
-
-
-def check_methods(methods: Iterable[str] | str) -> tuple[str, ...]:
-    """The requested methods, checked and de-duplicated in order."""
-    if isinstance(methods, str):
-        methods = (methods,)
-    out: list[str] = []
-    for m in methods:
-        if not isinstance(m, str) or m not in METHODS:
-            allowed = ", ".join(f"'{x}'" for x in METHODS)
-            raise InputError("methods", f"a list of {allowed}", repr(m)[:60])
-        if m not in out:
-            out.append(m)
-    if not out:
-        raise InputError("methods", "at least one method", "an empty list")
-    return tuple(out)
 
 
 def solve(
@@ -1003,133 +590,3 @@ _ALL = np.empty(0, dtype=np.int64)
 _NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
 _NO_HQ = np.full((1, 3), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""
-
-
-@functools.lru_cache(maxsize=256)
-def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool = False) -> Plan:
-    """Where :func:`solve` puts the outputs ``wanted`` (default :func:`default_outputs`)."""
-    # A name asked for twice gets one slot: the matrix has a column per distinct output.
-    names = default_outputs(methods, with_hq) if wanted is None else tuple(dict.fromkeys(wanted))
-    slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
-    for s, name in enumerate(names):
-        slots[_INDEX[name]] = s
-    # A complex output is written whole when either part is wanted: both get a column.
-    for k in _RE:
-        if slots[k] >= 0 or slots[k + 1] >= 0:
-            for j in (k, k + 1):
-                if slots[j] < 0:
-                    slots[j] = slots.max() + 1
-    place = np.full(len(OUTPUTS), -1, dtype=np.int64)
-    n_real = n_complex = 0
-    for k in np.flatnonzero(slots >= 0).tolist():
-        if k in _RE:
-            place[k] = n_complex
-            n_complex += 1
-        elif k not in _IM:
-            place[k] = n_real
-            n_real += 1
-    # The matrix's columns: the real rows, then the complex rows' real parts, then their
-    # imaginary parts.
-    position = np.full(len(OUTPUTS), -1, dtype=np.int64)
-    for k in np.flatnonzero(slots >= 0).tolist():
-        if k in _IM:
-            position[k] = n_real + n_complex + place[k - 1]
-        else:
-            position[k] = place[k] + (n_real if k in _RE else 0)
-    bits = sum(1 << METHODS.index(m) for m in methods)
-    return Plan(bits, slots, place, n_real, n_complex, _parts(methods, slots), position)
-
-
-def _parts(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
-    """The ``PART_*`` bits of the wanted ``slots``: which parts of the work a call needs."""
-    parts = 0
-    for m, bit in (("exact", PART_SENS_EXACT), ("improved", PART_SENS_IMPROVED)):
-        k = offset(m) + SENS
-        if (slots[k : k + NSENS] >= 0).any():
-            parts |= bit
-    if any(slots[_INDEX[name]] >= 0 for name in OUTPUTS if ".hq." in name):
-        parts |= PART_HQ
-    exact_wanted = False
-    others = bool((slots[OTHER_OK:RATIO_BASE] >= 0).any())
-    for j, m in enumerate(METHODS):
-        if m not in methods:
-            continue
-        block = slots[offset(m) : offset(m) + _NM] >= 0
-        if block.any():
-            parts |= PART_MODE << j
-        vector = block[VECTOR:_VECTOR_END], block[HQ:_HQ_END], block[[PHI_BETA, WARNINGS]]
-        if any(part.any() for part in vector):
-            parts |= PART_VECTOR << j
-        if m == "exact":
-            exact_wanted |= bool(block.any() or others)
-        elif m in APPROXIMATIONS:
-            exact_wanted |= bool(block[[AGREES, WARNINGS]].any() or block[ERRORS:_ERRORS_END].any())
-    # A row where either solver needs LAPACK is solved again with LAPACK's roots for both: full's
-    # outputs (and the other modes it gives without exact) are the whole answer's only when
-    # exact runs as it would there, that is whenever another method is asked for.
-    if "full" in methods and len(methods) > 1:
-        exact_wanted |= bool(parts & (PART_MODE << FULL) or ("exact" not in methods and others))
-    if (slots[AIRCRAFT_BASE:] >= 0).any():
-        parts |= PART_PLAUSIBLE
-        # Its roll and spiral come from exact, or from full alone (beside another method, full
-        # runs as it would with exact: above).
-        exact_wanted |= methods != ("full",)
-    return parts | (PART_EXACT if exact_wanted else 0)
-
-
-def _lapack_roots(
-    raw: NDArray[np.float64], given: NDArray[np.bool_], imperial: NDArray[np.bool_],
-    rows: NDArray[np.intp],
-) -> NDArray[np.complex128]:  # fmt: skip
-    """The four non-zero roots of both models for the aircraft ``rows``, (k, 2, 4), by LAPACK;
-    NaN for a matrix LAPACK fails on."""
-    a = np.empty((rows.size, 2, 4, 4))
-    _matrices(raw, given, imperial, rows.astype(np.int64), a)
-    with np.errstate(all="ignore"):
-        finite = np.isfinite(a).all(axis=(2, 3))
-        a[~finite] = np.eye(4)
-        try:
-            w = np.linalg.eigvals(a)
-        except np.linalg.LinAlgError:
-            w = np.full((rows.size, 2, 4), np.nan + 0j)
-            for t, m in np.ndindex(rows.size, 2):  # only when LAPACK failed on some matrix
-                with contextlib.suppress(np.linalg.LinAlgError):
-                    w[t, m] = np.linalg.eigvals(a[t, m])
-    w = np.asarray(w, dtype=np.complex128)
-    w[~finite] = np.nan
-    return w
-
-
-def jacobian_columns(quantity: str, parameter: str) -> str:
-    """The columnar answer's name of d quantity / d parameter."""
-    return f"d_{quantity}_d_{parameter}"
-
-
-def written(method: str, methods: tuple[str, ...], with_hq: bool = False) -> tuple[str, ...]:
-    """The :data:`MODE_OUTPUTS` the kernel writes for ``method`` when ``methods`` run: errors
-    against exact only for an approximation beside exact, components only for improved,
-    handling qualities only when asked for."""
-    errors = method in APPROXIMATIONS and "exact" in methods
-    return tuple(
-        name
-        for name in MODE_OUTPUTS
-        if (errors or not name.startswith("error_vs_exact."))
-        and (method in APPROXIMATIONS or name != "agrees_with_exact")
-        and (with_hq or not name.startswith("hq."))
-        and not name.startswith("d.")
-        and (method == "improved" or not name.startswith("components."))
-    )
-
-
-def default_outputs(methods: Iterable[str], with_hq: bool = False) -> list[str]:
-    """Every output of ``methods``, of the other modes when exact or full is among them, the
-    ratios and the aircraft's plausibility (and the handling qualities, ``with_hq``)."""
-    chosen = tuple(methods)
-    names = [f"{m}.{name}" for m in chosen for name in written(m, chosen, with_hq)]
-    if "exact" in chosen or "full" in chosen:
-        names += [f"other.{name}" for name in OTHER_OUTPUTS if not name.startswith("hq.")]
-    if with_hq:
-        names += [f"other.{name}" for name in OTHER_OUTPUTS if name.startswith("hq.")]
-    names += [f"ratios.{name}" for name in RATIO_OUTPUTS]
-    names += [f"aircraft.{name}" for name in AIRCRAFT_OUTPUTS]
-    return names

@@ -1,4 +1,5 @@
-"""drcore's compiled cache follows the input table: an edited table drops it."""
+"""drcore's compiled cache follows the input table, the output catalogue and the writers (read
+by compiled functions of other files): an edited one drops it."""
 
 from __future__ import annotations
 
@@ -8,9 +9,15 @@ import subprocess
 import sys
 from pathlib import Path
 
-from drcore import input_table
+import drcore
 
 IMPORT = [sys.executable, "-c", "import drcore.physics"]
+SRC = Path(drcore.__file__).resolve().parent
+
+
+def _digest() -> str:
+    files = ("input_table.py", "outputs.py", "writers.py")
+    return hashlib.sha256(b"".join((SRC / f).read_bytes() for f in files)).hexdigest()
 
 
 def _cache(root: Path, digest: str) -> list[Path]:
@@ -24,18 +31,18 @@ def _cache(root: Path, digest: str) -> list[Path]:
     return files
 
 
-def test_a_changed_table_drops_drcores_cache_and_only_it(tmp_path: Path) -> None:
+def test_a_changed_source_drops_drcores_cache_and_only_it(tmp_path: Path) -> None:
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    files = _cache(tmp_path, "the digest of another table")
+    files = _cache(tmp_path, "the digest of other sources")
     subprocess.run(IMPORT, env=env, check=True, timeout=120)
     assert [f.parent.name for f in files if f.exists()] == ["other_89ab", "other_89ab"]
-    digest = hashlib.sha256(Path(input_table.__file__).read_bytes()).hexdigest()
+    digest = _digest()
     assert (tmp_path / "drcore-input-table.sha256").read_text() == digest
 
 
-def test_the_same_table_keeps_the_cache(tmp_path: Path) -> None:
+def test_the_same_sources_keep_the_cache(tmp_path: Path) -> None:
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    digest = hashlib.sha256(Path(input_table.__file__).read_bytes()).hexdigest()
+    digest = _digest()
     files = _cache(tmp_path, digest)
     subprocess.run(IMPORT, env=env, check=True, timeout=120)
     assert all(f.exists() for f in files)

@@ -1,5 +1,6 @@
 """One path: every entry point answers the same numbers, bit for bit, and no module outside
-``drcore/physics`` and ``drcore/kernel.py`` computes a number of the report."""
+``drcore/physics`` and the kernel's compiled modules (``drcore/kernel.py``, ``writers.py``,
+``lapack.py``) computes a number of the report."""
 
 from __future__ import annotations
 
@@ -121,6 +122,7 @@ ARRANGERS = [
     *sorted((SRC / "report").glob("*.py")),
     SRC / "evaluate.py",
     SRC / "inputs.py",
+    SRC / "outputs.py",
     *sorted(
         p
         for p in (SRC.parent.parent / "service").rglob("*.py")

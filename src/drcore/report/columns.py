@@ -22,7 +22,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
-from drcore.kernel import METHODS, WARNING_CODES, Plan, Solution
+from drcore.kernel import Solution
+from drcore.outputs import METHODS, WARNING_CODES, Plan
 from drcore.report.table import (
     COLUMN_GROUPS,
     HQ_COLUMNS,

@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from drcore.kernel import OUTPUTS, WARNING_CODES, Plan, Solution
+from drcore.kernel import Solution
+from drcore.outputs import OUTPUTS, WARNING_CODES, Plan
 from drcore.physics import plausibility
 from drcore.physics.handling import CATEGORIES, CLASSES, PHASES
 from drcore.physics.modes import STATES

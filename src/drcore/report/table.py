@@ -4,7 +4,7 @@ kind, unit, meaning and the methods that carry it.
 The dict reports (:mod:`drcore.report.dicts`), the columnar answer
 (:mod:`drcore.report.columns`), the TypedDicts of :mod:`drcore.report.types` and the service's
 response schemas follow this table (tests hold the last two to it). A leaf's value is the kernel
-output of the same dotted path (:data:`drcore.kernel.MODE_OUTPUTS`); a complex leaf is the pair
+output of the same dotted path (:data:`drcore.outputs.MODE_OUTPUTS`); a complex leaf is the pair
 ``path.re``, ``path.im``.
 """
 
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from drcore.input_table import COMBINATIONS, INPUTS, PER_DEGREE, RAW, by_name
-from drcore.kernel import APPROXIMATIONS, METHODS, WARNING_CODES
+from drcore.outputs import APPROXIMATIONS, METHODS, WARNING_CODES
 from drcore.physics import improved, plausibility, traditional
 from drcore.physics.modes import STATES
 
@@ -342,7 +342,7 @@ class Column:
     ``kind``: ``float``, ``complex`` (the HTTP form splits it into ``re`` and ``im``), ``bool``
     (never null but in a row that could not be evaluated), ``warning`` (a boolean: bit ``bit``
     of ``output``) or ``flag`` (a boolean: ``output``, a word of bits, is not zero).
-    ``output``: the kernel output it is read from (:data:`drcore.kernel.OUTPUTS`;
+    ``output``: the kernel output it is read from (:data:`drcore.outputs.OUTPUTS`;
     a complex one is ``output.re``, ``output.im``). ``field``: the report field it belongs to,
     which ``fields=`` selects it by (as do its own name and its group's).
     """
