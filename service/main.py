@@ -11,13 +11,13 @@ from fastapi import FastAPI
 from fastapi.routing import APIRoute
 from fastapi.telemetry import TelemetryConfig
 from starlette.middleware import Middleware
-from starlette.middleware.cors import CORSMiddleware
 
 import drcore
 from service.access import AccessMiddleware
 from service.budget import ResponseBudget
 from service.compute import ComputeGate
 from service.config import Settings
+from service.cors import CorsMiddleware
 from service.errors import install_handlers
 from service.middleware import RequestMiddleware
 from service.openapi import build_openapi, problem_response
@@ -89,7 +89,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     if settings.cors_origins:
         middleware.append(
             Middleware(
-                CORSMiddleware,
+                CorsMiddleware,
                 allow_origins=settings.cors_origins,
                 allow_methods=["GET", "POST"],
                 allow_headers=["*"],
@@ -106,6 +106,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             budget=budget,
             max_body_bytes=settings.max_body_bytes,
             body_timeout_s=settings.body_timeout_s,
+            path_limits=dict.fromkeys(
+                dutch_roll.SINGLE_AIRCRAFT_PATHS, dutch_roll.SINGLE_AIRCRAFT_BYTES
+            ),
         )
     )
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
-from collections.abc import Container
+from collections.abc import Container, Mapping
 from typing import Any
 
 from starlette.requests import ClientDisconnect
@@ -82,7 +82,8 @@ class RequestMiddleware:
     1. **framing**: another HTTP version is a 505 problem, ``Content-Length`` with
        ``Transfer-Encoding`` or ``Transfer-Encoding`` in HTTP/1.0 a 400 problem, each with
        ``Connection: close`` and the body unread (nothing after it on the connection is read);
-    2. **size**: a declared ``Content-Length`` over ``max_body_bytes`` is a 413 before any of
+    2. **size**: a declared ``Content-Length`` over ``max_body_bytes`` (or the smaller limit of
+       its path in ``path_limits``: an operation on one aircraft) is a 413 before any of
        the body is read; a body without one (chunked) is counted as it arrives and refused as
        soon as the count passes the limit, so an oversized body is never held;
     3. **type**: a ``POST`` to one of ``post_paths`` whose ``Content-Type`` is not JSON is a 415
@@ -117,12 +118,14 @@ class RequestMiddleware:
         budget: ResponseBudget,
         max_body_bytes: int,
         body_timeout_s: float = 60.0,
+        path_limits: Mapping[str, int] | None = None,
     ) -> None:
         self.app = app
         self.post_paths = post_paths
         self.budget = budget
         self.max_body_bytes = max_body_bytes
         self.body_timeout_s = body_timeout_s
+        self.path_limits = dict(path_limits or {})
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Serve one request through the rules above."""
@@ -146,9 +149,9 @@ class RequestMiddleware:
             body = problem(status, "about:blank", reason, detail)
             await _answer(scope, receive, send, status, body, Connection="close")
             return
-        limit = self.max_body_bytes
+        limit = min(self.path_limits.get(scope["path"], self.max_body_bytes), self.max_body_bytes)
         if length is not None and length > limit:
-            await self._too_large(scope, receive, send)
+            await self._too_large(scope, receive, send, limit)
             return
         method = scope["method"]
         if method == "POST" and scope["path"] in self.post_paths and not _is_json(content_type):
@@ -248,7 +251,7 @@ class RequestMiddleware:
         except _BodyTooLarge:
             if started:
                 raise
-            await self._too_large(scope, receive, send)
+            await self._too_large(scope, receive, send, limit)
         except _BodyTimedOut:
             if started:
                 raise
@@ -274,8 +277,11 @@ class RequestMiddleware:
                 connection.awaiting_body(False)  # the rest is not read: the connection closes
             budget.give(state.pop(RESERVED, 0))
 
-    async def _too_large(self, scope: Scope, receive: Receive, send: Send) -> None:
-        detail = f"The request body exceeds the limit of {self.max_body_bytes} bytes."
+    async def _too_large(self, scope: Scope, receive: Receive, send: Send, limit: int) -> None:
+        detail = f"The request body exceeds the limit of {limit} bytes"
+        if limit < self.max_body_bytes:
+            detail += " for an operation on one aircraft (send many as a batch)"
+        detail += "."
         # The rest of the body is left unread: the server closes the connection after answering.
         body = too_large_problem(["body"], detail)
         await _answer(scope, receive, send, 413, body, Connection="close")

@@ -51,13 +51,21 @@ BUILD = 20
 processor's cache between the three. For 10,000 aircraft on this machine (1 MB of L2 a core)
 the route's work took 0.73 s so, 0.74 s by tens, 0.73 s by fifties, 0.79 s by hundreds (as
 dicts, before they were Structs: 0.88, 0.91, 1.10 and 1.41 s)."""
+SINGLE_AIRCRAFT_BYTES = 64 * 1024
+"""The largest body of an operation on one aircraft (an aircraft is some 0.5 KB, 2 KB with the
+longest name): a larger one is refused with 413 before it is read, whatever it holds. Reading
+it to refuse it field by field took the event loop (pydantic holds the GIL: a worker thread
+would not free it) for 2 s for 400,000 unknown fields."""
+SINGLE_AIRCRAFT_PATHS = tuple(
+    f"/v1/dutch-roll{p}" for p in ("", "/sensitivity", "/mode-shape", "/response")
+)
+"""The operations on one aircraft, each bounded by :data:`SINGLE_AIRCRAFT_BYTES`."""
 INLINE_BYTES = 16384
 """A batch body this small (some 25 aircraft) is evaluated on the event loop, as a single
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
 
 _REQUEST = TypeAdapter(schemas.DutchRollRequest)
 _BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
-_BATCH_READ = TypeAdapter(schemas.ValidBatchRead)
 _AIRCRAFT = TypeAdapter(schemas.Aircraft)
 _AIRCRAFT_LIST = TypeAdapter(list[schemas.Aircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)
@@ -168,6 +176,15 @@ async def evaluate_dutch_roll_batch(request: Request) -> Response:
     return await evaluate_bounded(request, _batch, body, limit, request.state, inline=inline)
 
 
+def _too_many(exc: ValidationError, limit: int) -> None:
+    """The 413 of a batch over ``limit`` aircraft, refused by the schema before it read them."""
+    for e in exc.errors(include_url=False, include_input=False):
+        if e["type"] == "too_long" and tuple(e["loc"]) == ("aircraft",):
+            got = (e.get("ctx") or {}).get("actual_length", "more")
+            detail = f"A batch takes at most {limit} aircraft; got {got}."
+            raise ProblemException(too_large_problem(["body", "aircraft"], detail))
+
+
 def _item_error(i: int, exc: ValidationError | drcore.InputError) -> dict[str, Any]:
     if isinstance(exc, ValidationError):
         return {"error": validation_problem(exc, ("body", "aircraft", i))}
@@ -199,17 +216,19 @@ def _valid_items(items: list[Any]) -> tuple[list[dict[str, Any]], list[int], dic
 
 
 def _batch(body: bytes, limit: int, state: State) -> Response:
+    envelope, read = schemas.batch_readers(limit)
     try:
         # The envelope and every aircraft read in one pass: a batch whose aircraft are all
         # valid (the usual one) is read once. It makes a few containers per aircraft, all
         # acyclic and kept: the cyclic collector, paused, does not walk them again and again.
         with _collector_paused():
-            data = _BATCH_READ.validate_json(body)
+            data = read.validate_json(body)
         checked = True
-    except ValidationError:
+    except ValidationError as exc:
+        _too_many(exc, limit)
         # Something is wrong: read the envelope alone (its problems fail the request), then
         # each aircraft on its own (their problems go in their places).
-        data = _parse(_BATCH, body)
+        data = _parse(envelope, body)
         checked = False
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     if "columns" in data:

@@ -21,7 +21,7 @@ from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.input_table import AVL_ALIASES, DERIVATIVES, TOP_FIELDS
+from drcore.input_table import AVL_ALIASES, DERIVATIVES, INPUTS, PAIRS, TOP_FIELDS
 from drcore.kernel import parallel
 from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
@@ -434,11 +434,13 @@ def _column(name: str, value: Any, n: int, nulls: bool) -> tuple[F64, B]:
             expected = "a finite number or a 1-D array of them"
             raise InputError(name, expected, _got(value)) from exc
         present = None
+    scalar = arr.ndim == 0
     arr = np.atleast_1d(arr)
     if arr.ndim != 1:
         raise InputError(name, "a number or a 1-D array", f"shape {arr.shape}")
     if arr.shape[0] != n:
-        if arr.shape[0] != 1:
+        # Only a number is every row's: a column of another length (one, say) is a mistake.
+        if not scalar:
             expected = f"of length {n} like the other columns"
             raise InputError(name, expected, f"length {arr.shape[0]}")
         arr = np.broadcast_to(arr, (n,))
@@ -460,6 +462,23 @@ def _units(units: str | Sequence[str] | NDArray[Any], n: int) -> tuple[B, list[s
         i = int(np.flatnonzero(bad)[0])
         raise InputError("units", "'imperial' or 'si'", _got(arr[i]), index=None if n == 1 else i)
     return np.asarray(imperial, dtype=np.bool_), [str(u) for u in arr]
+
+
+_REQUIRED = tuple(i.name for i in INPUTS if i.required)
+
+
+def _whole_columns(columns: Mapping[str, Any], nulls: bool) -> None:
+    """The rules a whole column breaks for every row at once: a required field or both of an
+    exactly-one pair absent, or (without ``nulls``, where no row can leave one out) both of a
+    pair given."""
+    for name in _REQUIRED:
+        if columns.get(name) is None:
+            raise InputError(name, "present (a column, or one number for every row)", "nothing")
+    for a, b in PAIRS:
+        has_a, has_b = columns.get(a) is not None, columns.get(b) is not None
+        if has_a == has_b and not (has_a and nulls):
+            raise InputError(f"{a}/{b}", f"exactly one of '{a}' or '{b}'",
+                             "both" if has_a else "neither")  # fmt: skip
 
 
 def _from_columns(
@@ -485,6 +504,7 @@ def _from_columns(
         try:
             given_row = np.array([v is not None for v in values])
             raw = np.array([[np.nan] * n if v is None else v for v in values], dtype=np.float64)
+            _whole_columns(columns, nulls)
             return Batch(np.ascontiguousarray(raw.T), np.tile(given_row, (n, 1)), imperial,
                          [None] * n, unit_list)  # fmt: skip
         except OverflowError:
@@ -493,6 +513,7 @@ def _from_columns(
     given = np.empty((n, len(RAW)), dtype=bool)
     for k, name in enumerate(RAW):
         raw[:, k], given[:, k] = _column(name, values[k], n, nulls)
+    _whole_columns(columns, nulls)  # after each column's own values: their errors come first
     return Batch(raw, given, imperial, [None] * n, unit_list)
 
 

@@ -189,7 +189,7 @@ async def test_columns_mask_is_null(client: httpx.AsyncClient, jet: dict[str, An
 @pytest.mark.parametrize(
     ("change", "status", "loc"),
     [
-        ({"span": [120.0]}, 422, ["body", "columns"]),
+        ({"span": [120.0]}, 422, ["body", "columns", "span"]),
         ({"span": ...}, 422, ["body", "columns", "span"]),
         ({"span": [120.0, True]}, 422, ["body", "columns", "span", 1]),
         ({"Cl_pbar": "x"}, 422, ["body", "columns", "Cl_pbar"]),

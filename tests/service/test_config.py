@@ -130,3 +130,15 @@ async def test_cors_only_when_configured(make_client: ClientFactory) -> None:
         response = await client.get("/nowhere", headers={"Origin": "https://a.example"})
         assert response.status_code == 404
         assert response.headers["access-control-allow-origin"] == "https://a.example"
+        # A refused preflight is a problem document, as every other error (Starlette's own
+        # answer is text/plain).
+        for refused in (
+            {**preflight, "Origin": "https://evil.example"},
+            {**preflight, "Access-Control-Request-Method": "DELETE"},
+        ):
+            response = await client.options("/v1/dutch-roll", headers=refused)
+            assert response.status_code == 400
+            assert response.headers["content-type"] == "application/problem+json"
+            body = response.json()
+            assert body["status"] == 400 and "Disallowed CORS" in body["detail"]
+            assert int(response.headers["content-length"]) == len(response.content)

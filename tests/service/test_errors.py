@@ -373,17 +373,87 @@ async def test_a_hundred_thousand_unknown_fields_are_answered_small_and_fast(
     client: httpx.AsyncClient, jet: dict[str, Any]
 ) -> None:
     """The reliability issue's 100,000 unknown fields took 11 s here and answered 9.3 MB (a
-    message and a did-you-mean search each); now 0.5 s and a few KB (bound 5 s, 64 KB)."""
+    message and a did-you-mean search each); now 0.5 s and a few KB (bound 5 s, 64 KB). (In a
+    batch: a single aircraft's body of 1.1 MB is refused by its size.)"""
     import time
 
     import orjson
 
-    body = orjson.dumps({**jet, **{f"x{i}": 1 for i in range(100_000)}})
+    body = orjson.dumps({"aircraft": [{**jet, **{f"x{i}": 1 for i in range(100_000)}}]})
     start = time.perf_counter()
     response = await client.post(
-        "/v1/dutch-roll", content=body, headers={"content-type": "application/json"}
+        "/v1/dutch-roll/batch", content=body, headers={"content-type": "application/json"}
     )
     took = time.perf_counter() - start
-    problem = assert_problem(response, 422)
-    assert problem["errors_not_listed"] == 100_000 - 50
+    assert response.status_code == 200  # the batch answers; its aircraft has its problem
+    (item,) = response.json()["results"]
+    assert item["error"]["status"] == 422 and item["error"]["errors_not_listed"] == 100_000 - 50
     assert len(response.content) < 64_000 and took < 5.0, (len(response.content), took)
+
+
+async def _post_timed(client: httpx.AsyncClient, path: str, body: bytes) -> tuple[Any, float]:
+    import time
+
+    start = time.perf_counter()
+    response = await client.post(path, content=body, headers={"content-type": "application/json"})
+    return response, time.perf_counter() - start
+
+
+async def test_half_a_million_empty_aircraft_get_their_413_at_once(
+    client: httpx.AsyncClient,
+) -> None:
+    """The reliability issue's ``{"aircraft": [{}] * 500000}``: 4.5 s and 1.7 GB of errors here
+    before its 413, when every item was read first; now the list's length is checked first
+    (0.26 s; bound 2 s)."""
+    import orjson
+
+    response, took = await _post_timed(
+        client, "/v1/dutch-roll/batch", orjson.dumps({"aircraft": [{}] * 500_000})
+    )
+    problem = assert_problem(response, 413)
+    assert "at most 10000 aircraft; got 500000" in problem["detail"]
+    assert took < 2.0, took
+
+
+async def test_sixty_thousand_unknown_field_names_are_one_error(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    """``fields`` of 60,000 unknown names (the issue: 2.2 GB for four at once) is refused by its
+    length before its names are read."""
+    import orjson
+
+    from service.schemas.requests import FIELDS_MAX
+
+    body = orjson.dumps({"aircraft": [jet], "fields": [f"nope_{i}" for i in range(60_000)]})
+    response, took = await _post_timed(client, "/v1/dutch-roll/batch", body)
+    problem = assert_problem(response, 422)
+    assert len(problem["errors"]) == 1 and problem["errors"][0]["loc"] == ["body", "fields"]
+    assert f"at most {FIELDS_MAX} items" in problem["errors"][0]["msg"]
+    assert took < 2.0, took
+
+
+async def test_a_large_single_body_is_refused_unread_and_leaves_the_loop_free(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    """400,000 unknown fields (5.5 MB) for one aircraft: a 413 by its length, unread (the issue:
+    33.8 s, /healthz stalled 30.1 s, a 37.5 MB answer); /healthz answers meanwhile."""
+    import asyncio
+    import time
+
+    import orjson
+
+    from service.routes.dutch_roll import SINGLE_AIRCRAFT_BYTES
+
+    body = orjson.dumps({**jet, **{f"x{i}": 1 for i in range(400_000)}})
+    bad = asyncio.create_task(_post_timed(client, "/v1/dutch-roll", body))
+    await asyncio.sleep(0)
+    start = time.perf_counter()
+    health = await client.get("/healthz")
+    took = time.perf_counter() - start
+    response, bad_took = await bad
+    problem = assert_problem(response, 413)
+    assert (
+        f"limit of {SINGLE_AIRCRAFT_BYTES} bytes for an operation on one aircraft"
+        in (problem["detail"])
+    )
+    assert health.status_code == 200 and took < 0.5 and bad_took < 1.0, (took, bad_took)

@@ -69,8 +69,8 @@ DOMAIN_RULES = (
     "smaller in magnitude than sqrt(ixx * izz)",
     "a value giving a finite mass",
     "dimensionless ratios and time scale",
-    "Every column must have the same length",
-    "Give at least one aircraft.",  # columns whose arrays are all empty (scalars beside them)
+    "like the other columns",  # a column of another length
+    "must be at least one aircraft",  # columns whose arrays are all empty (scalars beside them)
     "Parameter 'values' must be",
     "must be given only with category 'A'",
     "a duration over which the response stays finite",

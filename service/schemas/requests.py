@@ -1,13 +1,13 @@
-"""Request and response shapes of the HTTP contract (API.md), as pydantic-validated types.
+"""The requests of the HTTP contract (API.md), as pydantic-validated types, generated from
+drcore's input table.
 
 Requests are ``TypedDict``s rather than models: validation then yields the plain dict that
 ``drcore`` takes, with no model instances to build and dump again, several times faster per
 aircraft in a batch. Every number is strict (a boolean or a string is not one; an integer is) and
-finite, and every object forbids unknown fields. Responses are only described here, for the
-OpenAPI document: the routes send drcore's dicts as they are, unvalidated.
+finite, and every object forbids unknown fields.
 """
 
-from collections.abc import Iterable
+import functools
 from enum import StrEnum
 from typing import Annotated, Any, Literal, NotRequired
 
@@ -17,11 +17,9 @@ from pydantic import (
     ConfigDict,
     Field,
     TypeAdapter,
-    ValidationError,
     WrapValidator,
     with_config,
 )
-from pydantic_core import InitErrorDetails, PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
@@ -29,106 +27,12 @@ import drcore.input_table
 from drcore.input_table import ALL_METHODS, INPUTS, Input
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M
 from drcore.physics.checks import GRAVITY
-from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
 from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
 from drcore.report.table import (
-    HQ_COLUMNS,
-    METHOD_COLUMNS,
-    OTHER_MODE_COLUMNS,
-    PLAUSIBILITY_COLUMNS,
-    RATIO_COLUMNS,
-    Column,
     field_names,
-    hq_level_column,
-)
-from drcore.report.types import (
-    Complex,
-    Components,
-    CoupledMode,
-    DutchRollLevel,
-    EigenComponent,
-    ErrorVsExact,
-    HandlingQualities,
-    HQRequirement,
-    InertiaAxes,
-    ModeResult,
-    NeutralModes,
-    OtherMode,
-    OtherModes,
-    Ratios,
-    RollLevel,
-    RollSpiralLevel,
-    SingleMode,
-    SpiralLevel,
 )
 from service.config import NAME_MAX_LENGTH
-
-__all__ = [
-    "DEFAULT_METHODS",
-    "Aircraft",
-    "BatchItemError",
-    "BatchRequest",
-    "BatchResponse",
-    "Columns",
-    "ColumnsResponse",
-    "Complex",
-    "ComplexColumn",
-    "Components",
-    "CoupledMode",
-    "Derivatives",
-    "DutchRollLevel",
-    "DutchRollReport",
-    "DutchRollRequest",
-    "EigenComponent",
-    "ErrorVsExact",
-    "ExactColumns",
-    "Example",
-    "ExampleList",
-    "FreeResponse",
-    "FullColumns",
-    "HQRequirement",
-    "HandlingQualities",
-    "HandlingQualitiesRequest",
-    "Health",
-    "ImprovedColumns",
-    "InertiaAxes",
-    "MethodColumns",
-    "ModeResult",
-    "ModeShape",
-    "ModeShapeRequest",
-    "NeutralModes",
-    "OtherMode",
-    "OtherModeColumns",
-    "OtherModes",
-    "PartialModeResult",
-    "PartialReport",
-    "Phasor",
-    "Problem",
-    "ProblemError",
-    "RatioColumns",
-    "Ratios",
-    "Readiness",
-    "ReportWarning",
-    "ResponseInitial",
-    "ResponseRequest",
-    "RollLevel",
-    "RollSpiralLevel",
-    "RowError",
-    "SensitivityRequest",
-    "SensitivityResult",
-    "SingleMode",
-    "SpiralLevel",
-    "SweepOtherModes",
-    "SweepRange",
-    "SweepRatios",
-    "SweepRequest",
-    "SweepResult",
-    "SweepSeries",
-    "SweepWarning",
-    "TraditionalColumns",
-    "ValidBatchEnvelope",
-    "ValidBatchRead",
-]
+from service.schemas.rules import batch_rules
 
 DEFAULT_METHODS = drcore.DEFAULT_METHODS
 # Spelled out for the JSON schema's enum; a test checks it equals drcore.METHODS. Each is an
@@ -189,10 +93,15 @@ def _number(description: str) -> Any:
     return Annotated[FiniteNumber, Field(description=description)]
 
 
+FIELDS_MAX = 2 * len(field_names())
+"""The most names ``fields`` takes: every field name, twice over (a longer list names nothing
+new, and 60,000 unknown names would be 60,000 errors to make)."""
+
 Fields = Annotated[
     list[FieldName],
     Field(
         min_length=1,
+        max_length=FIELDS_MAX,
         description="Only these fields of the answer: report fields (damping_ratio, eigenvalue, "
         "eigenvector, warnings...), column names (eigenvector_beta, warn_divergent...) or "
         "groups (other_modes, ratios; roll, spiral, roll_spiral). Default all.",
@@ -376,23 +285,6 @@ class DutchRollRequest(Aircraft):
     methods: NotRequired[Annotated[Methods, Field(default=tuple(DEFAULT_METHODS))]]
 
 
-def _custom(loc: tuple[str | int, ...], code: str, message: str, value: Any) -> InitErrorDetails:
-    return InitErrorDetails(type=PydanticCustomError(code, message), loc=loc, input=value)
-
-
-def _exactly_one(
-    data: dict[str, Any], a: str, b: str, prefix: tuple[str, ...] = ()
-) -> list[InitErrorDetails]:
-    has_a, has_b = data.get(a) is not None, data.get(b) is not None
-    if has_a != has_b:
-        return []
-    if has_a:
-        message = f"Give exactly one of '{a}' or '{b}', not both."
-    else:
-        message = f"Give exactly one of '{a}' or '{b}'; neither was given."
-    return [_custom((*prefix, key), "exactly_one", message, data.get(key)) for key in (a, b)]
-
-
 # The aircraft's cross-field rules (one of each pair, a derivative by its name or its alias,
 # alpha_deg with body axes, a flight phase of Category A) are drcore's, checked once there: its
 # InputError is this service's 422 at the field (service.errors). The schema states the pairs
@@ -447,30 +339,6 @@ Columns = with_config(
     )
 )
 Columns.__doc__ = "Many aircraft as equal-length columns, one per field, derivatives at top level."
-
-
-_ALIAS_OF = {name: alias for alias, name in AVL_ALIASES.items()}
-
-
-def _columns_rules(columns: dict[str, list[float]]) -> list[InitErrorDetails]:
-    problems = [
-        InitErrorDetails(type="missing", loc=("columns", name), input=columns)
-        for name in _REQUIRED_COLUMNS
-        if name not in columns and _ALIAS_OF.get(name) not in columns
-    ]
-    for alias, name in AVL_ALIASES.items():
-        if alias in columns and name in columns:
-            message = f"Give '{name}' or its AVL alias '{alias}', not both."
-            problems.append(_custom(("columns", alias), "name_and_alias", message, None))
-    problems += [e for a, b in _PAIRS for e in _exactly_one(columns, a, b, ("columns",))]
-    lengths = {len(v) for v in columns.values() if isinstance(v, list)}
-    if len(lengths) > 1:
-        found = ", ".join(str(n) for n in sorted(lengths))
-        message = f"Every column must have the same length; got lengths {found}."
-        problems.append(_custom(("columns",), "column_lengths", message, None))
-    elif lengths == {0}:
-        problems.append(_custom(("columns",), "columns_empty", "Give at least one aircraft.", None))
-    return problems
 
 
 _ONE_FORM = {
@@ -528,31 +396,7 @@ class _BatchEnvelope(TypedDict):
     fields: NotRequired[Fields]
 
 
-def _batch_rules(data: Any) -> Any:
-    # After the TypedDict's own validation, not around it: a wrap validator would have the JSON
-    # turned into Python objects first and then validated from them (for 10,000 aircraft, some
-    # 40% more time than validating the JSON directly).
-    problems: list[InitErrorDetails] = []
-    if ("aircraft" in data) == ("columns" in data):
-        got = "both" if "aircraft" in data else "neither"
-        message = f"Give exactly one of 'aircraft' or 'columns'; got {got}."
-        problems.append(_custom((), "exactly_one", message, None))
-    elif "columns" in data:
-        if "units" not in data:
-            problems.append(InitErrorDetails(type="missing", loc=("units",), input=data))
-        problems += _columns_rules(data["columns"])
-    elif "jacobian" in data:
-        message = "'jacobian' belongs to the columnar form; use /v1/dutch-roll/sensitivity."
-        problems.append(_custom(("jacobian",), "jacobian_columns_only", message, None))
-    elif "units" in data:
-        message = "'units' belongs to the columnar form; each aircraft gives its own units."
-        problems.append(_custom(("units",), "units_per_aircraft", message, data["units"]))
-    if problems:
-        raise ValidationError.from_exception_data("BatchRequest", problems)
-    return data
-
-
-ValidBatchEnvelope = Annotated[_BatchEnvelope, AfterValidator(_batch_rules)]
+ValidBatchEnvelope = Annotated[_BatchEnvelope, AfterValidator(batch_rules)]
 """The batch request with its aircraft left as JSON values, each to be read on its own."""
 
 
@@ -565,9 +409,28 @@ _BatchRead = with_config(_FORBID)(
         },
     )
 )
-ValidBatchRead = Annotated[_BatchRead, AfterValidator(_batch_rules)]
+ValidBatchRead = Annotated[_BatchRead, AfterValidator(batch_rules)]
 """The batch request with every aircraft read too, in the same pass (the envelope's fields
 otherwise as :data:`ValidBatchEnvelope`'s): a batch that passes needs no other reading."""
+
+
+@functools.cache
+def batch_readers(limit: int) -> tuple[TypeAdapter[Any], TypeAdapter[Any]]:
+    """:data:`ValidBatchEnvelope` and :data:`ValidBatchRead` refusing more than ``limit``
+    aircraft before reading any of them: pydantic checks a list's length before its items, so
+    500,000 empty objects are one ``too_long`` error rather than 3.5 million."""
+    bounded = Field(max_length=limit)
+
+    def limited(name: str, base: Any, item: Any) -> Any:
+        shape = with_config(_FORBID)(
+            TypedDict(  # type: ignore[operator]
+                name,
+                {**base.__annotations__, "aircraft": NotRequired[Annotated[list[item], bounded]]},
+            )
+        )
+        return TypeAdapter(Annotated[shape, AfterValidator(batch_rules)])
+
+    return limited("BatchEnvelope", _BatchEnvelope, Any), limited("BatchRead", _BatchRead, Aircraft)
 
 
 def _whole(value: Any) -> Any:
@@ -671,331 +534,3 @@ class ResponseRequest(Aircraft):
             Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
         ]
     ]
-
-
-# ---------------------------------------------------------------------------------------------
-# Responses (documentation only; a test checks them against drcore's report TypedDicts)
-
-
-_WARNING_CODES = (
-    "The warning's code: a method's ("
-    + ", ".join(f"`{c}`" for c in drcore.WARNING_CODES)
-    + ") or the aircraft's plausibility ("
-    + ", ".join(f"`{c}`" for c in PLAUSIBILITY_CODES)
-    + ")."
-)
-
-
-class ReportWarning(TypedDict):
-    """A condition the caller should know of, and the methods it concerns; a plausibility
-    warning (codes `implausible_input` ... `cy_pbar_ignored`) also names the inputs."""
-
-    code: Annotated[str, Field(description=_WARNING_CODES)]
-    message: str
-    methods: list[str]
-    inputs: NotRequired[
-        Annotated[list[str], Field(description="The inputs a plausibility warning concerns.")]
-    ]
-
-
-class DutchRollReport(TypedDict):
-    """The evaluation of one aircraft."""
-
-    name: str | None
-    units: str
-    ratios: Ratios
-    roll_damping_ratio: float
-    time_scale_s: float
-    methods: dict[str, ModeResult]
-    other_modes: OtherModes
-    warnings: list[ReportWarning]
-    handling_qualities: HandlingQualities | None
-    inertia_stability_axes: NotRequired[InertiaAxes]
-
-
-class ProblemError(TypedDict):
-    """One bad field: where it is in the request, and what is wrong with it."""
-
-    loc: list[str | int]
-    msg: str
-
-
-class Problem(TypedDict):
-    """An RFC 9457 problem, sent as application/problem+json."""
-
-    type: str
-    title: str
-    status: int
-    detail: str
-    errors: list[ProblemError]
-    errors_not_listed: NotRequired[
-        Annotated[int, Field(description="How many more errors were found than `errors` lists "
-                             "(it lists the first 50).")]
-    ]  # fmt: skip
-
-
-class BatchItemError(TypedDict):
-    """The place of an aircraft that failed validation."""
-
-    error: Problem
-
-
-class PartialModeResult(TypedDict, total=False):
-    """A mode result narrowed by the request's ``fields``: the fields of :class:`ModeResult`
-    that were asked for."""
-
-    evaluable: bool
-    eigenvalue: Complex | None
-    eigenvalue_per_s: Complex | None
-    roots: list[Complex] | None
-    oscillatory: bool | None
-    damping_rate_per_s: float | None
-    damped_frequency_rad_s: float | None
-    natural_frequency_rad_s: float | None
-    damping_ratio: float | None
-    period_s: float | None
-    time_to_half_s: float | None
-    time_to_double_s: float | None
-    eigenvector: dict[str, EigenComponent] | None
-    phi_beta_ratio: float | None
-    within_validity: bool
-    error_vs_exact: ErrorVsExact | None
-    components: Components | None
-
-
-class PartialReport(TypedDict):
-    """A report narrowed by the request's ``fields``: ``name``, ``units`` and ``methods``
-    always, the other fields of :class:`DutchRollReport` when asked for."""
-
-    name: str | None
-    units: str
-    ratios: NotRequired[Ratios]
-    roll_damping_ratio: NotRequired[float]
-    time_scale_s: NotRequired[float]
-    methods: dict[str, PartialModeResult]
-    other_modes: NotRequired[OtherModes]
-    warnings: NotRequired[list[ReportWarning]]
-
-
-class BatchResponse(TypedDict):
-    """One result per aircraft, in request order: a report (narrowed to ``fields`` when they
-    were given), or the problem of an aircraft that failed validation."""
-
-    results: list[DutchRollReport | PartialReport | BatchItemError]
-
-
-class ComplexColumn(TypedDict):
-    """A column of complex numbers as two real columns."""
-
-    re: list[float | None]
-    im: list[float | None]
-
-
-def _column_type(c: Column, series: bool = False) -> Any:
-    if c.kind == "complex":
-        tp: Any = list[Complex | None] if series else ComplexColumn
-    elif c.kind in ("bool", "warning", "flag"):
-        tp = list[bool | None]
-    else:
-        tp = list[float | None]
-    return NotRequired[Annotated[tp, Field(description=c.description)]]
-
-
-def _group_type(name: str, cols: Iterable[Column], doc: str, series: bool = False) -> Any:
-    unique = {c.name: c for c in cols}
-    tp = TypedDict(name, {k: _column_type(c, series) for k, c in unique.items()})  # type: ignore[operator]
-    tp.__doc__ = doc
-    return tp
-
-
-_METHOD_DOC = (
-    "{method}'s columns, one entry per row; without `fields`, every one of them, whatever the "
-    "data (a `warn_<code>` column per warning code). Null where the quantity does not exist, "
-    "and in every column of a row listed in `row_errors`."
-)
-ExactColumns = _group_type(
-    "ExactColumns",
-    (*METHOD_COLUMNS["exact"], hq_level_column("exact")),
-    _METHOD_DOC.format(method="exact"),
-)
-TraditionalColumns = _group_type(
-    "TraditionalColumns",
-    (*METHOD_COLUMNS["traditional"], hq_level_column("traditional")),
-    _METHOD_DOC.format(method="traditional"),
-)
-ImprovedColumns = _group_type(
-    "ImprovedColumns",
-    (*METHOD_COLUMNS["improved"], hq_level_column("improved")),
-    _METHOD_DOC.format(method="improved"),
-)
-FullColumns = _group_type(
-    "FullColumns",
-    (*METHOD_COLUMNS["full"], hq_level_column("full")),
-    _METHOD_DOC.format(method="full"),
-)
-OtherModeColumns = _group_type(
-    "OtherModeColumns",
-    OTHER_MODE_COLUMNS,
-    "The other lateral modes (from exact, else full), a column per quantity: roll_*, spiral_* "
-    "(null where they have merged) and roll_spiral_* (null where they have not).",
-)
-RatioColumns = _group_type(
-    "RatioColumns", RATIO_COLUMNS, "The dimensionless ratios of Eq. 4 and the time scale."
-)
-PlausibilityColumns = _group_type(
-    "PlausibilityColumns",
-    PLAUSIBILITY_COLUMNS,
-    "The aircraft's plausibility: the checked combinations (Mach number, radii of gyration "
-    "over the span, wing loading, lift coefficient) and a `warn_<code>` column per "
-    "plausibility warning.",
-)
-
-
-class MethodColumns(TypedDict, total=False):
-    """Per requested method, its columns."""
-
-    exact: ExactColumns
-    traditional: TraditionalColumns
-    improved: ImprovedColumns
-    full: FullColumns
-
-
-class RowError(TypedDict):
-    """A row of the columns that could not be evaluated: its index, the bad field's place in
-    the request and the message. The row's entries in every column are null."""
-
-    row: int
-    loc: list[str | int]
-    msg: str
-
-
-HandlingQualityColumns = _group_type(
-    "HandlingQualityColumns",
-    HQ_COLUMNS,
-    "With `handling_qualities`: the exact solver's other modes' MIL-F-8785C Levels.",
-)
-
-
-class ColumnsResponse(TypedDict):
-    """The columnar answer: per method, per mode-result field, one column (null where a
-    quantity does not exist); the other modes and the ratios as columns too (each group
-    present when a requested field is in it: without `fields`, always, `other_modes` with exact
-    or full); and the rows that could not be evaluated."""
-
-    columns: MethodColumns
-    other_modes: NotRequired[OtherModeColumns]
-    ratios: NotRequired[RatioColumns]
-    plausibility: NotRequired[PlausibilityColumns]
-    handling_qualities: NotRequired[HandlingQualityColumns]
-    row_errors: list[RowError]
-
-
-_SERIES_COLUMNS = [
-    *(c for m in drcore.METHODS for c in METHOD_COLUMNS[m]
-      if c.field not in ("eigenvector", "warnings")),
-    Column("handling_level", "float", "", "With `handling_qualities`: the MIL-F-8785C Level of "
-           "the Dutch roll (1, 2, 3; null where Level 3 is not met).", "", "handling_qualities"),
-]  # fmt: skip
-SweepSeries = _group_type(
-    "SweepSeries",
-    _SERIES_COLUMNS,
-    "One method's series, one entry per swept value, null where a point has no such "
-    "quantity; without `fields`, every scalar of the mode result the method has.",
-    series=True,
-)
-SweepOtherModes = _group_type(
-    "SweepOtherModes", OTHER_MODE_COLUMNS, "The other modes' series.", series=True
-)
-SweepRatios = _group_type("SweepRatios", RATIO_COLUMNS, "The ratios' series.", series=True)
-SweepPlausibility = _group_type(
-    "SweepPlausibility",
-    [c for c in PLAUSIBILITY_COLUMNS if c.kind != "flag"],
-    "The checked combinations' series.",
-    series=True,
-)
-
-
-class SweepWarning(ReportWarning):
-    """A warning of a sweep, with the number of points it applies to."""
-
-    points: int
-
-
-class SweepResult(TypedDict):
-    """Each method's series over the swept input."""
-
-    name: str | None
-    parameter: str
-    values: list[float]
-    methods: dict[str, SweepSeries]
-    other_modes: NotRequired[SweepOtherModes]
-    ratios: NotRequired[SweepRatios]
-    plausibility: NotRequired[SweepPlausibility]
-    warnings: list[SweepWarning]
-    handling_qualities: NotRequired[dict[str, list[int | None]]]
-
-
-class SensitivityResult(TypedDict):
-    """Partial derivatives of each method's Dutch roll: {method: {quantity: {input: d}}}, d in
-    the quantity's unit per the input's unit; ``ranking``: the inputs by |d sigma/d x| |x|."""
-
-    name: str | None
-    units: str
-    parameters: list[str]
-    methods: dict[str, dict[str, dict[str, float | None]]]
-    ranking: list[str]
-    warnings: list[ReportWarning]
-
-
-class Phasor(TypedDict):
-    """One eigenvector component: magnitude and phase (deg), null where none exists."""
-
-    magnitude: float | None
-    phase_deg: float | None
-
-
-class ModeShape(TypedDict):
-    """A method's Dutch-roll eigenvector as phasors (the paper's Fig. 1)."""
-
-    method: str
-    eigenvalue: Complex | None
-    components: dict[str, Phasor]
-    warnings: list[ReportWarning]
-
-
-class FreeResponse(TypedDict):
-    """The free response after the initial disturbance: series against t_s."""
-
-    model: str
-    initial: dict[str, float]
-    t_s: list[float]
-    beta_deg: list[float]
-    p_deg_s: list[float]
-    r_deg_s: list[float]
-    phi_deg: list[float]
-    psi_deg: list[float]
-
-
-class Example(TypedDict):
-    """A worked example of the paper, ``request`` ready to POST."""
-
-    id: str
-    request: Aircraft
-
-
-class ExampleList(TypedDict):
-    """The paper's worked examples."""
-
-    examples: list[Example]
-
-
-class Health(TypedDict):
-    """Liveness."""
-
-    status: Literal["ok"]
-
-
-class Readiness(TypedDict):
-    """Readiness."""
-
-    status: Literal["ready"]

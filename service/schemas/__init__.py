@@ -1,0 +1,142 @@
+"""Request and response shapes of the HTTP contract (API.md), as pydantic-validated types:
+the requests (:mod:`.requests`, generated from drcore's input table), the envelopes' own rules
+(:mod:`.rules`) and the responses (:mod:`.responses`, for the OpenAPI document; drcore's
+report types)."""
+
+from drcore.report.types import Complex as Complex
+from drcore.report.types import Components as Components
+from drcore.report.types import CoupledMode as CoupledMode
+from drcore.report.types import DutchRollLevel as DutchRollLevel
+from drcore.report.types import EigenComponent as EigenComponent
+from drcore.report.types import ErrorVsExact as ErrorVsExact
+from drcore.report.types import HandlingQualities as HandlingQualities
+from drcore.report.types import HQRequirement as HQRequirement
+from drcore.report.types import InertiaAxes as InertiaAxes
+from drcore.report.types import ModeResult as ModeResult
+from drcore.report.types import NeutralModes as NeutralModes
+from drcore.report.types import OtherMode as OtherMode
+from drcore.report.types import OtherModes as OtherModes
+from drcore.report.types import Ratios as Ratios
+from drcore.report.types import RollLevel as RollLevel
+from drcore.report.types import RollSpiralLevel as RollSpiralLevel
+from drcore.report.types import SingleMode as SingleMode
+from drcore.report.types import SpiralLevel as SpiralLevel
+from service.schemas.requests import AVL_ALIASES as AVL_ALIASES
+from service.schemas.requests import DEFAULT_METHODS as DEFAULT_METHODS
+from service.schemas.requests import Aircraft as Aircraft
+from service.schemas.requests import BatchRequest as BatchRequest
+from service.schemas.requests import Columns as Columns
+from service.schemas.requests import Derivatives as Derivatives
+from service.schemas.requests import DutchRollRequest as DutchRollRequest
+from service.schemas.requests import FieldName as FieldName
+from service.schemas.requests import HandlingQualitiesRequest as HandlingQualitiesRequest
+from service.schemas.requests import Method as Method
+from service.schemas.requests import ModeShapeRequest as ModeShapeRequest
+from service.schemas.requests import ResponseInitial as ResponseInitial
+from service.schemas.requests import ResponseRequest as ResponseRequest
+from service.schemas.requests import SensitivityRequest as SensitivityRequest
+from service.schemas.requests import SweepParameter as SweepParameter
+from service.schemas.requests import SweepRange as SweepRange
+from service.schemas.requests import SweepRequest as SweepRequest
+from service.schemas.requests import Units as Units
+from service.schemas.requests import ValidBatchEnvelope as ValidBatchEnvelope
+from service.schemas.requests import ValidBatchRead as ValidBatchRead
+from service.schemas.requests import batch_readers as batch_readers
+from service.schemas.responses import BatchItemError as BatchItemError
+from service.schemas.responses import BatchResponse as BatchResponse
+from service.schemas.responses import ColumnsResponse as ColumnsResponse
+from service.schemas.responses import ComplexColumn as ComplexColumn
+from service.schemas.responses import DutchRollReport as DutchRollReport
+from service.schemas.responses import ExactColumns as ExactColumns
+from service.schemas.responses import Example as Example
+from service.schemas.responses import ExampleList as ExampleList
+from service.schemas.responses import FreeResponse as FreeResponse
+from service.schemas.responses import FullColumns as FullColumns
+from service.schemas.responses import Health as Health
+from service.schemas.responses import ImprovedColumns as ImprovedColumns
+from service.schemas.responses import MethodColumns as MethodColumns
+from service.schemas.responses import ModeShape as ModeShape
+from service.schemas.responses import OtherModeColumns as OtherModeColumns
+from service.schemas.responses import PartialModeResult as PartialModeResult
+from service.schemas.responses import PartialReport as PartialReport
+from service.schemas.responses import Phasor as Phasor
+from service.schemas.responses import Problem as Problem
+from service.schemas.responses import ProblemError as ProblemError
+from service.schemas.responses import RatioColumns as RatioColumns
+from service.schemas.responses import Readiness as Readiness
+from service.schemas.responses import ReportWarning as ReportWarning
+from service.schemas.responses import RowError as RowError
+from service.schemas.responses import SensitivityResult as SensitivityResult
+from service.schemas.responses import SweepOtherModes as SweepOtherModes
+from service.schemas.responses import SweepRatios as SweepRatios
+from service.schemas.responses import SweepResult as SweepResult
+from service.schemas.responses import SweepSeries as SweepSeries
+from service.schemas.responses import SweepWarning as SweepWarning
+from service.schemas.responses import TraditionalColumns as TraditionalColumns
+
+__all__ = [
+    "DEFAULT_METHODS",
+    "Aircraft",
+    "BatchItemError",
+    "BatchRequest",
+    "BatchResponse",
+    "Columns",
+    "ColumnsResponse",
+    "Complex",
+    "ComplexColumn",
+    "Components",
+    "CoupledMode",
+    "Derivatives",
+    "DutchRollLevel",
+    "DutchRollReport",
+    "DutchRollRequest",
+    "EigenComponent",
+    "ErrorVsExact",
+    "ExactColumns",
+    "Example",
+    "ExampleList",
+    "FreeResponse",
+    "FullColumns",
+    "HQRequirement",
+    "HandlingQualities",
+    "HandlingQualitiesRequest",
+    "Health",
+    "ImprovedColumns",
+    "InertiaAxes",
+    "MethodColumns",
+    "ModeResult",
+    "ModeShape",
+    "ModeShapeRequest",
+    "NeutralModes",
+    "OtherMode",
+    "OtherModeColumns",
+    "OtherModes",
+    "PartialModeResult",
+    "PartialReport",
+    "Phasor",
+    "Problem",
+    "ProblemError",
+    "RatioColumns",
+    "Ratios",
+    "Readiness",
+    "ReportWarning",
+    "ResponseInitial",
+    "ResponseRequest",
+    "RollLevel",
+    "RollSpiralLevel",
+    "RowError",
+    "SensitivityRequest",
+    "SensitivityResult",
+    "SingleMode",
+    "SpiralLevel",
+    "SweepOtherModes",
+    "SweepRange",
+    "SweepRatios",
+    "SweepRequest",
+    "SweepResult",
+    "SweepSeries",
+    "SweepWarning",
+    "TraditionalColumns",
+    "ValidBatchEnvelope",
+    "ValidBatchRead",
+]

@@ -1,0 +1,362 @@
+"""The responses of the HTTP contract, described for the OpenAPI document only: the routes
+send drcore's reports as they are, unvalidated (a test holds these to drcore's report types)."""
+
+from collections.abc import Iterable
+from typing import Annotated, Any, Literal, NotRequired
+
+from pydantic import (
+    Field,
+)
+from typing_extensions import TypedDict
+
+import drcore
+import drcore.input_table
+from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
+from drcore.report.table import (
+    HQ_COLUMNS,
+    METHOD_COLUMNS,
+    OTHER_MODE_COLUMNS,
+    PLAUSIBILITY_COLUMNS,
+    RATIO_COLUMNS,
+    Column,
+    hq_level_column,
+)
+from drcore.report.types import (
+    Complex,
+    Components,
+    EigenComponent,
+    ErrorVsExact,
+    HandlingQualities,
+    InertiaAxes,
+    ModeResult,
+    OtherModes,
+    Ratios,
+)
+from service.schemas.requests import Aircraft
+
+# ---------------------------------------------------------------------------------------------
+# Responses (documentation only; a test checks them against drcore's report TypedDicts)
+
+
+_WARNING_CODES = (
+    "The warning's code: a method's ("
+    + ", ".join(f"`{c}`" for c in drcore.WARNING_CODES)
+    + ") or the aircraft's plausibility ("
+    + ", ".join(f"`{c}`" for c in PLAUSIBILITY_CODES)
+    + ")."
+)
+
+
+class ReportWarning(TypedDict):
+    """A condition the caller should know of, and the methods it concerns; a plausibility
+    warning (codes `implausible_input` ... `cy_pbar_ignored`) also names the inputs."""
+
+    code: Annotated[str, Field(description=_WARNING_CODES)]
+    message: str
+    methods: list[str]
+    inputs: NotRequired[
+        Annotated[list[str], Field(description="The inputs a plausibility warning concerns.")]
+    ]
+
+
+class DutchRollReport(TypedDict):
+    """The evaluation of one aircraft."""
+
+    name: str | None
+    units: str
+    ratios: Ratios
+    roll_damping_ratio: float
+    time_scale_s: float
+    methods: dict[str, ModeResult]
+    other_modes: OtherModes
+    warnings: list[ReportWarning]
+    handling_qualities: HandlingQualities | None
+    inertia_stability_axes: NotRequired[InertiaAxes]
+
+
+class ProblemError(TypedDict):
+    """One bad field: where it is in the request, and what is wrong with it."""
+
+    loc: list[str | int]
+    msg: str
+
+
+class Problem(TypedDict):
+    """An RFC 9457 problem, sent as application/problem+json."""
+
+    type: str
+    title: str
+    status: int
+    detail: str
+    errors: list[ProblemError]
+    errors_not_listed: NotRequired[
+        Annotated[int, Field(description="How many more errors were found than `errors` lists "
+                             "(it lists the first 50).")]
+    ]  # fmt: skip
+
+
+class BatchItemError(TypedDict):
+    """The place of an aircraft that failed validation."""
+
+    error: Problem
+
+
+class PartialModeResult(TypedDict, total=False):
+    """A mode result narrowed by the request's ``fields``: the fields of :class:`ModeResult`
+    that were asked for."""
+
+    evaluable: bool
+    eigenvalue: Complex | None
+    eigenvalue_per_s: Complex | None
+    roots: list[Complex] | None
+    oscillatory: bool | None
+    damping_rate_per_s: float | None
+    damped_frequency_rad_s: float | None
+    natural_frequency_rad_s: float | None
+    damping_ratio: float | None
+    period_s: float | None
+    time_to_half_s: float | None
+    time_to_double_s: float | None
+    eigenvector: dict[str, EigenComponent] | None
+    phi_beta_ratio: float | None
+    within_validity: bool
+    error_vs_exact: ErrorVsExact | None
+    components: Components | None
+
+
+class PartialReport(TypedDict):
+    """A report narrowed by the request's ``fields``: ``name``, ``units`` and ``methods``
+    always, the other fields of :class:`DutchRollReport` when asked for."""
+
+    name: str | None
+    units: str
+    ratios: NotRequired[Ratios]
+    roll_damping_ratio: NotRequired[float]
+    time_scale_s: NotRequired[float]
+    methods: dict[str, PartialModeResult]
+    other_modes: NotRequired[OtherModes]
+    warnings: NotRequired[list[ReportWarning]]
+
+
+class BatchResponse(TypedDict):
+    """One result per aircraft, in request order: a report (narrowed to ``fields`` when they
+    were given), or the problem of an aircraft that failed validation."""
+
+    results: list[DutchRollReport | PartialReport | BatchItemError]
+
+
+class ComplexColumn(TypedDict):
+    """A column of complex numbers as two real columns."""
+
+    re: list[float | None]
+    im: list[float | None]
+
+
+def _column_type(c: Column, series: bool = False) -> Any:
+    if c.kind == "complex":
+        tp: Any = list[Complex | None] if series else ComplexColumn
+    elif c.kind in ("bool", "warning", "flag"):
+        tp = list[bool | None]
+    else:
+        tp = list[float | None]
+    return NotRequired[Annotated[tp, Field(description=c.description)]]
+
+
+def _group_type(name: str, cols: Iterable[Column], doc: str, series: bool = False) -> Any:
+    unique = {c.name: c for c in cols}
+    tp = TypedDict(name, {k: _column_type(c, series) for k, c in unique.items()})  # type: ignore[operator]
+    tp.__doc__ = doc
+    return tp
+
+
+_METHOD_DOC = (
+    "{method}'s columns, one entry per row; without `fields`, every one of them, whatever the "
+    "data (a `warn_<code>` column per warning code). Null where the quantity does not exist, "
+    "and in every column of a row listed in `row_errors`."
+)
+ExactColumns = _group_type(
+    "ExactColumns",
+    (*METHOD_COLUMNS["exact"], hq_level_column("exact")),
+    _METHOD_DOC.format(method="exact"),
+)
+TraditionalColumns = _group_type(
+    "TraditionalColumns",
+    (*METHOD_COLUMNS["traditional"], hq_level_column("traditional")),
+    _METHOD_DOC.format(method="traditional"),
+)
+ImprovedColumns = _group_type(
+    "ImprovedColumns",
+    (*METHOD_COLUMNS["improved"], hq_level_column("improved")),
+    _METHOD_DOC.format(method="improved"),
+)
+FullColumns = _group_type(
+    "FullColumns",
+    (*METHOD_COLUMNS["full"], hq_level_column("full")),
+    _METHOD_DOC.format(method="full"),
+)
+OtherModeColumns = _group_type(
+    "OtherModeColumns",
+    OTHER_MODE_COLUMNS,
+    "The other lateral modes (from exact, else full), a column per quantity: roll_*, spiral_* "
+    "(null where they have merged) and roll_spiral_* (null where they have not).",
+)
+RatioColumns = _group_type(
+    "RatioColumns", RATIO_COLUMNS, "The dimensionless ratios of Eq. 4 and the time scale."
+)
+PlausibilityColumns = _group_type(
+    "PlausibilityColumns",
+    PLAUSIBILITY_COLUMNS,
+    "The aircraft's plausibility: the checked combinations (Mach number, radii of gyration "
+    "over the span, wing loading, lift coefficient) and a `warn_<code>` column per "
+    "plausibility warning.",
+)
+
+
+class MethodColumns(TypedDict, total=False):
+    """Per requested method, its columns."""
+
+    exact: ExactColumns
+    traditional: TraditionalColumns
+    improved: ImprovedColumns
+    full: FullColumns
+
+
+class RowError(TypedDict):
+    """A row of the columns that could not be evaluated: its index, the bad field's place in
+    the request and the message. The row's entries in every column are null."""
+
+    row: int
+    loc: list[str | int]
+    msg: str
+
+
+HandlingQualityColumns = _group_type(
+    "HandlingQualityColumns",
+    HQ_COLUMNS,
+    "With `handling_qualities`: the exact solver's other modes' MIL-F-8785C Levels.",
+)
+
+
+class ColumnsResponse(TypedDict):
+    """The columnar answer: per method, per mode-result field, one column (null where a
+    quantity does not exist); the other modes and the ratios as columns too (each group
+    present when a requested field is in it: without `fields`, always, `other_modes` with exact
+    or full); and the rows that could not be evaluated."""
+
+    columns: MethodColumns
+    other_modes: NotRequired[OtherModeColumns]
+    ratios: NotRequired[RatioColumns]
+    plausibility: NotRequired[PlausibilityColumns]
+    handling_qualities: NotRequired[HandlingQualityColumns]
+    row_errors: list[RowError]
+
+
+_SERIES_COLUMNS = [
+    *(c for m in drcore.METHODS for c in METHOD_COLUMNS[m]
+      if c.field not in ("eigenvector", "warnings")),
+    Column("handling_level", "float", "", "With `handling_qualities`: the MIL-F-8785C Level of "
+           "the Dutch roll (1, 2, 3; null where Level 3 is not met).", "", "handling_qualities"),
+]  # fmt: skip
+SweepSeries = _group_type(
+    "SweepSeries",
+    _SERIES_COLUMNS,
+    "One method's series, one entry per swept value, null where a point has no such "
+    "quantity; without `fields`, every scalar of the mode result the method has.",
+    series=True,
+)
+SweepOtherModes = _group_type(
+    "SweepOtherModes", OTHER_MODE_COLUMNS, "The other modes' series.", series=True
+)
+SweepRatios = _group_type("SweepRatios", RATIO_COLUMNS, "The ratios' series.", series=True)
+SweepPlausibility = _group_type(
+    "SweepPlausibility",
+    [c for c in PLAUSIBILITY_COLUMNS if c.kind != "flag"],
+    "The checked combinations' series.",
+    series=True,
+)
+
+
+class SweepWarning(ReportWarning):
+    """A warning of a sweep, with the number of points it applies to."""
+
+    points: int
+
+
+class SweepResult(TypedDict):
+    """Each method's series over the swept input."""
+
+    name: str | None
+    parameter: str
+    values: list[float]
+    methods: dict[str, SweepSeries]
+    other_modes: NotRequired[SweepOtherModes]
+    ratios: NotRequired[SweepRatios]
+    plausibility: NotRequired[SweepPlausibility]
+    warnings: list[SweepWarning]
+    handling_qualities: NotRequired[dict[str, list[int | None]]]
+
+
+class SensitivityResult(TypedDict):
+    """Partial derivatives of each method's Dutch roll: {method: {quantity: {input: d}}}, d in
+    the quantity's unit per the input's unit; ``ranking``: the inputs by |d sigma/d x| |x|."""
+
+    name: str | None
+    units: str
+    parameters: list[str]
+    methods: dict[str, dict[str, dict[str, float | None]]]
+    ranking: list[str]
+    warnings: list[ReportWarning]
+
+
+class Phasor(TypedDict):
+    """One eigenvector component: magnitude and phase (deg), null where none exists."""
+
+    magnitude: float | None
+    phase_deg: float | None
+
+
+class ModeShape(TypedDict):
+    """A method's Dutch-roll eigenvector as phasors (the paper's Fig. 1)."""
+
+    method: str
+    eigenvalue: Complex | None
+    components: dict[str, Phasor]
+    warnings: list[ReportWarning]
+
+
+class FreeResponse(TypedDict):
+    """The free response after the initial disturbance: series against t_s."""
+
+    model: str
+    initial: dict[str, float]
+    t_s: list[float]
+    beta_deg: list[float]
+    p_deg_s: list[float]
+    r_deg_s: list[float]
+    phi_deg: list[float]
+    psi_deg: list[float]
+
+
+class Example(TypedDict):
+    """A worked example of the paper, ``request`` ready to POST."""
+
+    id: str
+    request: Aircraft
+
+
+class ExampleList(TypedDict):
+    """The paper's worked examples."""
+
+    examples: list[Example]
+
+
+class Health(TypedDict):
+    """Liveness."""
+
+    status: Literal["ok"]
+
+
+class Readiness(TypedDict):
+    """Readiness."""
+
+    status: Literal["ready"]
