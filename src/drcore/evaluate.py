@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
 from drcore.input_table import SENSITIVITY_DEFAULT
-from drcore.inputs import RAW, Aircraft, Batch, in_stability_axes, normalize
+from drcore.inputs import RAW, Aircraft, Batch, add_failed_checks, in_stability_axes, normalize
 from drcore.kernel import Solution, free_response, solve
 from drcore.outputs import (
     AIRCRAFT_OUTPUTS,
@@ -189,11 +189,17 @@ def evaluate_batch_blocks(
     if fields is not None:
         _columns.layout(chosen, fields)  # the names checked before any work
         fields = tuple(fields)
-    batch = normalize(aircraft, collect=errors == "collect", handling_qualities=handling_qualities)
+    # Each aircraft's values are checked by the kernel as it solves it, once (not here too).
+    batch = normalize(aircraft, collect=True, handling_qualities=handling_qualities, check=False)
+    shaped = len(batch.errors) < batch.n
+    sol = _solve(batch, chosen) if shaped else None
+    if sol is not None:
+        add_failed_checks(batch, sol.status)
+    if batch.errors and errors == "raise":
+        raise batch.errors[min(batch.errors)]
     good = (
         [i for i in range(batch.n) if i not in batch.errors] if batch.errors else [*range(batch.n)]
     )
-    sol = _solve(batch, chosen) if good else None
     return _blocks(batch, good, sol, block, chosen, fields, encodable and fields is None)
 
 
@@ -340,14 +346,18 @@ def evaluate_columns(
     if errors not in ("raise", "collect"):
         raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
     lay = _columns.layout(chosen, fields, handling_qualities is not None)
-    batch = normalize(columns, units, nulls=nulls, collect=errors == "collect",
-                      handling_qualities=handling_qualities)  # fmt: skip
+    # Each row's values are checked by the kernel as it solves it, once (not here too).
+    batch = normalize(columns, units, nulls=nulls, collect=True,
+                      handling_qualities=handling_qualities, check=False)  # fmt: skip
     wanted = _columns.outputs(lay)
     params: tuple[str, ...] = ()
     if jacobian is not None:
         params = _check_parameters(jacobian)
         wanted += jacobian_outputs(tuple(m for m in chosen if m in SENSITIVE), params)
     sol = _solve(batch, chosen, wanted)
+    add_failed_checks(batch, sol.status)
+    if batch.errors and errors == "raise":
+        raise batch.errors[min(batch.errors)]
     answer: dict[str, Any] = _columns.columns(sol, lay, masked, complex_parts and not masked)
     for m in chosen:
         if m in SENSITIVE:

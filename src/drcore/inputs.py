@@ -524,6 +524,7 @@ def normalize(
     collect: bool = False,
     nulls: bool = True,
     handling_qualities: Mapping[str, Any] | None = None,
+    check: bool = True,
 ) -> Batch:
     """Normalize and check one or many aircraft, in any of drcore's input forms.
 
@@ -545,6 +546,11 @@ def normalize(
     handling_qualities : mapping, optional
         MIL-F-8785C ``{"class", "category", "flight_phase"}`` for every aircraft that does not
         give its own.
+    check : bool
+        Whether to check each aircraft's values (ranges, pairs, the inertia bound) here. False
+        for a caller that solves the batch next: the kernel checks each row as it solves it
+        (``Solution.status``, which :func:`add_failed_checks` turns into these errors), so that
+        an aircraft is checked once. The shape of each input is checked either way.
 
     Returns
     -------
@@ -583,16 +589,24 @@ def normalize(
         hq[hq[:, 0] < 0] = codes
         batch = Batch(batch.raw, batch.given, batch.imperial, batch.names, batch.units,
                       batch.errors, hq, batch.body_axes)  # fmt: skip
-    status = np.empty(batch.n, dtype=np.int64)
-    with parallel(batch.n) as serial:
-        _check(batch.raw, batch.given, batch.imperial, status, serial)
+    if check:
+        status = np.empty(batch.n, dtype=np.int64)
+        with parallel(batch.n) as serial:
+            _check(batch.raw, batch.given, batch.imperial, status, serial)
+        add_failed_checks(batch, status)
+    if batch.errors and not collect:
+        raise batch.errors[min(batch.errors)]
+    return batch
+
+
+def add_failed_checks(batch: Batch, status: NDArray[np.int64]) -> None:
+    """Each aircraft's failed check (``status``, a row's code of :func:`checks.resolve`, 0 where
+    it passed: this module's or the kernel's, which checks each row as it solves it) as its
+    :class:`InputError` in ``batch.errors``, where it has none already."""
     multi = batch.n > 1
     for i in np.flatnonzero(status).tolist() if np.count_nonzero(status) else ():
         if i not in batch.errors:
             batch.errors[i] = input_error(int(status[i]), batch.raw, i, i if multi else None)
-    if batch.errors and not collect:
-        raise batch.errors[min(batch.errors)]
-    return batch
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
