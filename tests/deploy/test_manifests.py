@@ -101,7 +101,7 @@ def _directive(conf: str, name: str) -> str:
 
 
 def test_the_proxy_bounds_slow_clients_as_the_service_does() -> None:
-    # The service times only a connection's first head (README, Reliability): the proxy bounds
+    # The service times only a connection's first head (docs/operations.md): the proxy bounds
     # every head, with the service's own figures.
     conf = (DEPLOY / "nginx.conf").read_text(encoding="utf-8")
     s = Settings()

@@ -180,8 +180,8 @@ def test_a_malformed_request_gets_a_400_and_the_connection_closes(
     server: LiveServer, request_bytes: bytes
 ) -> None:
     # uvicorn's own answer (text, not a problem document: the request never reached the
-    # application, and the protocol subclass does not replace uvicorn's answer; README,
-    # Reliability).
+    # application, and the protocol subclass does not replace uvicorn's answer;
+    # docs/operations.md).
     with server.connect() as sock:
         with contextlib.suppress(BrokenPipeError, ConnectionResetError):
             for start in range(0, len(request_bytes), 4096):
