@@ -19,7 +19,7 @@ from service.logs import ACCESS_LOGGER, emit_access, iso_time
 from service.metrics import observe_request
 from service.responses import ProblemResponse
 
-__all__ = ["AccessMiddleware", "new_request_id"]
+__all__ = ["AccessMiddleware", "new_request_id", "peer"]
 
 logger = logging.getLogger("service")
 
@@ -31,6 +31,11 @@ _CLIENT_ID = re.compile(rb"[\x21-\x7e]{1,128}")
 _ID_PREFIX = os.urandom(8).hex()
 _ID_COUNTER = itertools.count(1)
 _LOGGED_PATH = 512
+
+
+def peer(client: Any) -> str | None:
+    """A client address (host, port) as the logs write it, ``host:port``; None if unknown."""
+    return f"{client[0]}:{client[1]}" if client else None
 
 
 def new_request_id() -> bytes:

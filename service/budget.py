@@ -88,10 +88,6 @@ class ResponseBudget:
         self._trim_timer: asyncio.TimerHandle | None = None
         self._idle_since = 0.0
 
-    def over(self) -> bool:
-        """Whether the budget is spent."""
-        return self.held >= self.limit
-
     def _fits(self, n: int) -> bool:
         return self.held == 0 or self.held + n <= self.limit
 

@@ -19,6 +19,7 @@ from typing import Any
 from starlette.requests import ClientDisconnect
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.access import peer
 from service.budget import (
     ANSWER_PER_REQUEST_BYTE,
     CHUNK_BYTES,
@@ -125,7 +126,8 @@ class RequestMiddleware:
         self.budget = budget
         self.max_body_bytes = max_body_bytes
         self.body_timeout_s = body_timeout_s
-        self.path_limits = dict(path_limits or {})
+        # Each path's limit, never above the body limit of every request.
+        self.path_limits = {p: min(n, max_body_bytes) for p, n in (path_limits or {}).items()}
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Serve one request through the rules above."""
@@ -149,7 +151,7 @@ class RequestMiddleware:
             body = problem(status, "about:blank", reason, detail)
             await _answer(scope, receive, send, status, body, Connection="close")
             return
-        limit = min(self.path_limits.get(scope["path"], self.max_body_bytes), self.max_body_bytes)
+        limit = self.path_limits.get(scope["path"], self.max_body_bytes)
         if length is not None and length > limit:
             await self._too_large(scope, receive, send, limit)
             return
@@ -287,13 +289,9 @@ class RequestMiddleware:
         await _answer(scope, receive, send, 413, body, Connection="close")
 
     async def _timed_out(self, scope: Scope, receive: Receive, send: Send) -> None:
-        client = scope.get("client")
         logger.warning(
             "Closed a connection whose request body did not arrive in time",
-            extra={
-                "event": "body_timeout",
-                "client": f"{client[0]}:{client[1]}" if client else None,
-            },
+            extra={"event": "body_timeout", "client": peer(scope.get("client"))},
         )
         detail = f"The request body did not arrive within {self.body_timeout_s:g} s."
         body = problem(408, "about:blank", "Request Timeout", detail)

@@ -42,7 +42,7 @@ from typing import Any
 
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
-from service.access import new_request_id
+from service.access import new_request_id, peer
 from service.config import Settings
 from service.connection import CONNECTION
 from service.errors import problem
@@ -165,7 +165,7 @@ class _Guard:
             return
         logger.warning(
             "Closed a connection whose request head did not arrive in time",
-            extra={"event": "header_timeout", "client": _peer(self.client)},
+            extra={"event": "header_timeout", "client": peer(self.client)},
         )
         detail = f"The request's headers did not arrive within {self.limits.head:g} s."
         self.transport.write(raw_problem(408, "Request Timeout", detail, self.client))
@@ -186,17 +186,13 @@ class _Guard:
             return
         logger.warning(
             "Dropped a client that read nothing of its response in time",
-            extra={"event": "write_timeout", "client": _peer(self.client)},
+            extra={"event": "write_timeout", "client": peer(self.client)},
         )
         self.transport.abort()  # closing would wait for a flush that never comes
 
     def close(self) -> None:
         self.cancel_head()
         self.resumed()
-
-
-def _peer(client: Any) -> str | None:
-    return f"{client[0]}:{client[1]}" if client else None
 
 
 class GuardedH11Protocol(H11Protocol):

@@ -65,7 +65,6 @@ INLINE_BYTES = 16384
 aircraft is: its work is too short for the compute pool's thread hop to pay."""
 
 _REQUEST = TypeAdapter(schemas.DutchRollRequest)
-_BATCH = TypeAdapter(schemas.ValidBatchEnvelope)
 _AIRCRAFT = TypeAdapter(schemas.Aircraft)
 _AIRCRAFT_LIST = TypeAdapter(list[schemas.Aircraft])
 _SWEEP = TypeAdapter(schemas.SweepRequest)

@@ -39,8 +39,6 @@ from service.schemas.requests import SweepParameter as SweepParameter
 from service.schemas.requests import SweepRange as SweepRange
 from service.schemas.requests import SweepRequest as SweepRequest
 from service.schemas.requests import Units as Units
-from service.schemas.requests import ValidBatchEnvelope as ValidBatchEnvelope
-from service.schemas.requests import ValidBatchRead as ValidBatchRead
 from service.schemas.requests import batch_readers as batch_readers
 from service.schemas.responses import BatchItemError as BatchItemError
 from service.schemas.responses import BatchResponse as BatchResponse
@@ -137,6 +135,4 @@ __all__ = [
     "SweepSeries",
     "SweepWarning",
     "TraditionalColumns",
-    "ValidBatchEnvelope",
-    "ValidBatchRead",
 ]

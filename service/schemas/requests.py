@@ -396,41 +396,28 @@ class _BatchEnvelope(TypedDict):
     fields: NotRequired[Fields]
 
 
-ValidBatchEnvelope = Annotated[_BatchEnvelope, AfterValidator(batch_rules)]
-"""The batch request with its aircraft left as JSON values, each to be read on its own."""
-
-
-_BatchRead = with_config(_FORBID)(
-    TypedDict(  # type: ignore[operator]
-        "_BatchRead",
-        {
-            **_BatchEnvelope.__annotations__,
-            "aircraft": NotRequired[list[Aircraft]],
-        },
-    )
-)
-ValidBatchRead = Annotated[_BatchRead, AfterValidator(batch_rules)]
-"""The batch request with every aircraft read too, in the same pass (the envelope's fields
-otherwise as :data:`ValidBatchEnvelope`'s): a batch that passes needs no other reading."""
-
-
 @functools.cache
 def batch_readers(limit: int) -> tuple[TypeAdapter[Any], TypeAdapter[Any]]:
-    """:data:`ValidBatchEnvelope` and :data:`ValidBatchRead` refusing more than ``limit``
-    aircraft before reading any of them: pydantic checks a list's length before its items, so
-    500,000 empty objects are one ``too_long`` error rather than 3.5 million."""
+    """The batch request read two ways, each refusing more than ``limit`` aircraft before
+    reading any of them (pydantic checks a list's length before its items, so 500,000 empty
+    objects are one ``too_long`` error rather than 3.5 million): with its aircraft left as
+    JSON values, each to be read on its own; and with every aircraft read too, in the same
+    pass (a batch that passes needs no other reading)."""
     bounded = Field(max_length=limit)
 
-    def limited(name: str, base: Any, item: Any) -> Any:
+    def limited(name: str, item: Any) -> TypeAdapter[Any]:
         shape = with_config(_FORBID)(
             TypedDict(  # type: ignore[operator]
                 name,
-                {**base.__annotations__, "aircraft": NotRequired[Annotated[list[item], bounded]]},
+                {
+                    **_BatchEnvelope.__annotations__,
+                    "aircraft": NotRequired[Annotated[list[item], bounded]],
+                },
             )
         )
         return TypeAdapter(Annotated[shape, AfterValidator(batch_rules)])
 
-    return limited("BatchEnvelope", _BatchEnvelope, Any), limited("BatchRead", _BatchRead, Aircraft)
+    return limited("BatchEnvelope", Any), limited("BatchRead", Aircraft)
 
 
 def _whole(value: Any) -> Any:
