@@ -137,7 +137,10 @@ def _describe(spec: Input, columns: bool = False) -> str:
         text += f" Default {GRAVITY['imperial']} ft/s^2 or {GRAVITY['si']} m/s^2."
     elif spec.default is not None:
         text += f" Default {spec.default:g}."
-    if spec.methods != ALL_METHODS:
+    if spec.control:
+        text += (" Optional: absent, the aircraft has no such control (the control responses, "
+                 "transfer functions and yaw damper need it; the free modes do not).")  # fmt: skip
+    elif spec.methods != ALL_METHODS:
         text += f" Used by {', '.join(spec.methods)} only."
     if spec.plausible and not columns:
         (il, ih), (sl, sh) = spec.plausible
@@ -184,8 +187,10 @@ Derivatives = with_config(ConfigDict(extra="forbid", json_schema_extra=_by_name_
 Derivatives.__doc__ = (
     "Lateral stability derivatives: rate derivatives per p b/2V0 and r b/2V0, angles in rad. "
     "Each by its name or by AVL's (``CYb`` ... ``Cnr``), not both; all but "
-    + ", ".join(f"``{i.name}``" for i in _DERIVATIVE_SPECS if not i.required)
-    + " required."
+    + ", ".join(f"``{i.name}``" for i in _DERIVATIVE_SPECS if not i.required and not i.control)
+    + " required. The control derivatives "
+    + ", ".join(f"``{i.name}``" for i in _DERIVATIVE_SPECS if i.control)
+    + " (per radian of deflection) are optional: absent, no such control."
 )
 
 HQClass = Literal["I", "II-C", "II-L", "III", "IV"]
@@ -302,6 +307,26 @@ def _column_value(value: Any, handler: Any) -> Any:
     return _COLUMN_SCALAR.validate_python(value)
 
 
+_NULLABLE_LIST = TypeAdapter(list[FiniteNumber | None])
+
+
+def _control_value(value: Any, handler: Any) -> Any:
+    if isinstance(value, list):
+        return _NULLABLE_LIST.validate_python(value)
+    return _COLUMN_SCALAR.validate_python(value)
+
+
+def _control_column(description: str) -> Any:
+    return NotRequired[
+        Annotated[
+            list[FiniteNumber | None] | FiniteNumber,
+            WrapValidator(_control_value),
+            Field(description=description + " A list (null: that aircraft has no such control), "
+                  "or one number for every row."),
+        ]
+    ]  # fmt: skip
+
+
 def _column(description: str, positive: bool = True) -> Any:
     # The values of a row are checked by drcore (a bad row gets nulls and a row error, the
     # others are answered), so the schema asks only for finite numbers here.
@@ -330,7 +355,12 @@ Columns = with_config(
     TypedDict(  # type: ignore[operator]
         "Columns",
         {
-            **{i.name: _column(_describe(i, columns=True), i.domain == "positive") for i in INPUTS},
+            **{
+                i.name: _control_column(_describe(i, columns=True))
+                if i.control
+                else _column(_describe(i, columns=True), i.domain == "positive")
+                for i in INPUTS
+            },
             **{
                 alias: _column(f"AVL's name for {name}.", positive=False)
                 for alias, name in AVL_ALIASES.items()

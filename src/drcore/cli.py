@@ -143,6 +143,20 @@ def _aircraft_of(data: Any) -> tuple[list[Any], bool, Any]:
     return [data], False, None
 
 
+def _control_numbers(text: str | None) -> dict[str, int] | None:
+    """``aileron=1,rudder=3`` as AVL control numbers (None: found by name)."""
+    if text is None:
+        return None
+    out: dict[str, int] = {}
+    for part in filter(None, (p.strip() for p in text.split(","))):
+        control, _, number = part.partition("=")
+        if control.strip() not in ("aileron", "rudder") or not number.strip().isdigit():
+            raise InputError("--avl-controls", "aileron=N and/or rudder=M, N and M AVL's "
+                             "control numbers", repr(part))  # fmt: skip
+        out[control.strip()] = int(number)
+    return out
+
+
 def _inputs_help() -> str:
     """The aircraft's inputs, from the input table: name (imperial | SI unit), meaning."""
     lines = ["the aircraft's inputs (derivatives under \"derivatives\"; AVL's names too):"]
@@ -175,6 +189,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         "Bref and Alpha where the JSON lacks them; the JSON then gives no derivatives",
     )
     parser.add_argument(
+        "--avl-controls",
+        metavar="aileron=N,rudder=M",
+        default=None,
+        help="AVL's control numbers of the aileron and rudder (default: the controls named "
+        "ail... and rud... in the ST file); their derivatives are read per degree and "
+        "converted to per radian",
+    )
+    parser.add_argument(
         "--methods",
         default=None,
         help=f"comma-separated, any of {', '.join(METHODS)}; wins over a 'methods' key in the "
@@ -191,7 +213,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         items, many, methods = _aircraft_of(data)
         if args.avl is not None:
             with open(args.avl, encoding="utf-8") as fh:
-                st = read_avl_st(fh.read())
+                st = read_avl_st(fh.read(), _control_numbers(args.avl_controls))
             items = [merge_avl(a, st) if isinstance(a, dict) else a for a in items]
         if args.methods is not None:
             methods = [m.strip() for m in args.methods.split(",") if m.strip()]

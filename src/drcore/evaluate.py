@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.input_table import SENSITIVITY_DEFAULT
+from drcore.input_table import INPUTS, SENSITIVITY_DEFAULT
 from drcore.inputs import RAW, Aircraft, Batch, add_failed_checks, in_stability_axes, normalize
 from drcore.kernel import Solution, free_response, solve
 from drcore.outputs import (
@@ -370,7 +370,9 @@ def evaluate_columns(
     return answer
 
 
-SWEEP_PARAMETERS = RAW
+SWEEP_PARAMETERS = tuple(i.name for i in INPUTS if not i.control)
+"""The inputs a sweep can vary: every input but the control derivatives, which no free mode
+reads."""
 _PAIRED = {"weight": "mass", "mass": "weight", "density": "altitude", "altitude": "density"}
 
 

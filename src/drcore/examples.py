@@ -5,7 +5,7 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-__all__ = ["examples"]
+__all__ = ["CONTROL_DERIVATIVES", "examples"]
 
 _EXAMPLES: dict[str, dict[str, Any]] = {
     "light-airplane": {
@@ -53,6 +53,23 @@ _EXAMPLES: dict[str, dict[str, Any]] = {
         },
     },
 }
+
+
+CONTROL_DERIVATIVES: dict[str, dict[str, float]] = {
+    "light-airplane": {
+        "CY_da": 0.0, "CY_dr": 0.144, "Cl_da": -0.134, "Cl_dr": 0.0107,
+        "Cn_da": -0.0035, "Cn_dr": -0.072,
+    },
+    "jet-transport": {
+        "CY_da": 0.0, "CY_dr": 0.15, "Cl_da": -0.06, "Cl_dr": 0.005,
+        "Cn_da": 0.005, "Cn_dr": -0.10,
+    },
+}  # fmt: skip
+"""Control derivatives (per radian) for the paper's two aircraft, which the paper does not give:
+stated here for the examples and tests of the control responses, transfer functions and yaw
+damper. The light airplane's are Nelson's general-aviation airplane's (Flight Stability and
+Automatic Control, 2nd ed., App. B, the Navion); the jet's are typical of a transport of its
+size, not a published set. Add them to an example with ``{**ex["derivatives"], **CONTROL_...}``."""
 
 
 def examples() -> dict[str, dict[str, Any]]:

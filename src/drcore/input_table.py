@@ -18,6 +18,8 @@ __all__ = [
     "ALL_METHODS",
     "AVL_ALIASES",
     "COMBINATIONS",
+    "CONTROLS",
+    "CONTROL_OF",
     "DERIVATIVES",
     "INPUTS",
     "PAIRS",
@@ -27,6 +29,7 @@ __all__ = [
     "RAW",
     "SENSITIVITY",
     "SENSITIVITY_DEFAULT",
+    "STABILITY",
     "TOP_FIELDS",
     "UNUSUAL_SIGN",
     "Combination",
@@ -56,6 +59,11 @@ SOURCES = {
     ),
     "altitude": "below the Dead Sea (-430 m) to 30 km, where aircraft fly",
     "gravity": "Earth's gravity, 9.78 m/s^2 at the equator to 9.83 at the poles, with a margin",
+    "control": (
+        "several times the control derivatives of published aircraft (Nelson, Flight Stability "
+        "and Automatic Control, App. B; Heffley and Jewell, NASA CR-2144: |C_l,da| up to about "
+        "0.2, |C_n,dr| up to about 0.15 per radian), per radian of deflection"
+    ),
     "derivative": (
         "an order of magnitude beyond the stability derivatives of published aircraft (the "
         "paper's two; Heffley and Jewell, NASA CR-2144; Nelson, Flight Stability and Automatic "
@@ -93,13 +101,19 @@ class Input:
 
     @property
     def required(self) -> bool:
-        """Must be given (neither a default nor the other of a pair)."""
-        return self.default is None and self.pair is None
+        """Must be given (neither a default nor the other of a pair, nor a control's)."""
+        return self.default is None and self.pair is None and not self.control
 
     @property
     def derivative(self) -> bool:
-        """A stability derivative: given inside ``derivatives``."""
-        return self.kind == "derivative"
+        """A stability or control derivative: given inside ``derivatives``."""
+        return self.kind in ("derivative", "control")
+
+    @property
+    def control(self) -> bool:
+        """A control derivative: absent means the aircraft has no such control (only the
+        control responses, transfer functions and the yaw damper read it)."""
+        return self.kind == "control"
 
     def unit(self, imperial: bool) -> str:
         return self.units[0 if imperial else 1]
@@ -123,6 +137,13 @@ def _d(
     return Input(
         name, symbol, meaning, (per, per), "derivative", "finite",
         ((low, high), (low, high)), "derivative", avl, None, default, methods,
+    )  # fmt: skip
+
+
+def _c(name: str, symbol: str, meaning: str, low: float, high: float) -> Input:
+    return Input(
+        name, symbol, meaning, ("1/rad", "1/rad"), "control", "finite",
+        ((low, high), (low, high)), "control", None, None, None, (),
     )  # fmt: skip
 
 
@@ -161,6 +182,12 @@ INPUTS: tuple[Input, ...] = (
        "Cnb"),
     _d("Cn_pbar", "C_n,pbar", "yawing moment due to roll rate", -1.0, 1.0, "Cnp"),
     _d("Cn_rbar", "C_n,rbar", "yaw damping", -3.0, 0.5, "Cnr"),
+    _c("CY_da", "C_Y,da", "side force per radian of aileron", -1.0, 1.0),
+    _c("CY_dr", "C_Y,dr", "side force per radian of rudder", -1.5, 1.5),
+    _c("Cl_da", "C_l,da", "rolling moment per radian of aileron", -1.0, 1.0),
+    _c("Cl_dr", "C_l,dr", "rolling moment per radian of rudder", -0.5, 0.5),
+    _c("Cn_da", "C_n,da", "yawing moment per radian of aileron", -0.5, 0.5),
+    _c("Cn_dr", "C_n,dr", "yawing moment per radian of rudder", -1.0, 1.0),
 )  # fmt: skip
 """Every input, in the order of an input row (:data:`RAW`)."""
 
@@ -225,17 +252,24 @@ RAW = tuple(i.name for i in INPUTS)
 """The input fields, in the order of an input row of the compiled checks and kernel."""
 TOP_FIELDS = tuple(i.name for i in INPUTS if not i.derivative)
 DERIVATIVES = tuple(i.name for i in INPUTS if i.derivative)
+"""The fields inside ``derivatives``: the stability derivatives, then the control ones."""
+STABILITY = tuple(i.name for i in INPUTS if i.kind == "derivative")
+"""The stability derivatives (the free modes' inputs)."""
+CONTROLS = tuple(i.name for i in INPUTS if i.control)
+"""The control derivatives, per radian of aileron (``_da``) and rudder (``_dr``) deflection."""
+CONTROL_OF = {"aileron": ("CY_da", "Cl_da", "Cn_da"), "rudder": ("CY_dr", "Cl_dr", "Cn_dr")}
+"""Each control's derivatives (side force, rolling, yawing moment)."""
 AVL_ALIASES = {i.avl: i.name for i in INPUTS if i.avl is not None}
 """AVL's stability-axis names, accepted for the contract's."""
 PAIRS = tuple(
     (i.name, i.pair) for k, i in enumerate(INPUTS) if i.pair is not None and RAW.index(i.pair) > k
 )
 """The exactly-one choices: (weight, mass), (density, altitude)."""
-SENSITIVITY = (*DERIVATIVES, "ixx", "izz", "ixz", "airspeed", "density", "weight", "mass",
+SENSITIVITY = (*STABILITY, "ixx", "izz", "ixz", "airspeed", "density", "weight", "mass",
                "wing_area", "span")  # fmt: skip
 """The inputs a sensitivity can be taken with respect to, in the order of a Jacobian row (the
 others, altitude and gravity, enter through density and the ratios' g only as given)."""
-SENSITIVITY_DEFAULT = (*DERIVATIVES, "ixx", "izz", "airspeed", "density")
+SENSITIVITY_DEFAULT = (*STABILITY, "ixx", "izz", "airspeed", "density")
 """The inputs a sensitivity is taken with respect to when none are named."""
 PLAUSIBLE = tuple(i.plausible for i in INPUTS)
 """Each input's plausible range, in :data:`RAW` order (None: none of its own)."""
@@ -283,8 +317,12 @@ def markdown_table() -> str:
             else (f"one of it or `{i.pair}`" if i.pair else ("required" if i.required else "0"))
         )
         methods = "all" if i.methods == ALL_METHODS else ", ".join(i.methods)
+        avl = f"`{i.avl}`" if i.avl else ""
+        if i.control:
+            default, methods = "absent: no such control", "controls"
+            avl = f"`{i.name.split('_')[0]}dNN`"
         rows.append(
-            f"| `{i.name}` | {i.symbol}, {i.meaning} | {f'`{i.avl}`' if i.avl else ''} | "
+            f"| `{i.name}` | {i.symbol}, {i.meaning} | {avl} | "
             f"{i.units[0] or '-'} | "
             f"{i.units[1] or '-'} | {refused} | {plausible} | {default} | {methods} |"
         )

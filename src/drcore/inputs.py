@@ -465,6 +465,7 @@ def _units(units: str | Sequence[str] | NDArray[Any], n: int) -> tuple[B, list[s
 
 
 _REQUIRED = tuple(i.name for i in INPUTS if i.required)
+_CONTROL_PLACES = frozenset(k for k, i in enumerate(INPUTS) if i.control)
 
 
 def _whole_columns(columns: Mapping[str, Any], nulls: bool) -> None:
@@ -512,7 +513,8 @@ def _from_columns(
     raw = np.empty((n, len(RAW)))
     given = np.empty((n, len(RAW)), dtype=bool)
     for k, name in enumerate(RAW):
-        raw[:, k], given[:, k] = _column(name, values[k], n, nulls)
+        # A control column may always leave a row out: that design has no such control.
+        raw[:, k], given[:, k] = _column(name, values[k], n, nulls or k in _CONTROL_PLACES)
     _whole_columns(columns, nulls)  # after each column's own values: their errors come first
     return Batch(raw, given, imperial, [None] * n, unit_list)
 
@@ -542,7 +544,8 @@ def normalize(
         ``Batch.errors`` and the others are still checked (problems of a whole column, such as
         an unknown field, still raise).
     nulls : bool
-        For columns: whether a list may hold None where a row does not give that field.
+        For columns: whether a list may hold None where a row does not give that field (a
+        control derivative's always may: that aircraft has no such control).
     handling_qualities : mapping, optional
         MIL-F-8785C ``{"class", "category", "flight_phase"}`` for every aircraft that does not
         give its own.
@@ -616,7 +619,9 @@ class Aircraft:
     Units are those of ``units``: imperial (ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3) or SI
     (m, m^2, N, kg, kg m^2, m/s, kg/m^3). Give exactly one of ``weight``/``mass`` and one of
     ``density``/``altitude`` (geometric, standard atmosphere). Rate derivatives are per
-    p b/2V0 and r b/2V0, angles in radians. Checked on construction.
+    p b/2V0 and r b/2V0, angles in radians. The control derivatives (``CY_da`` ... ``Cn_dr``, per
+    radian of aileron and rudder) are optional: None, the aircraft has no such control. Checked
+    on construction.
 
     Examples
     --------
@@ -645,6 +650,12 @@ class Aircraft:
     Cn_rbar: float
     CY_pbar: float = 0.0
     ixz: float = 0.0
+    CY_da: float | None = None
+    CY_dr: float | None = None
+    Cl_da: float | None = None
+    Cl_dr: float | None = None
+    Cn_da: float | None = None
+    Cn_dr: float | None = None
     weight: float | None = None
     mass: float | None = None
     density: float | None = None
@@ -698,5 +709,5 @@ class Aircraft:
         out = {k: v for k, v in raw.items() if k not in DERIVATIVES and v is not None}
         if self.handling_qualities is not None:
             out["handling_qualities"] = dict(self.handling_qualities)
-        out["derivatives"] = {d: raw[d] for d in DERIVATIVES}
+        out["derivatives"] = {d: raw[d] for d in DERIVATIVES if raw[d] is not None}
         return out

@@ -25,7 +25,10 @@ def test_the_row_layout_and_checks_are_the_tables() -> None:
     assert [RAW[k] for k in checks.POSITIVE] == [
         i.name for i in INPUTS if i.domain == "positive" and i.required
     ]
-    assert [RAW[k] for k in checks.DERIVATIVE] == list(input_table.DERIVATIVES)
+    assert [RAW[k] for k in checks.DERIVATIVE] == list(input_table.STABILITY)
+    assert [RAW[k] for k in checks.CONTROL] == list(input_table.CONTROLS)
+    assert input_table.DERIVATIVES == input_table.STABILITY + input_table.CONTROLS
+    assert sorted(sum(input_table.CONTROL_OF.values(), ())) == sorted(input_table.CONTROLS)
     assert input_table.PAIRS == (("weight", "mass"), ("density", "altitude"))
     assert {i.avl: i.name for i in INPUTS if i.avl} == drcore.inputs.AVL_ALIASES
 
@@ -44,7 +47,7 @@ def test_the_service_schema_is_the_tables() -> None:
     schemas = pytest.importorskip("service.schemas")
     top = [k for k in schemas.Aircraft.__annotations__ if k in RAW]
     assert top == list(input_table.TOP_FIELDS)
-    assert set(get_args(schemas.SweepParameter)) == set(RAW)
+    assert set(get_args(schemas.SweepParameter)) == set(RAW) - set(input_table.CONTROLS)
     for name in input_table.TOP_FIELDS:
         text = schemas.Aircraft.__annotations__[name]
         assert input_table.by_name(name).meaning in str(text), name

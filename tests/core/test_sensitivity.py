@@ -83,7 +83,7 @@ def test_single_and_columns_and_jacobian_agree() -> None:
 
 def test_ranking_and_warnings() -> None:
     s = drcore.sensitivity(drcore.examples()["jet-transport"])
-    assert s["parameters"] == [*drcore.inputs.DERIVATIVES, "ixx", "izz", "airspeed", "density"]
+    assert s["parameters"] == [*drcore.input_table.STABILITY, "ixx", "izz", "airspeed", "density"]
     assert sorted(s["ranking"]) == sorted(s["parameters"])
     d = s["methods"]["exact"]["damping_rate_per_s"]
     jet = drcore.examples()["jet-transport"]

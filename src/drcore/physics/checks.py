@@ -26,9 +26,12 @@ GRAVITY = {"imperial": 32.174, "si": 9.80665}
 (AREA, SPAN, WEIGHT, MASS, IXX, IZZ, IXZ, SPEED, DENSITY, ALTITUDE, G) = map(RAW.index, TOP_FIELDS)
 POSITIVE = tuple(k for k, i in enumerate(INPUTS) if i.domain == "positive" and i.required)
 """The positive inputs that must be given (the others are one of a pair, or have a default)."""
-DERIVATIVE = tuple(k for k, i in enumerate(INPUTS) if i.derivative)
+DERIVATIVE = tuple(k for k, i in enumerate(INPUTS) if i.kind == "derivative")
 (D_YB, D_YP, D_YR, D_LB, D_LP, D_LR, D_NB, D_NP, D_NR) = DERIVATIVE
 CY_PBAR = D_YP
+CONTROL = tuple(k for k, i in enumerate(INPUTS) if i.control)
+"""The control derivatives' places: optional (absent: no such control), finite where given."""
+(CY_DA, CY_DR, CL_DA, CL_DR, CN_DA, CN_DR) = CONTROL
 
 # Kinds of failure; the field is the code's low five bits.
 MISSING = 1
@@ -104,6 +107,9 @@ def _resolve(
             if f != CY_PBAR:
                 return MISSING * 32 + f, mass, rho, g, ixz
         elif not math.isfinite(x[f]):
+            return NOT_FINITE * 32 + f, mass, rho, g, ixz
+    for f in CONTROL:
+        if given[f] and not math.isfinite(x[f]):
             return NOT_FINITE * 32 + f, mass, rho, g, ixz
     ixz = x[IXZ] if given[IXZ] else 0.0
     if not math.isfinite(ixz):
