@@ -230,7 +230,7 @@ def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str
         if param in ("units", "methods", "fields", "jacobian") or param.startswith(
             "handling_qualities"
         ):  # the envelope's, beside the columns
-            return ["body", *param.split(".")]
+            return ["body", *_parts(param)]
         if param in ("columns", "aircraft"):  # about a whole row, not one column
             return ["body", "columns"]
         return ["body", "columns", param, *([] if exc.index is None else [exc.index])]
@@ -245,10 +245,23 @@ def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str
         prefix += ["aircraft"] if exc.index is None else ["aircraft", exc.index]
     if param == "aircraft":
         return prefix
-    parts: list[str | int] = list(param.split("."))
+    parts: list[str | int] = _parts(param)
     if param in DERIVATIVES:
         parts = ["derivatives", param]
     return [*prefix, *parts]
+
+
+def _parts(param: str) -> list[str | int]:
+    """A dotted parameter as a loc: ``rules[2].zeta`` is ``["rules", 2, "zeta"]``."""
+    out: list[str | int] = []
+    for part in param.split("."):
+        name, bracket, rest = part.partition("[")
+        out.append(name)
+        while bracket:
+            index, _, rest = rest.partition("]")
+            out.append(int(index) if index.isdigit() else index)
+            _, bracket, rest = rest.partition("[")
+    return out
 
 
 def input_error_problem(exc: InputError, loc: Loc) -> dict[str, Any]:

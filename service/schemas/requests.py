@@ -24,6 +24,7 @@ from typing_extensions import TypedDict
 
 import drcore
 import drcore.input_table
+import drcore.standards
 from drcore.input_table import ALL_METHODS, INPUTS, Input
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M
 from drcore.physics.checks import GRAVITY
@@ -195,6 +196,80 @@ Derivatives.__doc__ = (
 
 HQClass = Literal["I", "II-C", "II-L", "III", "IV"]
 HQCategory = Literal["A", "B", "C"]
+Levels3 = Annotated[
+    list[Annotated[float, Field(ge=0, allow_inf_nan=False)]],
+    Field(min_length=3, max_length=3, description="Levels 1, 2, 3."),
+]
+_CLASS_LIST = Annotated[list[HQClass], Field(min_length=1, max_length=5)]
+_CATEGORY_LIST = Annotated[list[HQCategory], Field(min_length=1, max_length=3)]
+
+
+def _rule(name: str, doc: str, quantities: dict[str, str], phases: bool = False) -> Any:
+    fields: dict[str, Any] = {"categories": _CATEGORY_LIST, "classes": _CLASS_LIST}
+    if phases:
+        fields["flight_phases"] = NotRequired[Annotated[
+            list[Literal["CO", "GA"]],
+            Field(min_length=1, description="Only these Category A phases (a rule of Category "
+                  "A alone); absent: any."),
+        ]]  # fmt: skip
+    for key, text in quantities.items():
+        fields[key] = Annotated[Levels3, Field(description=text)]
+    model = with_config(_FORBID)(TypedDict(name, fields))  # type: ignore[operator]
+    model.__doc__ = doc
+    return model
+
+
+DutchRollRule = _rule(
+    "DutchRollRule", "Table VI's minima for the categories, classes (and phases) listed.",
+    {"zeta": "Minimum damping ratio.", "zeta_omega_n": "Minimum zeta omega_n (rad/s).",
+     "omega_n": "Minimum natural frequency (rad/s)."}, phases=True,
+)  # fmt: skip
+RollRule = _rule("RollRule", "Table VII's maxima for the categories and classes listed.",
+                 {"max_time_constant_s": "Maximum roll-mode time constant (s)."})  # fmt: skip
+SpiralRule = _rule(
+    "SpiralRule",
+    "Table VIII's minima for the categories and classes listed.",
+    {"min_time_to_double_s": "Minimum spiral time to double amplitude (s)."},
+)
+DutchRollIncrement = with_config(_FORBID)(TypedDict("DutchRollIncrement", {
+    "above": Annotated[float, Field(ge=0, allow_inf_nan=False, description="omega_n^2 "
+                       "|phi/beta| ((rad/s)^2) above which the minimum zeta omega_n rises.")],
+    "per_level": Annotated[
+        list[Annotated[float, Field(ge=0, allow_inf_nan=False)]],
+        Field(min_length=3, max_length=3, description="The rise per (rad/s)^2, Levels 1-3."),
+    ],
+}))  # fmt: skip
+ZetaCap = with_config(_FORBID)(TypedDict("ZetaCap", {
+    "classes": _CLASS_LIST,
+    "value": Annotated[float, Field(ge=0, allow_inf_nan=False,
+                                    description="The largest damping ratio required.")],
+}))  # fmt: skip
+DutchRollRequirements = with_config(_FORBID)(TypedDict("DutchRollRequirements", {
+    "rules": Annotated[list[DutchRollRule], Field(min_length=1, max_length=100, description=(
+        "The first rule listing an aircraft's category, class (and phase) is its rule."))],
+    "increment": NotRequired[DutchRollIncrement],
+    "zeta_cap": NotRequired[Annotated[list[ZetaCap], Field(max_length=5)]],
+}))  # fmt: skip
+RollSpiralRequirement = with_config(_FORBID)(TypedDict("RollSpiralRequirement", {
+    "min_zeta_omega_n": Annotated[Levels3, Field(
+        description="Minimum zeta omega_n (rad/s) of a coupled roll-spiral oscillation.")],
+}))  # fmt: skip
+RequirementSet = with_config(_FORBID)(TypedDict("RequirementSet", {
+    "name": Annotated[str, Field(min_length=1, max_length=200,
+                                 description="Echoed as handling_qualities.standard.")],
+    "dutch_roll": DutchRollRequirements,
+    "roll": Annotated[list[RollRule], Field(min_length=1, max_length=100)],
+    "spiral": Annotated[list[SpiralRule], Field(min_length=1, max_length=100)],
+    "roll_spiral": RollSpiralRequirement,
+}))  # fmt: skip
+RequirementSet.__doc__ = (
+    "A requirement set as data (Tables VI-VIII as values), in the shape of drcore.standards. "
+    "Every class and category (and Category A phase) must be covered by a rule of each table, "
+    "and no Level's minimum damping ratio, frequency, roll maximum or spiral minimum may be "
+    "stricter than the better Level's."
+)
+StandardName = Literal[tuple(drcore.standards.NAMED)]  # type: ignore[valid-type]
+
 HandlingQualitiesRequest = with_config(_FORBID)(
     TypedDict(
         "HandlingQualitiesRequest",
@@ -207,10 +282,21 @@ HandlingQualitiesRequest = with_config(_FORBID)(
                     Field(description="Category A phase CO or GA (Class IV's zeta 0.4 row)."),
                 ]
             ],
+            "requirements": NotRequired[
+                Annotated[
+                    StandardName | RequirementSet,
+                    Field(
+                        description="The requirement set: a name (default 'MIL-F-8785C', "
+                        "as SPEC section 6 reads it; 'MIL-F-8785C (textbook)' the other "
+                        "reading of the cells public copies disagree on) or a set of your "
+                        "own."
+                    ),
+                ]
+            ],
         },
     )
 )
-"""MIL-F-8785C class, category and optional flight phase."""
+"""Class, category, optional flight phase and the requirement set (MIL-F-8785C by default)."""
 
 SensitivityParameter = Literal[SENSITIVITY_PARAMETERS]  # type: ignore[valid-type]
 SensitivityParameters = Annotated[

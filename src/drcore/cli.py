@@ -85,7 +85,7 @@ def format_table(report: DutchRollReport) -> str:
     hq = report.get("handling_qualities")
     if hq:
         levels = [hq["dutch_roll"][m]["level"] for m in methods]
-        label = f"MIL-F-8785C level ({hq['class']}, {hq['category']})"
+        label = f"{hq['standard']} level ({hq['class']}, {hq['category']})"
         rows.append((label, ["none" if x is None else str(x) for x in levels]))
     width = max(len(label) for label, _ in rows)
     col = max(24, *(len(c) for _, cells in rows for c in cells)) + 2

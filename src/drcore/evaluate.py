@@ -58,7 +58,8 @@ __all__ = [
 
 
 def _solve(batch: Batch, methods: tuple[str, ...], wanted: Sequence[str] | None = None) -> Solution:
-    return solve(batch.raw, batch.given, batch.imperial, methods, wanted, hq=batch.hq)
+    return solve(batch.raw, batch.given, batch.imperial, methods, wanted, hq=batch.hq,
+                 standards=batch.standards)  # fmt: skip
 
 
 def evaluate(

@@ -27,6 +27,7 @@ from drcore.physics import checks, handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT
 from drcore.physics.checks import GRAVITY, RAW, resolve
 from drcore.physics.ratios import stability_axes
+from drcore.standards import RequirementSet, requirement_set
 
 __all__ = [
     "AVL_ALIASES",
@@ -91,10 +92,12 @@ class Batch:
     units: list[str]
     errors: dict[int, InputError] = field(default_factory=dict)
     hq: NDArray[np.int64] | None = None
-    """MIL-F-8785C (class, category, phase) codes per aircraft, class -1 where not asked for;
-    None when no aircraft asked."""
+    """(class, category, phase, requirement set) codes per aircraft, class -1 where not asked
+    for, the set its place in ``standards``; None when no aircraft asked."""
     body_axes: B | None = None
     """Which aircraft gave body-axis inertias (then rotated, in ``raw``); None when none did."""
+    standards: tuple[RequirementSet, ...] = ()
+    """The requirement sets the aircraft asked to be judged by (:mod:`drcore.standards`)."""
 
     @property
     def n(self) -> int:
@@ -210,16 +213,38 @@ def _unalias(data: Mapping[str, Any], prefix: str, i: int | None) -> Mapping[str
     return out
 
 
-def _hq_codes(value: Any, i: int | None) -> tuple[int, int, int]:
-    """MIL-F-8785C's ``{"class", "category", "flight_phase"}`` as codes (class -1: None)."""
+_HQ_KEYS = ("class", "category", "flight_phase", "requirements")
+
+
+class _Standards:
+    """The requirement sets of a batch, each given a place once (by identity: a named set is
+    one object; an inline one is checked where it is given)."""
+
+    def __init__(self) -> None:
+        self.sets: list[RequirementSet] = []
+        self._places: dict[int, int] = {}
+
+    def place(self, value: Any, i: int | None) -> int:
+        found = requirement_set(value, "handling_qualities.requirements", i)
+        k = self._places.get(id(found))
+        if k is None:
+            k = self._places[id(found)] = len(self.sets)
+            self.sets.append(found)
+        return k
+
+
+def _hq_codes(value: Any, i: int | None, standards: _Standards) -> tuple[int, int, int, int]:
+    """``{"class", "category", "flight_phase", "requirements"}`` as codes (class -1: None),
+    the requirement set's place in ``standards``."""
     if value is None:
-        return -1, 0, 0
+        return -1, 0, 0, 0
     if not isinstance(value, Mapping):
         raise InputError("handling_qualities", "an object", _got(value), index=i)
-    extra = sorted(set(value) - {"class", "category", "flight_phase"}, key=str)
+    extra = sorted(set(value) - set(_HQ_KEYS), key=str)
     if extra:
         raise InputError(f"handling_qualities.{extra[0]}", "one of 'class', 'category', "
-                         "'flight_phase'", "an unknown field", index=i)  # fmt: skip
+                         "'flight_phase', 'requirements'", "an unknown field",
+                         index=i)  # fmt: skip
     cls, cat, phase = value.get("class"), value.get("category"), value.get("flight_phase")
     if cls not in handling.CLASSES:
         raise InputError("handling_qualities.class", "one of " + ", ".join(
@@ -236,6 +261,7 @@ def _hq_codes(value: Any, i: int | None) -> tuple[int, int, int]:
         handling.CLASSES.index(cls),
         handling.CATEGORIES.index(cat),
         0 if phase is None else handling.PHASES.index(phase),
+        standards.place(value.get("requirements"), i),
     )
 
 
@@ -281,7 +307,8 @@ def _from_rows(items: Sequence[Any]) -> Batch:
     errors: dict[int, InputError] = {}
     # The options, of the aircraft that give them (most give none): MIL-F-8785C codes, and the
     # trim angle of attack of those whose inertias are in body axes.
-    quality: dict[int, tuple[int, int, int]] = {}
+    quality: dict[int, tuple[int, int, int, int]] = {}
+    standards = _Standards()
     body: dict[int, float] = {}
     for i, a in enumerate(items):
         try:
@@ -289,7 +316,7 @@ def _from_rows(items: Sequence[Any]) -> Batch:
             options = a.options() if isinstance(a, Aircraft) else a
             hq = options.get("handling_qualities")
             if hq is not None:
-                quality[i] = _hq_codes(hq, i if multi else None)
+                quality[i] = _hq_codes(hq, i if multi else None, standards)
             axes, angle = options.get("inertia_axes"), options.get("alpha_deg")
             if axes is not None or angle is not None:
                 in_body = _axes(axes, i if multi else None)
@@ -305,7 +332,7 @@ def _from_rows(items: Sequence[Any]) -> Batch:
         names.append(name)
     codes = None
     if quality:  # class -1 where not asked for (and -1 throughout for a malformed aircraft)
-        codes = np.array([_hq_codes(None, None)] * n, dtype=np.int64).reshape(n, 3)
+        codes = np.array([_hq_codes(None, None, standards)] * n, dtype=np.int64).reshape(n, 4)
         codes[list(errors)] = -1
         codes[list(quality)] = list(quality.values())
     kinds = set(map(type, itertools.chain.from_iterable(values)))
@@ -333,7 +360,8 @@ def _from_rows(items: Sequence[Any]) -> Batch:
         for i, k in zip(*(ix.tolist() for ix in np.nonzero(missing)), strict=True):
             given[i, k] = values[i][k] is not None
     imperial = np.array([u == "imperial" for u in units], dtype=np.bool_)
-    batch = Batch(raw, given, imperial, names, units, errors, codes)
+    batch = Batch(raw, given, imperial, names, units, errors, codes,
+                  standards=tuple(standards.sets))  # fmt: skip
     if not body:
         return batch
     axes_given = np.zeros(n, dtype=np.bool_)
@@ -587,11 +615,14 @@ def normalize(
     else:
         raise InputError("aircraft", "an aircraft or a list of them", _got(type(data).__name__))
     if handling_qualities is not None:
-        codes = _hq_codes(handling_qualities, None)
-        hq = batch.hq if batch.hq is not None else np.full((batch.n, 3), -1, dtype=np.int64)
+        standards = _Standards()
+        for s in batch.standards:  # the aircraft's own keep their places
+            standards.place(s, None)
+        codes = _hq_codes(handling_qualities, None, standards)
+        hq = batch.hq if batch.hq is not None else np.full((batch.n, 4), -1, dtype=np.int64)
         hq[hq[:, 0] < 0] = codes
         batch = Batch(batch.raw, batch.given, batch.imperial, batch.names, batch.units,
-                      batch.errors, hq, batch.body_axes)  # fmt: skip
+                      batch.errors, hq, batch.body_axes, tuple(standards.sets))  # fmt: skip
     if check:
         status = np.empty(batch.n, dtype=np.int64)
         with parallel(batch.n) as serial:

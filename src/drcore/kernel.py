@@ -122,8 +122,10 @@ from drcore.outputs import default_outputs as default_outputs
 from drcore.outputs import plan as plan
 from drcore.physics import exact, improved, plausibility, response, traditional
 from drcore.physics.checks import RAW, resolve, resolve_condition
+from drcore.physics.handling import COMBINATIONS, RQ_WIDTH, combination
 from drcore.physics.modes import NAN, Pair, modulus, quantities
 from drcore.physics.ratios import Ratios, eq1, primed
+from drcore.standards import RequirementSet, requirement_set
 from drcore.writers import _errors as _errors
 from drcore.writers import _handling as _handling
 from drcore.writers import _handling_other as _handling_other
@@ -216,9 +218,11 @@ def _row(
     use_w: bool,
     w: np.ndarray,
     hq: np.ndarray,
+    reqs: np.ndarray,
     parts: int,
 ) -> int:
-    """Everything for aircraft ``i`` (``parts``: the optional groups wanted, ``PART_*`` bits).
+    """Everything for aircraft ``i`` (``parts``: the optional groups wanted, ``PART_*`` bits;
+    ``hq`` its class, category, phase and requirement-set codes, ``reqs`` the sets' rows).
     Returns 0, or (without writing a result) the bits of the exact (1) and full (2) solutions
     that need LAPACK's roots ``w`` (2, 4)."""
     code, r, cond = resolve_condition(raw[i], given[i], imperial[i])
@@ -238,6 +242,10 @@ def _row(
     imp = improved.roots(r, c)
     # Exact also for the approximations' agreement with it, when only they are asked for.
     codes = hq[i] if hq.shape[0] > 1 else hq[0]  # one row: every aircraft's
+    # Its requirement set's row (row 0 of ``reqs`` is NaN: none asked for).
+    req = reqs[0]
+    if codes[0] >= 0:
+        req = reqs[1 + codes[3] * COMBINATIONS + combination(codes[0], codes[1], codes[2])]
     if parts & PART_EXACT or codes[0] >= 0:
         sol_e, good = _exact_roots(r1, _estimate(imp, trad), use_w, w[0])
         if not good:
@@ -265,13 +273,13 @@ def _row(
     # the other modes come from).
     if methods & 1 and parts & (PART_MODE << EXACT):
         q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
-                    W_COUPLED if sol_e.coupled else 0, NAN, codes, parts)  # fmt: skip
+                    W_COUPLED if sol_e.coupled else 0, NAN, req, parts)  # fmt: skip
     else:  # for the approximations' errors (NaN where exact did not run)
         q_e = quantities(sol_e.dutch, 1.0 / r1.ts)
     if methods & 2 and parts & (PART_MODE << TRADITIONAL):
         within = abs_lp >= traditional.VALIDITY_LIMIT
         q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
-                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), codes, parts)  # fmt: skip
+                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), req, parts)  # fmt: skip
         if methods & 1:
             _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
     if methods & 4 and parts & (PART_MODE << IMPROVED):
@@ -282,7 +290,7 @@ def _row(
         if warned and imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
         q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
-                  flags, agrees(imp, sol_e.dutch), codes, parts)  # fmt: skip
+                  flags, agrees(imp, sol_e.dutch), req, parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, zout, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -298,13 +306,13 @@ def _row(
         _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp, IMPROVED)
     if methods & 8 and parts & (PART_MODE << FULL):
         _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
-              W_COUPLED if sol_f.coupled else 0, NAN, codes, parts)  # fmt: skip
+              W_COUPLED if sol_f.coupled else 0, NAN, req, parts)  # fmt: skip
     if methods & 1:
         _other(out, zout, slots, i, r1, sol_e)
     elif methods & 8:
         _other(out, zout, slots, i, rp, sol_f)
     if parts & PART_HQ:
-        _handling_other(out, zout, slots, i, codes, r1, sol_e)
+        _handling_other(out, zout, slots, i, codes, req, r1, sol_e)
     if parts & PART_PLAUSIBLE:
         # Roll and spiral as the other modes report them, from the solver they come from.
         src = sol_f if (methods & 9) == 8 else sol_e
@@ -335,6 +343,7 @@ def _rows(
     rows: np.ndarray,
     w: np.ndarray,
     hq: np.ndarray,
+    reqs: np.ndarray,
     parts: int,
     serial: bool,
 ) -> None:
@@ -350,14 +359,14 @@ def _rows(
             i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
             wt = w[t] if again else w[0]
             need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
-                           hq, parts)  # fmt: skip
+                           hq, reqs, parts)  # fmt: skip
     else:
         for t in prange(m):
             # numba's prange index is unsigned: both made int64, or they would unify to a float.
             j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
             wt = w[t] if again else w[0]
             need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
-                           hq, parts)  # fmt: skip
+                           hq, reqs, parts)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -476,6 +485,8 @@ class Solution:
     status: NDArray[np.int64]
     inputs: NDArray[np.float64] | None = None
     """The input rows solved (:func:`solve`'s ``raw``), which the plausibility warnings quote."""
+    standards: tuple[str, ...] = ("MIL-F-8785C",)
+    """The names of the requirement sets, in the order ``other.hq.standard`` counts them."""
 
     @property
     def slots(self) -> NDArray[np.int64]:
@@ -530,6 +541,7 @@ def solve(
     methods: tuple[str, ...],
     wanted: Sequence[str] | None = None,
     hq: NDArray[np.int64] | None = None,
+    standards: Sequence[RequirementSet] = (),
 ) -> Solution:
     """Evaluate ``methods`` for the aircraft whose inputs are the rows of ``raw``.
 
@@ -546,9 +558,13 @@ def solve(
     wanted : iterable of str, optional
         The :data:`OUTPUTS` to keep; default every output of the methods, the other modes and
         the ratios (and the handling qualities, with ``hq``).
-    hq : ndarray of int, (N, 3), optional
-        MIL-F-8785C class, category and flight-phase codes of :mod:`drcore.physics.handling`
-        per aircraft, class -1 where not asked for.
+    hq : ndarray of int, (N, 4), optional
+        Class, category and flight-phase codes of :mod:`drcore.physics.handling` per
+        aircraft, class -1 where not asked for, and the place of its requirement set in
+        ``standards``.
+    standards : sequence of RequirementSet
+        The requirement sets ``hq`` names (:mod:`drcore.standards`; default MIL-F-8785C
+        alone).
 
     Examples
     --------
@@ -564,6 +580,8 @@ def solve(
     n = raw.shape[0]
     with_hq = hq is not None and bool(np.count_nonzero(hq[:, 0] >= 0))
     codes = _NO_HQ if hq is None else np.ascontiguousarray(hq, dtype=np.int64)
+    sets = tuple(standards) or (requirement_set(),)
+    reqs = np.vstack([_NO_REQ, *(s.table for s in sets)]) if with_hq else _NO_REQS
     p = plan(methods, None if wanted is None else tuple(wanted), with_hq)
     # A row per output: each is one contiguous column for the columnar answer; an aircraft is
     # written to K streams at once, which the cache holds for any K here.
@@ -575,18 +593,21 @@ def solve(
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
     with parallel(n) as serial:
         _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-              _NO_ROOTS, codes, p.parts, serial)  # fmt: skip
+              _NO_ROOTS, codes, reqs, p.parts, serial)  # fmt: skip
         if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
             _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
-                  codes, p.parts, serial)  # fmt: skip
+                  codes, reqs, p.parts, serial)  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status,
-                    inputs=raw)  # fmt: skip
+                    inputs=raw, standards=tuple(s.name for s in sets))  # fmt: skip
 
 
 _ALL = np.empty(0, dtype=np.int64)
 """No rows given to :func:`_rows`: every aircraft."""
 _NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
-_NO_HQ = np.full((1, 3), -1, dtype=np.int64)
+_NO_HQ = np.full((1, 4), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""
+_NO_REQ = np.full((1, RQ_WIDTH), np.nan)
+_NO_REQS = _NO_REQ
+"""Row 0 of the requirement rows: an aircraft that asked for none."""

@@ -106,6 +106,7 @@ OTHER_OUTPUTS = (
     *(f"hq.{mode}.{part}" for mode, value in (
         ("roll", "time_constant_s"), ("spiral", "time_to_double_s"), ("roll_spiral", "value"),
     ) for part in ("level", value, "limit1", "limit2", "limit3")),
+    "hq.standard",  # the requirement set's place in the solve's list of them
 )  # fmt: skip
 """The other lateral modes, from the exact solver (or the full one without it)."""
 RATIO_OUTPUTS = (*RATIO_NAMES, "time_scale_s")

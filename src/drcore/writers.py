@@ -93,7 +93,7 @@ def _mode(
     kind: int,
     flags: int,
     agreement: float,
-    hq: np.ndarray,
+    req: np.ndarray,
     parts: int,
 ) -> Quantities:
     """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
@@ -149,7 +149,7 @@ def _mode(
     _put(out, zout, slots, base + PHI_BETA, i, ratio)
     _put(out, zout, slots, base + WARNINGS, i, float(bits))
     if parts & PART_HQ:
-        _handling(out, zout, slots, base + HQ, i, hq, q.damping_ratio, q.natural_frequency, ratio)
+        _handling(out, zout, slots, base + HQ, i, req, q.damping_ratio, q.natural_frequency, ratio)
     for j in range(6):  # each component: re and im, and where wanted magnitude and phase
         k = base + VECTOR + 4 * j
         z = vec[j] if vok else complex(NAN, NAN)
@@ -194,16 +194,17 @@ def _sensitivities(
 
 @njit(cache=True, error_model="numpy")
 def _handling(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, hq: np.ndarray,
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, k: int, i: int, req: np.ndarray,
     zeta: float, wn: float, phi_beta: float,
 ) -> None:  # fmt: skip
-    """MIL-F-8785C Table VI for one method's Dutch roll (``hq``: class, category, phase)."""
-    if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
+    """Table VI of the aircraft's requirement set for one method's Dutch roll (``req``: the
+    set's row for its class, category and phase, NaN where it asked for none)."""
+    if math.isnan(req[handling.RQ_ZETA]):  # not asked for this aircraft (a batch may mix)
         for j in range(14):
             _put(out, zout, slots, k + j, i, NAN)
         return
     ok = math.isfinite(zeta) and math.isfinite(wn) and math.isfinite(phi_beta)
-    m = handling.dutch_roll_minima(hq[0], hq[1], hq[2], wn, phi_beta)
+    m = handling.dutch_roll_minima(req, wn, phi_beta)
     _put(out, zout, slots, k, i, handling.dutch_roll_level(zeta, wn, m) if ok else NAN)
     values = (zeta, zeta * wn, wn)
     minima = (m.zeta, m.zeta_omega_n, m.omega_n)
@@ -216,30 +217,33 @@ def _handling(
 
 @njit(cache=True, error_model="numpy")
 def _handling_other(
-    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray, r: Ratios,
-    sol: exact.Exact,
+    out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray,
+    req: np.ndarray, r: Ratios, sol: exact.Exact,
 ) -> None:  # fmt: skip
-    """MIL-F-8785C Tables VII-VIII and the roll-spiral rule, from the exact solver's modes."""
+    """Tables VII-VIII and the roll-spiral rule of the aircraft's requirement set (``req``
+    its row, ``hq`` its class, category, phase and set codes), from the exact solver's
+    modes."""
     k = HQ_OTHER
     if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
-        for j in range(18):
+        for j in range(19):
             _put(out, zout, slots, k + j, i, NAN)
         return
     _put(out, zout, slots, k, i, float(hq[0]))
     _put(out, zout, slots, k + 1, i, float(hq[1]))
     _put(out, zout, slots, k + 2, i, float(hq[2]))
+    _put(out, zout, slots, k + 18, i, float(hq[3]))
     single = sol.dutch.ok and not sol.coupled
     coupled = sol.dutch.ok and sol.coupled
     # The roll mode: its time constant, where it converges.
     rs = sol.roll.real / r.ts if single else NAN
     tau = -1.0 / rs if rs < 0.0 else NAN
-    limits = handling.roll_maxima(hq[0], hq[1])
+    limits = handling.roll_maxima(req)
     _put(out, zout, slots, k + 3, i, handling.level_at_most(tau, limits) if single else NAN)
     _put(out, zout, slots, k + 4, i, tau)
     for L in range(3):
         _put(out, zout, slots, k + 5 + L, i, limits[L] if single else NAN)
     # The spiral: its time to double, where it diverges (a convergent one meets Level 1).
-    limits = handling.spiral_minima(hq[1])
+    limits = handling.spiral_minima(req)
     level, t2 = handling.spiral_level(sol.spiral.real / r.ts if single else NAN, limits)
     _put(out, zout, slots, k + 8, i, level)
     _put(out, zout, slots, k + 9, i, t2)
@@ -247,7 +251,7 @@ def _handling_other(
         _put(out, zout, slots, k + 10 + L, i, limits[L] if single else NAN)
     # The coupled roll-spiral oscillation: its zeta omega_n, the damping rate.
     zw = -sol.roll.real / r.ts if coupled else NAN
-    limits = handling.ROLL_SPIRAL_MIN
+    limits = handling.roll_spiral_minima(req)
     _put(out, zout, slots, k + 13, i, handling.level_at_least(zw, limits) if coupled else NAN)
     _put(out, zout, slots, k + 14, i, zw)
     for L in range(3):

@@ -11,8 +11,18 @@ import pytest
 
 import drcore
 from drcore.physics import handling as hq
+from drcore.standards import requirement_set
 
 CLASSES = hq.CLASSES
+MIL = requirement_set("MIL-F-8785C").table
+
+
+def req(cls: int, cat: int, phase: int = 0) -> np.ndarray:
+    """MIL-F-8785C's requirement row for codes (the set's data, turned into the table the
+    compiled rules read)."""
+    return MIL[hq.combination(cls, cat, phase)]
+
+
 # Table VI, Level 1: (category, class, phase) -> (min zeta, min zeta omega_n, min omega_n),
 # written out from SPEC section 6 cell by cell.
 LEVEL1 = {
@@ -49,7 +59,7 @@ def _required(row: tuple[float, float, float], wn: float, cls: str) -> float:
 @pytest.mark.parametrize(("cat", "cls", "phase"), sorted(LEVEL1))
 @pytest.mark.parametrize("wn", [0.5, 1.2, 3.0])
 def test_table_vi_every_cell(cat: str, cls: str, phase: str, wn: float) -> None:
-    m = hq.dutch_roll_minima(*_codes(cat, cls, phase), wn, 1.0)
+    m = hq.dutch_roll_minima(req(*_codes(cat, cls, phase)), wn, 1.0)
     rows = (LEVEL1[(cat, cls, phase)], LEVEL2, LEVEL3)
     for k, row in enumerate(rows):
         assert m.zeta_omega_n[k] == pytest.approx(row[1])
@@ -70,17 +80,17 @@ def test_table_vi_every_cell(cat: str, cls: str, phase: str, wn: float) -> None:
 def test_table_vi_frequency_boundary(cat: str, cls: str, phase: str) -> None:
     row = LEVEL1[(cat, cls, phase)]
     w1 = row[2]
-    m = hq.dutch_roll_minima(*_codes(cat, cls, phase), w1, 1.0)
+    m = hq.dutch_roll_minima(req(*_codes(cat, cls, phase)), w1, 1.0)
     assert hq.dutch_roll_level(0.9, w1, m) == 1
-    m = hq.dutch_roll_minima(*_codes(cat, cls, phase), w1 - 1e-9, 1.0)
+    m = hq.dutch_roll_minima(req(*_codes(cat, cls, phase)), w1 - 1e-9, 1.0)
     level = hq.dutch_roll_level(0.9, w1 - 1e-9, m)
     assert (None if math.isnan(level) else level) == (None if w1 == 0.4 else 2)
-    m = hq.dutch_roll_minima(*_codes(cat, cls, phase), 0.4 - 1e-9, 1.0)
+    m = hq.dutch_roll_minima(req(*_codes(cat, cls, phase)), 0.4 - 1e-9, 1.0)
     assert math.isnan(hq.dutch_roll_level(0.9, 0.4 - 1e-9, m))
 
 
 def test_no_level_below_zero_damping() -> None:
-    m = hq.dutch_roll_minima(0, 1, 0, 2.0, 1.0)
+    m = hq.dutch_roll_minima(req(0, 1, 0), 2.0, 1.0)
     assert hq.dutch_roll_level(0.0, 2.0, m) == 3
     assert math.isnan(hq.dutch_roll_level(-1e-9, 2.0, m))
     assert math.isnan(hq.dutch_roll_level(math.nan, 2.0, m))
@@ -89,7 +99,7 @@ def test_no_level_below_zero_damping() -> None:
 @pytest.mark.parametrize("phi_beta", [0.0, 5.0, 10.0, 40.0])
 def test_increment_above_twenty(phi_beta: float) -> None:
     wn = 2.0
-    m = hq.dutch_roll_minima(0, 1, 0, wn, phi_beta)  # Class I, Category B
+    m = hq.dutch_roll_minima(req(0, 1, 0), wn, phi_beta)  # Class I, Category B
     x = wn * wn * phi_beta
     rise = max(0.0, x - 20.0)
     for k, base, inc in zip(range(3), (0.15, 0.05, 0.0), (0.014, 0.009, 0.005), strict=True):
@@ -98,15 +108,15 @@ def test_increment_above_twenty(phi_beta: float) -> None:
 
 def test_class_iii_zeta_cap() -> None:
     # omega_n 0.4 and a large increment: the required zeta would pass 0.7.
-    m = hq.dutch_roll_minima(3, 0, 0, 0.4, 1000.0)
+    m = hq.dutch_roll_minima(req(3, 0, 0), 0.4, 1000.0)
     assert max(m.zeta) == 0.7
-    m_other = hq.dutch_roll_minima(0, 1, 0, 0.4, 1000.0)
+    m_other = hq.dutch_roll_minima(req(0, 1, 0), 0.4, 1000.0)
     assert m_other.zeta[0] > 0.7
 
 
 @pytest.mark.parametrize(("cat", "cls"), sorted(ROLL))
 def test_table_vii_every_cell(cat: str, cls: str) -> None:
-    limits = hq.roll_maxima(CLASSES.index(cls), hq.CATEGORIES.index(cat))
+    limits = hq.roll_maxima(req(CLASSES.index(cls), hq.CATEGORIES.index(cat)))
     assert limits == ROLL[(cat, cls)]
     for k, t in enumerate(limits):
         assert hq.level_at_most(t, limits) == k + 1
@@ -114,9 +124,10 @@ def test_table_vii_every_cell(cat: str, cls: str) -> None:
         assert (None if math.isnan(over) else over) == (k + 2 if k < 2 else None)
 
 
+@pytest.mark.parametrize("cls", CLASSES)
 @pytest.mark.parametrize("cat", ["A", "B", "C"])
-def test_table_viii_every_cell(cat: str) -> None:
-    limits = hq.spiral_minima(hq.CATEGORIES.index(cat))
+def test_table_viii_every_cell(cat: str, cls: str) -> None:
+    limits = hq.spiral_minima(req(CLASSES.index(cls), hq.CATEGORIES.index(cat)))
     assert limits == SPIRAL[cat]
     for k, t2 in enumerate(limits):
         level, t = hq.spiral_level(math.log(2.0) / t2, limits)
@@ -128,8 +139,10 @@ def test_table_viii_every_cell(cat: str) -> None:
 
 
 def test_roll_spiral_minima() -> None:
-    limits = hq.ROLL_SPIRAL_MIN
-    assert limits == (0.5, 0.3, 0.15)
+    for combo in range(hq.COMBINATIONS):
+        if not np.isnan(MIL[combo, 0]):
+            assert hq.roll_spiral_minima(MIL[combo]) == (0.5, 0.3, 0.15)
+    limits = hq.roll_spiral_minima(req(0, 0))
     assert [hq.level_at_least(x, limits) for x in limits] == [1, 2, 3]
     assert math.isnan(hq.level_at_least(0.15 - 1e-9, limits))
 
@@ -156,7 +169,7 @@ def test_report_shape_and_consistency() -> None:
         assert reqs["damping_ratio"]["value"] == zeta
         assert reqs["natural_frequency_rad_s"]["value"] == wn
         assert dr["phi_beta"] == res["phi_beta_ratio"]
-        m3 = hq.dutch_roll_minima(3, 1, 0, wn, dr["phi_beta"])
+        m3 = hq.dutch_roll_minima(req(3, 1, 0), wn, dr["phi_beta"])
         level = hq.dutch_roll_level(zeta, wn, m3)
         assert dr["level"] == (None if math.isnan(level) else int(level))
     assert h["roll"] is not None and h["roll"]["maximum_s"] == [1.4, 3.0, 10.0]

@@ -79,6 +79,11 @@ DOMAIN_RULES = (
     "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
+    # A requirement set's rules must cover every class and category, and no Level may ask
+    # more than a better one (drcore.standards): rules JSON Schema cannot state.
+    "a rule for every class and category",
+    "at a worse Level",
+    "given only in a rule of Category 'A' alone",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 

@@ -1,10 +1,12 @@
-"""Handling qualities by MIL-F-8785C (SPEC section 6): the Dutch-roll Level (Table VI), the
-roll-mode time constant (Table VII), the spiral time to double (Table VIII) and the coupled
-roll-spiral oscillation, each for one aircraft.
+"""Handling-quality Levels (SPEC section 6): the Dutch-roll Level (Table VI), the roll-mode time
+constant (Table VII), the spiral time to double (Table VIII) and the coupled roll-spiral
+oscillation, each for one aircraft, by the values of a requirement set.
 
-Classes and categories are small integer codes (:data:`CLASSES`, :data:`CATEGORIES`,
-:data:`PHASES`); a Level is 1, 2 or 3, and NaN where Level 3 is not met or the mode does not
-exist.
+A requirement set is data (:mod:`drcore.standards`, MIL-F-8785C the default): a table with a row
+of :data:`RQ_WIDTH` values per (class, category, phase) code (:func:`combination`), which these
+functions read, never literals. Classes and categories are small integer codes
+(:data:`CLASSES`, :data:`CATEGORIES`, :data:`PHASES`); a Level is 1, 2 or 3, and NaN where
+Level 3 is not met or the mode does not exist.
 """
 
 from __future__ import annotations
@@ -12,19 +14,32 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 __all__ = [
     "CATEGORIES",
     "CLASSES",
+    "COMBINATIONS",
     "PHASES",
-    "ROLL_SPIRAL_MIN",
+    "RQ_CAP",
+    "RQ_INC",
+    "RQ_INC_FROM",
+    "RQ_OMEGA_N",
+    "RQ_ROLL",
+    "RQ_ROLL_SPIRAL",
+    "RQ_SPIRAL",
+    "RQ_WIDTH",
+    "RQ_ZETA",
+    "RQ_ZETA_OMEGA_N",
     "DutchRollMinima",
+    "combination",
     "dutch_roll_level",
     "dutch_roll_minima",
     "level_at_least",
     "level_at_most",
     "roll_maxima",
+    "roll_spiral_minima",
     "spiral_level",
     "spiral_minima",
 ]
@@ -36,22 +51,49 @@ PHASES = ("", "CO", "GA")
 (C_I, C_IIC, C_IIL, C_III, C_IV) = range(5)
 (CAT_A, CAT_B, CAT_C) = range(3)
 (PH_NONE, PH_CO, PH_GA) = range(3)
+COMBINATIONS = len(CLASSES) * len(CATEGORIES) * len(PHASES)
+"""Rows of a requirement set's table, one per (class, category, phase) code
+(:func:`combination`; a flight phase only with Category A)."""
 
-ZETA_CAP_III = 0.7
-"""Class III never needs a damping ratio above this."""
-INCREMENT = (0.014, 0.009, 0.005)
-"""The rise of the minimum zeta omega_n per (rad/s)^2 of omega_n^2 |phi/beta| above 20."""
-INCREMENT_FROM = 20.0
-ROLL_SPIRAL_MIN = (0.5, 0.3, 0.15)
-"""Minimum zeta omega_n (rad/s) of a coupled roll-spiral oscillation, Levels 1-3."""
+# A row of a requirement set's table (:mod:`drcore.standards` fills it from the set's data):
+# Levels 1-3 of each quantity, in this order.
+RQ_ZETA = 0
+"""Table VI's minimum damping ratio."""
+RQ_ZETA_OMEGA_N = 3
+"""Table VI's minimum zeta omega_n (rad/s), before the increment."""
+RQ_OMEGA_N = 6
+"""Table VI's minimum natural frequency (rad/s)."""
+RQ_INC_FROM = 9
+"""omega_n^2 |phi/beta| ((rad/s)^2) above which the minimum zeta omega_n rises."""
+RQ_INC = 10
+"""The rise of the minimum zeta omega_n per (rad/s)^2 of omega_n^2 |phi/beta| above it."""
+RQ_CAP = 13
+"""The largest damping ratio a Level may require (inf: no cap; MIL-F-8785C: 0.7, Class III)."""
+RQ_ROLL = 14
+"""Table VII: the maximum roll-mode time constant (s)."""
+RQ_SPIRAL = 17
+"""Table VIII: the minimum spiral time to double amplitude (s)."""
+RQ_ROLL_SPIRAL = 20
+"""The minimum zeta omega_n (rad/s) of a coupled roll-spiral oscillation."""
+RQ_WIDTH = 23
 NAN = math.nan
+
+
+_NCAT = len(CATEGORIES)
+_NPHASE = len(PHASES)
+
+
+@njit(cache=True, error_model="numpy")
+def combination(cls: int, cat: int, phase: int) -> int:
+    """The table row of a (class, category, phase) code."""
+    return (cls * _NCAT + cat) * _NPHASE + phase
 
 
 class DutchRollMinima(NamedTuple):
     """Table VI's minima for Levels 1, 2, 3 at one aircraft's omega_n and |phi/beta|.
 
     ``zeta_omega_n`` includes the increment; ``zeta`` is the damping ratio the Level needs:
-    max(min zeta, min zeta omega_n / omega_n), capped at 0.7 for Class III.
+    max(min zeta, min zeta omega_n / omega_n), capped (MIL-F-8785C: at 0.7 for Class III).
     """
 
     zeta: tuple[float, float, float]
@@ -60,42 +102,26 @@ class DutchRollMinima(NamedTuple):
 
 
 @njit(cache=True, error_model="numpy")
-def _level1_row(cls: int, cat: int, phase: int) -> tuple[float, float, float]:
-    """Table VI's Level 1 row: (min zeta, min zeta omega_n, min omega_n)."""
-    if cat == CAT_A:
-        if cls == C_IV and (phase in (PH_CO, PH_GA)):
-            return 0.4, 0.0, 1.0
-        if cls in (C_I, C_IV):
-            return 0.19, 0.35, 1.0
-        return 0.19, 0.35, 0.4
-    if cat == CAT_B:
-        return 0.08, 0.15, 0.4
-    if cls in (C_I, C_IIC, C_IV):
-        return 0.08, 0.15, 1.0
-    return 0.08, 0.10, 0.4
+def _three(req: np.ndarray, at: int) -> tuple[float, float, float]:
+    return req[at], req[at + 1], req[at + 2]
 
 
 @njit(cache=True, error_model="numpy")
-def dutch_roll_minima(
-    cls: int, cat: int, phase: int, omega_n: float, phi_beta: float
-) -> DutchRollMinima:
-    """Table VI for Levels 1-3 (SPEC section 6), the increment for omega_n^2 |phi/beta| > 20
-    (rad/s)^2 included."""
-    z1, zw1, w1 = _level1_row(cls, cat, phase)
-    zmin = (z1, 0.02, 0.0)
-    zw = [zw1, 0.05, 0.0]
-    wmin = (w1, 0.4, 0.4)
+def dutch_roll_minima(req: np.ndarray, omega_n: float, phi_beta: float) -> DutchRollMinima:
+    """Table VI for Levels 1-3 (SPEC section 6) from a requirement set's row ``req`` (the
+    aircraft's class, category and phase): the increment for omega_n^2 |phi/beta| above its
+    threshold included, the required zeta capped."""
+    zw = [req[RQ_ZETA_OMEGA_N], req[RQ_ZETA_OMEGA_N + 1], req[RQ_ZETA_OMEGA_N + 2]]
     x = omega_n * omega_n * phi_beta
-    if x > INCREMENT_FROM:
+    if x > req[RQ_INC_FROM]:
         for k in range(3):
-            zw[k] += INCREMENT[k] * (x - INCREMENT_FROM)
-    req = [0.0, 0.0, 0.0]
+            zw[k] += req[RQ_INC + k] * (x - req[RQ_INC_FROM])
+    out = [0.0, 0.0, 0.0]
     for k in range(3):
-        r = max(zmin[k], zw[k] / omega_n) if omega_n > 0.0 else NAN
-        if cls == C_III:
-            r = min(r, ZETA_CAP_III)
-        req[k] = r
-    return DutchRollMinima((req[0], req[1], req[2]), (zw[0], zw[1], zw[2]), wmin)
+        r = max(req[RQ_ZETA + k], zw[k] / omega_n) if omega_n > 0.0 else NAN
+        out[k] = min(r, req[RQ_CAP])
+    return DutchRollMinima((out[0], out[1], out[2]), (zw[0], zw[1], zw[2]),
+                           _three(req, RQ_OMEGA_N))  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
@@ -111,20 +137,21 @@ def dutch_roll_level(zeta: float, omega_n: float, m: DutchRollMinima) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def roll_maxima(cls: int, cat: int) -> tuple[float, float, float]:
+def roll_maxima(req: np.ndarray) -> tuple[float, float, float]:
     """Table VII: the maximum roll-mode time constant (s) for Levels 1-3."""
-    fast = cls in (C_I, C_IV) or (cat == CAT_C and cls == C_IIC)
-    if cat != CAT_B and fast:
-        return 1.0, 1.4, 10.0
-    return 1.4, 3.0, 10.0
+    return _three(req, RQ_ROLL)
 
 
 @njit(cache=True, error_model="numpy")
-def spiral_minima(cat: int) -> tuple[float, float, float]:
+def spiral_minima(req: np.ndarray) -> tuple[float, float, float]:
     """Table VIII: the minimum spiral time to double amplitude (s) for Levels 1-3."""
-    if cat == CAT_B:
-        return 20.0, 8.0, 4.0
-    return 12.0, 8.0, 4.0
+    return _three(req, RQ_SPIRAL)
+
+
+@njit(cache=True, error_model="numpy")
+def roll_spiral_minima(req: np.ndarray) -> tuple[float, float, float]:
+    """The minimum zeta omega_n (rad/s) of a coupled roll-spiral oscillation, Levels 1-3."""
+    return _three(req, RQ_ROLL_SPIRAL)
 
 
 @njit(cache=True, error_model="numpy")

@@ -40,7 +40,7 @@ from drcore.report.table import (
 
 __all__ = ["python_rows", "reports"]
 
-Builder = Callable[[list[Any], str | None, str, Any, int], Any]
+Builder = Callable[[list[Any], str | None, str, Any, int, tuple[str, ...]], Any]
 
 
 def python_rows(out: NDArray[np.float64]) -> list[list[Any]]:
@@ -174,7 +174,8 @@ class _Source:
             )
             others.append(f"{mode!r}: (None if {first} is None else {body})")
         return (
-            f"(None if {cls} is None else {{'standard': 'MIL-F-8785C', "
+            f"(None if {cls} is None else "
+            f"{{'standard': standards[int({self.at('other.hq.standard')})], "
             f"'class': _CLASSES[int({cls})], "
             f"'category': _CATEGORIES[int({self.at('other.hq.category')})], "
             f"'flight_phase': _PHASES[int({self.at('other.hq.phase')})], "
@@ -234,7 +235,7 @@ def _builder(methods: tuple[str, ...], position: bytes, structs: bool = False) -
     width = max(layout, default=-1) + 1
     unpack = "".join(f"v{i}, " for i in range(width)) + "= v\n" if width else ""
     code = (
-        "def build(v, name, unit, inputs, i):\n"
+        "def build(v, name, unit, inputs, i, standards):\n"
         f"    {unpack}"
         f"    return {{'name': name, 'units': unit, 'ratios': {{{ratios}}}, "
         f"'roll_damping_ratio': {lp}, 'time_scale_s': {src.at('ratios.time_scale_s')}, "
@@ -294,8 +295,9 @@ def reports(
     gc.disable()
     try:
         values = python_rows(out)
-        x = sol.inputs
-        return [build(v, names[i], units[i], x, i) for v, i in zip(values, idx, strict=True)]
+        x, standards = sol.inputs, sol.standards
+        return [build(v, names[i], units[i], x, i, standards)
+                for v, i in zip(values, idx, strict=True)]  # fmt: skip
     finally:
         if enabled:
             gc.enable()

@@ -453,12 +453,12 @@ COLUMN_GROUPS = ("other_modes", "ratios", PLAUSIBILITY_GROUP)
 """The groups of the columnar answer beside the methods."""
 
 HQ_LEVEL_COLUMN = "hq_level"
-"""A method's MIL-F-8785C Dutch-roll Level column, with ``handling_qualities``."""
+"""A method's Dutch-roll Level column (by the requirement set), with ``handling_qualities``."""
 HQ_GROUP = "handling_qualities"
 HQ_COLUMNS: tuple[Column, ...] = tuple(
-    Column(f"{mode}_level", "float", "", f"MIL-F-8785C Level of the {text} (1, 2, 3; null "
-           "where Level 3 is not met or the mode does not exist).", f"other.hq.{mode}.level",
-           HQ_GROUP)
+    Column(f"{mode}_level", "float", "", f"Level of the {text} by the requirement set (1, "
+           "2, 3; null where Level 3 is not met or the mode does not exist).",
+           f"other.hq.{mode}.level", HQ_GROUP)
     for mode, text in (("roll", "roll-mode time constant (Table VII)"),
                        ("spiral", "spiral time to double (Table VIII)"),
                        ("roll_spiral", "coupled roll-spiral oscillation"))
@@ -468,8 +468,8 @@ HQ_COLUMNS: tuple[Column, ...] = tuple(
 
 def hq_level_column(method: str) -> Column:
     """``method``'s Dutch-roll Level column."""
-    return Column(HQ_LEVEL_COLUMN, "float", "", "MIL-F-8785C Level of the Dutch roll (Table "
-                  "VI: 1, 2, 3; null where Level 3 is not met).", f"{method}.hq.level",
+    return Column(HQ_LEVEL_COLUMN, "float", "", "Level of the Dutch roll by the requirement set "
+                  "(Table VI: 1, 2, 3; null where Level 3 is not met).", f"{method}.hq.level",
                   HQ_GROUP)  # fmt: skip
 
 

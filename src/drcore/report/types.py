@@ -182,7 +182,7 @@ class Ratios(TypedDict):
 
 
 class HQRequirement(TypedDict):
-    """One MIL-F-8785C requirement: the value and its minimum at Levels 1, 2, 3."""
+    """One requirement of the set: the value and its minimum at Levels 1, 2, 3."""
 
     quantity: str
     value: float | None
@@ -190,7 +190,7 @@ class HQRequirement(TypedDict):
 
 
 class DutchRollLevel(TypedDict):
-    """A method's Dutch roll by MIL-F-8785C Table VI; level null when Level 3 is not met."""
+    """A method's Dutch roll by the set's Table VI; level null when Level 3 is not met."""
 
     level: int | None
     requirements: list[HQRequirement]
@@ -235,7 +235,8 @@ HandlingQualities = TypedDict(
         "roll_spiral": RollSpiralLevel | None,
     },
 )
-"""MIL-F-8785C Levels of the Dutch roll (per method) and of the exact solver's other modes."""
+"""Levels of the Dutch roll (per method) and of the exact solver's other modes by the
+requirement set named ``standard`` (MIL-F-8785C by default)."""
 
 
 class InertiaAxes(TypedDict):
