@@ -13,63 +13,95 @@ line::
     engine.evaluate_batch(list_of_aircraft)          # a list of reports
     engine.evaluate_columns(columns, "imperial")     # {method: {field: array}}, masked
     engine.sweep(aircraft, "ixx", values)
+    engine.sensitivity(aircraft, ["Cn_beta"])
+    engine.mode_shape(aircraft), engine.response(aircraft), engine.examples()
 
-The answers are the library's: the same dicts, and for columns the same structure, dtypes and
-masks (complex ``{"re", "im"}`` pairs become complex arrays, ``null`` a masked entry, booleans
-bool arrays, decoded generically so that new columns need no change here). A problem from the
-service raises :class:`ProblemError`, a :class:`drcore.DrcoreError` (so a ``ValueError``, like
-the library's :class:`drcore.InputError`), with its status, type, detail and errors.
+Every public function of :mod:`drcore` (``drcore.__all__``) has its twin here, with the same
+signature (``tests/core/test_client_twins.py`` walks ``drcore.__all__`` and fails on a missing
+or different one), and the same answer: the same dicts, and for columns the same structure,
+dtypes and masks (complex ``{"re", "im"}`` pairs become complex arrays, ``null`` a masked
+entry, booleans bool arrays, decoded generically so that new columns need no change here).
+Beside them, the pictures: :meth:`Client.sweep_svg`, :meth:`Client.mode_shape_svg` and
+:meth:`Client.response_svg` return the SVG text of the service's ``/svg`` operations.
+
+A problem from the service raises :class:`ProblemError`, and no answer at all (a refused
+connection, a timeout, a reset, after the retries) :class:`TransportError`: both are
+:class:`drcore.DrcoreError` (so ``ValueError``, like the library's :class:`drcore.InputError`);
+a :class:`TransportError` is a ``ConnectionError`` too.
 
 A columnar or row batch longer than the server's item limit (``max_batch_items``, the server's
 default 10,000; a 413 naming a smaller limit lowers it) is split into requests, sent at most
 ``concurrency`` at a time (threads in :class:`Client`, tasks in :class:`AsyncClient`), spread
-round-robin over every base URL given, and joined in order. Every request is retried, with
-exponential backoff, on a connection error, a timeout and a 503 (or a proxy's 502 or 504, its
-word for a connection error behind it): the evaluations are pure, so a
-retry is safe; a retry goes to the next base URL.
+round-robin over every base URL given, and joined in order; a problem of one of its aircraft
+names the aircraft's place in the whole batch (its ``index``, and in ``errors[].loc``).
+``progress=True`` shows such a call's progress as a tqdm bar (``pip install tqdm``). Every
+request is retried, with exponential backoff, on a connection error, a timeout and a 503 (or
+a proxy's 502 or 504, its word for a connection error behind it): the evaluations are pure,
+so a retry is safe; a retry goes to the next base URL, and a base URL that refused a
+connection is passed over for ``cooldown`` seconds.
 
-httpx comes with the ``client`` extra (``pip install 'drcore[client]'``); ``import drcore`` does
-not import this module.
-
-Extension point: :meth:`Client.request` posts any JSON body to any path with the same retries
-and problems; the engineer's-questions endpoints (sensitivities, handling-quality levels) get
-typed wrappers beside :meth:`Client.evaluate` when the library has them, each a two-line
-``_Plan`` as below. Until then, ``**options`` of every method are sent as further request fields
-(``handling_qualities={...}`` once the server takes it).
+httpx comes with the ``client`` extra (``pip install 'drcore[client]'``, with orjson, which
+halves the time of a large columnar call); ``import drcore`` does not import this module.
+:meth:`Client.request` posts any JSON body to any path with the same retries and problems.
 """
 
 from __future__ import annotations
 
 import asyncio
+import importlib
 import json
 import re
+import threading
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from types import ModuleType
 from typing import Any, Generic, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import DrcoreError, InputError
+from drcore.evaluate import _check_parameters, _check_sensitive
 from drcore.inputs import Aircraft
-from drcore.outputs import DEFAULT_METHODS, WARNING_CODES
+from drcore.outputs import DEFAULT_METHODS, SENSITIVE, WARNING_CODES, jacobian_columns
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 
 try:
     import httpx
 except ImportError as exc:  # pragma: no cover - the client extra is not installed
     raise ImportError("drcore.client needs httpx: pip install 'drcore[client]'") from exc
 
-__all__ = ["DEFAULT_MAX_BATCH_ITEMS", "AsyncClient", "Client", "ProblemError"]
+_orjson: ModuleType | None
+try:
+    import orjson as _orjson  # the client extra's: see _loads and _dumps
+except ImportError:  # pragma: no cover - installed without the client extra
+    _orjson = None
+
+__all__ = [
+    "DEFAULT_COOLDOWN_S",
+    "DEFAULT_MAX_BATCH_ITEMS",
+    "AsyncClient",
+    "Client",
+    "ProblemError",
+    "TransportError",
+]
 
 DEFAULT_MAX_BATCH_ITEMS = 10_000
 """The server's default item limit per batch (``DRCORE_MAX_BATCH_ITEMS``)."""
+DEFAULT_COOLDOWN_S = 30.0
+"""Seconds a base URL that refused a connection is passed over (while another is not)."""
 
-_BATCH = "/v1/dutch-roll/batch"
+_PREFIX = "/v1/dutch-roll"
+_BATCH = f"{_PREFIX}/batch"
+_EXAMPLES = "/v1/examples"
+_SVG = "image/svg+xml"
 _LIMIT = re.compile(r"at most (\d+) aircraft")
 _RETRIED_STATUS = frozenset((502, 503, 504))
 _RETRIED = (httpx.NetworkError, httpx.TimeoutException, httpx.RemoteProtocolError)
+_REFUSED = (httpx.ConnectError, httpx.ConnectTimeout)
+"""No connection made: the replica is passed over for the cool-down."""
 T = TypeVar("T")
 
 
@@ -83,7 +115,8 @@ class ProblemError(DrcoreError):
     type, title, detail : str
         The problem's fields.
     errors : list of dict
-        ``{"loc", "msg"}`` naming each bad field.
+        ``{"loc", "msg"}`` naming each bad field (for an aircraft of a split batch, ``loc``
+        names its place in the whole batch).
     index : int or None
         The aircraft's position in the whole batch, for a batch item's problem.
     problem : dict
@@ -102,12 +135,28 @@ class ProblemError(DrcoreError):
         super().__init__(f"{self.status} {self.title}: {self.detail}{where}")
 
 
+class TransportError(DrcoreError, ConnectionError):
+    """No answer from the service: the connection was refused or reset, or a request timed
+    out, on every try (``retries`` further tries, each at the next base URL).
+
+    Attributes
+    ----------
+    url : str
+        The URL of the last try.
+    cause : Exception
+        httpx's error of the last try (also the exception's ``__cause__``).
+    """
+
+    def __init__(self, url: str, cause: Exception, tries: int) -> None:
+        self.url = url
+        self.cause = cause
+        kind = type(cause).__name__
+        super().__init__(f"no answer from {url} after {tries} tries: {kind}: {cause}")
+
+
 def _loads(data: bytes) -> Any:
-    try:
-        import orjson  # the service's parser, three times as fast on large answers
-    except ImportError:  # pragma: no cover - a client without the service extra
-        return json.loads(data)
-    return orjson.loads(data)
+    # orjson: the service's parser, three times as fast on large answers.
+    return json.loads(data) if _orjson is None else _orjson.loads(data)
 
 
 def _default(value: Any) -> Any:
@@ -119,11 +168,11 @@ def _default(value: Any) -> Any:
 
 
 def _dumps(body: Any) -> bytes:
-    try:
-        import orjson  # writes numpy arrays natively: a tenth of the time of tolist and json
-    except ImportError:  # pragma: no cover - a client without the service extra
+    if _orjson is None:
         return json.dumps(body, default=_default, separators=(",", ":")).encode()
-    return orjson.dumps(body, default=_default, option=orjson.OPT_SERIALIZE_NUMPY)
+    # orjson writes numpy arrays natively: a tenth of the time of tolist and json.
+    text: bytes = _orjson.dumps(body, default=_default, option=_orjson.OPT_SERIALIZE_NUMPY)
+    return text
 
 
 def _methods(methods: Iterable[str] | str) -> list[str]:
@@ -132,6 +181,25 @@ def _methods(methods: Iterable[str] | str) -> list[str]:
 
 def _aircraft(a: Aircraft | Mapping[str, Any]) -> dict[str, Any]:
     return a.to_dict() if isinstance(a, Aircraft) else dict(a)
+
+
+def _given(**options: Any) -> dict[str, Any]:
+    """The options that are not None, as request fields (a None one takes the default)."""
+    out: dict[str, Any] = {}
+    for key, value in options.items():
+        if value is None:
+            continue
+        if isinstance(value, Mapping):
+            value = dict(value)
+        elif isinstance(value, Iterable) and not isinstance(value, str):
+            value = list(value)
+        out[key] = value
+    return out
+
+
+def _is_json(response: httpx.Response) -> bool:
+    kind = str(response.headers.get("content-type", "")).split(";")[0].strip().lower()
+    return kind == "application/json" or kind.endswith("+json")
 
 
 def _problem_of(response: httpx.Response) -> ProblemError:
@@ -145,12 +213,35 @@ def _problem_of(response: httpx.Response) -> ProblemError:
     return ProblemError(body)
 
 
+def _relocated(problem: Mapping[str, Any], at: int, local: int, whole: int) -> dict[str, Any]:
+    """A problem of one request's aircraft (or row) ``local`` as the whole batch's ``whole``:
+    the index at position ``at`` of each error's ``loc``, and drcore's "at index" in the
+    messages."""
+    if local == whole:
+        return dict(problem)
+    said, says = f" at index {local} instead.", f" at index {whole} instead."
+    errors = []
+    for e in problem.get("errors") or []:
+        e = dict(e)
+        loc = list(e.get("loc") or [])
+        if len(loc) > at and loc[at] == local:
+            loc[at] = whole
+            e["loc"] = loc
+        if isinstance(e.get("msg"), str):
+            e["msg"] = e["msg"].replace(said, says)
+        errors.append(e)
+    out = {**problem, "errors": errors}
+    if isinstance(out.get("detail"), str):
+        out["detail"] = out["detail"].replace(said, says)
+    return out
+
+
 # --- columns: numpy in, JSON lists out; JSON columns in, numpy out ------------------------------
 
 
 def _decode_column(value: Any) -> NDArray[Any]:
     """One JSON column as the library's array: ``{"re", "im"}`` complex, null masked (over
-    zeros, as the library masks), booleans a bool array."""
+    zeros, as the library masks), booleans a bool array (False where null)."""
     if isinstance(value, dict):
         re_ = np.array(value["re"], dtype=np.float64)
         im = np.array(value["im"], dtype=np.float64)
@@ -160,48 +251,72 @@ def _decode_column(value: Any) -> NDArray[Any]:
         return np.ma.MaskedArray(data, mask=missing)
     first = next((v for v in value if v is not None), None)
     if isinstance(first, bool):
-        if any(v is None for v in value):
-            flags = np.array([bool(v) for v in value])
-            return np.ma.MaskedArray(flags, mask=np.array([v is None for v in value]))
-        return np.array(value, dtype=np.bool_)
+        # null only in the rows that could not be evaluated, which the library's boolean
+        # columns give as False.
+        return np.array([v is True for v in value], dtype=np.bool_)
     floats = np.array(value, dtype=np.float64)  # null -> NaN
     missing = np.isnan(floats)
     floats[missing] = 0
     return np.ma.MaskedArray(floats, mask=missing)
 
 
-_GROUPS = ("other_modes", "ratios", "plausibility")
-
-
 def _decode_columns(answer: Any) -> dict[str, dict[str, NDArray[Any]]]:
-    """The answer's groups as the library's: the methods' (under ``columns``), then the other
-    modes', the ratios' and the plausibility's (beside it)."""
-    groups = {**answer["columns"], **{g: answer[g] for g in _GROUPS if g in answer}}
+    """The answer's groups as the library's: the methods' (under ``columns``), then every
+    other group beside it (the other modes', the ratios', ...) in the answer's order."""
+    groups = dict(answer["columns"])
+    groups |= {g: v for g, v in answer.items() if g not in ("columns", "row_errors")}
     return {
         group: {name: _decode_column(col) for name, col in fields.items()}
         for group, fields in groups.items()
     }
 
 
-def _row_problem(error: Mapping[str, Any]) -> dict[str, Any]:
-    """A row error of the columnar answer as the problem the library's InputError would be."""
+def _plain(column: Any, complex_parts: bool) -> Any:
+    """A masked column as the library's ``masked=False`` one: NaN where masked (a complex one
+    NaN in both parts, or with ``complex_parts`` its parts ``{"re", "im"}``)."""
+    if not isinstance(column, np.ma.MaskedArray):
+        return column
+    data, mask = np.ma.getdata(column), np.ma.getmaskarray(column)
+    if np.iscomplexobj(data):
+        re, im = data.real.copy(), data.imag.copy()
+        re[mask] = im[mask] = np.nan
+        return {"re": re, "im": im} if complex_parts else re + 1j * im
+    return np.where(mask, np.nan, data)
+
+
+def _row_problem(error: Mapping[str, Any], row: int) -> ProblemError:
+    """A row error of the columnar answer as the problem the library's InputError would be,
+    at the whole batch's ``row`` (the request's own row last in its ``loc``)."""
     item = {"loc": error["loc"], "msg": error["msg"]}
-    return {"type": "urn:drcore:problem:invalid-input", "title": "Invalid input",
-            "status": 422, "detail": error["msg"], "errors": [item]}  # fmt: skip
+    problem = {"type": "urn:drcore:problem:invalid-input", "title": "Invalid input",
+               "status": 422, "detail": error["msg"], "errors": [item]}  # fmt: skip
+    at = len(error["loc"]) - 1
+    return ProblemError(_relocated(problem, at, int(error["row"]), row), row)
 
 
 def _length(fields: Mapping[str, NDArray[Any]]) -> int:
     return len(next(iter(fields.values()))) if fields else 0
 
 
-def _field_order(names: Iterable[str]) -> list[str]:
-    """Every field once, the mode-result fields first as they came, then the warnings in the
-    library's order of codes."""
-    seen = list(dict.fromkeys(names))
-    codes = [f"warn_{c}" for c in WARNING_CODES]
-    plain = [n for n in seen if not n.startswith("warn_")]
-    known = [c for c in codes if c in seen]
-    return plain + known + [n for n in seen if n.startswith("warn_") and n not in codes]
+def _field_order(orders: Iterable[Sequence[str]]) -> list[str]:
+    """Every field of the parts once, in their order: a name one part lacks goes after the
+    name it follows in a part that has it, and a run of warnings in the library's order of
+    codes."""
+    out: list[str] = []
+    for order in orders:
+        prev: str | None = None
+        for name in order:
+            if name not in out:
+                out.insert(0 if prev is None else out.index(prev) + 1, name)
+            prev = name
+    rank = {f"warn_{c}": i for i, c in enumerate(WARNING_CODES)}
+    for i, name in enumerate(out):  # each run of warnings, sorted in place
+        if name in rank and (i == 0 or out[i - 1] not in rank):
+            j = i
+            while j < len(out) and out[j] in rank:
+                j += 1
+            out[i:j] = sorted(out[i:j], key=rank.__getitem__)
+    return out
 
 
 def _join(parts: Sequence[dict[str, dict[str, NDArray[Any]]]]) -> dict[str, dict[str, Any]]:
@@ -211,7 +326,7 @@ def _join(parts: Sequence[dict[str, dict[str, NDArray[Any]]]]) -> dict[str, dict
         return parts[0]
     out: dict[str, dict[str, Any]] = {}
     for method in parts[0]:
-        names = _field_order(name for p in parts for name in p[method])
+        names = _field_order(list(p[method]) for p in parts)
         fields: dict[str, Any] = {}
         for name in names:
             pieces = [
@@ -233,7 +348,7 @@ def _scatter(
     """Row groups' columns (one group per units) put back at their rows."""
     out: dict[str, dict[str, Any]] = {}
     for method in groups[0][1]:
-        names = _field_order(name for _, g in groups for name in g[method])
+        names = _field_order(list(g[method]) for _, g in groups)
         fields: dict[str, Any] = {}
         for name in names:
             sample = next(g[method][name] for _, g in groups if name in g[method])
@@ -272,13 +387,17 @@ def _column_arrays(columns: Mapping[str, ArrayLike | None]) -> tuple[dict[str, A
 
 @dataclass(frozen=True, slots=True)
 class _Plan(Generic[T]):
-    """The requests of one call (path, JSON body), and the result of their answers in order."""
+    """The requests of one call (path, JSON body or None for a GET), and the result of their
+    answers in order."""
 
-    requests: list[tuple[str, bytes]]
+    requests: list[tuple[str, bytes | None]]
     finish: Callable[[list[Any]], T]
     check: Callable[[int, Any], None] | None = None
     """Called with each answer (and its request's position) as it arrives: raises to fail
     the call at once, the other requests cancelled."""
+    sizes: list[int] = field(default_factory=list)
+    """The aircraft of each request, for a progress bar (one each when empty)."""
+    accept: str = "application/json"
 
 
 def _checked(plan: _Plan[Any], i: int, answer: Any) -> Any:
@@ -287,8 +406,39 @@ def _checked(plan: _Plan[Any], i: int, answer: Any) -> Any:
     return answer
 
 
+def _blocks_of(items: list[Any], block: int) -> Iterator[list[Any]]:
+    for a in range(0, len(items), block):
+        yield items[a : a + block]
+
+
+class _Progress:
+    """A tqdm bar over a call's aircraft (or requests), updated as each request is answered,
+    from any thread."""
+
+    def __init__(self, plan: _Plan[Any]) -> None:
+        try:
+            tqdm = importlib.import_module("tqdm").tqdm
+        except ImportError as exc:
+            raise ImportError(
+                "progress=True shows a tqdm progress bar, and tqdm is not installed: "
+                "pip install tqdm"
+            ) from exc
+        self.sizes = plan.sizes or [1] * len(plan.requests)
+        unit = "aircraft" if plan.sizes else "request"
+        self.bar = tqdm(total=sum(self.sizes), unit=unit, desc="drcore")
+        self.lock = threading.Lock()
+
+    def done(self, i: int) -> None:
+        with self.lock:
+            self.bar.update(self.sizes[i])
+
+    def close(self) -> None:
+        self.bar.close()
+
+
 class _Base:
-    """What the two clients share: settings, the plans of each call, retries' delays."""
+    """What the two clients share: settings, the plans of each call, retries' delays, the
+    replicas' cool-downs."""
 
     def __init__(
         self,
@@ -301,26 +451,52 @@ class _Base:
         max_backoff: float = 8.0,
         max_batch_items: int = DEFAULT_MAX_BATCH_ITEMS,
         concurrency: int = 4,
+        cooldown: float = DEFAULT_COOLDOWN_S,
         headers: Mapping[str, str] | None = None,
     ) -> None:
         urls = [base_url] if isinstance(base_url, str) else list(base_url)
         if not urls:
             raise InputError("base_url", "at least one URL", "an empty list")
+        for url in urls:
+            if not isinstance(url, str) or not url.startswith(("http://", "https://")):
+                raise InputError("base_url", "http:// or https:// URLs", repr(url)[:60])
         self.base_urls = [u.rstrip("/") for u in urls]
         self.retries = int(retries)
         self.backoff = float(backoff)
         self.max_backoff = float(max_backoff)
         self.max_batch_items = int(max_batch_items)
         self.concurrency = max(1, int(concurrency))
+        self.cooldown = float(cooldown)
         self._timeout = timeout
         self._headers = {"Content-Type": "application/json", "Accept": "application/json"}
         if api_key is not None:
             self._headers["Authorization"] = f"Bearer {api_key}"
         self._headers.update(headers or {})
         self._next = 0
+        self._down: dict[int, float] = {}
+        """Base URLs (by position) that refused a connection, and until when they are passed
+        over (time.monotonic)."""
 
-    def _url(self, path: str, attempt: int, slot: int) -> str:
-        return self.base_urls[(slot + attempt) % len(self.base_urls)] + path
+    def _pick(self, attempt: int, slot: int) -> int:
+        """The base URL of a request's try: the next in turn from ``slot``, passing over the
+        ones cooling down after a refused connection (the one back soonest if all are)."""
+        n = len(self.base_urls)
+        order = [(slot + attempt + k) % n for k in range(n)]
+        if not self._down:
+            return order[0]
+        now = time.monotonic()
+        for i in order:
+            if self._down.get(i, 0.0) <= now:
+                return i
+        return min(order, key=lambda i: self._down.get(i, 0.0))
+
+    def _failed(self, i: int, exc: Exception) -> None:
+        if isinstance(exc, _REFUSED) and self.cooldown > 0:
+            self._down[i] = time.monotonic() + self.cooldown
+
+    def _answered(self, i: int) -> None:
+        if self._down:
+            self._down.pop(i, None)
 
     def _slot(self) -> int:
         """Where a call's first request goes: the base URLs in turn, call after call."""
@@ -335,9 +511,10 @@ class _Base:
         return float(min(self.backoff * 2**attempt, self.max_backoff))
 
     def _answer(self, response: httpx.Response) -> Any:
-        if response.is_success:
-            return _loads(response.content)
-        raise _problem_of(response)
+        """The answer: parsed JSON, or the text of any other content (an SVG picture)."""
+        if not response.is_success:
+            raise _problem_of(response)
+        return _loads(response.content) if _is_json(response) else response.text
 
     def _shrink(self, exc: ProblemError) -> bool:
         """Lower the item limit to a 413's (``at most N aircraft``); whether it did."""
@@ -347,16 +524,23 @@ class _Base:
         self.max_batch_items = int(found.group(1))
         return True
 
-    # The plans: one per entry point. A new endpoint (sensitivity, levels) is one more.
+    # The plans: one per entry point of the library. A new one is one more, and its twin on
+    # each client a line.
 
-    def _plan_single(self, path: str, body: dict[str, Any]) -> _Plan[Any]:
-        return _Plan([(path, _dumps(body))], lambda answers: answers[0])
+    def _plan_single(self, path: str, body: dict[str, Any], accept: str = "") -> _Plan[Any]:
+        finish: Callable[[list[Any]], Any] = lambda answers: answers[0]  # noqa: E731
+        return _Plan([(path, _dumps(body))], finish, accept=accept or "application/json")
 
     def _plan_evaluate(
-        self, aircraft: Aircraft | Mapping[str, Any], methods: Iterable[str] | str, options: Any
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        methods: Iterable[str] | str,
+        handling_qualities: Mapping[str, Any] | None,
     ) -> _Plan[Any]:
-        body = {**_aircraft(aircraft), "methods": _methods(methods), **options}
-        return self._plan_single("/v1/dutch-roll", body)
+        body = {**_aircraft(aircraft), "methods": _methods(methods)}
+        if handling_qualities is not None:  # an aircraft's own wins, as in the library
+            body.setdefault("handling_qualities", dict(handling_qualities))
+        return self._plan_single(_PREFIX, body)
 
     def _plan_sweep(
         self,
@@ -364,55 +548,146 @@ class _Base:
         parameter: str,
         values: ArrayLike,
         methods: Iterable[str] | str,
-        options: Any,
+        handling_qualities: Mapping[str, Any] | None,
+        fields: Iterable[str] | None,
+        svg: bool = False,
     ) -> _Plan[Any]:
-        points = np.asarray(values, dtype=np.float64).ravel()
+        try:
+            points = np.asarray(values, dtype=np.float64).ravel()
+        except (TypeError, ValueError) as exc:
+            raise InputError("values", "a list of finite numbers", repr(values)[:60]) from exc
         body = {
             "aircraft": _aircraft(aircraft),
             "parameter": parameter,
             "values": points,
             "methods": _methods(methods),
-            **options,
+            **_given(handling_qualities=handling_qualities, fields=fields),
         }
-        return self._plan_single("/v1/dutch-roll/sweep", body)
+        if svg:
+            return self._plan_single(f"{_PREFIX}/sweep/svg", body, _SVG)
+        return self._plan_single(f"{_PREFIX}/sweep", body)
+
+    def _plan_sensitivity(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        parameters: Iterable[str] | None,
+        methods: Iterable[str] | str,
+        units: str | Sequence[str] | NDArray[Any] | None,
+    ) -> _Plan[dict[str, Any]]:
+        if units is None:
+            body = {**_aircraft(aircraft), "methods": _methods(methods)}
+            if parameters is not None:
+                body["parameters"] = _methods(parameters)
+            return self._plan_single(f"{_PREFIX}/sensitivity", body)
+        # Columns: the columnar batch's jacobian columns, as the library's arrays (NaN where
+        # a root has no derivative); the fewest other columns beside them.
+        chosen, params = _check_sensitive(methods), _check_parameters(parameters)
+        options = {"jacobian": list(params), "fields": ["damping_rate_per_s"]}
+        plan = self._plan_columns(aircraft, units, chosen, options)  # type: ignore[arg-type]
+
+        def finish(answers: list[Any]) -> dict[str, Any]:
+            cols = plan.finish(answers)
+            return {
+                m: {q: {p: _plain(cols[m][jacobian_columns(q, p)], False) for p in params}
+                    for q in SENSITIVITY_QUANTITIES}
+                for m in chosen
+            }  # fmt: skip
+
+        return _Plan(plan.requests, finish, plan.check, plan.sizes)
+
+    def _plan_mode_shape(
+        self, aircraft: Aircraft | Mapping[str, Any], method: str, svg: bool = False
+    ) -> _Plan[Any]:
+        body = {**_aircraft(aircraft), "method": method}
+        if svg:
+            return self._plan_single(f"{_PREFIX}/mode-shape/svg", body, _SVG)
+        return self._plan_single(f"{_PREFIX}/mode-shape", body)
+
+    def _plan_response(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        initial: Mapping[str, float] | None,
+        duration_s: float,
+        num: int,
+        model: str,
+        svg: bool = False,
+    ) -> _Plan[Any]:
+        body = {**_aircraft(aircraft), "duration_s": duration_s, "num": num, "model": model}
+        body |= _given(initial=initial)
+        if svg:
+            return self._plan_single(f"{_PREFIX}/response/svg", body, _SVG)
+        return self._plan_single(f"{_PREFIX}/response", body)
+
+    def _plan_examples(self) -> _Plan[dict[str, Any]]:
+        def finish(answers: list[Any]) -> dict[str, Any]:
+            return {e["id"]: e["request"] for e in answers[0]["examples"]}
+
+        return _Plan([(_EXAMPLES, None)], finish)
 
     def _plan_batch(
         self,
         aircraft: Sequence[Aircraft | Mapping[str, Any]],
         methods: Iterable[str] | str,
         errors: str,
-        options: Any,
+        handling_qualities: Mapping[str, Any] | None,
+        fields: Iterable[str] | None,
     ) -> _Plan[list[Any]]:
         if errors not in ("raise", "collect"):
-            raise InputError("errors", "'raise' or 'collect'", repr(errors))
+            raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+        if isinstance(aircraft, Aircraft | Mapping | str | bytes):
+            raise InputError("aircraft", "a list of aircraft", type(aircraft).__name__)
         rows = [_aircraft(a) for a in aircraft]
-        chosen = _methods(methods)
+        options = {"methods": _methods(methods)}
+        options |= _given(handling_qualities=handling_qualities, fields=fields)
         step = self.max_batch_items
-        requests = [
-            (_BATCH, _dumps({"aircraft": rows[i : i + step], "methods": chosen, **options}))
-            for i in range(0, max(len(rows), 1), step)
+        starts = range(0, max(len(rows), 1), step)
+        requests: list[tuple[str, bytes | None]] = [
+            (_BATCH, _dumps({"aircraft": rows[i : i + step], **options})) for i in starts
         ]
+        sizes = [len(rows[i : i + step]) for i in starts]
 
         def finish(answers: list[Any]) -> list[Any]:
             out: list[Any] = []
             for answer in answers:
-                for item in answer["results"]:
-                    is_error = isinstance(item, dict) and item.keys() == {"error"}
-                    out.append(ProblemError(item["error"], len(out)) if is_error else item)
+                for local, item in enumerate(answer["results"]):
+                    if isinstance(item, dict) and item.keys() == {"error"}:
+                        # ["body", "aircraft", i, ...]: i the whole batch's
+                        problem = _relocated(item["error"], 2, local, len(out))
+                        out.append(ProblemError(problem, len(out)))
+                    else:
+                        out.append(item)
             if errors == "raise":
                 first = next((x for x in out if isinstance(x, ProblemError)), None)
                 if first is not None:
                     raise first
             return out
 
-        return _Plan(requests, finish)
+        return _Plan(requests, finish, sizes=sizes)
+
+    def _plan_batch_blocks(
+        self,
+        aircraft: Sequence[Aircraft | Mapping[str, Any]],
+        methods: Iterable[str] | str,
+        errors: str,
+        handling_qualities: Mapping[str, Any] | None,
+        fields: Iterable[str] | None,
+        block: int,
+    ) -> _Plan[Iterator[list[Any]]]:
+        if isinstance(block, bool) or not (isinstance(block, int) and block >= 1):
+            raise InputError("block", "an integer >= 1", repr(block)[:60])
+        plan = self._plan_batch(aircraft, methods, errors, handling_qualities, fields)
+
+        def finish(answers: list[Any]) -> Iterator[list[Any]]:
+            return _blocks_of(plan.finish(answers), block)
+
+        return _Plan(plan.requests, finish, plan.check, plan.sizes)
 
     def _plan_columns(
         self,
         columns: Mapping[str, ArrayLike | None],
         units: str | Sequence[str] | NDArray[Any],
         methods: Iterable[str] | str,
-        options: Any,
+        options: Mapping[str, Any],
     ) -> _Plan[dict[str, Any]]:
         arrays, n = _column_arrays(columns)
         if isinstance(units, str):
@@ -424,9 +699,16 @@ class _Base:
             groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
         chosen = _methods(methods)
         options = dict(options)
-        collect = options.pop("errors", "raise") == "collect"
+        errors = options.pop("errors", "raise")
+        if errors not in ("raise", "collect"):
+            raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+        collect = errors == "collect"
+        masked = options.pop("masked", True)
+        complex_parts = options.pop("complex_parts", False)
+        options.pop("nulls", None)  # the contract's columns hold numbers: a None is a 422
+        sent = _given(**options)
         step = self.max_batch_items
-        requests: list[tuple[str, bytes]] = []
+        requests: list[tuple[str, bytes | None]] = []
         spans: list[int] = []  # the number of requests of each group
         places: list[NDArray[np.intp]] = []  # the rows of each request
         for unit, rows in groups:
@@ -439,23 +721,23 @@ class _Base:
                 body_columns = {
                     k: (a[part] if rows is None else a[rows[part]]) for k, a in arrays.items()
                 }
-                body = {"columns": body_columns, "units": unit, "methods": chosen, **options}
+                body = {"columns": body_columns, "units": unit, "methods": chosen, **sent}
                 requests.append((_BATCH, _dumps(body)))
             spans.append(len(starts))
 
         def check(i: int, answer: Any) -> None:
             if answer.get("row_errors") and not collect:
                 e = answer["row_errors"][0]
-                raise ProblemError(_row_problem(e), int(places[i][e["row"]]))
+                raise _row_problem(e, int(places[i][e["row"]]))
 
         def finish(answers: list[Any]) -> dict[str, Any]:
-            errors = {
-                int(at[e["row"]]): ProblemError(_row_problem(e), int(at[e["row"]]))
+            problems = {
+                int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
                 for a, at in zip(answers, places, strict=True)
                 for e in a.get("row_errors", ())
             }
-            if errors and not collect:
-                raise errors[min(errors)]
+            if problems and not collect:
+                raise problems[min(problems)]
             parts = [_decode_columns(a) for a in answers]
             joined, at = [], 0
             for count in spans:
@@ -466,11 +748,16 @@ class _Base:
             else:
                 located = [(rows, j) for (_, rows), j in zip(groups, joined, strict=True)]
                 result = _scatter([(r, j) for r, j in located if r is not None], n)
+            if not masked:
+                result = {
+                    g: {k: _plain(c, complex_parts) for k, c in cols.items()}
+                    for g, cols in result.items()
+                }
             if collect:
-                result["errors"] = dict(sorted(errors.items()))
+                result["errors"] = dict(sorted(problems.items()))
             return result
 
-        return _Plan(requests, finish, check)
+        return _Plan(requests, finish, check, [len(p) for p in places])
 
 
 class Client(_Base):
@@ -487,7 +774,7 @@ class Client(_Base):
         Seconds for connecting, reading and writing each request.
     retries : int
         Further tries of a request after a connection error, a timeout or a 503 (or a proxy's
-        502 or 504).
+        502 or 504); then :class:`TransportError` (or the last 5xx's :class:`ProblemError`).
     backoff, max_backoff : float
         The delay before retry k is ``backoff * 2**k`` seconds, at most ``max_backoff`` (or the
         503's ``Retry-After``, at most ``max_backoff``).
@@ -496,6 +783,11 @@ class Client(_Base):
         most this many (a 413 naming a smaller limit lowers it).
     concurrency : int
         Requests of one call in flight at once (threads).
+    cooldown : float
+        Seconds a base URL that refused a connection is passed over, while another is not
+        (0: tried in its turn again at once).
+    headers : mapping, optional
+        Further headers of every request.
     transport : httpx.BaseTransport, optional
         For tests, or a proxy or mounted transport.
 
@@ -517,6 +809,7 @@ class Client(_Base):
         max_backoff: float = 8.0,
         max_batch_items: int = DEFAULT_MAX_BATCH_ITEMS,
         concurrency: int = 4,
+        cooldown: float = DEFAULT_COOLDOWN_S,
         headers: Mapping[str, str] | None = None,
         transport: httpx.BaseTransport | None = None,
     ) -> None:
@@ -529,6 +822,7 @@ class Client(_Base):
             max_backoff=max_backoff,
             max_batch_items=max_batch_items,
             concurrency=concurrency,
+            cooldown=cooldown,
             headers=headers,
         )
         self._http = httpx.Client(transport=transport, timeout=self._timeout)
@@ -543,58 +837,79 @@ class Client(_Base):
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def _post(self, path: str, body: bytes, slot: int) -> Any:
+    def _send(self, path: str, body: bytes | None, slot: int, accept: str) -> Any:
+        headers = self._headers | {"Accept": accept}
         attempt = 0
         while True:
+            i = self._pick(attempt, slot)
+            url = self.base_urls[i] + path
             response = None
             try:
-                response = self._http.post(
-                    self._url(path, attempt, slot), content=body, headers=self._headers
-                )
-            except _RETRIED:
-                if attempt >= self.retries:
-                    raise
+                if body is None:
+                    response = self._http.get(url, headers=headers)
+                else:
+                    response = self._http.post(url, content=body, headers=headers)
+            except httpx.HTTPError as exc:
+                self._failed(i, exc)
+                if not isinstance(exc, _RETRIED) or attempt >= self.retries:
+                    raise TransportError(url, exc, attempt + 1) from exc
             else:
+                self._answered(i)
                 if response.status_code not in _RETRIED_STATUS or attempt >= self.retries:
                     return self._answer(response)
             time.sleep(self._delay(attempt, response))
             attempt += 1
 
-    def _run(self, make: Callable[[], _Plan[T]]) -> T:
+    def _run(self, make: Callable[[], _Plan[T]], progress: bool = False) -> T:
         while True:
             plan = make()
+            bar = _Progress(plan) if progress else None
             first = self._slot()
-            jobs = [(path, body, first + i) for i, (path, body) in enumerate(plan.requests)]
+
+            def one(
+                i: int, plan: _Plan[T] = plan, bar: _Progress | None = bar, first: int = first
+            ) -> Any:
+                path, body = plan.requests[i]
+                answer = _checked(plan, i, self._send(path, body, first + i, plan.accept))
+                if bar is not None:
+                    bar.done(i)
+                return answer
+
             try:
-                if len(jobs) == 1:
-                    answers = [_checked(plan, 0, self._post(*jobs[0]))]
+                if len(plan.requests) == 1:
+                    answers = [one(0)]
                 else:
-                    workers = min(self.concurrency, len(jobs))
+                    workers = min(self.concurrency, len(plan.requests))
                     with ThreadPoolExecutor(workers, thread_name_prefix="drcore-client") as pool:
-                        answers = list(
-                            pool.map(lambda ij, p=plan: _checked(p, ij[0], self._post(*ij[1])),
-                                     enumerate(jobs))
-                        )  # fmt: skip
+                        answers = list(pool.map(one, range(len(plan.requests))))
             except ProblemError as exc:
                 if self._shrink(exc):
                     continue
                 raise
+            finally:
+                if bar is not None:
+                    bar.close()
             return plan.finish(answers)
 
     def request(self, path: str, body: Mapping[str, Any]) -> Any:
         """POST ``body`` as JSON to ``path`` (``"/v1/dutch-roll/sensitivity"``) with the
-        client's retries; the parsed answer, or :class:`ProblemError`. The extension point for
-        endpoints this client does not wrap yet."""
+        client's retries: the parsed JSON answer (the text of any other, an SVG picture), or
+        :class:`ProblemError`. For endpoints this client does not wrap yet."""
         return self._run(lambda: self._plan_single(path, dict(body)))
 
     def evaluate(
         self,
         aircraft: Aircraft | Mapping[str, Any],
         methods: Iterable[str] | str = DEFAULT_METHODS,
-        **options: Any,
+        *,
+        handling_qualities: Mapping[str, Any] | None = None,
     ) -> dict[str, Any]:
         """:func:`drcore.evaluate` over HTTP: one aircraft's report."""
-        result: dict[str, Any] = self._run(lambda: self._plan_evaluate(aircraft, methods, options))
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_evaluate(aircraft, methods, handling_qualities)
+
+        result: dict[str, Any] = self._run(plan)
         return result
 
     def evaluate_batch(
@@ -603,25 +918,75 @@ class Client(_Base):
         methods: Iterable[str] | str = DEFAULT_METHODS,
         *,
         errors: str = "raise",
-        **options: Any,
+        handling_qualities: Mapping[str, Any] | None = None,
+        fields: Iterable[str] | None = None,
+        progress: bool = False,
     ) -> list[Any]:
         """:func:`drcore.evaluate_batch` over HTTP: reports in order; with
-        ``errors="collect"`` a :class:`ProblemError` in place of each invalid aircraft."""
-        return self._run(lambda: self._plan_batch(aircraft, methods, errors, options))
+        ``errors="collect"`` a :class:`ProblemError` in place of each invalid aircraft (its
+        ``index`` and ``errors[].loc`` the whole batch's). ``progress``: a tqdm bar."""
+
+        def plan() -> _Plan[list[Any]]:
+            return self._plan_batch(aircraft, methods, errors, handling_qualities, fields)
+
+        result: list[Any] = self._run(plan, progress)
+        return result
+
+    def evaluate_batch_blocks(
+        self,
+        aircraft: Sequence[Aircraft | Mapping[str, Any]],
+        methods: Iterable[str] | str = DEFAULT_METHODS,
+        *,
+        errors: str = "raise",
+        handling_qualities: Mapping[str, Any] | None = None,
+        fields: Iterable[str] | None = None,
+        block: int = 1000,
+        encodable: bool = False,
+        progress: bool = False,
+    ) -> Iterator[list[Any]]:
+        """:func:`drcore.evaluate_batch_blocks` over HTTP: :meth:`evaluate_batch`'s answer
+        ``block`` aircraft at a time. The reports are dicts, which
+        :func:`drcore.report.encoded.encode` writes as the library's ``encodable`` ones (the
+        argument is taken for the signature's sake)."""
+
+        def plan() -> _Plan[Iterator[list[Any]]]:
+            return self._plan_batch_blocks(
+                aircraft, methods, errors, handling_qualities, fields, block
+            )
+
+        result: Iterator[list[Any]] = self._run(plan, progress)
+        return result
 
     def evaluate_columns(
         self,
         columns: Mapping[str, ArrayLike | None],
         units: str | Sequence[str] | NDArray[Any] = "imperial",
         methods: Iterable[str] | str = DEFAULT_METHODS,
-        **options: Any,
-    ) -> dict[str, dict[str, Any]]:
+        *,
+        nulls: bool = True,
+        masked: bool = True,
+        handling_qualities: Mapping[str, Any] | None = None,
+        jacobian: Iterable[str] | None = None,
+        fields: Iterable[str] | None = None,
+        errors: str = "raise",
+        complex_parts: bool = False,
+        progress: bool = False,
+    ) -> dict[str, Any]:
         """:func:`drcore.evaluate_columns` over HTTP: ``{group: {field: array}}``, masked
-        where a quantity does not exist; ``fields=`` and ``errors=`` as the library's (a bad
-        row raises, or with ``errors="collect"`` is a :class:`ProblemError` under ``"errors"``).
-        The HTTP contract's columns hold numbers only: a None column is left out (its default
-        applies); a None inside a column is a 422."""
-        return self._run(lambda: self._plan_columns(columns, units, methods, options))
+        where a quantity does not exist (or with ``masked=False`` NaN); a bad row raises, or
+        with ``errors="collect"`` is a :class:`ProblemError` under ``"errors"``. The HTTP
+        contract's columns hold numbers only: a None column is left out (its default
+        applies); a None inside a column is a 422, whatever ``nulls``."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_columns(columns, units, methods, {
+                "nulls": nulls, "masked": masked, "handling_qualities": handling_qualities,
+                "jacobian": jacobian, "fields": fields, "errors": errors,
+                "complex_parts": complex_parts,
+            })  # fmt: skip
+
+        result: dict[str, Any] = self._run(plan, progress)
+        return result
 
     def sweep(
         self,
@@ -629,18 +994,128 @@ class Client(_Base):
         parameter: str,
         values: ArrayLike,
         methods: Iterable[str] | str = DEFAULT_METHODS,
-        **options: Any,
+        *,
+        handling_qualities: Mapping[str, Any] | None = None,
+        fields: Iterable[str] | None = None,
     ) -> dict[str, Any]:
         """:func:`drcore.sweep` over HTTP (at most the server's sweep limit of points)."""
-        plan = lambda: self._plan_sweep(aircraft, parameter, values, methods, options)  # noqa: E731
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_sweep(
+                aircraft, parameter, values, methods, handling_qualities, fields
+            )
+
         result: dict[str, Any] = self._run(plan)
+        return result
+
+    def sensitivity(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        parameters: Iterable[str] | None = None,
+        methods: Iterable[str] | str = SENSITIVE,
+        *,
+        units: str | Sequence[str] | NDArray[Any] | None = None,
+        progress: bool = False,
+    ) -> dict[str, Any]:
+        """:func:`drcore.sensitivity` over HTTP: one aircraft's sensitivities, or with
+        ``units`` those of columns (from the columnar batch's jacobian)."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_sensitivity(aircraft, parameters, methods, units)
+
+        result: dict[str, Any] = self._run(plan, progress)
+        return result
+
+    def mode_shape(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        method: str = "exact",
+    ) -> dict[str, Any]:
+        """:func:`drcore.mode_shape` over HTTP."""
+        result: dict[str, Any] = self._run(lambda: self._plan_mode_shape(aircraft, method))
+        return result
+
+    def response(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        initial: Mapping[str, float] | None = None,
+        duration_s: float = 30.0,
+        num: int = 301,
+        model: str = "exact",
+    ) -> dict[str, Any]:
+        """:func:`drcore.response` over HTTP."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_response(aircraft, initial, duration_s, num, model)
+
+        result: dict[str, Any] = self._run(plan)
+        return result
+
+    def examples(self) -> dict[str, dict[str, Any]]:
+        """:func:`drcore.examples` over HTTP: the server's worked examples, keyed by id."""
+        result: dict[str, dict[str, Any]] = self._run(lambda: self._plan_examples())
+        return result
+
+    def sweep_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        parameter: str,
+        values: ArrayLike,
+        methods: Iterable[str] | str = DEFAULT_METHODS,
+        *,
+        handling_qualities: Mapping[str, Any] | None = None,
+    ) -> str:
+        """:meth:`sweep`'s chart (``POST /v1/dutch-roll/sweep/svg``): the SVG document's
+        text."""
+
+        def plan() -> _Plan[str]:
+            return self._plan_sweep(
+                aircraft, parameter, values, methods, handling_qualities, None, svg=True
+            )
+
+        result: str = self._run(plan)
+        return result
+
+    def mode_shape_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        method: str = "exact",
+    ) -> str:
+        """:meth:`mode_shape`'s phasor diagram (``POST /v1/dutch-roll/mode-shape/svg``): the
+        SVG document's text."""
+        result: str = self._run(lambda: self._plan_mode_shape(aircraft, method, svg=True))
+        return result
+
+    def response_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        initial: Mapping[str, float] | None = None,
+        duration_s: float = 30.0,
+        num: int = 301,
+        model: str = "exact",
+    ) -> str:
+        """:meth:`response`'s chart (``POST /v1/dutch-roll/response/svg``): the SVG document's
+        text."""
+
+        def plan() -> _Plan[str]:
+            return self._plan_response(aircraft, initial, duration_s, num, model, svg=True)
+
+        result: str = self._run(plan)
         return result
 
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
     requests run concurrently (at most ``concurrency`` at once). Takes
-    ``transport=httpx.ASGITransport(app=...)`` to call an app in process."""
+    ``transport=httpx.ASGITransport(app=...)`` to call an app in process.
+
+    Examples
+    --------
+    >>> from drcore.client import AsyncClient
+    >>> async def main() -> None:  # doctest: +SKIP
+    ...     async with AsyncClient("http://127.0.0.1:8000") as remote:
+    ...         print(await remote.mode_shape(drcore.examples()["jet-transport"]))
+    """
 
     def __init__(
         self,
@@ -653,6 +1128,7 @@ class AsyncClient(_Base):
         max_backoff: float = 8.0,
         max_batch_items: int = DEFAULT_MAX_BATCH_ITEMS,
         concurrency: int = 4,
+        cooldown: float = DEFAULT_COOLDOWN_S,
         headers: Mapping[str, str] | None = None,
         transport: httpx.AsyncBaseTransport | None = None,
     ) -> None:
@@ -665,6 +1141,7 @@ class AsyncClient(_Base):
             max_backoff=max_backoff,
             max_batch_items=max_batch_items,
             concurrency=concurrency,
+            cooldown=cooldown,
             headers=headers,
         )
         self._http = httpx.AsyncClient(transport=transport, timeout=self._timeout)
@@ -679,44 +1156,52 @@ class AsyncClient(_Base):
     async def __aexit__(self, *exc: object) -> None:
         await self.aclose()
 
-    async def _post(self, path: str, body: bytes, slot: int) -> Any:
+    async def _send(self, path: str, body: bytes | None, slot: int, accept: str) -> Any:
+        headers = self._headers | {"Accept": accept}
         attempt = 0
         while True:
+            i = self._pick(attempt, slot)
+            url = self.base_urls[i] + path
             response = None
             try:
-                response = await self._http.post(
-                    self._url(path, attempt, slot), content=body, headers=self._headers
-                )
-            except _RETRIED:
-                if attempt >= self.retries:
-                    raise
+                if body is None:
+                    response = await self._http.get(url, headers=headers)
+                else:
+                    response = await self._http.post(url, content=body, headers=headers)
+            except httpx.HTTPError as exc:
+                self._failed(i, exc)
+                if not isinstance(exc, _RETRIED) or attempt >= self.retries:
+                    raise TransportError(url, exc, attempt + 1) from exc
             else:
+                self._answered(i)
                 if response.status_code not in _RETRIED_STATUS or attempt >= self.retries:
                     return self._answer(response)
             await asyncio.sleep(self._delay(attempt, response))
             attempt += 1
 
-    async def _run(self, make: Callable[[], _Plan[T]]) -> T:
+    async def _run(self, make: Callable[[], _Plan[T]], progress: bool = False) -> T:
         while True:
             plan = make()
+            bar = _Progress(plan) if progress else None
             first = self._slot()
             gate = asyncio.Semaphore(self.concurrency)
 
             async def send(
                 i: int,
-                path: str,
-                body: bytes,
-                slot: int,
                 gate: asyncio.Semaphore,
                 plan: _Plan[T] = plan,
+                bar: _Progress | None = bar,
+                first: int = first,
             ) -> Any:
+                path, body = plan.requests[i]
                 async with gate:
-                    return _checked(plan, i, await self._post(path, body, slot))
+                    answer = await self._send(path, body, first + i, plan.accept)
+                    _checked(plan, i, answer)
+                if bar is not None:
+                    bar.done(i)
+                return answer
 
-            calls = [
-                asyncio.ensure_future(send(i, path, body, first + i, gate))
-                for i, (path, body) in enumerate(plan.requests)
-            ]
+            calls = [asyncio.ensure_future(send(i, gate)) for i in range(len(plan.requests))]
             try:
                 try:
                     answers = list(await asyncio.gather(*calls))
@@ -730,6 +1215,9 @@ class AsyncClient(_Base):
                 if self._shrink(exc):
                     continue
                 raise
+            finally:
+                if bar is not None:
+                    bar.close()
             return plan.finish(answers)
 
     async def request(self, path: str, body: Mapping[str, Any]) -> Any:
@@ -740,10 +1228,14 @@ class AsyncClient(_Base):
         self,
         aircraft: Aircraft | Mapping[str, Any],
         methods: Iterable[str] | str = DEFAULT_METHODS,
-        **options: Any,
+        *,
+        handling_qualities: Mapping[str, Any] | None = None,
     ) -> dict[str, Any]:
         """:meth:`Client.evaluate`, awaited."""
-        plan = lambda: self._plan_evaluate(aircraft, methods, options)  # noqa: E731
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_evaluate(aircraft, methods, handling_qualities)
+
         result: dict[str, Any] = await self._run(plan)
         return result
 
@@ -753,20 +1245,66 @@ class AsyncClient(_Base):
         methods: Iterable[str] | str = DEFAULT_METHODS,
         *,
         errors: str = "raise",
-        **options: Any,
+        handling_qualities: Mapping[str, Any] | None = None,
+        fields: Iterable[str] | None = None,
+        progress: bool = False,
     ) -> list[Any]:
         """:meth:`Client.evaluate_batch`, awaited; the requests concurrently."""
-        return await self._run(lambda: self._plan_batch(aircraft, methods, errors, options))
+
+        def plan() -> _Plan[list[Any]]:
+            return self._plan_batch(aircraft, methods, errors, handling_qualities, fields)
+
+        result: list[Any] = await self._run(plan, progress)
+        return result
+
+    async def evaluate_batch_blocks(
+        self,
+        aircraft: Sequence[Aircraft | Mapping[str, Any]],
+        methods: Iterable[str] | str = DEFAULT_METHODS,
+        *,
+        errors: str = "raise",
+        handling_qualities: Mapping[str, Any] | None = None,
+        fields: Iterable[str] | None = None,
+        block: int = 1000,
+        encodable: bool = False,
+        progress: bool = False,
+    ) -> Iterator[list[Any]]:
+        """:meth:`Client.evaluate_batch_blocks`, awaited; the requests concurrently."""
+
+        def plan() -> _Plan[Iterator[list[Any]]]:
+            return self._plan_batch_blocks(
+                aircraft, methods, errors, handling_qualities, fields, block
+            )
+
+        result: Iterator[list[Any]] = await self._run(plan, progress)
+        return result
 
     async def evaluate_columns(
         self,
         columns: Mapping[str, ArrayLike | None],
         units: str | Sequence[str] | NDArray[Any] = "imperial",
         methods: Iterable[str] | str = DEFAULT_METHODS,
-        **options: Any,
-    ) -> dict[str, dict[str, Any]]:
+        *,
+        nulls: bool = True,
+        masked: bool = True,
+        handling_qualities: Mapping[str, Any] | None = None,
+        jacobian: Iterable[str] | None = None,
+        fields: Iterable[str] | None = None,
+        errors: str = "raise",
+        complex_parts: bool = False,
+        progress: bool = False,
+    ) -> dict[str, Any]:
         """:meth:`Client.evaluate_columns`, awaited; the requests concurrently."""
-        return await self._run(lambda: self._plan_columns(columns, units, methods, options))
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_columns(columns, units, methods, {
+                "nulls": nulls, "masked": masked, "handling_qualities": handling_qualities,
+                "jacobian": jacobian, "fields": fields, "errors": errors,
+                "complex_parts": complex_parts,
+            })  # fmt: skip
+
+        result: dict[str, Any] = await self._run(plan, progress)
+        return result
 
     async def sweep(
         self,
@@ -774,9 +1312,107 @@ class AsyncClient(_Base):
         parameter: str,
         values: ArrayLike,
         methods: Iterable[str] | str = DEFAULT_METHODS,
-        **options: Any,
+        *,
+        handling_qualities: Mapping[str, Any] | None = None,
+        fields: Iterable[str] | None = None,
     ) -> dict[str, Any]:
         """:meth:`Client.sweep`, awaited."""
-        plan = lambda: self._plan_sweep(aircraft, parameter, values, methods, options)  # noqa: E731
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_sweep(
+                aircraft, parameter, values, methods, handling_qualities, fields
+            )
+
         result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def sensitivity(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        parameters: Iterable[str] | None = None,
+        methods: Iterable[str] | str = SENSITIVE,
+        *,
+        units: str | Sequence[str] | NDArray[Any] | None = None,
+        progress: bool = False,
+    ) -> dict[str, Any]:
+        """:meth:`Client.sensitivity`, awaited; the requests concurrently."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_sensitivity(aircraft, parameters, methods, units)
+
+        result: dict[str, Any] = await self._run(plan, progress)
+        return result
+
+    async def mode_shape(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        method: str = "exact",
+    ) -> dict[str, Any]:
+        """:meth:`Client.mode_shape`, awaited."""
+        result: dict[str, Any] = await self._run(lambda: self._plan_mode_shape(aircraft, method))
+        return result
+
+    async def response(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        initial: Mapping[str, float] | None = None,
+        duration_s: float = 30.0,
+        num: int = 301,
+        model: str = "exact",
+    ) -> dict[str, Any]:
+        """:meth:`Client.response`, awaited."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_response(aircraft, initial, duration_s, num, model)
+
+        result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def examples(self) -> dict[str, dict[str, Any]]:
+        """:meth:`Client.examples`, awaited."""
+        result: dict[str, dict[str, Any]] = await self._run(lambda: self._plan_examples())
+        return result
+
+    async def sweep_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        parameter: str,
+        values: ArrayLike,
+        methods: Iterable[str] | str = DEFAULT_METHODS,
+        *,
+        handling_qualities: Mapping[str, Any] | None = None,
+    ) -> str:
+        """:meth:`Client.sweep_svg`, awaited."""
+
+        def plan() -> _Plan[str]:
+            return self._plan_sweep(
+                aircraft, parameter, values, methods, handling_qualities, None, svg=True
+            )
+
+        result: str = await self._run(plan)
+        return result
+
+    async def mode_shape_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        method: str = "exact",
+    ) -> str:
+        """:meth:`Client.mode_shape_svg`, awaited."""
+        result: str = await self._run(lambda: self._plan_mode_shape(aircraft, method, svg=True))
+        return result
+
+    async def response_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        initial: Mapping[str, float] | None = None,
+        duration_s: float = 30.0,
+        num: int = 301,
+        model: str = "exact",
+    ) -> str:
+        """:meth:`Client.response_svg`, awaited."""
+
+        def plan() -> _Plan[str]:
+            return self._plan_response(aircraft, initial, duration_s, num, model, svg=True)
+
+        result: str = await self._run(plan)
         return result

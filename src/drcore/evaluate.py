@@ -358,13 +358,19 @@ def evaluate_columns(
     add_failed_checks(batch, sol.status)
     if batch.errors and errors == "raise":
         raise batch.errors[min(batch.errors)]
+    # The sensitivities are not among lay's columns: read before columns() consumes the
+    # buffers (its masking zeroes every gap), NaN where none exists or the row is bad.
+    bad = sol.status != 0
+    jac = {
+        (m, q, p): np.where(bad, np.nan, sol.column(f"{m}.d.{q}.{p}"))
+        for m in chosen if m in SENSITIVE for q in SENSITIVITY_QUANTITIES for p in params
+    }  # fmt: skip
     answer: dict[str, Any] = _columns.columns(sol, lay, masked, complex_parts and not masked)
-    for m in chosen:
-        if m in SENSITIVE:
-            for q in SENSITIVITY_QUANTITIES:
-                for p in params:
-                    col = sol.column(f"{m}.d.{q}.{p}")  # not among lay's: NaN where none
-                    answer[m][jacobian_columns(q, p)] = np.ma.masked_invalid(col) if masked else col
+    for (m, q, p), col in jac.items():
+        if masked:  # zeros under the mask, as every masked column
+            gap = ~np.isfinite(col)
+            col = np.ma.MaskedArray(np.where(gap, 0.0, col), mask=gap)
+        answer[m][jacobian_columns(q, p)] = col
     if errors == "collect":
         answer["errors"] = dict(sorted(batch.errors.items()))
     return answer

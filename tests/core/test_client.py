@@ -4,6 +4,7 @@ answers, batches split and joined, retries, several base URLs, problems as Probl
 from __future__ import annotations
 
 import asyncio
+import inspect
 import subprocess
 import sys
 from collections.abc import Awaitable, Callable, Iterator
@@ -14,7 +15,7 @@ import numpy as np
 import pytest
 
 import drcore
-from drcore.client import AsyncClient, Client, ProblemError
+from drcore.client import AsyncClient, Client, ProblemError, TransportError
 from service.config import Settings
 from service.main import create_app
 from tests.service.live import LiveServer, free_port
@@ -249,7 +250,7 @@ async def test_connection_errors_and_503_are_retried_with_backoff(kind: str, jet
     assert flaky.calls == 3
     flaky = _Flaky(_asgi(), 3, kind)
     async with AsyncClient("http://drcore", transport=flaky, retries=2, backoff=0.01) as client:
-        expected = httpx.ConnectError if kind == "connect" else ProblemError
+        expected = TransportError if kind == "connect" else ProblemError
         with pytest.raises(expected):
             await client.evaluate(jet)
     assert flaky.calls == 3
@@ -349,3 +350,157 @@ def test_new_columns_are_decoded_generically_and_joined() -> None:
     assert joined["new_float"].data.tolist() == [0.0, 3.5, 7.0]
     assert type(joined["new_flag"]) is np.ndarray and joined["new_flag"].tolist() == [1, 0, 1]
     assert joined["warn_new_code"].tolist() == [False, True, False]  # False where it was absent
+
+
+# --- every public function of drcore has its twin on both clients: same signature, same answer
+
+
+CLIENT_ONLY = {"progress": "a tqdm bar over the requests a call is split into"}
+"""Keyword-only parameters a twin may add after the library's, with a default."""
+EXEMPT = {
+    "warmup": "compiles the in-process kernel; a server warms its own at start (/readyz)",
+}
+"""Public functions without a twin, and why. Constants and classes need none."""
+HQ = {"class": "IV", "category": "B"}
+
+
+def _public_functions() -> list[str]:
+    return [n for n in drcore.__all__ if inspect.isfunction(getattr(drcore, n))]
+
+
+def _shape(p: inspect.Parameter) -> tuple[Any, ...]:
+    return (p.name, p.kind, p.default, p.annotation)
+
+
+def test_every_public_function_has_its_twin_with_the_same_signature() -> None:
+    for name in drcore.__all__:
+        obj = getattr(drcore, name)
+        if not inspect.isfunction(obj):  # a constant or a class
+            assert inspect.isclass(obj) or not callable(obj), name
+    assert set(EXEMPT) <= set(_public_functions()), "an exemption of no public function"
+    for name in (n for n in _public_functions() if n not in EXEMPT):
+        want = [_shape(p) for p in inspect.signature(getattr(drcore, name)).parameters.values()]
+        for cls in (Client, AsyncClient):
+            twin = getattr(cls, name, None)
+            assert twin is not None, f"drcore.{name} has no twin {cls.__name__}.{name}"
+            assert inspect.iscoroutinefunction(twin) is (cls is AsyncClient), (cls, name)
+            got = list(inspect.signature(twin).parameters.values())[1:]  # self
+            extra = [p for p in got if p.name in CLIENT_ONLY]
+            assert all(p.kind is p.KEYWORD_ONLY and p.default is False for p in extra), name
+            assert [_shape(p) for p in got if p.name not in CLIENT_ONLY] == want, (cls, name)
+
+
+def _jet_columns(n: int = 9) -> dict[str, Any]:
+    """The paper's two aircraft, alternating, with C_l,pbar through the improved form's 0."""
+    rows = [drcore.examples()[k] for k in ("jet-transport", "light-airplane")] * n
+    rows = rows[:n]
+    cols: dict[str, Any] = {
+        k: np.array([float(r[k]) for r in rows])
+        for k in ("wing_area", "span", "weight", "ixx", "izz", "airspeed")
+    }
+    cols["density"] = np.array([float(r.get("density") or 0.0) for r in rows])
+    cols |= {d: np.array([r["derivatives"][d] for r in rows]) for d in rows[0]["derivatives"]}
+    cols["Cl_pbar"][n // 2] = 0.0
+    return cols
+
+
+def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
+    """Each twin's calls on the paper's examples: every argument of the library's at least
+    once beside its default."""
+    ex = drcore.examples()
+    jet, light = ex["jet-transport"], ex["light-airplane"]
+    cols = _jet_columns()
+    bad = {**jet, "span": -1.0}
+    return {
+        "evaluate": [
+            ((jet,), {}),
+            ((drcore.Aircraft.from_dict(light), ["full", "exact"]), {"handling_qualities": HQ}),
+        ],
+        "evaluate_batch": [
+            (([jet, light] * 6,), {}),
+            (([jet, light, jet], "improved"), {"handling_qualities": HQ, "fields": ["eigenvalue"]}),
+            (([light, bad, jet] * 4,), {"errors": "collect"}),
+        ],
+        "evaluate_batch_blocks": [
+            (([jet, light] * 6,), {"block": 5}),
+            (([bad, light],), {"errors": "collect", "fields": ["damping_ratio"], "block": 1}),
+        ],
+        "evaluate_columns": [
+            ((cols,), {}),
+            (
+                (cols, "imperial", ["exact", "improved"]),
+                {"jacobian": ["Cn_beta", "ixx"], "handling_qualities": HQ},
+            ),
+            (
+                (cols, np.where(np.arange(9) % 2 == 0, "imperial", "si"), "exact"),
+                {"masked": False, "fields": ["eigenvalue", "damping_ratio", "oscillatory"]},
+            ),
+            (
+                (cols | {"span": np.where(np.arange(9) == 7, -1.0, cols["span"])},),
+                {"errors": "collect", "masked": False, "complex_parts": True, "nulls": False},
+            ),
+        ],
+        "sweep": [
+            ((jet, "Cl_pbar", np.linspace(-0.9, 0.05, 12)), {}),
+            (
+                (light, "ixx", [900.0, 1100.0], ["exact", "full"]),
+                {"handling_qualities": HQ, "fields": ["damping_ratio"]},
+            ),
+        ],
+        "sensitivity": [
+            ((jet,), {}),
+            ((light, ["Cn_beta", "ixx", "airspeed"], "improved"), {}),
+            ((cols,), {"units": "imperial"}),
+            ((cols, ["Cl_pbar"], ["exact"]), {"units": "imperial"}),
+        ],
+        "mode_shape": [((jet,), {}), ((light, "improved"), {}), ((jet, "full"), {})],
+        "response": [
+            ((jet,), {}),
+            ((light, {"p_deg_s": 2.0, "phi_deg": -1.0}, 3.0, 7, "full"), {}),
+        ],
+        "examples": [((), {})],
+    }
+
+
+def assert_same(got: Any, want: Any, where: str = "") -> None:
+    """The library's answer, exactly: the same dicts (keys in order), lists, arrays (type,
+    dtype, mask, values bit for bit, NaN where NaN) and, for a collected error, a DrcoreError
+    at the same index."""
+    if isinstance(want, drcore.InputError):
+        assert isinstance(got, drcore.DrcoreError) and got.index == want.index, where
+        assert want.param in str(got), where
+    elif isinstance(want, dict):
+        assert isinstance(got, dict) and list(got) == list(want), (where, list(got), list(want))
+        for key in want:
+            assert_same(got[key], want[key], f"{where}.{key}")
+    elif isinstance(want, list | tuple):
+        assert type(got) is type(want) and len(got) == len(want), where
+        for i, (a, b) in enumerate(zip(got, want, strict=True)):
+            assert_same(a, b, f"{where}[{i}]")
+    elif isinstance(want, np.ndarray):
+        assert type(got) is type(want) and got.dtype == want.dtype, (where, type(got), got.dtype)
+        assert np.array_equal(np.ma.getmaskarray(got), np.ma.getmaskarray(want)), where
+        assert np.array_equal(np.ma.getdata(got), np.ma.getdata(want), equal_nan=True), where
+    else:
+        assert type(got) is type(want) and got == want, (where, got, want)
+
+
+def _answer(fn: Callable[..., Any], args: tuple[Any, ...], kwargs: dict[str, Any]) -> Any:
+    out = fn(*args, **kwargs)
+    return list(out) if isinstance(out, Iterator) else out
+
+
+def test_every_twin_is_called_here() -> None:
+    assert set(_calls()) == set(_public_functions()) - set(EXEMPT)
+
+
+@pytest.mark.parametrize("name", sorted(set(_public_functions()) - set(EXEMPT)))
+def test_each_twin_answers_as_the_library(name: str, live: LiveServer) -> None:
+    """On the real server (Client, its batches split in requests of 5) and in process
+    (AsyncClient over ASGI, of 4): the library's answer."""
+    with Client(live.base, max_batch_items=5) as client:
+        for args, kwargs in _calls()[name]:
+            want = _answer(getattr(drcore, name), args, kwargs)
+            assert_same(_answer(getattr(client, name), args, kwargs), want, name)
+            got = _Blocking(max_batch_items=4).__getattr__(name)(*args, **kwargs)
+            assert_same(list(got) if isinstance(got, Iterator) else got, want, name)
