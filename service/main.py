@@ -58,7 +58,7 @@ TELEMETRY_OFF: TelemetryConfig = {
 _UNAUTHORIZED = problem_response(
     "No API key, or not a valid one (only when the service runs with API keys)."
 )
-_BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep")
+_BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep", "/v1/dutch-roll/sweep/svg")
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(
     "The evaluation did not finish within the compute bound of one request, or the server "

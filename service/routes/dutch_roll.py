@@ -1,4 +1,4 @@
-"""``/v1/dutch-roll``: one aircraft, a batch, a sweep.
+"""``/v1/dutch-roll``: one aircraft, a batch, a sweep, and the pictures (``/svg``).
 
 Every body is read by the schema (``service.schemas``, a pydantic ``TypeAdapter`` validating the
 JSON in one pass) and handed to drcore as the plain dicts it yields. A report (the single
@@ -57,7 +57,8 @@ longest name): a larger one is refused with 413 before it is read, whatever it h
 it to refuse it field by field took the event loop (pydantic holds the GIL: a worker thread
 would not free it) for 2 s for 400,000 unknown fields."""
 SINGLE_AIRCRAFT_PATHS = tuple(
-    f"/v1/dutch-roll{p}" for p in ("", "/sensitivity", "/mode-shape", "/response")
+    f"/v1/dutch-roll{p}"
+    for p in ("", "/sensitivity", "/mode-shape", "/mode-shape/svg", "/response", "/response/svg")
 )
 """The operations on one aircraft, each bounded by :data:`SINGLE_AIRCRAFT_BYTES`."""
 INLINE_BYTES = 16384
@@ -71,18 +72,18 @@ _SWEEP = TypeAdapter(schemas.SweepRequest)
 _SENSITIVITY = TypeAdapter(schemas.SensitivityRequest)
 _MODE_SHAPE = TypeAdapter(schemas.ModeShapeRequest)
 _RESPONSE = TypeAdapter(schemas.ResponseRequest)
-Format = Annotated[
-    Literal["json", "svg"] | None,
-    Query(description="svg: the picture, as with Accept: image/svg+xml; json: the numbers."),
-]
+# The JSON operations' negotiated picture (``?format=svg``, ``Accept: image/svg+xml``) still
+# answers, for the clients that pinned it, but is left out of their documents: a 200 of one
+# content type is what a generated client can parse. Each picture has its own operation.
+Format = Annotated[Literal["json", "svg"] | None, Query(include_in_schema=False)]
 _SVG_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
-        "description": "The numbers as JSON, or with `Accept: image/svg+xml` or `?format=svg` "
-        "the picture.",
+        "description": "The picture, an SVG document.",
         "content": {SVG_MEDIA_TYPE: {"schema": {"type": "string"}}},
     },
     **PROBLEM_RESPONSES,
 }
+"""The responses of a picture's own operation: SVG, or a problem."""
 
 
 def _svg(request: Request, fmt: str | None) -> bool:
@@ -385,39 +386,55 @@ def _encode_group(fields: dict[str, Any], bad: list[int]) -> dict[str, Any]:
     return {name: _encode_column(column, bad) for name, column in fields.items()}
 
 
+_SWEEP_EXAMPLES = {
+    "roll-damping": (
+        "The jet's eigenvalue as its roll damping C_l,pbar varies",
+        {
+            "aircraft": _JET,
+            "parameter": "Cl_pbar",
+            "values": {"start": -0.9, "stop": -0.05, "num": 35},
+        },
+    ),
+    "ixx-doubled": (
+        "The jet, and the jet with I_xx doubled",
+        {"aircraft": _JET, "parameter": "ixx", "values": [115000.0, 230000.0]},
+    ),
+}
+
+
 @router.post(
     "/sweep",
     operation_id="sweepDutchRoll",
     summary="Sweep one input of an aircraft",
     response_model=schemas.SweepResult,
     response_class=JSONResponse,
-    responses=_SVG_RESPONSES,
-    openapi_extra=request_body(
-        "SweepRequest",
-        examples={
-            "roll-damping": (
-                "The jet's eigenvalue as its roll damping C_l,pbar varies",
-                {
-                    "aircraft": _JET,
-                    "parameter": "Cl_pbar",
-                    "values": {"start": -0.9, "stop": -0.05, "num": 35},
-                },
-            ),
-            "ixx-doubled": (
-                "The jet, and the jet with I_xx doubled",
-                {"aircraft": _JET, "parameter": "ixx", "values": [115000.0, 230000.0]},
-            ),
-        },
-    ),
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body("SweepRequest", examples=_SWEEP_EXAMPLES),
 )
 async def sweep_dutch_roll(request: Request, format: Format = None) -> Response:
     """Each method's Dutch-roll eigenvalue as one input of the aircraft varies over ``values``
-    (a list, or ``{"start", "stop", "num"}``). With ``Accept: image/svg+xml`` or
-    ``?format=svg``: a chart of the eigenvalue's real and imaginary parts against the input, a
-    line per method."""
+    (a list, or ``{"start", "stop", "num"}``). Its chart is ``POST /v1/dutch-roll/sweep/svg``
+    (also answered here for ``Accept: image/svg+xml`` or ``?format=svg``)."""
+    return await _sweep_route(request, _svg(request, format))
+
+
+@router.post(
+    "/sweep/svg",
+    operation_id="sweepDutchRollSvg",
+    summary="Sweep one input of an aircraft: the chart, as SVG",
+    response_class=Response,
+    responses=_SVG_RESPONSES,
+    openapi_extra=request_body("SweepRequest", examples=_SWEEP_EXAMPLES),
+)
+async def sweep_dutch_roll_svg(request: Request) -> Response:
+    """The sweep's chart (the body of ``POST /v1/dutch-roll/sweep``): the eigenvalue's real and
+    imaginary parts against the input, a line per method, like the paper's Figs. 2-7."""
+    return await _sweep_route(request, True)
+
+
+async def _sweep_route(request: Request, svg: bool) -> Response:
     body = await request.body()
     limit = request.app.state.settings.max_sweep_points
-    svg = _svg(request, format)
     request.state.input_shape = "sweep"
     return await evaluate_bounded(request, _sweep, body, limit, svg)
 
@@ -482,25 +499,47 @@ async def dutch_roll_sensitivity(request: Request) -> Response:
     return JSONResponse(drcore.sensitivity(data, parameters, methods))
 
 
+_MODE_SHAPE_EXAMPLES = {"jet-transport": ("The jet's exact mode shape", _JET)}
+_RESPONSE_EXAMPLES = {
+    "jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0})
+}
+
+
 @router.post(
     "/mode-shape",
     operation_id="dutchRollModeShape",
     summary="The Dutch-roll mode shape, as phasors",
     response_model=schemas.ModeShape,
     response_class=JSONResponse,
-    responses=_SVG_RESPONSES,
-    openapi_extra=request_body(
-        "ModeShapeRequest", {"jet-transport": ("The jet's exact mode shape", _JET)}
-    ),
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body("ModeShapeRequest", _MODE_SHAPE_EXAMPLES),
 )
 async def dutch_roll_mode_shape(request: Request, format: Format = None) -> Response:
     """The Dutch-roll eigenvector of ``method`` (default exact): each state's magnitude and
-    phase, or as SVG a phasor diagram of beta, pbar, rbar, phi and psi like the paper's
-    Fig. 1."""
-    data = _parse(_MODE_SHAPE, await request.body())
+    phase. Its phasor diagram is ``POST /v1/dutch-roll/mode-shape/svg`` (also answered here
+    for ``Accept: image/svg+xml`` or ``?format=svg``)."""
+    return _mode_shape(await request.body(), _svg(request, format))
+
+
+@router.post(
+    "/mode-shape/svg",
+    operation_id="dutchRollModeShapeSvg",
+    summary="The Dutch-roll mode shape: the phasor diagram, as SVG",
+    response_class=Response,
+    responses=_SVG_RESPONSES,
+    openapi_extra=request_body("ModeShapeRequest", _MODE_SHAPE_EXAMPLES),
+)
+async def dutch_roll_mode_shape_svg(request: Request) -> Response:
+    """The phasor diagram of beta, pbar, rbar, phi and psi of ``method``'s eigenvector (the
+    body of ``POST /v1/dutch-roll/mode-shape``), like the paper's Fig. 1."""
+    return _mode_shape(await request.body(), True)
+
+
+def _mode_shape(body: bytes, svg: bool) -> Response:
+    data = _parse(_MODE_SHAPE, body)
     method = data.pop("method", "exact")
     shape = drcore.mode_shape(data, method)
-    if _svg(request, format):
+    if svg:
         return Response(phasor_chart(shape, data.get("name")), media_type=SVG_MEDIA_TYPE)
     return JSONResponse(shape)
 
@@ -511,20 +550,36 @@ async def dutch_roll_mode_shape(request: Request, format: Format = None) -> Resp
     summary="The free response after an initial disturbance",
     response_model=schemas.FreeResponse,
     response_class=JSONResponse,
-    responses=_SVG_RESPONSES,
-    openapi_extra=request_body(
-        "ResponseRequest",
-        {"jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0})},
-    ),
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body("ResponseRequest", _RESPONSE_EXAMPLES),
 )
 async def dutch_roll_response(request: Request, format: Format = None) -> Response:
     """x(t) = exp(A t) x0 of the exact (Eq. 1) or full linear model after ``initial`` (default
     1 degree of sideslip): beta, phi, psi in degrees and p, r in degrees per second at ``num``
-    even steps from 0 to ``duration_s``; or as SVG the chart of them against time."""
-    data = _parse(_RESPONSE, await request.body())
+    even steps from 0 to ``duration_s``. Its chart is ``POST /v1/dutch-roll/response/svg``
+    (also answered here for ``Accept: image/svg+xml`` or ``?format=svg``)."""
+    return _response(await request.body(), _svg(request, format))
+
+
+@router.post(
+    "/response/svg",
+    operation_id="dutchRollResponseSvg",
+    summary="The free response after an initial disturbance: the chart, as SVG",
+    response_class=Response,
+    responses=_SVG_RESPONSES,
+    openapi_extra=request_body("ResponseRequest", _RESPONSE_EXAMPLES),
+)
+async def dutch_roll_response_svg(request: Request) -> Response:
+    """The chart of beta, p, r, phi and psi against time (the body of
+    ``POST /v1/dutch-roll/response``)."""
+    return _response(await request.body(), True)
+
+
+def _response(body: bytes, svg: bool) -> Response:
+    data = _parse(_RESPONSE, body)
     options = {k: data.pop(k) for k in ("initial", "duration_s", "num", "model") if k in data}
     result = drcore.response(data, **options)
-    if _svg(request, format):
+    if svg:
         return Response(response_chart(result, data.get("name")), media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 

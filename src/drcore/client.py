@@ -103,6 +103,8 @@ _RETRIED = (httpx.NetworkError, httpx.TimeoutException, httpx.RemoteProtocolErro
 _REFUSED = (httpx.ConnectError, httpx.ConnectTimeout)
 """No connection made: the replica is passed over for the cool-down."""
 T = TypeVar("T")
+_clock = time.monotonic
+"""The cool-downs' clock."""
 
 
 class ProblemError(DrcoreError):
@@ -484,7 +486,7 @@ class _Base:
         order = [(slot + attempt + k) % n for k in range(n)]
         if not self._down:
             return order[0]
-        now = time.monotonic()
+        now = _clock()
         for i in order:
             if self._down.get(i, 0.0) <= now:
                 return i
@@ -492,7 +494,7 @@ class _Base:
 
     def _failed(self, i: int, exc: Exception) -> None:
         if isinstance(exc, _REFUSED) and self.cooldown > 0:
-            self._down[i] = time.monotonic() + self.cooldown
+            self._down[i] = _clock() + self.cooldown
 
     def _answered(self, i: int) -> None:
         if self._down:

@@ -8,13 +8,14 @@ import inspect
 import subprocess
 import sys
 from collections.abc import Awaitable, Callable, Iterator
-from typing import Any
+from typing import Any, ClassVar
 
 import httpx
 import numpy as np
 import pytest
 
 import drcore
+import drcore.client
 from drcore.client import AsyncClient, Client, ProblemError, TransportError
 from service.config import Settings
 from service.main import create_app
@@ -504,3 +505,173 @@ def test_each_twin_answers_as_the_library(name: str, live: LiveServer) -> None:
             assert_same(_answer(getattr(client, name), args, kwargs), want, name)
             got = _Blocking(max_batch_items=4).__getattr__(name)(*args, **kwargs)
             assert_same(list(got) if isinstance(got, Iterator) else got, want, name)
+
+
+class _Refusing(httpx.AsyncBaseTransport):
+    """Refuses every connection to the hosts in ``down``; passes the others on."""
+
+    def __init__(self, inner: httpx.AsyncBaseTransport, down: set[str]) -> None:
+        self.inner, self.down = inner, down
+        self.hosts: list[str] = []
+
+    async def handle_async_request(self, request: httpx.Request) -> httpx.Response:
+        self.hosts.append(request.url.host)
+        if request.url.host in self.down:
+            raise httpx.ConnectError("Connection refused", request=request)
+        return await self.inner.handle_async_request(request)
+
+
+@pytest.mark.anyio
+async def test_no_answer_is_a_transport_error() -> None:
+    transport = _Refusing(_asgi(), {"a", "b"})
+    async with AsyncClient(["http://a", "http://b"], transport=transport, retries=2,
+                           backoff=0.0) as client:  # fmt: skip
+        with pytest.raises(TransportError) as raised:
+            await client.evaluate(drcore.examples()["jet-transport"])
+    error = raised.value
+    assert isinstance(error, drcore.DrcoreError) and isinstance(error, ConnectionError)
+    assert isinstance(error.__cause__, httpx.ConnectError) and error.cause is error.__cause__
+    assert "after 3 tries" in str(error) and error.url.endswith("/v1/dutch-roll")
+    assert transport.hosts == ["a", "b", "a"]  # each try at the next (all cooling: in turn)
+
+    def unsupported(request: httpx.Request) -> httpx.Response:
+        raise httpx.UnsupportedProtocol("no such scheme")
+
+    sync = Client("http://127.0.0.1:9", retries=2, transport=httpx.MockTransport(unsupported))
+    with sync, pytest.raises(TransportError, match="after 1 tries: UnsupportedProtocol"):
+        sync.evaluate(drcore.examples()["jet-transport"])  # not retried: it cannot pass
+    with pytest.raises(drcore.InputError, match="base_url"):
+        Client("drcore.internal:8000")
+
+
+@pytest.mark.anyio
+async def test_a_replica_that_refused_is_passed_over_for_its_cooldown(
+    jet: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    transport = _Refusing(_asgi(), {"a"})
+    urls = ["http://a", "http://b", "http://c"]
+    async with AsyncClient(urls, transport=transport, backoff=0.0, cooldown=30) as client:
+        for _ in range(6):  # the calls start at a, b, c, a, b, c in turn
+            assert await client.evaluate(jet) == drcore.evaluate(jet)
+        # a refused once, then was passed over: its turns went to the next, b.
+        assert transport.hosts == ["a", "b", "b", "c", "b", "b", "c"]
+        rows = [jet] * 12
+        transport.hosts.clear()
+        client.max_batch_items = 3
+        assert await client.evaluate_batch(rows) == drcore.evaluate_batch(rows)
+        assert "a" not in transport.hosts and len(transport.hosts) == 4
+        later = drcore.client._clock() + 31  # the cool-down over: a is tried again, in its turn
+        monkeypatch.setattr(drcore.client, "_clock", lambda: later)
+        transport.hosts.clear()
+        for _ in range(3):
+            await client.evaluate(jet)
+        assert transport.hosts.count("a") == 1
+    # cooldown=0: a refused replica is tried in its turn every time.
+    transport = _Refusing(_asgi(), {"a"})
+    async with AsyncClient(urls[:2], transport=transport, backoff=0.0, cooldown=0) as client:
+        for _ in range(4):
+            await client.evaluate(jet)
+    assert transport.hosts == ["a", "b", "b", "a", "b", "b"]
+
+
+@pytest.mark.parametrize("form", ["rows", "columns"])
+def test_a_split_batchs_problem_names_its_place_in_the_whole_batch(
+    form: str, jet: dict[str, Any]
+) -> None:
+    """The 12th aircraft (index 11) in the third request of four: its index, its loc and its
+    message name 11, as the library's InputError does, not the request's own 3."""
+    rows = [jet] * 11 + [{**jet, "span": -1.0}] + [jet] * 3
+    columns = _columns(15) | {"span": np.where(np.arange(15) == 11, -1.0, 120.0)}
+
+    def call(engine: Any) -> None:
+        if form == "rows":
+            engine.evaluate_batch(rows)
+        else:
+            engine.evaluate_columns(columns, "imperial")
+
+    with pytest.raises(drcore.InputError) as library:
+        call(drcore)
+    want = library.value
+    assert want.index == 11
+    for engine in (_Blocking(max_batch_items=4),):
+        with pytest.raises(ProblemError) as raised:
+            call(engine)
+        problem = raised.value
+        assert problem.index == 11
+        loc = (
+            ["body", "aircraft", 11, "span"] if form == "rows" else ["body", "columns", "span", 11]
+        )
+        assert [e["loc"] for e in problem.errors] == [loc]
+        if form == "columns":  # drcore's words (a row's schema problem is pydantic's)
+            assert problem.errors[0]["msg"] == str(want) and problem.detail == str(want)
+        assert "index 3 " not in str(problem.problem)
+
+
+class _FakeBar:
+    """tqdm's interface as the client uses it."""
+
+    made: ClassVar[list[_FakeBar]] = []
+
+    def __init__(self, total: int, unit: str, desc: str) -> None:
+        self.total, self.unit, self.n, self.closed = total, unit, 0, False
+        _FakeBar.made.append(self)
+
+    def update(self, k: int) -> None:
+        self.n += k
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_split_call_shows_its_progress(
+    monkeypatch: pytest.MonkeyPatch, live: LiveServer, jet: Any
+) -> None:
+    fake = type(sys)("tqdm")
+    fake.tqdm = _FakeBar  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "tqdm", fake)
+    columns = _columns(23)
+    with Client(live.base, max_batch_items=5) as client:
+        got = client.evaluate_columns(columns, "imperial", progress=True)
+        assert_same_columns(got, drcore.evaluate_columns(columns, "imperial"))
+        client.evaluate_batch([jet] * 7, progress=True)
+    assert [(b.total, b.n, b.unit, b.closed) for b in _FakeBar.made] == [
+        (23, 23, "aircraft", True),
+        (7, 7, "aircraft", True),
+    ]
+    _FakeBar.made.clear()
+    assert _Blocking(max_batch_items=4).sensitivity(columns, units="imperial", progress=True)
+    assert [(b.total, b.n) for b in _FakeBar.made] == [(23, 23)]
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # not installed
+    with Client(live.base) as client, pytest.raises(ImportError, match="pip install tqdm"):
+        client.evaluate_batch([jet], progress=True)
+
+
+def test_the_pictures_are_svg_text(live: LiveServer, jet: dict[str, Any]) -> None:
+    """sweep_svg, mode_shape_svg, response_svg: the service's drawing of the library's
+    answer, as text, on the real server and in process; request() on a negotiated picture
+    gives its text too (it raised JSONDecodeError)."""
+    from service.pictures import phasor_chart, response_chart
+    from service.svg import sweep_chart
+
+    light = drcore.examples()["light-airplane"]
+    values = [-0.6, -0.4, -0.2]
+    want = {
+        "sweep_svg": sweep_chart(drcore.sweep(jet, "Cl_pbar", values, ["exact"]), "imperial"),
+        "mode_shape_svg": phasor_chart(drcore.mode_shape(light, "improved"), light["name"]),
+        "response_svg": response_chart(drcore.response(jet, None, 5.0, 51), jet["name"]),
+    }
+    calls = {
+        "sweep_svg": ((jet, "Cl_pbar", values, ["exact"]), {}),
+        "mode_shape_svg": ((light, "improved"), {}),
+        "response_svg": ((jet,), {"duration_s": 5.0, "num": 51}),
+    }
+    with Client(live.base) as client:
+        for name, (args, kwargs) in calls.items():
+            for engine in (client, _Blocking()):
+                text = getattr(engine, name)(*args, **kwargs)
+                assert isinstance(text, str) and text == want[name], name
+        negotiated = client.request("/v1/dutch-roll/mode-shape?format=svg", light)
+        assert negotiated == phasor_chart(drcore.mode_shape(light), light["name"])
+        with pytest.raises(ProblemError) as raised:
+            client.mode_shape_svg({**jet, "span": -1.0})
+        assert raised.value.status == 422

@@ -146,11 +146,33 @@ async def test_pictures_as_json_and_svg(
     assert response.headers["content-type"] == "application/problem+json"
 
 
+@pytest.mark.parametrize("path", ["/v1/dutch-roll/mode-shape", "/v1/dutch-roll/response"])
+async def test_each_picture_has_its_own_operation(
+    client: httpx.AsyncClient, jet: dict[str, Any], path: str
+) -> None:
+    """``<path>/svg`` answers the negotiated picture, byte for byte, whatever the Accept
+    header; the same body's problems as the JSON operation's."""
+    negotiated = await client.post(path, json=jet, params={"format": "svg"})
+    for accept in ("application/json", "image/svg+xml", "*/*"):
+        own = await client.post(f"{path}/svg", json=jet, headers={"accept": accept})
+        assert own.status_code == 200
+        assert own.headers["content-type"].startswith("image/svg+xml")
+        assert own.content == negotiated.content
+    bad = {**jet, "span": -1.0}
+    want = await _post(client, path, bad, 422)
+    assert await _post(client, f"{path}/svg", bad, 422) == want
+
+
 async def test_sweep_format_svg(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
     body = {"aircraft": jet, "parameter": "Cn_beta", "values": [0.05, 0.1]}
     response = await client.post("/v1/dutch-roll/sweep", json=body, params={"format": "svg"})
     assert response.status_code == 200
     assert response.headers["content-type"].startswith("image/svg+xml")
+    own = await client.post("/v1/dutch-roll/sweep/svg", json=body)
+    assert own.headers["content-type"].startswith("image/svg+xml")
+    assert own.content == response.content
+    over = {**body, "values": {"start": 0.05, "stop": 0.1, "num": 10**6}}
+    assert (await _post(client, "/v1/dutch-roll/sweep/svg", over, 413))["status"] == 413
 
 
 @pytest.mark.parametrize(

@@ -19,9 +19,12 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll"): "evaluateDutchRoll",
     ("post", "/v1/dutch-roll/batch"): "evaluateDutchRollBatch",
     ("post", "/v1/dutch-roll/sweep"): "sweepDutchRoll",
+    ("post", "/v1/dutch-roll/sweep/svg"): "sweepDutchRollSvg",
     ("post", "/v1/dutch-roll/sensitivity"): "dutchRollSensitivity",
     ("post", "/v1/dutch-roll/mode-shape"): "dutchRollModeShape",
+    ("post", "/v1/dutch-roll/mode-shape/svg"): "dutchRollModeShapeSvg",
     ("post", "/v1/dutch-roll/response"): "dutchRollResponse",
+    ("post", "/v1/dutch-roll/response/svg"): "dutchRollResponseSvg",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",
@@ -95,18 +98,40 @@ async def test_errors_are_documented_as_problems(served: dict[str, Any]) -> None
         for status, response in responses.items():
             if status.startswith(("4", "5")):
                 assert list(response["content"]) == ["application/problem+json"], (path, status)
-    sweep = served["paths"]["/v1/dutch-roll/sweep"]["post"]["responses"]["200"]["content"]
-    assert set(sweep) == {"application/json", "image/svg+xml"}
+
+
+PICTURES = {
+    "/v1/dutch-roll/sweep": "SweepRequest",
+    "/v1/dutch-roll/mode-shape": "ModeShapeRequest",
+    "/v1/dutch-roll/response": "ResponseRequest",
+}
+
+
+async def test_each_answer_has_one_content_type(served: dict[str, Any]) -> None:
+    """A generated client parses a 200 by its one content type: the numbers' operations
+    declare JSON only, each picture's own operation SVG only, with the same request body."""
+    for path, component in PICTURES.items():
+        for at, media in ((path, "application/json"), (f"{path}/svg", "image/svg+xml")):
+            op = served["paths"][at]["post"]
+            assert list(op["responses"]["200"]["content"]) == [media], at
+            body = op["requestBody"]["content"]["application/json"]["schema"]
+            assert body == {"$ref": f"#/components/schemas/{component}"}, at
+            assert "parameters" not in op, at  # the negotiation's ?format= is not advertised
+        svg = served["paths"][f"{path}/svg"]["post"]["responses"]["200"]["content"]
+        assert svg["image/svg+xml"]["schema"] == {"type": "string"}
 
 
 async def test_the_documentation_examples_are_valid_requests(
     client: httpx.AsyncClient, served: dict[str, Any]
 ) -> None:
-    for path in ("/v1/dutch-roll", "/v1/dutch-roll/batch", "/v1/dutch-roll/sweep"):
+    paths = ("/v1/dutch-roll", "/v1/dutch-roll/batch", *PICTURES, *(f"{p}/svg" for p in PICTURES))
+    for path in paths:
         content = served["paths"][path]["post"]["requestBody"]["content"]["application/json"]
         for name, example in content["examples"].items():
             response = await client.post(path, json=example["value"])
             assert response.status_code == 200, (path, name, response.text)
+            want = "image/svg+xml" if path.endswith("/svg") else "application/json"
+            assert response.headers["content-type"].startswith(want), (path, name)
 
 
 async def test_docs_page(client: httpx.AsyncClient) -> None:

@@ -1,5 +1,7 @@
 """Every picture answers: schema-valid inputs that answer 200 as JSON answer 200 as SVG (a flat
-or empty chart where the data are degenerate) or a 4xx problem, never a 500."""
+or empty chart where the data are degenerate) or a 4xx problem, never a 500; both through the
+picture's own operation (``<path>/svg``) and the JSON operation's negotiation (``?format=svg``).
+"""
 
 from __future__ import annotations
 
@@ -28,10 +30,16 @@ CASES = [
 ]  # fmt: skip
 
 
-async def _svg(path: str, body: dict[str, Any]) -> httpx.Response:
+WAYS = ("own", "negotiated")
+"""The picture's own operation, or ``?format=svg`` on the JSON operation."""
+
+
+async def _svg(path: str, body: dict[str, Any], way: str = "own") -> httpx.Response:
     app = create_app(Settings())
     transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
     async with httpx.AsyncClient(transport=transport, base_url="http://t") as client:
+        if way == "own":
+            return await client.post(f"{path}/svg", json=body)
         return await client.post(path, json=body, params={"format": "svg"})
 
 
@@ -45,11 +53,12 @@ def _answered(response: httpx.Response) -> None:
         assert kind == "application/problem+json"
 
 
+@pytest.mark.parametrize("way", WAYS)
 @pytest.mark.parametrize(
     ("path", "body"), CASES, ids=[f"{p}-{k}" for k, (p, _) in enumerate(CASES)]
 )
-async def test_the_reproductions_are_drawn(path: str, body: dict[str, Any]) -> None:
-    response = await _svg(path, body)
+async def test_the_reproductions_are_drawn(path: str, body: dict[str, Any], way: str) -> None:
+    response = await _svg(path, body, way)
     assert response.status_code == 200, response.text[:300]
     _answered(response)
 
@@ -65,7 +74,7 @@ _SCALE = st.floats(min_value=-300, max_value=300).map(lambda e: 10.0**e)
 _FIELDS = ("density", "ixx", "izz", "airspeed", "span", "wing_area", "weight")
 
 
-@settings(max_examples=40, deadline=None, derandomize=True, database=None,
+@settings(max_examples=60, deadline=None, derandomize=True, database=None,
           suppress_health_check=list(HealthCheck))  # fmt: skip
 @given(
     field=st.sampled_from(_FIELDS),
@@ -73,9 +82,10 @@ _FIELDS = ("density", "ixx", "izz", "airspeed", "span", "wing_area", "weight")
     duration=_SCALE,
     route=st.sampled_from(["response", "mode-shape", "sweep"]),
     width=st.floats(min_value=-16, max_value=2).map(lambda e: 10.0**e),
+    way=st.sampled_from(WAYS),
 )
 def test_any_scale_of_the_inputs_is_drawn_or_refused(
-    field: str, scale: float, duration: float, route: str, width: float
+    field: str, scale: float, duration: float, route: str, width: float, way: str
 ) -> None:
     """Each input scaled by 10^-300 .. 10^300, durations likewise, sweeps 1e-16 .. 100 wide."""
     import asyncio
@@ -88,4 +98,4 @@ def test_any_scale_of_the_inputs_is_drawn_or_refused(
     else:
         lp = JET["derivatives"]["Cl_pbar"]
         body = {"aircraft": ac, "parameter": "Cl_pbar", "values": [lp, lp + width]}
-    _answered(asyncio.run(_svg(f"/v1/dutch-roll/{route}", body)))
+    _answered(asyncio.run(_svg(f"/v1/dutch-roll/{route}", body, way)))
