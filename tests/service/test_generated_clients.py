@@ -3,7 +3,9 @@ build without warnings and work against the real server.
 
 - Python: openapi-python-client (installed by ``make test`` into ``.venv-test/generators``, apart
   from the test environment because it pins httpx below the service's version); the typed
-  client is imported and called for the single request, both batch forms and the sweep.
+  client is imported and called for the single request, both batch forms, the sweep and a
+  picture. It reads no ``image/svg+xml`` answer by itself: its documented
+  ``content_type_overrides`` option (:data:`GENERATOR_CONFIG`) reads the pictures as text.
 - TypeScript: openapi-typescript's types, installed from the npm registry into a temporary
   directory, type-checked with ``tsc --strict`` together with a small program that uses them,
   which is then run by node against the server. Skipped, saying why, without npm or node.
@@ -29,6 +31,8 @@ from tests.service.live import ROOT, LiveServer
 SPEC = ROOT / "openapi" / "openapi.json"
 GENERATORS = Path(os.environ.get("DRCORE_GENERATORS", ROOT / ".venv-test" / "generators"))
 NPM_PACKAGES = ("openapi-typescript@7.13.0", "typescript@5.9.3")
+GENERATOR_CONFIG = "content_type_overrides:\n  image/svg+xml: text/plain\n"
+"""openapi-python-client's configuration (``--config``): SVG answers read as text."""
 
 pytestmark = pytest.mark.slow
 
@@ -57,8 +61,11 @@ def python_client(tmp_path_factory: pytest.TempPathFactory) -> Any:
         "PYTHONPATH": str(GENERATORS),
         "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
     }
+    config = where / "config.yaml"
+    config.write_text(GENERATOR_CONFIG, encoding="utf-8")
     command = [sys.executable, "-m", "openapi_python_client", "generate", "--path", str(SPEC)]
     command += ["--meta", "none", "--output-path", str(where / "drcore_api")]
+    command += ["--config", str(config)]
     proc = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output
@@ -75,7 +82,8 @@ def python_client(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def test_the_python_client(python_client: Any, live: LiveServer) -> None:
     api = type("api", (), {
         name: importlib.import_module(f"drcore_api.api.dutch_roll.{name}")
-        for name in ("evaluate_dutch_roll", "evaluate_dutch_roll_batch", "sweep_dutch_roll")
+        for name in ("evaluate_dutch_roll", "evaluate_dutch_roll_batch", "sweep_dutch_roll",
+                     "dutch_roll_mode_shape_svg")
     })  # fmt: skip
     models = importlib.import_module("drcore_api.models")
     with python_client.Client(base_url=live.base) as client:
@@ -120,6 +128,12 @@ def test_the_python_client(python_client: Any, live: LiveServer) -> None:
         assert isinstance(sweep, models.SweepResult)
         assert len(sweep.methods["exact"].natural_frequency_rad_s) == 2
 
+        # A picture: its own operation, its answer the SVG text.
+        svg = api.dutch_roll_mode_shape_svg.sync(
+            client=client, body=models.ModeShapeRequest.from_dict(jet)
+        )
+        assert isinstance(svg, str) and svg.startswith("<?xml") and "</svg>" in svg
+
 
 def test_the_typescript_types(tmp_path: Path, live: LiveServer) -> None:
     npm, node = shutil.which("npm"), shutil.which("node")
@@ -156,7 +170,20 @@ async function main(base: string): Promise<void> {{
   const exact = report.methods["exact"];
   // damping_ratio is required (number | null): one check, no undefined.
   const zeta: number | null = exact === undefined ? null : exact.damping_ratio;
-  console.log(JSON.stringify({{ status: response.status, zeta }}));
+  // A picture's own operation: its 200 is a string (SVG), not a union with the numbers.
+  type Shape = paths["/v1/dutch-roll/mode-shape/svg"]["post"];
+  type Picture = Shape["responses"][200]["content"];
+  const shape: Shape["requestBody"]["content"]["application/json"] = {{
+    ...{json.dumps(jet)}, units: "imperial", method: "improved"
+  }};
+  const picture = await fetch(base + "/v1/dutch-roll/mode-shape/svg", {{
+    method: "POST",
+    headers: {{ "content-type": "application/json" }},
+    body: JSON.stringify(shape),
+  }});
+  const svg: Picture["image/svg+xml"] = await picture.text();
+  const drawn = picture.status === 200 && svg.startsWith("<?xml");
+  console.log(JSON.stringify({{ status: response.status, zeta, drawn }}));
 }}
 main(process.argv[2]);
 """
@@ -174,4 +201,5 @@ main(process.argv[2]);
     assert answer == {
         "status": 200,
         "zeta": drcore.evaluate(jet, ["exact"])["methods"]["exact"]["damping_ratio"],
+        "drawn": True,
     }
