@@ -14,9 +14,10 @@ import sys
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from drcore import progress
 from drcore.avl import merge_avl, read_avl_st
 from drcore.errors import DrcoreError, InputError
-from drcore.evaluate import evaluate, evaluate_batch
+from drcore.evaluate import evaluate, evaluate_batch, evaluate_batch_blocks
 from drcore.input_table import INPUTS
 from drcore.inputs import suggest
 from drcore.outputs import DEFAULT_METHODS, METHODS
@@ -202,6 +203,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         help=f"comma-separated, any of {', '.join(METHODS)}; wins over a 'methods' key in the "
         f"file (default: the file's, else {','.join(DEFAULT_METHODS)})",
     )
+    parser.add_argument(
+        "--progress",
+        action="store_true",
+        help="a progress bar on standard error while a fleet file's reports are made (needs "
+        "tqdm: pip install tqdm)",
+    )
     args = parser.parse_args(argv)
     try:
         if args.file == "-":
@@ -218,7 +225,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.methods is not None:
             methods = [m.strip() for m in args.methods.split(",") if m.strip()]
         chosen = DEFAULT_METHODS if methods is None else methods
-        reports = evaluate_batch(items, methods=chosen) if many else [evaluate(items[0], chosen)]
+        reports = _reports(items, chosen, args.progress) if many else [evaluate(items[0], chosen)]
+    except ImportError as exc:  # --progress without tqdm
+        print(f"drcore: {exc}", file=sys.stderr)
+        return 2
     except OSError as exc:
         print(f"drcore: cannot read {exc.filename or args.file}: {exc.strerror}", file=sys.stderr)
         return 2
@@ -244,6 +254,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(devnull, sys.stdout.fileno())
         return 1
     return 0
+
+
+PROGRESS_BLOCK = 500
+"""Reports made between two steps of the progress bar."""
+
+
+def _reports(items: list[Any], methods: Any, show: bool) -> list[Any]:
+    """A fleet's reports, :func:`drcore.evaluate_batch`'s; with ``show`` a block at a time
+    under a progress bar (the solve of them all comes first, then the reports, most of the
+    time of a large fleet)."""
+    if not show:
+        return evaluate_batch(items, methods=methods)
+    shown = progress.bar(len(items), "aircraft")  # at once: tqdm missing fails before the work
+    try:
+        out: list[Any] = []
+        for block in evaluate_batch_blocks(items, methods, block=PROGRESS_BLOCK):
+            out += block
+            shown.update(len(block))
+        return out
+    finally:
+        shown.close()
 
 
 def _reject_constant(name: str) -> float:

@@ -48,7 +48,6 @@ halves the time of a large columnar call); ``import drcore`` does not import thi
 from __future__ import annotations
 
 import asyncio
-import importlib
 import json
 import re
 import threading
@@ -62,6 +61,7 @@ from typing import Any, Generic, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from drcore import progress as _progress
 from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import _check_parameters, _check_sensitive
 from drcore.inputs import Aircraft
@@ -418,16 +418,8 @@ class _Progress:
     from any thread."""
 
     def __init__(self, plan: _Plan[Any]) -> None:
-        try:
-            tqdm = importlib.import_module("tqdm").tqdm
-        except ImportError as exc:
-            raise ImportError(
-                "progress=True shows a tqdm progress bar, and tqdm is not installed: "
-                "pip install tqdm"
-            ) from exc
         self.sizes = plan.sizes or [1] * len(plan.requests)
-        unit = "aircraft" if plan.sizes else "request"
-        self.bar = tqdm(total=sum(self.sizes), unit=unit, desc="drcore")
+        self.bar = _progress.bar(sum(self.sizes), "aircraft" if plan.sizes else "request")
         self.lock = threading.Lock()
 
     def done(self, i: int) -> None:

@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import ClassVar
 
 import pytest
 
@@ -178,3 +179,39 @@ def test_a_closed_pipe_exits_quietly(tmp_path: Path) -> None:
     proc = subprocess.run(cmd, shell=True, capture_output=True, text=True, check=False)
     assert proc.stdout.count("\n") == 1
     assert proc.stderr == "", proc.stderr
+
+
+class _Bar:
+    """tqdm's interface as the CLI uses it: the steps it was given."""
+
+    made: ClassVar[list[_Bar]] = []
+
+    def __init__(self, total: int, unit: str, desc: str) -> None:
+        self.total, self.unit, self.steps, self.closed = total, unit, [], False
+        _Bar.made.append(self)
+
+    def update(self, k: int) -> None:
+        self.steps.append(k)
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_fleet_file_shows_its_progress(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    fleet = list(drcore.examples().values()) * 600  # 1200 aircraft: blocks of 500
+    fake = type(sys)("tqdm")
+    fake.tqdm = _Bar  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "tqdm", fake)
+    path = _write(tmp_path, fleet)
+    assert main([str(path), "--json", "--progress"]) == 0
+    with_bar = json.loads(capsys.readouterr().out)
+    assert [(b.total, b.unit, b.steps, b.closed) for b in _Bar.made] == [
+        (1200, "aircraft", [500, 500, 200], True)
+    ]
+    assert with_bar == drcore.evaluate_batch(fleet)  # the same reports, bar or not
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # not installed: one line, before any work
+    assert main([str(path), "--progress"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "pip install tqdm" in captured.err
