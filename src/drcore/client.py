@@ -17,7 +17,7 @@ line::
     engine.mode_shape(aircraft), engine.response(aircraft), engine.examples()
 
 Every public function of :mod:`drcore` (``drcore.__all__``) has its twin here, with the same
-signature (``tests/core/test_client_twins.py`` walks ``drcore.__all__`` and fails on a missing
+signature (``tests/core/test_client.py`` walks ``drcore.__all__`` and fails on a missing
 or different one), and the same answer: the same dicts, and for columns the same structure,
 dtypes and masks (complex ``{"re", "im"}`` pairs become complex arrays, ``null`` a masked
 entry, booleans bool arrays, decoded generically so that new columns need no change here).
@@ -43,6 +43,12 @@ connection is passed over for ``cooldown`` seconds.
 httpx comes with the ``client`` extra (``pip install 'drcore[client]'``, with orjson, which
 halves the time of a large columnar call); ``import drcore`` does not import this module.
 :meth:`Client.request` posts any JSON body to any path with the same retries and problems.
+
+A new public function of the library gets its twin in three lines: a ``_plan_<name>`` in
+``_Base`` (for one request, ``self._plan_single(path, body)``), its method on each client with
+the library's signature (``self._run(lambda: self._plan_<name>(...))``), and its calls on the
+paper's examples in ``tests/core/test_client.py``'s ``_calls``, which the test compares with
+the library's answers.
 """
 
 from __future__ import annotations

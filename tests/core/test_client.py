@@ -1,5 +1,7 @@
 """drcore.client against the real server and in process (httpx.ASGITransport): the library's
-answers, batches split and joined, retries, several base URLs, problems as ProblemError."""
+answers, batches split and joined, retries, several base URLs and their cool-downs, problems as
+ProblemError, no answer as TransportError, progress bars, the pictures; every public function
+of drcore has its twin of the same signature and the same answer on the paper's examples."""
 
 from __future__ import annotations
 
