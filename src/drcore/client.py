@@ -581,9 +581,11 @@ class _Base:
             return self._plan_single(f"{_PREFIX}/sensitivity", body)
         # Columns: the columnar batch's jacobian columns, as the library's arrays (NaN where
         # a root has no derivative); the fewest other columns beside them.
+        if not isinstance(aircraft, Mapping):
+            raise InputError("aircraft", "columns (a mapping) with units", type(aircraft).__name__)
         chosen, params = _check_sensitive(methods), _check_parameters(parameters)
         options = {"jacobian": list(params), "fields": ["damping_rate_per_s"]}
-        plan = self._plan_columns(aircraft, units, chosen, options)  # type: ignore[arg-type]
+        plan = self._plan_columns(aircraft, units, chosen, options)
 
         def finish(answers: list[Any]) -> dict[str, Any]:
             cols = plan.finish(answers)
