@@ -1,20 +1,24 @@
 """drcore.client against the real server and in process (httpx.ASGITransport): the library's
-answers, batches split and joined, retries, several base URLs, problems as ProblemError."""
+answers, batches split and joined, retries, several base URLs and their cool-downs, problems as
+ProblemError, no answer as TransportError, progress bars, the pictures; every public function
+of drcore has its twin of the same signature and the same answer on the paper's examples."""
 
 from __future__ import annotations
 
 import asyncio
+import inspect
 import subprocess
 import sys
 from collections.abc import Awaitable, Callable, Iterator
-from typing import Any
+from typing import Any, ClassVar
 
 import httpx
 import numpy as np
 import pytest
 
 import drcore
-from drcore.client import AsyncClient, Client, ProblemError
+import drcore.client
+from drcore.client import AsyncClient, Client, ProblemError, TransportError
 from service.config import Settings
 from service.main import create_app
 from tests.service.live import LiveServer, free_port
@@ -249,7 +253,7 @@ async def test_connection_errors_and_503_are_retried_with_backoff(kind: str, jet
     assert flaky.calls == 3
     flaky = _Flaky(_asgi(), 3, kind)
     async with AsyncClient("http://drcore", transport=flaky, retries=2, backoff=0.01) as client:
-        expected = httpx.ConnectError if kind == "connect" else ProblemError
+        expected = TransportError if kind == "connect" else ProblemError
         with pytest.raises(expected):
             await client.evaluate(jet)
     assert flaky.calls == 3
@@ -349,3 +353,327 @@ def test_new_columns_are_decoded_generically_and_joined() -> None:
     assert joined["new_float"].data.tolist() == [0.0, 3.5, 7.0]
     assert type(joined["new_flag"]) is np.ndarray and joined["new_flag"].tolist() == [1, 0, 1]
     assert joined["warn_new_code"].tolist() == [False, True, False]  # False where it was absent
+
+
+# --- every public function of drcore has its twin on both clients: same signature, same answer
+
+
+CLIENT_ONLY = {"progress": "a tqdm bar over the requests a call is split into"}
+"""Keyword-only parameters a twin may add after the library's, with a default."""
+EXEMPT = {
+    "warmup": "compiles the in-process kernel; a server warms its own at start (/readyz)",
+}
+"""Public functions without a twin, and why. Constants and classes need none."""
+HQ = {"class": "IV", "category": "B"}
+
+
+def _public_functions() -> list[str]:
+    return [n for n in drcore.__all__ if inspect.isfunction(getattr(drcore, n))]
+
+
+def _shape(p: inspect.Parameter) -> tuple[Any, ...]:
+    return (p.name, p.kind, p.default, p.annotation)
+
+
+def test_every_public_function_has_its_twin_with_the_same_signature() -> None:
+    for name in drcore.__all__:
+        obj = getattr(drcore, name)
+        if not inspect.isfunction(obj):  # a constant or a class
+            assert inspect.isclass(obj) or not callable(obj), name
+    assert set(EXEMPT) <= set(_public_functions()), "an exemption of no public function"
+    for name in (n for n in _public_functions() if n not in EXEMPT):
+        want = [_shape(p) for p in inspect.signature(getattr(drcore, name)).parameters.values()]
+        for cls in (Client, AsyncClient):
+            twin = getattr(cls, name, None)
+            assert twin is not None, f"drcore.{name} has no twin {cls.__name__}.{name}"
+            assert inspect.iscoroutinefunction(twin) is (cls is AsyncClient), (cls, name)
+            got = list(inspect.signature(twin).parameters.values())[1:]  # self
+            extra = [p for p in got if p.name in CLIENT_ONLY]
+            assert all(p.kind is p.KEYWORD_ONLY and p.default is False for p in extra), name
+            assert [_shape(p) for p in got if p.name not in CLIENT_ONLY] == want, (cls, name)
+
+
+def _jet_columns(n: int = 9) -> dict[str, Any]:
+    """The paper's two aircraft, alternating, with C_l,pbar through the improved form's 0."""
+    rows = [drcore.examples()[k] for k in ("jet-transport", "light-airplane")] * n
+    rows = rows[:n]
+    cols: dict[str, Any] = {
+        k: np.array([float(r[k]) for r in rows])
+        for k in ("wing_area", "span", "weight", "ixx", "izz", "airspeed")
+    }
+    cols["density"] = np.array([float(r.get("density") or 0.0) for r in rows])
+    cols |= {d: np.array([r["derivatives"][d] for r in rows]) for d in rows[0]["derivatives"]}
+    cols["Cl_pbar"][n // 2] = 0.0
+    return cols
+
+
+def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
+    """Each twin's calls on the paper's examples: every argument of the library's at least
+    once beside its default."""
+    ex = drcore.examples()
+    jet, light = ex["jet-transport"], ex["light-airplane"]
+    cols = _jet_columns()
+    bad = {**jet, "span": -1.0}
+    return {
+        "evaluate": [
+            ((jet,), {}),
+            ((drcore.Aircraft.from_dict(light), ["full", "exact"]), {"handling_qualities": HQ}),
+        ],
+        "evaluate_batch": [
+            (([jet, light] * 6,), {}),
+            (([jet, light, jet], "improved"), {"handling_qualities": HQ, "fields": ["eigenvalue"]}),
+            (([light, bad, jet] * 4,), {"errors": "collect"}),
+        ],
+        "evaluate_batch_blocks": [
+            (([jet, light] * 6,), {"block": 5}),
+            (([bad, light],), {"errors": "collect", "fields": ["damping_ratio"], "block": 1}),
+        ],
+        "evaluate_columns": [
+            ((cols,), {}),
+            (
+                (cols, "imperial", ["exact", "improved"]),
+                {"jacobian": ["Cn_beta", "ixx"], "handling_qualities": HQ},
+            ),
+            (
+                (cols, np.where(np.arange(9) % 2 == 0, "imperial", "si"), "exact"),
+                {"masked": False, "fields": ["eigenvalue", "damping_ratio", "oscillatory"]},
+            ),
+            (
+                (cols | {"span": np.where(np.arange(9) == 7, -1.0, cols["span"])},),
+                {"errors": "collect", "masked": False, "complex_parts": True, "nulls": False},
+            ),
+        ],
+        "sweep": [
+            ((jet, "Cl_pbar", np.linspace(-0.9, 0.05, 12)), {}),
+            (
+                (light, "ixx", [900.0, 1100.0], ["exact", "full"]),
+                {"handling_qualities": HQ, "fields": ["damping_ratio"]},
+            ),
+        ],
+        "sensitivity": [
+            ((jet,), {}),
+            ((light, ["Cn_beta", "ixx", "airspeed"], "improved"), {}),
+            ((cols,), {"units": "imperial"}),
+            ((cols, ["Cl_pbar"], ["exact"]), {"units": "imperial"}),
+        ],
+        "mode_shape": [((jet,), {}), ((light, "improved"), {}), ((jet, "full"), {})],
+        "response": [
+            ((jet,), {}),
+            ((light, {"p_deg_s": 2.0, "phi_deg": -1.0}, 3.0, 7, "full"), {}),
+        ],
+        "examples": [((), {})],
+    }
+
+
+def assert_same(got: Any, want: Any, where: str = "") -> None:
+    """The library's answer, exactly: the same dicts (keys in order), lists, arrays (type,
+    dtype, mask, values bit for bit, NaN where NaN) and, for a collected error, a DrcoreError
+    at the same index."""
+    if isinstance(want, drcore.InputError):
+        assert isinstance(got, drcore.DrcoreError) and got.index == want.index, where
+        assert want.param in str(got), where
+    elif isinstance(want, dict):
+        assert isinstance(got, dict) and list(got) == list(want), (where, list(got), list(want))
+        for key in want:
+            assert_same(got[key], want[key], f"{where}.{key}")
+    elif isinstance(want, list | tuple):
+        assert type(got) is type(want) and len(got) == len(want), where
+        for i, (a, b) in enumerate(zip(got, want, strict=True)):
+            assert_same(a, b, f"{where}[{i}]")
+    elif isinstance(want, np.ndarray):
+        assert type(got) is type(want) and got.dtype == want.dtype, (where, type(got), got.dtype)
+        assert np.array_equal(np.ma.getmaskarray(got), np.ma.getmaskarray(want)), where
+        assert np.array_equal(np.ma.getdata(got), np.ma.getdata(want), equal_nan=True), where
+    else:
+        assert type(got) is type(want) and got == want, (where, got, want)
+
+
+def _answer(fn: Callable[..., Any], args: tuple[Any, ...], kwargs: dict[str, Any]) -> Any:
+    out = fn(*args, **kwargs)
+    return list(out) if isinstance(out, Iterator) else out
+
+
+def test_every_twin_is_called_here() -> None:
+    assert set(_calls()) == set(_public_functions()) - set(EXEMPT)
+
+
+@pytest.mark.parametrize("name", sorted(set(_public_functions()) - set(EXEMPT)))
+def test_each_twin_answers_as_the_library(name: str, live: LiveServer) -> None:
+    """On the real server (Client, its batches split in requests of 5) and in process
+    (AsyncClient over ASGI, of 4): the library's answer."""
+    with Client(live.base, max_batch_items=5) as client:
+        for args, kwargs in _calls()[name]:
+            want = _answer(getattr(drcore, name), args, kwargs)
+            assert_same(_answer(getattr(client, name), args, kwargs), want, name)
+            got = _Blocking(max_batch_items=4).__getattr__(name)(*args, **kwargs)
+            assert_same(list(got) if isinstance(got, Iterator) else got, want, name)
+
+
+class _Refusing(httpx.AsyncBaseTransport):
+    """Refuses every connection to the hosts in ``down``; passes the others on."""
+
+    def __init__(self, inner: httpx.AsyncBaseTransport, down: set[str]) -> None:
+        self.inner, self.down = inner, down
+        self.hosts: list[str] = []
+
+    async def handle_async_request(self, request: httpx.Request) -> httpx.Response:
+        self.hosts.append(request.url.host)
+        if request.url.host in self.down:
+            raise httpx.ConnectError("Connection refused", request=request)
+        return await self.inner.handle_async_request(request)
+
+
+@pytest.mark.anyio
+async def test_no_answer_is_a_transport_error() -> None:
+    transport = _Refusing(_asgi(), {"a", "b"})
+    async with AsyncClient(["http://a", "http://b"], transport=transport, retries=2,
+                           backoff=0.0) as client:  # fmt: skip
+        with pytest.raises(TransportError) as raised:
+            await client.evaluate(drcore.examples()["jet-transport"])
+    error = raised.value
+    assert isinstance(error, drcore.DrcoreError) and isinstance(error, ConnectionError)
+    assert isinstance(error.__cause__, httpx.ConnectError) and error.cause is error.__cause__
+    assert "after 3 tries" in str(error) and error.url.endswith("/v1/dutch-roll")
+    assert transport.hosts == ["a", "b", "a"]  # each try at the next (all cooling: in turn)
+
+    def unsupported(request: httpx.Request) -> httpx.Response:
+        raise httpx.UnsupportedProtocol("no such scheme")
+
+    sync = Client("http://127.0.0.1:9", retries=2, transport=httpx.MockTransport(unsupported))
+    with sync, pytest.raises(TransportError, match="after 1 tries: UnsupportedProtocol"):
+        sync.evaluate(drcore.examples()["jet-transport"])  # not retried: it cannot pass
+    with pytest.raises(drcore.InputError, match="base_url"):
+        Client("drcore.internal:8000")
+
+
+@pytest.mark.anyio
+async def test_a_replica_that_refused_is_passed_over_for_its_cooldown(
+    jet: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    transport = _Refusing(_asgi(), {"a"})
+    urls = ["http://a", "http://b", "http://c"]
+    async with AsyncClient(urls, transport=transport, backoff=0.0, cooldown=30) as client:
+        for _ in range(6):  # the calls start at a, b, c, a, b, c in turn
+            assert await client.evaluate(jet) == drcore.evaluate(jet)
+        # a refused once, then was passed over: its turns went to the next, b.
+        assert transport.hosts == ["a", "b", "b", "c", "b", "b", "c"]
+        rows = [jet] * 12
+        transport.hosts.clear()
+        client.max_batch_items = 3
+        assert await client.evaluate_batch(rows) == drcore.evaluate_batch(rows)
+        assert "a" not in transport.hosts and len(transport.hosts) == 4
+        later = drcore.client._clock() + 31  # the cool-down over: a is tried again, in its turn
+        monkeypatch.setattr(drcore.client, "_clock", lambda: later)
+        transport.hosts.clear()
+        for _ in range(3):
+            await client.evaluate(jet)
+        assert transport.hosts.count("a") == 1
+    # cooldown=0: a refused replica is tried in its turn every time.
+    transport = _Refusing(_asgi(), {"a"})
+    async with AsyncClient(urls[:2], transport=transport, backoff=0.0, cooldown=0) as client:
+        for _ in range(4):
+            await client.evaluate(jet)
+    assert transport.hosts == ["a", "b", "b", "a", "b", "b"]
+
+
+@pytest.mark.parametrize("form", ["rows", "columns"])
+def test_a_split_batchs_problem_names_its_place_in_the_whole_batch(
+    form: str, jet: dict[str, Any]
+) -> None:
+    """The 12th aircraft (index 11) in the third request of four: its index, its loc and its
+    message name 11, as the library's InputError does, not the request's own 3."""
+    rows = [jet] * 11 + [{**jet, "span": -1.0}] + [jet] * 3
+    columns = _columns(15) | {"span": np.where(np.arange(15) == 11, -1.0, 120.0)}
+
+    def call(engine: Any) -> None:
+        if form == "rows":
+            engine.evaluate_batch(rows)
+        else:
+            engine.evaluate_columns(columns, "imperial")
+
+    with pytest.raises(drcore.InputError) as library:
+        call(drcore)
+    want = library.value
+    assert want.index == 11
+    for engine in (_Blocking(max_batch_items=4),):
+        with pytest.raises(ProblemError) as raised:
+            call(engine)
+        problem = raised.value
+        assert problem.index == 11
+        loc = (
+            ["body", "aircraft", 11, "span"] if form == "rows" else ["body", "columns", "span", 11]
+        )
+        assert [e["loc"] for e in problem.errors] == [loc]
+        if form == "columns":  # drcore's words (a row's schema problem is pydantic's)
+            assert problem.errors[0]["msg"] == str(want) and problem.detail == str(want)
+        assert "index 3 " not in str(problem.problem)
+
+
+class _FakeBar:
+    """tqdm's interface as the client uses it."""
+
+    made: ClassVar[list[_FakeBar]] = []
+
+    def __init__(self, total: int, unit: str, desc: str) -> None:
+        self.total, self.unit, self.n, self.closed = total, unit, 0, False
+        _FakeBar.made.append(self)
+
+    def update(self, k: int) -> None:
+        self.n += k
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_split_call_shows_its_progress(
+    monkeypatch: pytest.MonkeyPatch, live: LiveServer, jet: Any
+) -> None:
+    fake = type(sys)("tqdm")
+    fake.tqdm = _FakeBar  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "tqdm", fake)
+    columns = _columns(23)
+    with Client(live.base, max_batch_items=5) as client:
+        got = client.evaluate_columns(columns, "imperial", progress=True)
+        assert_same_columns(got, drcore.evaluate_columns(columns, "imperial"))
+        client.evaluate_batch([jet] * 7, progress=True)
+    assert [(b.total, b.n, b.unit, b.closed) for b in _FakeBar.made] == [
+        (23, 23, "aircraft", True),
+        (7, 7, "aircraft", True),
+    ]
+    _FakeBar.made.clear()
+    assert _Blocking(max_batch_items=4).sensitivity(columns, units="imperial", progress=True)
+    assert [(b.total, b.n) for b in _FakeBar.made] == [(23, 23)]
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # not installed
+    with Client(live.base) as client, pytest.raises(ImportError, match="pip install tqdm"):
+        client.evaluate_batch([jet], progress=True)
+
+
+def test_the_pictures_are_svg_text(live: LiveServer, jet: dict[str, Any]) -> None:
+    """sweep_svg, mode_shape_svg, response_svg: the service's drawing of the library's
+    answer, as text, on the real server and in process; request() on a negotiated picture
+    gives its text too (it raised JSONDecodeError)."""
+    from service.pictures import phasor_chart, response_chart
+    from service.svg import sweep_chart
+
+    light = drcore.examples()["light-airplane"]
+    values = [-0.6, -0.4, -0.2]
+    want = {
+        "sweep_svg": sweep_chart(drcore.sweep(jet, "Cl_pbar", values, ["exact"]), "imperial"),
+        "mode_shape_svg": phasor_chart(drcore.mode_shape(light, "improved"), light["name"]),
+        "response_svg": response_chart(drcore.response(jet, None, 5.0, 51), jet["name"]),
+    }
+    calls = {
+        "sweep_svg": ((jet, "Cl_pbar", values, ["exact"]), {}),
+        "mode_shape_svg": ((light, "improved"), {}),
+        "response_svg": ((jet,), {"duration_s": 5.0, "num": 51}),
+    }
+    with Client(live.base) as client:
+        for name, (args, kwargs) in calls.items():
+            for engine in (client, _Blocking()):
+                text = getattr(engine, name)(*args, **kwargs)
+                assert isinstance(text, str) and text == want[name], name
+        negotiated = client.request("/v1/dutch-roll/mode-shape?format=svg", light)
+        assert negotiated == phasor_chart(drcore.mode_shape(light), light["name"])
+        with pytest.raises(ProblemError) as raised:
+            client.mode_shape_svg({**jet, "span": -1.0})
+        assert raised.value.status == 422
