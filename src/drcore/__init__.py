@@ -29,6 +29,7 @@ from drcore.evaluate import (
 from drcore.examples import examples
 from drcore.inputs import Aircraft
 from drcore.outputs import DEFAULT_METHODS, METHODS, WARNING_CODES
+from drcore.yaw_damper import yaw_damper, yaw_damper_columns
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -48,6 +49,8 @@ __all__ = [
     "sensitivity",
     "sweep",
     "warmup",
+    "yaw_damper",
+    "yaw_damper_columns",
 ]
 
 __version__ = "1.1.0"
