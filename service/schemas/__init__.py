@@ -71,6 +71,14 @@ from service.schemas.responses import SweepResult as SweepResult
 from service.schemas.responses import SweepSeries as SweepSeries
 from service.schemas.responses import SweepWarning as SweepWarning
 from service.schemas.responses import TraditionalColumns as TraditionalColumns
+from service.schemas.yaw_damper import YawDamperClosedMode as YawDamperClosedMode
+from service.schemas.yaw_damper import YawDamperDutchRoll as YawDamperDutchRoll
+from service.schemas.yaw_damper import YawDamperLevels as YawDamperLevels
+from service.schemas.yaw_damper import YawDamperLocus as YawDamperLocus
+from service.schemas.yaw_damper import YawDamperModes as YawDamperModes
+from service.schemas.yaw_damper import YawDamperRequest as YawDamperRequest
+from service.schemas.yaw_damper import YawDamperResult as YawDamperResult
+from service.schemas.yaw_damper import YawDamperTarget as YawDamperTarget
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -135,4 +143,12 @@ __all__ = [
     "SweepSeries",
     "SweepWarning",
     "TraditionalColumns",
+    "YawDamperClosedMode",
+    "YawDamperDutchRoll",
+    "YawDamperLevels",
+    "YawDamperLocus",
+    "YawDamperModes",
+    "YawDamperRequest",
+    "YawDamperResult",
+    "YawDamperTarget",
 ]

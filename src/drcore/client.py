@@ -358,6 +358,14 @@ class _Base:
         body = {**_aircraft(aircraft), "methods": _methods(methods), **options}
         return self._plan_single("/v1/dutch-roll", body)
 
+    def _plan_yaw_damper(
+        self, aircraft: Aircraft | Mapping[str, Any], gain: float | None,
+        target: Mapping[str, Any] | None, washout_s: float | None, options: Any,
+    ) -> _Plan[Any]:  # fmt: skip
+        given = {"gain": gain, "target": target, "washout_s": washout_s}
+        body = {**_aircraft(aircraft), **{k: v for k, v in given.items() if v is not None}}
+        return self._plan_single("/v1/dutch-roll/yaw-damper", {**body, **options})
+
     def _plan_sweep(
         self,
         aircraft: Aircraft | Mapping[str, Any],
@@ -636,6 +644,20 @@ class Client(_Base):
         result: dict[str, Any] = self._run(plan)
         return result
 
+    def yaw_damper(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        gain: float | None = None,
+        target: Mapping[str, Any] | None = None,
+        washout_s: float | None = None,
+        **options: Any,
+    ) -> dict[str, Any]:
+        """:func:`drcore.yaw_damper` over HTTP (``gain_range=``, ``model=``, ``locus_points=``
+        as options; ``handling_qualities`` in the aircraft or as an option)."""
+        plan = lambda: self._plan_yaw_damper(aircraft, gain, target, washout_s, options)  # noqa: E731
+        result: dict[str, Any] = self._run(plan)
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -778,5 +800,18 @@ class AsyncClient(_Base):
     ) -> dict[str, Any]:
         """:meth:`Client.sweep`, awaited."""
         plan = lambda: self._plan_sweep(aircraft, parameter, values, methods, options)  # noqa: E731
+        result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def yaw_damper(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        gain: float | None = None,
+        target: Mapping[str, Any] | None = None,
+        washout_s: float | None = None,
+        **options: Any,
+    ) -> dict[str, Any]:
+        """:meth:`Client.yaw_damper`, awaited."""
+        plan = lambda: self._plan_yaw_damper(aircraft, gain, target, washout_s, options)  # noqa: E731
         result: dict[str, Any] = await self._run(plan)
         return result

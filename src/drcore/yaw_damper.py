@@ -153,18 +153,27 @@ def _solve(
 # --- the options, checked ---------------------------------------------------------------------
 
 
-def _finite(name: str, value: Any, low: float = 0.0, strict: bool = False) -> float:
+GAIN_MAX = 1e4
+"""The largest gain or end of a gain range (s): 2,000 times :data:`DEFAULT_GAIN_RANGE`'s."""
+WASHOUT_RANGE = (1e-3, 1e4)
+"""The washout's time constants taken (s): a washout faster than a millisecond passes nothing
+the airframe responds to, and its root (-1/tau) would dwarf the others, whose naming by
+distance it would then decide; one slower than 1e4 s is none."""
+
+
+def _finite(name: str, value: Any, low: float = 0.0, strict: bool = False,
+            high: float = GAIN_MAX) -> float:  # fmt: skip
     ok = not isinstance(value, bool) and isinstance(value, int | float | np.floating | np.integer)
     if ok:
         x = float(value)
-        ok = math.isfinite(x) and (x > low if strict else x >= low)
+        ok = math.isfinite(x) and (x > low if strict else x >= low) and x <= high
     if not ok:
-        expected = f"a finite number {'>' if strict else '>='} {low:g}"
+        expected = f"a finite number {'>' if strict else '>='} {low:g} and <= {high:g}"
         raise InputError(name, expected, repr(value)[:60])
     return float(value)
 
 
-def _target(target: Any, hq: Mapping[str, Any] | None) -> tuple[int, float]:
+def _target(target: Any) -> tuple[int, float]:
     if target is None:
         return 0, 0.0
     if not isinstance(target, Mapping) or len(target) != 1:
@@ -178,9 +187,6 @@ def _target(target: Any, hq: Mapping[str, Any] | None) -> tuple[int, float]:
     if key == "level":
         if value not in (1, 2, 3) or isinstance(value, bool):
             raise InputError("target.level", "1, 2 or 3", repr(value)[:60])
-        if hq is None:
-            raise InputError("handling_qualities", "given with target.level (the Level's class "
-                             "and category)", "nothing")  # fmt: skip
         return 2, float(value)
     raise InputError(f"target.{key}", "'damping_ratio' or 'level'", "an unknown field")
 
@@ -201,20 +207,31 @@ def _range(gain_range: Any, gain: float | None) -> tuple[float, float]:
 
 
 def _options(
-    gain: Any, target: Any, washout_s: Any, gain_range: Any, model: Any, hq: Any, points: Any,
+    gain: Any, target: Any, washout_s: Any, gain_range: Any, model: Any, points: Any,
 ) -> tuple[float | None, int, float, float, float, float, bool, int]:  # fmt: skip
     if (gain is None) == (target is None):
         raise InputError("gain/target", "exactly one of 'gain' or 'target'",
                          "neither" if gain is None else "both")  # fmt: skip
     k = None if gain is None else _finite("gain", gain)
-    kind, value = _target(target, hq)
-    tau = math.nan if washout_s is None else _finite("washout_s", washout_s, strict=True)
+    kind, value = _target(target)
+    tau = (
+        math.nan
+        if washout_s is None
+        else _finite("washout_s", washout_s, WASHOUT_RANGE[0], high=WASHOUT_RANGE[1])
+    )
     low, high = _range(gain_range, k)
     if model not in MODELS:
         raise InputError("model", "'exact' or 'full'", repr(model)[:60])
     if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 1001:
         raise InputError("locus_points", "an integer in 2 .. 1001", repr(points)[:60])
     return k, kind, value, tau, low, high, model == "full", points
+
+
+def _levels_given(batch: Batch, kind: int) -> None:
+    """A Level as the target needs every aircraft's class and category."""
+    if kind == 2 and (batch.hq is None or bool((batch.hq[:, 0] < 0).any())):
+        raise InputError("handling_qualities", "given with target.level (the Level's class "
+                         "and category)", "nothing")  # fmt: skip
 
 
 def _errors(batch: Batch, status: NDArray[np.int64]) -> None:
@@ -281,6 +298,21 @@ def _modes(f: F64, z: C128, with_levels: bool) -> dict[str, Any]:
     return out
 
 
+def _minima(cls: int, cat: int, phase: int, f: F64) -> dict[str, list[float | None]]:
+    """Table VI's minima for Levels 1-3 at the Dutch roll of ``f`` (its omega_n and |phi/beta|
+    give the zeta omega_n increment): the damping ratio alone (before the zeta omega_n
+    minimum is folded into it), zeta omega_n and omega_n."""
+    wn, phib = float(f[F["natural_frequency_rad_s"]]), float(f[F["phi_beta_ratio"]])
+    at = handling.dutch_roll_minima(cls, cat, phase, wn if math.isfinite(wn) else 1.0,
+                                    phib if math.isfinite(phib) else 0.0)  # fmt: skip
+    alone = handling.dutch_roll_minima(cls, cat, phase, math.inf, 0.0)
+    return {
+        "damping_ratio": [_num(x) for x in alone.zeta],
+        "zeta_omega_n_rad_s": [_num(x) for x in at.zeta_omega_n],
+        "natural_frequency_rad_s": [_num(x) for x in at.omega_n],
+    }
+
+
 def _reason(s: _Solved, i: int, kind: int, tau: float) -> str | None:
     if kind == 0 or s.hit[i] >= 0:
         return None
@@ -318,7 +350,7 @@ def _warnings(s: _Solved, i: int, kind: int) -> list[dict[str, str]]:
     codes: list[str] = []
     if math.isfinite(f[0]):
         coupled = f[F["coupled"]] == 1.0
-        if f[F["oscillatory"]] == 0.0:
+        if f[F["oscillatory"]] == 0.0 and math.isfinite(f[F["damping_ratio"]]):
             codes.append("dutch_roll_non_oscillatory")
         if s.zout[i, Z["dutch_roll"]].real > 0.0:
             codes.append("dutch_roll_divergent")
@@ -414,9 +446,10 @@ def yaw_damper(
     (0.599, 0.3)
     """
     k, kind, value, tau, low, high, full, points = _options(
-        gain, target, washout_s, gain_range, model, handling_qualities, locus_points
+        gain, target, washout_s, gain_range, model, locus_points
     )
     batch = normalize([aircraft], handling_qualities=handling_qualities)
+    _levels_given(batch, kind)
     one = np.ones(1)
     s = _solve(batch, full, one * tau, None if k is None else one * k, kind, value, one * low,
                one * high, points)  # fmt: skip
@@ -435,7 +468,9 @@ def yaw_damper(
         cls, cat, phase = (int(c) for c in batch.hq[0])
         hq_out = {"standard": "MIL-F-8785C", "class": handling.CLASSES[cls],
                   "category": handling.CATEGORIES[cat],
-                  "flight_phase": handling.PHASES[phase] or None}  # fmt: skip
+                  "flight_phase": handling.PHASES[phase] or None,
+                  "dutch_roll_minima": _minima(cls, cat, phase, s.fout[0] if found
+                                               else s.f_open[0])}  # fmt: skip
     return {
         "name": batch.names[0],
         "units": batch.units[0],
@@ -496,25 +531,28 @@ def yaw_damper_columns(
     scalar_gain = gain if gain is None or np.ndim(gain) == 0 else 0.0
     scalar_tau = washout_s if washout_s is None or np.ndim(washout_s) == 0 else 1.0
     _, kind, value, _, low, high, full, points = _options(
-        scalar_gain, target, scalar_tau, gain_range, model, handling_qualities, locus_points
+        scalar_gain, target, scalar_tau, gain_range, model, locus_points
     )
     batch = normalize(columns, units, collect=True, handling_qualities=handling_qualities,
                       check=False)  # fmt: skip
+    _levels_given(batch, kind)
     n = batch.n
     tau = np.full(n, np.nan)
     if washout_s is not None:
         tau = np.broadcast_to(np.asarray(washout_s, dtype=np.float64), (n,)).copy()
-        bad = ~(np.isnan(tau) | (tau > 0.0)) | np.isinf(tau)
+        lo_w, hi_w = WASHOUT_RANGE
+        bad = ~(np.isnan(tau) | ((tau >= lo_w) & (tau <= hi_w)))
         if bad.any():
             j = int(np.flatnonzero(bad)[0])
-            raise InputError("washout_s", "a finite number > 0 (NaN: none)", repr(tau[j]), index=j)
+            raise InputError("washout_s", f"in {lo_w:g} .. {hi_w:g} (NaN: none)", repr(tau[j]),
+                             index=j)  # fmt: skip
     k = None
     if gain is not None:
         k = np.broadcast_to(np.asarray(gain, dtype=np.float64), (n,)).copy()
-        bad = ~(np.isfinite(k) & (k >= 0.0))
+        bad = ~(np.isfinite(k) & (k >= 0.0) & (k <= GAIN_MAX))
         if bad.any():
             j = int(np.flatnonzero(bad)[0])
-            raise InputError("gain", "a finite number >= 0", repr(k[j]), index=j)
+            raise InputError("gain", f"in 0 .. {GAIN_MAX:g}", repr(k[j]), index=j)
         if gain_range is None:
             high = max(high, float(k.max()) if n else high)
     lo, hi = np.full(n, low), np.full(n, high)

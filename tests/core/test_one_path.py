@@ -116,7 +116,7 @@ def test_the_fleet_takes_every_path() -> None:
 
 
 # Modules that lay out, route or check, and must not compute a number of the report. (The
-# service's SVG charts and pictures compute pixel positions and labels of numbers drcore
+# service's SVG charts, pictures and root locus compute pixel positions and labels of numbers drcore
 # computed: drawing, not physics.)
 ARRANGERS = [
     *sorted((SRC / "report").glob("*.py")),
@@ -126,7 +126,7 @@ ARRANGERS = [
     *sorted(
         p
         for p in (SRC.parent.parent / "service").rglob("*.py")
-        if p.name not in ("svg.py", "pictures.py")
+        if p.name not in ("svg.py", "pictures.py", "locus.py")
     ),
 ]
 # Names whose use would be computing: maths, and numpy's elementwise arithmetic.

@@ -79,6 +79,12 @@ DOMAIN_RULES = (
     "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
+    # The yaw damper's: the rudder's C_n,dr given and non-zero, a Level's class and category,
+    # the gain inside its range and the range's ends in order.
+    "the yaw damper moves the rudder",
+    "given with target.level",
+    "within gain_range",
+    "Parameter 'gain_range.1' must be",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 
