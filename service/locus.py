@@ -14,7 +14,8 @@ import math
 from typing import Any
 from xml.sax.saxutils import escape
 
-from service.svg import _Scale, _text, nice_ticks
+from service.svg import _Scale, nice_ticks
+from service.svg import _text as _svg_text
 
 __all__ = ["locus_chart"]
 
@@ -41,6 +42,13 @@ _HEAD = (
     ".label{font-size:14px}.title{font-size:16px;font-weight:bold}"
     ".note{font-size:12px;fill:#555}</style>"
 )
+
+
+def _text(x: float, y: float, text: str, anchor: str = "middle", **extra: Any) -> str:
+    """service.svg's text, a ``class_`` keyword written as the ``class`` attribute."""
+    cls = extra.pop("class_", None)
+    out = _svg_text(x, y, text, anchor, **extra)
+    return out if cls is None else out.replace("<text ", f'<text class="{cls}" ', 1)
 
 
 def _points(series: list[Any] | None) -> list[tuple[float, float]]:
@@ -88,19 +96,19 @@ def locus_chart(result: dict[str, Any], name: str | None = None) -> str:
     every = [p for s in lines.values() for p in _points(s)] + opened + closed
     if not every:
         notes.append("no root could be computed for this aircraft: nothing to draw")
-    res = [p[0] for p in every] or [-1.0, 0.0]
-    ims = [p[1] for p in every] or [-1.0, 1.0]
-    # The plane from the leftmost root to a little right of the imaginary axis; the roll root
-    # (often ten times the Dutch roll's size) may sit far left: the view is kept on the slower
-    # roots when it would squeeze them, and says so.
-    lo_re, hi_re = min(res), max(max(res), 0.0)
-    slow = [p for p in every if abs(p[0]) <= 10.0 * max(1e-9, _dutch_size(locus, result))]
-    if slow and len(slow) < len(every):
-        lo_re = min(p[0] for p in slow)
-        notes.append("roots left of the view (the fast roll root) are not drawn")
-    span_im = max(abs(min(ims)), abs(max(ims)), 1e-9)
-    xticks = nice_ticks(lo_re - 0.05 * (hi_re - lo_re + 1e-9), hi_re + 0.1 * (hi_re - lo_re + 1e-9))
-    yticks = nice_ticks(-1.1 * span_im, 1.1 * span_im)
+    # The view: the slow roots (the Dutch roll's open and closed, spiral, washout) with room
+    # around them, where the Level boundaries are; the locus runs on beyond it, clipped, and a
+    # fast roll root outside it is said so.
+    slow = _slow(result) or every or [(-1.0, 1.0)]
+    top = 1.3 * max(abs(b) for _, b in slow)
+    left = 1.4 * min(min(a for a, _ in slow), 0.0)
+    size = max(top, -left) or 1.0
+    top, left = max(top, 0.2 * size), min(left, -0.2 * size)
+    right = max(0.15 * -left, 1.2 * max(a for a, _ in slow))
+    if any(a < left or a > right or abs(b) > top for a, b in every):
+        notes.append("the locus and roots beyond the view (the fast roll root) are not drawn")
+    xticks = nice_ticks(left, right)
+    yticks = nice_ticks(-top, top)
     xs = _Scale(xticks[0], xticks[-1], _LEFT, _RIGHT)
     ys = _Scale(yticks[0], yticks[-1], _BOTTOM, _TOP)
     title = "Yaw-damper root locus"
@@ -193,12 +201,23 @@ def locus_chart(result: dict[str, Any], name: str | None = None) -> str:
     return "\n".join(out) + "\n"
 
 
-def _dutch_size(locus: dict[str, Any], result: dict[str, Any]) -> float:
-    """The largest |root| of the Dutch roll's branch and the open loop's slow roots: the view's
-    scale when the roll root would squeeze it."""
-    pts = _points(locus.get("dutch_roll")) + _points(locus.get("dutch_roll_partner"))
-    pts += _points(locus.get("spiral")) + _points(locus.get("washout"))
-    return max((math.hypot(a, b) for a, b in pts), default=1.0)
+def _slow(result: dict[str, Any]) -> list[tuple[float, float]]:
+    """The roots the view is made for: the Dutch roll's, the spiral's and the washout's, open
+    and at the gain (roll's time constant is a tenth of the Dutch roll's period or less)."""
+    out: list[tuple[float, float]] = []
+    washout: list[tuple[float, float]] = []
+    for modes in (result["open_loop"], result):
+        dr = modes.get("dutch_roll")
+        if dr is not None:
+            out += _points(dr["roots_per_s"])
+        for name, into in (("spiral", out), ("washout", washout)):
+            mode = modes.get(name)
+            if mode is not None and mode.get("eigenvalue_per_s") is not None:
+                into.append((mode["eigenvalue_per_s"]["re"], mode["eigenvalue_per_s"]["im"]))
+    # A fast washout's root (-1/tau) is left out of the view as the roll root is.
+    size = max((math.hypot(a, b) for a, b in out), default=0.0)
+    out += [p for p in washout if math.hypot(*p) <= 3.0 * size]
+    return out
 
 
 def _boundaries(

@@ -35,7 +35,7 @@ _EXAMPLES = {
     "level-1": (
         "The paper's jet brought to Level 1 (Class III, Category B), 2 s washout",
         {**_JET, "handling_qualities": {"class": "III", "category": "B"},
-         "target": {"level": 1}, "washout_s": 2.0},
+         "target": {"level": 1}, "washout_s": 2.0, "gain_range": [0.0, 0.5]},
     ),
     "gain": ("The paper's jet with K = 0.5 s and a 2 s washout",
              {**_JET, "gain": 0.5, "washout_s": 2.0}),

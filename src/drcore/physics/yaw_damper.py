@@ -199,12 +199,16 @@ def assign(prev: np.ndarray, w: np.ndarray, n: int, out: np.ndarray) -> None:
     assignment; into ``out``, tidied (:func:`_tidy`). On a tie (a double root, where either
     assignment gives the same values) the first assignment in the table's order is kept."""
     perms = PERM5 if n == 5 else PERM4
+    dist = np.empty((5, 5))
+    for j in range(n):
+        for m in range(n):
+            dist[j, m] = abs(w[m] - prev[j])
     best = math.inf
     pick = 0
     for t in range(perms.shape[0]):
         c = 0.0
         for j in range(n):
-            c += abs(w[perms[t, j]] - prev[j])
+            c += dist[j, perms[t, j]]
         if c < best:
             best = c
             pick = t
