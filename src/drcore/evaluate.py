@@ -783,6 +783,13 @@ def warmup() -> None:
     columns = {k: v for k, v in light.items() if k not in ("name", "units", "derivatives")}
     columns |= light["derivatives"]
     evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)
+    # The yaw damper's passes: a target's scan and bisection, and a Level's checks.
+    from drcore.examples import CONTROL_DERIVATIVES
+    from drcore.yaw_damper import yaw_damper
+
+    rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
+    yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
+               locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
 
 
 def _series(group: dict[str, Any]) -> dict[str, list[Any]]:
