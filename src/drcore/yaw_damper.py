@@ -4,9 +4,10 @@ target, and the root locus, for one aircraft (:func:`yaw_damper`) or a fleet of 
 
 Every number is computed by the compiled per-aircraft functions of
 :mod:`drcore.physics.yaw_damper`, each pass one compiled loop over the aircraft; between the
-passes, one stacked ``numpy.linalg.eigvals`` call gives the roots of every matrix the pass built
-(every aircraft's open loop and its loop closed at each gain of the scan, then one matrix per
-aircraft per bisection step). One aircraft is N = 1 of the same passes.
+passes, one stacked ``numpy.linalg.eigvals`` call gives the roots of every matrix the pass built:
+every aircraft's open loop and its loop closed at each gain of the scan; then the bisection,
+one compiled loop with Newton's roots, and LAPACK's stacked for the steps Newton does not settle;
+then every root at the gain found. One aircraft is N = 1 of the same passes.
 """
 
 from __future__ import annotations
@@ -108,13 +109,25 @@ def _scan(
     yd.scan(batch.raw, batch.given, batch.imperial, full, tau, gains, extra, kind, value, codes,
             a4, b, status, w, opened, named, zeta, wn, phib, hit, final, k_final, lo, hi, k_lo,
             k_hi, active)  # fmt: skip
+    bisected = np.flatnonzero(active).astype(np.int64)
+    need = np.zeros(n, dtype=np.bool_)
     while active.any():
+        # Every aircraft's bisection in one compiled loop; a step its Newton does not settle
+        # is LAPACK's, stacked, and the loop goes on.
         rows = np.flatnonzero(active).astype(np.int64)
-        mid = np.empty((rows.size, 5, 5))
-        yd.midpoints(rows, a4, b, tau, k_lo, k_hi, mid)
-        wm = _eigvals(mid, np.where(tau[rows] > 0.0, 5, 4))
-        yd.bisect(rows, a4, b, tau, kind, value, codes, wm, lo, hi, k_lo, k_hi, active, final,
-                  k_final)  # fmt: skip
+        yd.bisect_all(rows, a4, b, tau, kind, value, codes, lo, hi, k_lo, k_hi, active, final,
+                      k_final, need)  # fmt: skip
+        rows = np.flatnonzero(need & active).astype(np.int64)
+        if rows.size:
+            mid = np.empty((rows.size, 5, 5))
+            yd.midpoints(rows, a4, b, tau, k_lo, k_hi, mid)
+            wm = _eigvals(mid, np.where(tau[rows] > 0.0, 5, 4))
+            yd.bisect(rows, a4, b, tau, kind, value, codes, wm, lo, hi, k_lo, k_hi, active,
+                      final, k_final)  # fmt: skip
+    if bisected.size:  # every root at the gain found, LAPACK's, named
+        at = np.empty((bisected.size, 5, 5))
+        yd.midpoints(bisected, a4, b, tau, k_final, k_final, at)
+        yd.rename(bisected, tau, _eigvals(at, np.where(tau[bisected] > 0.0, 5, 4)), hi, final)
     return status, a4, b, opened, named, zeta, wn, hit, final, k_final
 
 

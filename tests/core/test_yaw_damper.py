@@ -282,3 +282,24 @@ def test_the_open_loop_matches_the_report() -> None:
 def test_the_constants_are_as_documented() -> None:
     assert ydp.K_MAX == 5.0 and ydp.GAIN_TOL == 1e-9
     assert CONTROL_DERIVATIVES["jet-transport"]["Cn_dr"] < 0.0
+
+
+def test_the_lapack_steps_of_the_bisection_give_newtons_gain(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Every bisection step by LAPACK (as for a step Newton does not settle) instead of the
+    compiled Newton: the same gains, to the bisection's tolerance, over a random fleet."""
+    cols = fleet_columns(40, seed=31)
+    target = {"damping_ratio": 0.25}
+    newton = drcore.yaw_damper_columns(cols, target=target, washout_s=3.0, errors="collect")
+
+    def unsettled(rows: np.ndarray, *args: Any) -> None:
+        args[-1][rows] = True  # ``need``: every step LAPACK's
+
+    monkeypatch.setattr(ydp, "bisect_all", unsettled)
+    lapack = drcore.yaw_damper_columns(cols, target=target, washout_s=3.0, errors="collect")
+    found = np.isfinite(newton["gain"])
+    assert found.sum() >= 20
+    np.testing.assert_array_equal(found, np.isfinite(lapack["gain"]))
+    assert_allclose(lapack["gain"][found], newton["gain"][found], rtol=2 * ydp.GAIN_TOL)
+    assert_allclose(lapack["damping_ratio"][found], newton["damping_ratio"][found], rtol=1e-8)

@@ -11,12 +11,14 @@ b = -sgn(C_n,dr) B_s[:, rudder] (:func:`drcore.physics.controls.system`); withou
 four states and A_s + K b e_r^T alone. The xi and psi states of Eq. 1 only add two zero roots,
 which no gain moves (nothing feeds back from heading or lateral position): they are left out.
 
-The roots themselves are LAPACK's (``numpy.linalg.eigvals``), one stacked call over every
-aircraft and gain of a pass, on the matrices built here (:func:`closed_loop`): numba reaches
-LAPACK only through SciPy, which drcore does not need at run time, and a 5x5 real matrix's
-roots by LAPACK are backward stable where a polynomial's roots from its coefficients are not
-(the spiral's small root sits below the Dutch roll's by three orders). Everything else, the
-naming of the roots, the damping, the Levels, the scan and the bisection's steps, is here.
+The scan's roots are LAPACK's (``numpy.linalg.eigvals``), one stacked call over every aircraft
+and gain, on the matrices built here (:func:`closed_loop`): numba reaches LAPACK only through
+SciPy, which drcore does not need at run time, and a 5x5 real matrix's roots by LAPACK are
+backward stable where a polynomial's roots from its coefficients are not (the spiral's small
+root sits below the Dutch roll's by three orders). The bisection (:func:`bisect_all`) follows
+the Dutch roll by Newton's method on det(A - lambda I) here, LAPACK's roots (:func:`bisect`)
+only for a step Newton does not settle. Everything else, the naming of the roots, the damping,
+the Levels, is here.
 
 Naming (:func:`track`): at K = 0 the four roots are named as the exact solver names them
 (:func:`drcore.physics.exact.identify`: the Dutch-roll pair nearest the closed-form estimate,
@@ -512,14 +514,34 @@ def midpoints(
 
 
 @njit(cache=True, error_model="numpy")
+def _advance(
+    i: int, k: float, lab: np.ndarray, met: bool, lo: np.ndarray, hi: np.ndarray,
+    k_lo: np.ndarray, k_hi: np.ndarray, active: np.ndarray, final: np.ndarray,
+    k_final: np.ndarray,
+) -> None:  # fmt: skip
+    """The bracket of aircraft ``i`` halved at ``k`` (named roots ``lab``, meeting the target
+    or not); a bracket narrower than :data:`GAIN_TOL` of its upper end ends there."""
+    if met:
+        hi[i] = lab
+        k_hi[i] = k
+    else:
+        lo[i] = lab
+        k_lo[i] = k
+    if not k_hi[i] - k_lo[i] > GAIN_TOL * k_hi[i]:
+        active[i] = False
+        final[i] = hi[i]
+        k_final[i] = k_hi[i]
+
+
+@njit(cache=True, error_model="numpy")
 def bisect(
     rows: np.ndarray, a4: np.ndarray, b: np.ndarray, tau: np.ndarray, kind: int, value: float,
     codes: np.ndarray, w: np.ndarray, lo: np.ndarray, hi: np.ndarray, k_lo: np.ndarray,
     k_hi: np.ndarray, active: np.ndarray, final: np.ndarray, k_final: np.ndarray,
 ) -> None:  # fmt: skip
-    """One bisection step for each aircraft of ``rows`` from the roots ``w`` at its bracket's
-    middle (:func:`midpoints`): the half whose ends differ in meeting the target is kept; a
-    bracket narrower than :data:`GAIN_TOL` of its upper end ends, its upper end the gain."""
+    """One bisection step for each aircraft of ``rows`` from LAPACK's roots ``w`` at its
+    bracket's middle (:func:`midpoints`), named after the bracket's ends (:func:`between`):
+    for the steps :func:`bisect_all`'s Newton did not settle."""
     lab = np.empty(5, dtype=np.complex128)
     work = np.empty((5, 5))
     for t in range(rows.shape[0]):
@@ -528,16 +550,160 @@ def bisect(
         k = 0.5 * (k_lo[i] + k_hi[i])
         between(lo[i], hi[i], k_lo[i], k_hi[i], k, w[t], n, lab)
         z, wn, pb = dutch_quantities(a4[i], b[i], k, tau[i], lab, work)
-        if meets(kind, value, z, wn, pb, codes[i]):
-            hi[i] = lab
-            k_hi[i] = k
-        else:
-            lo[i] = lab
-            k_lo[i] = k
-        if not k_hi[i] - k_lo[i] > GAIN_TOL * k_hi[i]:
-            active[i] = False
-            final[i] = hi[i]
-            k_final[i] = k_hi[i]
+        met = meets(kind, value, z, wn, pb, codes[i])
+        _advance(i, k, lab, met, lo, hi, k_lo, k_hi, active, final, k_final)
+
+
+NEWTON_STEPS = 10
+"""Newton steps at most for a root at a bisection's gain (from the bracket's ends' straight
+line, some 1e-3 of the root away at the first step and less after: three or four suffice)."""
+NEWTON_TOL = 1e-12
+"""A Newton correction within this fraction of the root (and 1e-15 of the loop's size) ends
+it: convergence is quadratic, so what is left is of the order of its square."""
+
+
+@njit(cache=True, error_model="numpy")
+def _trace_inverse(m: np.ndarray, n: int, lam: complex) -> tuple[complex, bool]:
+    """trace((m - lam I)^-1) of the n x n ``m``, by LU with partial pivoting; False where a
+    pivot vanishes."""
+    a = np.empty((n, n), dtype=np.complex128)
+    for i in range(n):
+        for j in range(n):
+            a[i, j] = m[i, j]
+        a[i, i] -= lam
+    perm = np.arange(n)
+    for s in range(n):
+        p, big = s, -1.0
+        for i in range(s, n):
+            v = abs(a[i, s])
+            if v > big:
+                big, p = v, i
+        if not big > 0.0:
+            return 0j, False
+        if p != s:
+            for j in range(n):
+                a[s, j], a[p, j] = a[p, j], a[s, j]
+            perm[s], perm[p] = perm[p], perm[s]
+        for i in range(s + 1, n):
+            a[i, s] /= a[s, s]
+            for j in range(s + 1, n):
+                a[i, j] -= a[i, s] * a[s, j]
+    total = 0j
+    y = np.empty(n, dtype=np.complex128)
+    for k in range(n):  # column k of the inverse: P A = L U, solve for e_k
+        for i in range(n):
+            acc = 1.0 + 0j if perm[i] == k else 0j
+            for j in range(i):
+                acc -= a[i, j] * y[j]
+            y[i] = acc
+        for i in range(n - 1, -1, -1):
+            acc = y[i]
+            for j in range(i + 1, n):
+                acc -= a[i, j] * y[j]
+            y[i] = acc / a[i, i]
+        total += y[k]
+    return total, True
+
+
+@njit(cache=True, error_model="numpy")
+def newton_root(m: np.ndarray, n: int, lam0: complex, size: float) -> tuple[complex, bool]:
+    """A root of the n x n ``m`` by Newton's method on det(m - lam I) from ``lam0``:
+    lam <- lam + 1 / trace((m - lam I)^-1); and whether it settled (:data:`NEWTON_TOL`)."""
+    lam = lam0
+    for _ in range(NEWTON_STEPS):
+        t, ok = _trace_inverse(m, n, lam)
+        if not (ok and abs(t) > 0.0):
+            return lam, False
+        step = 1.0 / t
+        lam = lam + step
+        if not (math.isfinite(lam.real) and math.isfinite(lam.imag)):
+            return lam, False
+        if abs(step) <= NEWTON_TOL * abs(lam) + 1e-15 * size:
+            return lam, True
+    return lam, False
+
+
+@njit(cache=True, error_model="numpy")
+def _separation(pred: np.ndarray, n: int, j: int) -> float:
+    d = math.inf
+    for m in range(n):
+        if m != j:
+            d = min(d, abs(pred[m] - pred[j]))
+    return d
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_dutch(m: np.ndarray, n: int, pred: np.ndarray, lab: np.ndarray) -> bool:
+    """The Dutch roll's roots of ``m`` by Newton from their predictions ``pred`` (the other
+    names kept as predicted) into ``lab``; False unless each settled nearer its own prediction
+    than half the distance to any other (the naming by distance, with a margin)."""
+    for j in range(5):
+        lab[j] = pred[j]
+    size = _size(pred, n)
+    tol = REAL * size
+    lam, ok = newton_root(m, n, pred[DR], size)
+    if not (ok and abs(lam - pred[DR]) < 0.5 * _separation(pred, n, DR)):
+        return False
+    if abs(lam.imag) > tol:
+        lab[DR] = complex(lam.real, abs(lam.imag))
+        lab[DR2] = lab[DR].conjugate()
+        # A complex root from a real pair's prediction: the pair has merged inside the
+        # bracket, which the naming by distance decides, not Newton (LAPACK's step).
+        was_complex: bool = abs(pred[DR].imag) > tol
+        return was_complex
+    lam2, ok = newton_root(m, n, pred[DR2], size)
+    if not (ok and abs(lam2 - pred[DR2]) < 0.5 * _separation(pred, n, DR2)):
+        return False
+    if not (abs(lam2.imag) <= tol and abs(lam2 - lam) > tol):
+        return False
+    lab[DR] = complex(max(lam.real, lam2.real), 0.0)
+    lab[DR2] = complex(min(lam.real, lam2.real), 0.0)
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def bisect_all(
+    rows: np.ndarray, a4: np.ndarray, b: np.ndarray, tau: np.ndarray, kind: int, value: float,
+    codes: np.ndarray, lo: np.ndarray, hi: np.ndarray, k_lo: np.ndarray, k_hi: np.ndarray,
+    active: np.ndarray, final: np.ndarray, k_final: np.ndarray, need: np.ndarray,
+) -> None:  # fmt: skip
+    """The whole bisection of each aircraft of ``rows``, in this one loop: at each middle the
+    Dutch roll's roots by Newton (:func:`_newton_dutch`) from the bracket's ends' straight
+    line. An aircraft whose step Newton does not settle stops there with ``need`` set: that
+    step is LAPACK's (:func:`midpoints`, :func:`bisect`), and this loop goes on after it."""
+    lab = np.empty(5, dtype=np.complex128)
+    pred = np.empty(5, dtype=np.complex128)
+    work = np.empty((5, 5))
+    for t in range(rows.shape[0]):
+        i = rows[t]
+        need[i] = False
+        while active[i]:
+            k = 0.5 * (k_lo[i] + k_hi[i])
+            n = closed_loop(a4[i], b[i], k, tau[i], work)
+            for j in range(5):
+                pred[j] = 0.5 * (lo[i, j] + hi[i, j]) if j < n else complex(NAN, NAN)
+            if not _newton_dutch(work, n, pred, lab):
+                need[i] = True
+                break
+            p = _dutch(lab, n)
+            q = quantities(p, 1.0)
+            pb = phi_beta(work, n, p.lam)
+            met = meets(kind, value, q.damping_ratio, q.natural_frequency, pb, codes[i])
+            _advance(i, k, lab, met, lo, hi, k_lo, k_hi, active, final, k_final)
+
+
+@njit(cache=True, error_model="numpy")
+def rename(
+    rows: np.ndarray, tau: np.ndarray, w: np.ndarray, hi: np.ndarray, final: np.ndarray
+) -> None:
+    """Every root at the gain a bisection ended on, LAPACK's ``w``, named after the bracket's
+    upper end (whose Dutch roll is Newton's, the rest the straight line's)."""
+    for t in range(rows.shape[0]):
+        i = rows[t]
+        n = 5 if tau[i] > 0.0 else 4
+        assign(hi[i], w[t], n, final[i])
+        for j in range(n, 5):
+            final[i, j] = complex(NAN, NAN)
 
 
 @njit(cache=True, error_model="numpy")
