@@ -303,3 +303,21 @@ def test_the_lapack_steps_of_the_bisection_give_newtons_gain(
     np.testing.assert_array_equal(found, np.isfinite(lapack["gain"]))
     assert_allclose(lapack["gain"][found], newton["gain"][found], rtol=2 * ydp.GAIN_TOL)
     assert_allclose(lapack["damping_ratio"][found], newton["damping_ratio"][found], rtol=1e-8)
+
+
+@pytest.mark.parametrize("name", ["light-airplane", "jet-transport"])
+@pytest.mark.parametrize(
+    "hq", [{"class": "III", "category": "B"}, {"class": "I", "category": "A"},
+           {"class": "IV", "category": "C"}],
+)  # fmt: skip
+def test_the_open_loops_levels_are_the_reports(name: str, hq: dict[str, str]) -> None:
+    ac = with_controls(name)
+    res = drcore.yaw_damper(ac, gain=0.0, handling_qualities=hq)
+    rep = drcore.evaluate(ac, ["exact"], handling_qualities=hq)["handling_qualities"]
+    want = {"dutch_roll": rep["dutch_roll"]["exact"]["level"], "roll": rep["roll"]["level"],
+            "spiral": rep["spiral"]["level"]}  # fmt: skip
+    got = res["open_loop"]["levels"]
+    assert {k: got[k] for k in want} == want
+    assert {k: res["levels"][k] for k in want} == want  # K = 0 closes nothing
+    assert_allclose(res["open_loop"]["dutch_roll"]["phi_beta_ratio"],
+                    rep["dutch_roll"]["exact"]["phi_beta"], rtol=1e-9)  # fmt: skip
