@@ -25,6 +25,8 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/mode-shape/svg"): "dutchRollModeShapeSvg",
     ("post", "/v1/dutch-roll/response"): "dutchRollResponse",
     ("post", "/v1/dutch-roll/response/svg"): "dutchRollResponseSvg",
+    ("post", "/v1/dutch-roll/yaw-damper"): "dutchRollYawDamper",
+    ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",
