@@ -192,6 +192,9 @@ async def client(port: int, mix: list[Any], rng: random.Random, stop: float, out
     kinds = [m[0] for m in mix]
     weights = [m[1] for m in mix]
     by_kind = {m[0]: m for m in mix}
+    # Each kind once first, in this client's order, then by weight: every round sends each
+    # kind however few requests a busy machine lets it make.
+    first = rng.sample(kinds, len(kinds))
     writer: asyncio.StreamWriter | None = None
     reader: asyncio.StreamReader | None = None
     try:
@@ -200,7 +203,7 @@ async def client(port: int, mix: list[Any], rng: random.Random, stop: float, out
                 reader, writer = await asyncio.open_connection("127.0.0.1", port)
                 out.connections += 1
             assert reader is not None
-            kind = rng.choices(kinds, weights)[0]
+            kind = first.pop() if first else rng.choices(kinds, weights)[0]
             _, _, raw, expected = by_kind[kind]
             t0 = time.perf_counter()
             try:
