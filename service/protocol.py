@@ -25,6 +25,12 @@ none of uvicorn's attributes, and keeps its state in one attribute of its own,
   that left: the application says, through :data:`service.connection.CONNECTION`, while it
   awaits a body, and a connection whose sending side closed with a body still awaited is
   aborted.
+* **chunk size**: h11 takes a chunk size of up to 20 hex digits and then waits for the chunk,
+  however large; a request whose chunk is announced over the body limit (``max_body_bytes``)
+  can never be served. :class:`service.framing.ChunkSizes` follows each request's framing in
+  what arrives and, at such a size, ends its line where h11 refuses it: h11 finds an illegal
+  chunk size (in its turn, after the requests before it on the connection are answered) and
+  uvicorn answers ``400`` and closes, at once rather than at the body timeout.
 
 The body timeout, the HTTP versions and the framing rules are the application's
 (:class:`service.middleware.RequestMiddleware`), where the request is visible through ASGI.
@@ -46,34 +52,39 @@ from service.access import new_request_id, peer
 from service.config import Settings
 from service.connection import CONNECTION
 from service.errors import problem
+from service.framing import ChunkSizes
 from service.logs import ACCESS_LOGGER, emit_access, iso_time
 from service.responses import PROBLEM_MEDIA_TYPE, dumps
 
-__all__ = ["GuardedH11Protocol", "Timeouts", "timeouts"]
+__all__ = ["GuardedH11Protocol", "Limits", "limits"]
 
 logger = logging.getLogger("service")
 
 _END_OF_HEAD = b"\r\n\r\n"
+# Ends a chunk-size line in a way h11 refuses (its size may be followed by ";extensions" or
+# blanks, nothing else): a chunk over the body limit is refused as an illegal one, by h11, when
+# h11 reaches it (after the requests before it on the connection have been answered).
+_NOT_A_CHUNK_SIZE = b"!\r\n"
 # After the client's end of stream, the time the application has to read what had arrived
 # before it (a body complete in the buffer is read at once) before a body still awaited counts
 # as one that will never come.
 _EOF_GRACE_S = 0.1
 
 
-class Timeouts:
-    """The connection timeouts, in seconds."""
+class Limits:
+    """The connection timeouts, in seconds, and the largest chunk a request may announce."""
 
-    __slots__ = ("head", "write")
+    __slots__ = ("chunk", "head", "write")
 
-    def __init__(self, head: float, write: float) -> None:
-        self.head, self.write = head, write
+    def __init__(self, head: float, write: float, chunk: int) -> None:
+        self.head, self.write, self.chunk = head, write, chunk
 
 
 @functools.cache
-def timeouts() -> Timeouts:
-    """This process's timeouts, read once from the environment."""
+def limits() -> Limits:
+    """This process's limits, read once from the environment."""
     s = Settings()
-    return Timeouts(s.header_timeout_s, s.write_timeout_s)
+    return Limits(s.header_timeout_s, s.write_timeout_s, s.max_body_bytes)
 
 
 def raw_problem(status: int, reason: str, detail: str, client: Any = None) -> bytes:
@@ -110,11 +121,11 @@ class _Guard:
     """One connection's timers, beside the protocol that owns it."""
 
     __slots__ = (
-        "client", "ended", "head_timer", "limits", "loop", "tail", "transport", "waiting",
-        "write_timer",
+        "client", "ended", "head_timer", "limits", "loop", "sizes", "tail", "transport",
+        "waiting", "write_timer",
     )  # fmt: skip
 
-    def __init__(self, transport: asyncio.Transport, limits: Timeouts) -> None:
+    def __init__(self, transport: asyncio.Transport, limits: Limits) -> None:
         self.transport = transport
         self.limits = limits
         self.loop = asyncio.get_running_loop()
@@ -126,6 +137,7 @@ class _Guard:
             limits.head, self.on_head_timeout
         )
         self.write_timer: asyncio.TimerHandle | None = None
+        self.sizes = ChunkSizes(limits.chunk)
         self.waiting = False  # a request body is awaited (the application says)
         self.ended = False  # the client shut down its sending side
 
@@ -144,15 +156,24 @@ class _Guard:
             # The body can never be complete: the client is gone, as far as the request goes.
             self.transport.abort()
 
-    def received(self, data: bytes) -> None:
-        if self.tail is None:
-            return
-        seen = self.tail + data
-        if _END_OF_HEAD in seen:
-            self.tail = None
-            self.cancel_head()
-        else:
-            self.tail = seen[-3:]
+    def received(self, data: bytes) -> bytes:
+        """``data``, or, where a chunk size in it is over the limit, ``data`` up to that size
+        with a line end that makes it a chunk size h11 refuses."""
+        if self.tail is not None:
+            seen = self.tail + data
+            if _END_OF_HEAD in seen:
+                self.tail = None
+                self.cancel_head()
+            else:
+                self.tail = seen[-3:]
+        over = self.sizes.feed(data)
+        if over is None:
+            return data
+        logger.warning(
+            "Refused a request that announced a chunk over the body limit",
+            extra={"event": "chunk_too_large", "client": peer(self.client)},
+        )
+        return data[:over] + _NOT_A_CHUNK_SIZE
 
     def cancel_head(self) -> None:
         if self.head_timer is not None:
@@ -204,13 +225,13 @@ class GuardedH11Protocol(H11Protocol):
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         """Arm the head timer: even a connection that sends nothing is bounded."""
         super().connection_made(transport)
-        self.drcore_guard = _Guard(transport, timeouts())
+        self.drcore_guard = _Guard(transport, limits())
 
     def data_received(self, data: bytes) -> None:
-        """Watch for the end of the first head, then let uvicorn parse (a request's task, made
-        there, inherits :data:`CONNECTION`)."""
+        """Watch for the end of the first head and for chunk sizes over the limit, then let
+        uvicorn parse (a request's task, made there, inherits :data:`CONNECTION`)."""
         if self.drcore_guard is not None:
-            self.drcore_guard.received(data)
+            data = self.drcore_guard.received(data)
             CONNECTION.set(self.drcore_guard)
         super().data_received(data)
 

@@ -208,6 +208,51 @@ def test_a_negative_chunk_size_gets_400(edge: LiveServer) -> None:
     assert headers["connection"].lower() == "close"
 
 
+def _read_raw(sock: socket.socket) -> bytes:
+    """What the server sends until it closes the connection."""
+    closed, received = closed_within(sock, 5)
+    assert closed, received
+    return received
+
+
+@pytest.mark.parametrize("size", [b"ffffffffffffffffffff", b"4000001"])  # 2**80 - 1; 64 MiB + 1
+@pytest.mark.parametrize("keep_alive", [False, True], ids=["first", "after-an-answer"])
+def test_a_chunk_announced_over_the_body_limit_gets_400_at_once(
+    edge: LiveServer, size: bytes, keep_alive: bool
+) -> None:
+    # h11 takes up to 20 hex digits and would wait for the chunk to the body timeout (60 s).
+    before = b"GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n" if keep_alive else b""
+    raw = before + (
+        b"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n" + size + b"\r\nabc"
+    )
+    with edge.connect() as sock:
+        t0 = time.monotonic()
+        sock.sendall(raw)
+        received = _read_raw(sock)
+        elapsed = time.monotonic() - t0
+    print(f"chunk size {size.decode()}: answered in {elapsed * 1000:.1f} ms")
+    answers = received.split(b"HTTP/1.1 ")[1:]
+    if keep_alive:  # the request before it is answered first, whole
+        assert answers[0].startswith(b"200 ") and b'"status":"ok"' in answers[0].replace(b" ", b"")
+    assert len(answers) == 1 + keep_alive
+    assert answers[-1].startswith(b"400 ") and b"connection: close" in answers[-1].lower()
+    assert elapsed < 2.0  # not the body timeout
+    assert "chunk_too_large" in edge.log() and "Traceback" not in edge.log()
+
+
+def test_a_chunk_at_the_limit_is_read(edge: LiveServer) -> None:
+    # 64 MiB announced, a few bytes sent: a slow body, held to the body timeout as any.
+    raw = (
+        b"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"Transfer-Encoding: chunked\r\n\r\n4000000\r\n{"
+    )
+    with edge.connect() as sock:
+        sock.sendall(raw)
+        closed, received = closed_within(sock, 1.5)
+    assert not closed and received == b""
+
+
 def test_http_1_0_with_transfer_encoding_is_refused(edge: LiveServer) -> None:
     raw = (
         b"POST /v1/dutch-roll HTTP/1.0\r\nHost: t\r\nContent-Type: application/json\r\n"
