@@ -4,8 +4,9 @@ h11 takes a chunk size of up to 20 hex digits (``ffffffffffffffffffff`` is 2**80
 and then waits for that chunk, so a client that announces an absurd chunk was held until the
 body timeout. :class:`ChunkSizes` follows the framing of the requests a connection carries
 (each head, then a ``Content-Length`` body or a chunked one) just far enough to read every chunk
-size, and says where in the bytes one over the body limit ends. It never refuses what h11 would
-take within the limit: whatever it does not follow exactly as h11 does (a head it cannot read,
+size, and says where in the bytes one over a limit ends (the server's: 64 bits,
+:data:`service.protocol.LARGEST_CHUNK`). It never refuses what h11 would take within the
+limit: whatever it does not follow exactly as h11 does (a head it cannot read,
 obsolete line folding, an upgrade, framing the application refuses anyway) stops it for the
 rest of the connection, and h11 alone decides from there.
 """
@@ -34,8 +35,7 @@ class ChunkSizes:
     Parameters
     ----------
     limit : int
-        The largest chunk a request may announce: the service's body limit (a chunk is part of
-        one body).
+        The largest chunk size a request may announce.
 
     Examples
     --------
@@ -146,7 +146,8 @@ class ChunkSizes:
         if len(request) != 3 or request[2] not in _VERSIONS or request[0] == b"CONNECT":
             self.state = _STOPPED  # h11 refuses it, or the application answers 505 and closes
             return
-        lengths, encodings = set(), []
+        lengths: set[bytes] = set()
+        encodings: list[bytes] = []
         for line in lines[1:]:
             name, colon, value = line.partition(b":")
             if not colon or line[:1] in b" \t":  # not a header field, or a folded one

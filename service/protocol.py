@@ -25,12 +25,12 @@ none of uvicorn's attributes, and keeps its state in one attribute of its own,
   that left: the application says, through :data:`service.connection.CONNECTION`, while it
   awaits a body, and a connection whose sending side closed with a body still awaited is
   aborted.
-* **chunk size**: h11 takes a chunk size of up to 20 hex digits and then waits for the chunk,
-  however large; a request whose chunk is announced over the body limit (``max_body_bytes``)
-  can never be served. :class:`service.framing.ChunkSizes` follows each request's framing in
-  what arrives and, at such a size, ends its line where h11 refuses it: h11 finds an illegal
-  chunk size (in its turn, after the requests before it on the connection are answered) and
-  uvicorn answers ``400`` and closes, at once rather than at the body timeout.
+* **chunk size**: h11 takes a chunk size of up to 20 hex digits (``ffffffffffffffffffff`` is
+  2**80 - 1 bytes) and then waits for the chunk to the body timeout. A size past 64 bits
+  (:data:`LARGEST_CHUNK`) is refused as the illegal one it is: :class:`service.framing.ChunkSizes`
+  follows each request's framing in what arrives and, at such a size, ends its line where h11
+  refuses it, so h11 finds an illegal chunk size (in its turn, after the requests before it on
+  the connection are answered) and uvicorn answers ``400`` and closes, at once.
 
 The body timeout, the HTTP versions and the framing rules are the application's
 (:class:`service.middleware.RequestMiddleware`), where the request is visible through ASGI.
@@ -56,13 +56,18 @@ from service.framing import ChunkSizes
 from service.logs import ACCESS_LOGGER, emit_access, iso_time
 from service.responses import PROBLEM_MEDIA_TYPE, dumps
 
-__all__ = ["GuardedH11Protocol", "Limits", "limits"]
+__all__ = ["LARGEST_CHUNK", "GuardedH11Protocol", "Timeouts", "timeouts"]
 
 logger = logging.getLogger("service")
 
 _END_OF_HEAD = b"\r\n\r\n"
+LARGEST_CHUNK = (1 << 64) - 1
+"""The largest chunk size taken (16 hex digits): what h11 meant by its bound of 20 digits
+("len(str(2**64)) == 20", a count of decimal digits applied to hex ones), and what llhttp,
+uvicorn's other parser, takes. A chunk within it but over the body limit is the application's
+413, as its bytes arrive."""
 # Ends a chunk-size line in a way h11 refuses (its size may be followed by ";extensions" or
-# blanks, nothing else): a chunk over the body limit is refused as an illegal one, by h11, when
+# blanks, nothing else): a chunk past LARGEST_CHUNK is refused as an illegal one, by h11, when
 # h11 reaches it (after the requests before it on the connection have been answered).
 _NOT_A_CHUNK_SIZE = b"!\r\n"
 # After the client's end of stream, the time the application has to read what had arrived
@@ -71,20 +76,20 @@ _NOT_A_CHUNK_SIZE = b"!\r\n"
 _EOF_GRACE_S = 0.1
 
 
-class Limits:
-    """The connection timeouts, in seconds, and the largest chunk a request may announce."""
+class Timeouts:
+    """The connection timeouts, in seconds."""
 
-    __slots__ = ("chunk", "head", "write")
+    __slots__ = ("head", "write")
 
-    def __init__(self, head: float, write: float, chunk: int) -> None:
-        self.head, self.write, self.chunk = head, write, chunk
+    def __init__(self, head: float, write: float) -> None:
+        self.head, self.write = head, write
 
 
 @functools.cache
-def limits() -> Limits:
-    """This process's limits, read once from the environment."""
+def timeouts() -> Timeouts:
+    """This process's timeouts, read once from the environment."""
     s = Settings()
-    return Limits(s.header_timeout_s, s.write_timeout_s, s.max_body_bytes)
+    return Timeouts(s.header_timeout_s, s.write_timeout_s)
 
 
 def raw_problem(status: int, reason: str, detail: str, client: Any = None) -> bytes:
@@ -125,7 +130,7 @@ class _Guard:
         "waiting", "write_timer",
     )  # fmt: skip
 
-    def __init__(self, transport: asyncio.Transport, limits: Limits) -> None:
+    def __init__(self, transport: asyncio.Transport, limits: Timeouts) -> None:
         self.transport = transport
         self.limits = limits
         self.loop = asyncio.get_running_loop()
@@ -137,7 +142,7 @@ class _Guard:
             limits.head, self.on_head_timeout
         )
         self.write_timer: asyncio.TimerHandle | None = None
-        self.sizes = ChunkSizes(limits.chunk)
+        self.sizes = ChunkSizes(LARGEST_CHUNK)
         self.waiting = False  # a request body is awaited (the application says)
         self.ended = False  # the client shut down its sending side
 
@@ -157,8 +162,8 @@ class _Guard:
             self.transport.abort()
 
     def received(self, data: bytes) -> bytes:
-        """``data``, or, where a chunk size in it is over the limit, ``data`` up to that size
-        with a line end that makes it a chunk size h11 refuses."""
+        """``data``, or, where a chunk size in it is past :data:`LARGEST_CHUNK`, ``data`` up to
+        that size with a line end that makes it a chunk size h11 refuses."""
         if self.tail is not None:
             seen = self.tail + data
             if _END_OF_HEAD in seen:
@@ -170,7 +175,7 @@ class _Guard:
         if over is None:
             return data
         logger.warning(
-            "Refused a request that announced a chunk over the body limit",
+            "Refused a request that announced a chunk no 64-bit count holds",
             extra={"event": "chunk_too_large", "client": peer(self.client)},
         )
         return data[:over] + _NOT_A_CHUNK_SIZE
@@ -225,7 +230,7 @@ class GuardedH11Protocol(H11Protocol):
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         """Arm the head timer: even a connection that sends nothing is bounded."""
         super().connection_made(transport)
-        self.drcore_guard = _Guard(transport, limits())
+        self.drcore_guard = _Guard(transport, timeouts())
 
     def data_received(self, data: bytes) -> None:
         """Watch for the end of the first head and for chunk sizes over the limit, then let

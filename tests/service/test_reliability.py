@@ -215,9 +215,9 @@ def _read_raw(sock: socket.socket) -> bytes:
     return received
 
 
-@pytest.mark.parametrize("size", [b"ffffffffffffffffffff", b"4000001"])  # 2**80 - 1; 64 MiB + 1
+@pytest.mark.parametrize("size", [b"ffffffffffffffffffff", b"10000000000000000"])  # 2**80-1, 2**64
 @pytest.mark.parametrize("keep_alive", [False, True], ids=["first", "after-an-answer"])
-def test_a_chunk_announced_over_the_body_limit_gets_400_at_once(
+def test_a_chunk_size_past_64_bits_gets_400_at_once(
     edge: LiveServer, size: bytes, keep_alive: bool
 ) -> None:
     # h11 takes up to 20 hex digits and would wait for the chunk to the body timeout (60 s).
@@ -241,11 +241,12 @@ def test_a_chunk_announced_over_the_body_limit_gets_400_at_once(
     assert "chunk_too_large" in edge.log() and "Traceback" not in edge.log()
 
 
-def test_a_chunk_at_the_limit_is_read(edge: LiveServer) -> None:
-    # 64 MiB announced, a few bytes sent: a slow body, held to the body timeout as any.
+def test_a_chunk_size_of_64_bits_is_read(edge: LiveServer) -> None:
+    # 2**64 - 1 announced, a byte sent: a slow body, held to the body timeout as any (its bytes,
+    # as they arrive, are the application's 413 once past the body limit).
     raw = (
         b"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
-        b"Transfer-Encoding: chunked\r\n\r\n4000000\r\n{"
+        b"Transfer-Encoding: chunked\r\n\r\nffffffffffffffff\r\n{"
     )
     with edge.connect() as sock:
         sock.sendall(raw)
