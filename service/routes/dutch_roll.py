@@ -39,6 +39,7 @@ from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
 from service.routing import RequestRoute
 from service.svg import SVG_MEDIA_TYPE, sweep_chart
+from service.unique_keys import refuse_duplicate_keys
 
 __all__ = ["router"]
 
@@ -92,10 +93,14 @@ def _svg(request: Request, fmt: str | None) -> bool:
 
 
 def _parse(adapter: TypeAdapter[Any], body: bytes) -> Any:
+    """The body read by ``adapter``; a 422 problem if it does not pass, or if a key repeats in
+    one of its objects (checked once the schema has bounded what there is to check)."""
     try:
-        return adapter.validate_json(body)
+        data = adapter.validate_json(body)
     except ValidationError as exc:
         raise ProblemException(validation_problem(exc)) from None
+    refuse_duplicate_keys(body)
+    return data
 
 
 def _as_columns(rows: list[dict[str, Any]]) -> dict[str, list[Any]]:
@@ -223,6 +228,7 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         with _collector_paused():
             data = read.validate_json(body)
         checked = True
+        refuse_duplicate_keys(body)
     except ValidationError as exc:
         _too_many(exc, limit)
         # Something is wrong: read the envelope alone (its problems fail the request), then
