@@ -105,12 +105,19 @@ _SECURITY: list[dict[str, list[str]]] = [{}, {"bearerAuth": []}, {"apiKeyHeader"
 
 
 def document_security(document: dict[str, Any], unauthorized: dict[str, Any]) -> None:
-    """Declare the security schemes in an OpenAPI ``document``, and on each operation outside
-    :data:`OPEN_PATHS` the optional security and the ``unauthorized`` (401) response."""
+    """Declare the security schemes in an OpenAPI ``document``, the optional security as the
+    document's default, and on each operation outside :data:`OPEN_PATHS` the ``unauthorized``
+    (401) response; the operations of :data:`OPEN_PATHS` have none (``security: []``).
+
+    The default is the document's rather than each operation's because that is how generators
+    read optional security: openapi-python-client, for one, makes every operation that lists
+    ``security`` demand its ``AuthenticatedClient``, ``{}`` among the requirements or not, and
+    takes either client where the operation inherits the document's."""
     document.setdefault("components", {})["securitySchemes"] = SCHEMES
+    document["security"] = _SECURITY
     for path, item in document.get("paths", {}).items():
-        if path in OPEN_PATHS:
-            continue
         for operation in item.values():
-            operation["security"] = _SECURITY
-            operation.setdefault("responses", {})["401"] = unauthorized
+            if path in OPEN_PATHS:
+                operation["security"] = []
+            else:
+                operation.setdefault("responses", {})["401"] = unauthorized

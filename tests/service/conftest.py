@@ -15,6 +15,10 @@ from service.main import create_app
 
 ClientFactory = Callable[..., AbstractAsyncContextManager[httpx.AsyncClient]]
 
+# Programs over the generated clients, type-checked and run by test_generated_clients.py: they
+# import packages generated there, so they are not collected here.
+collect_ignore = ["typed_clients"]
+
 
 @pytest.fixture
 def anyio_backend() -> str:

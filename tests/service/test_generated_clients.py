@@ -121,6 +121,46 @@ def test_the_python_client(python_client: Any, live: LiveServer) -> None:
         assert len(sweep.methods["exact"].natural_frequency_rad_s) == 2
 
 
+TYPED = Path(__file__).parent / "typed_clients"
+
+
+def test_every_operation_through_the_python_client_type_checks_and_answers(
+    python_client: Any, live: LiveServer
+) -> None:
+    """``typed_clients/use_client.py`` calls every operation through the generated client:
+    ``mypy --strict`` passes on it without a ``type: ignore`` or a cast (the generated
+    package's own httpx glue, ``drcore_api.client``, is the generator's and not checked), and
+    its answers are drcore's."""
+    script = TYPED / "use_client.py"
+    text = script.read_text()
+    assert "type: ignore" not in text and "cast(" not in text
+    where = str(Path(python_client.__file__).parent.parent)
+    env = {**os.environ, "MYPYPATH": where, "PYTHONPATH": where}
+    check = [sys.executable, "-m", "mypy", "--config-file", str(TYPED / "mypy.ini")]
+    check += ["--no-incremental", "--cache-dir", os.devnull, str(script)]
+    proc = subprocess.run(check, capture_output=True, text=True, env=env, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    run = [sys.executable, str(script), live.base]
+    proc = subprocess.run(run, capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    got = json.loads(proc.stdout)
+    jet = drcore.examples()["jet-transport"]
+    exact = drcore.evaluate(jet, ["exact", "improved"])["methods"]["exact"]
+    sweep = drcore.sweep(jet, "ixx", [115000.0, 230000.0])["methods"]["exact"]
+    assert got == {
+        "health": ["ok", "ready"],
+        "metrics": True,
+        "examples": list(drcore.examples()),
+        "single_exact_damping_ratio": exact["damping_ratio"],
+        "rows": 2,
+        "columns_exact_damping_ratio": [exact["damping_ratio"]] * 2,
+        "sweep_exact_frequency": sweep["natural_frequency_rad_s"],
+        "sensitivity_parameters": drcore.sensitivity(jet)["parameters"],
+        "mode_shape_method": "exact",
+        "response_t_s": drcore.response(jet, num=3)["t_s"],
+    }
+
+
 def test_the_typescript_types(tmp_path: Path, live: LiveServer) -> None:
     npm, node = shutil.which("npm"), shutil.which("node")
     if npm is None or node is None:

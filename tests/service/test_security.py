@@ -156,12 +156,15 @@ async def test_the_documentation_declares_the_optional_keys(client: httpx.AsyncC
         "in": "header",
         "name": "X-API-Key",
     }
+    # Optional (it depends on the deployment), as the document's default, which generators
+    # read as optional; the open paths need none.
+    assert {} in document["security"]
     for path, item in document["paths"].items():
         for operation in item.values():
             if path in OPEN_PATHS:
-                assert "security" not in operation and "401" not in operation["responses"]
+                assert operation["security"] == [] and "401" not in operation["responses"]
             else:
-                assert {} in operation["security"]  # optional: it depends on the deployment
+                assert "security" not in operation
                 assert "401" in operation["responses"]
 
 
