@@ -7,6 +7,9 @@ build without warnings and work against the real server.
 - TypeScript: openapi-typescript's types, installed from the npm registry into a temporary
   directory, type-checked with ``tsc --strict`` together with a small program that uses them,
   which is then run by node against the server. Skipped, saying why, without npm or node.
+- Every operation, typed: the programs of ``typed_clients/`` call each operation through the
+  generated Python client (``mypy --strict``) and through openapi-fetch over the TypeScript
+  types (``tsc --strict``), with no suppression and no cast, and get drcore's answers.
 """
 
 from __future__ import annotations
@@ -143,11 +146,15 @@ def test_every_operation_through_the_python_client_type_checks_and_answers(
     run = [sys.executable, str(script), live.base]
     proc = subprocess.run(run, capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr
-    got = json.loads(proc.stdout)
+    assert json.loads(proc.stdout) == _every_operation()
+
+
+def _every_operation() -> dict[str, Any]:
+    """What the programs of ``typed_clients`` print: drcore's answers."""
     jet = drcore.examples()["jet-transport"]
     exact = drcore.evaluate(jet, ["exact", "improved"])["methods"]["exact"]
     sweep = drcore.sweep(jet, "ixx", [115000.0, 230000.0])["methods"]["exact"]
-    assert got == {
+    return {
         "health": ["ok", "ready"],
         "metrics": True,
         "examples": list(drcore.examples()),
@@ -161,24 +168,76 @@ def test_every_operation_through_the_python_client_type_checks_and_answers(
     }
 
 
-def test_the_typescript_types(tmp_path: Path, live: LiveServer) -> None:
+def test_every_operation_through_typescript_type_checks_and_answers(
+    tmp_path: Path, live: LiveServer
+) -> None:
+    """``typed_clients/use_client.mts`` calls every operation through openapi-fetch over
+    openapi-typescript's types: ``tsc --strict`` passes with no cast (``as``), no non-null
+    assertion and no ``any``, and node's run of it gets drcore's answers."""
+    bin_ = _npm_install(tmp_path, (*NPM_PACKAGES, OPENAPI_FETCH))
+    _generate_types(bin_, tmp_path)
+    source = (TYPED / "use_client.mts").read_text()
+    code = "\n".join(line.split("//")[0] for line in source.splitlines())
+    assert " as " not in code and "!." not in code and "any" not in code.replace("many", "")
+    (tmp_path / "use_client.mts").write_text(source)
+    jet = drcore.examples()["jet-transport"]
+    flat = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    columns = {k: [v, v] for k, v in (flat | jet["derivatives"]).items()}
+    (tmp_path / "columns.mts").write_text(
+        'import type { components } from "./api.js";\n\n'
+        "// The jet twice, as columns (written by the test from drcore.examples()).\n"
+        f'export const columns: components["schemas"]["Columns"] = {json.dumps(columns)};\n'
+    )
+    (tmp_path / "node.d.ts").write_text("declare const process: { argv: string[] };\n")
+    tsc = [str(bin_ / "tsc"), "--strict", "--target", "es2022", "--lib", "es2022,dom"]
+    tsc += ["--module", "nodenext", "--moduleResolution", "nodenext", "--outDir", "out"]
+    tsc += ["use_client.mts", "columns.mts", "api.d.ts", "node.d.ts"]
+    proc = subprocess.run(tsc, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    node = shutil.which("node")
+    assert node is not None
+    run = subprocess.run(
+        [node, "out/use_client.mjs", live.base], cwd=tmp_path, capture_output=True, text=True,
+        timeout=60,
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout) == _every_operation()
+
+
+OPENAPI_FETCH = "openapi-fetch@0.17.0"
+
+
+def _npm_install(where: Path, packages: tuple[str, ...]) -> Path:
+    """``packages`` installed from the npm registry into ``where``: its ``.bin`` folder (the
+    test is skipped, saying why, without npm or node or the registry)."""
     npm, node = shutil.which("npm"), shutil.which("node")
     if npm is None or node is None:
         pytest.skip("npm and node are needed to generate and check the TypeScript types")
-    install = [npm, "install", "--no-audit", "--no-fund", "--silent", *NPM_PACKAGES]
-    proc = subprocess.run(install, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    install = [npm, "install", "--no-audit", "--no-fund", "--silent", *packages]
+    proc = subprocess.run(install, cwd=where, capture_output=True, text=True, timeout=300)
     if proc.returncode != 0:
         pytest.skip(f"the npm registry could not be reached: {proc.stderr[-300:]}")
-    bin_ = tmp_path / "node_modules" / ".bin"
+    return where / "node_modules" / ".bin"
+
+
+def _generate_types(bin_: Path, where: Path) -> None:
+    """openapi-typescript's ``api.d.ts`` from the committed spec, without a warning."""
     gen = subprocess.run(
         # Request fields with a default (ixz, CY_pbar, methods) stay optional: openapi-typescript
         # would otherwise type every field with a default as always present.
         [str(bin_ / "openapi-typescript"), str(SPEC), "-o", "api.d.ts",
          "--default-non-nullable", "false"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+        cwd=where, capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert gen.returncode == 0, gen.stdout + gen.stderr
     assert "warn" not in (gen.stdout + gen.stderr).lower(), gen.stdout + gen.stderr
+
+
+def test_the_typescript_types(tmp_path: Path, live: LiveServer) -> None:
+    bin_ = _npm_install(tmp_path, NPM_PACKAGES)
+    _generate_types(bin_, tmp_path)
+    node = shutil.which("node")
+    assert node is not None
     jet = drcore.examples()["jet-transport"]
     (tmp_path / "use.ts").write_text(
         f"""import type {{ components, paths }} from "./api";
