@@ -236,19 +236,37 @@ _AIRCRAFT_DOC = """One aircraft at one flight condition.
 Imperial units: ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3; SI: m, m^2, N, kg, kg m^2,
 m/s, kg/m^3. Give exactly one of weight and mass, and exactly one of density and altitude.
 """
+_AIRCRAFT_INPUTS: dict[str, Any] = {
+    "name": NotRequired[
+        Annotated[
+            str | None,
+            Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
+        ]
+    ],
+    "units": Annotated[Units, Field(description="Unit system of every dimensional field.")],
+    **{i.name: _input(i) for i in INPUTS if not i.derivative},
+    "derivatives": Derivatives,
+    "inertia_axes": NotRequired[
+        Annotated[
+            Literal["stability", "body"] | None,
+            Field(
+                description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them "
+                "into the stability axes of the derivatives."
+            ),
+        ]
+    ],
+    "alpha_deg": NotRequired[
+        Annotated[
+            FiniteNumber | None,
+            Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
+        ]
+    ],
+}
 Aircraft = with_config(_AIRCRAFT_CONFIG)(
     TypedDict(  # type: ignore[operator]
         "Aircraft",
         {
-            "name": NotRequired[
-                Annotated[
-                    str | None,
-                    Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
-                ]
-            ],
-            "units": Annotated[Units, Field(description="Unit system of every dimensional field.")],
-            **{i.name: _input(i) for i in INPUTS if not i.derivative},
-            "derivatives": Derivatives,
+            **_AIRCRAFT_INPUTS,
             "handling_qualities": NotRequired[
                 Annotated[
                     HandlingQualitiesRequest | None,
@@ -257,25 +275,16 @@ Aircraft = with_config(_AIRCRAFT_CONFIG)(
                     ),
                 ]
             ],
-            "inertia_axes": NotRequired[
-                Annotated[
-                    Literal["stability", "body"] | None,
-                    Field(
-                        description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them "
-                        "into the stability axes of the derivatives."
-                    ),
-                ]
-            ],
-            "alpha_deg": NotRequired[
-                Annotated[
-                    FiniteNumber | None,
-                    Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
-                ]
-            ],
         },
     )
 )
 Aircraft.__doc__ = _AIRCRAFT_DOC
+_LevelFree = with_config(_AIRCRAFT_CONFIG)(
+    TypedDict("AircraftWithoutLevels", _AIRCRAFT_INPUTS)  # type: ignore[operator]
+)
+"""The aircraft of the operations that give no Levels (sensitivity, mode shape, response):
+``handling_qualities`` there would change nothing, so it is refused (an unknown field) rather
+than ignored."""
 
 
 @with_config(_AIRCRAFT_CONFIG)
@@ -474,7 +483,7 @@ class SweepRequest(TypedDict):
 
 
 @with_config(_AIRCRAFT_CONFIG)
-class SensitivityRequest(Aircraft):
+class SensitivityRequest(_LevelFree):
     """One aircraft, the inputs to differentiate with respect to, and the methods."""
 
     parameters: NotRequired[SensitivityParameters]
@@ -482,7 +491,7 @@ class SensitivityRequest(Aircraft):
 
 
 @with_config(_AIRCRAFT_CONFIG)
-class ModeShapeRequest(Aircraft):
+class ModeShapeRequest(_LevelFree):
     """One aircraft and the method whose Dutch-roll eigenvector to draw."""
 
     method: NotRequired[Annotated[Method, Field(description="Default exact.")]]
@@ -499,7 +508,7 @@ class ResponseInitial(TypedDict):
 
 
 @with_config(_AIRCRAFT_CONFIG)
-class ResponseRequest(Aircraft):
+class ResponseRequest(_LevelFree):
     """One aircraft, its initial disturbance and the record to compute."""
 
     initial: NotRequired[

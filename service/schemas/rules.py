@@ -11,6 +11,8 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 
 __all__ = ["batch_rules", "custom_error"]
 
+_SENSITIVE = frozenset(("exact", "improved"))  # the methods with a jacobian
+
 
 def custom_error(
     loc: tuple[str | int, ...], code: str, message: str, value: Any
@@ -32,6 +34,14 @@ def batch_rules(data: Any) -> Any:
         # drcore's, checked once there: its InputError is a 422 at the column.
         if "units" not in data:
             problems.append(InitErrorDetails(type="missing", loc=("units",), input=data))
+        methods = data.get("methods")
+        if "jacobian" in data and methods is not None and not _SENSITIVE & set(methods):
+            # An option that would change nothing is refused, not ignored.
+            message = (
+                "'jacobian' adds columns to the exact and improved answers; methods has "
+                f"neither (got {', '.join(methods)})."
+            )
+            problems.append(custom_error(("jacobian",), "jacobian_without_method", message, None))
     elif "jacobian" in data:
         message = "'jacobian' belongs to the columnar form; use /v1/dutch-roll/sensitivity."
         problems.append(custom_error(("jacobian",), "jacobian_columns_only", message, None))

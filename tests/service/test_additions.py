@@ -130,6 +130,35 @@ async def test_columns_jacobian(client: httpx.AsyncClient, jet: dict[str, Any]) 
     assert ["body", "jacobian"] in [e["loc"] for e in bad["errors"]]
 
 
+@pytest.mark.parametrize(
+    ("methods", "status"), [(["traditional"], 422), (["traditional", "improved"], 200)]
+)
+async def test_a_jacobian_without_a_method_that_has_one_is_refused(
+    client: httpx.AsyncClient, jet: dict[str, Any], methods: list[str], status: int
+) -> None:
+    # Only exact and improved have a jacobian: with neither, the option would change nothing.
+    cols = {k: [v] for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    cols.update({k: [v] for k, v in jet["derivatives"].items()})
+    body = {"columns": cols, "units": "imperial", "jacobian": ["ixx"], "methods": methods}
+    got = await _post(client, "/v1/dutch-roll/batch", body, status)
+    if status == 422:
+        assert [e["loc"] for e in got["errors"]] == [["body", "jacobian"]]
+        assert "neither (got traditional)" in got["errors"][0]["msg"]
+    else:
+        assert "d_damping_ratio_d_ixx" in got["columns"]["improved"]
+
+
+@pytest.mark.parametrize(
+    "path", ["/v1/dutch-roll/sensitivity", "/v1/dutch-roll/mode-shape", "/v1/dutch-roll/response"]
+)
+async def test_levels_asked_of_an_operation_that_gives_none_are_refused(
+    client: httpx.AsyncClient, jet: dict[str, Any], path: str
+) -> None:
+    got = await _post(client, path, {**jet, "handling_qualities": HQ}, 422)
+    assert [e["loc"] for e in got["errors"]] == [["body", "handling_qualities"]]
+    await _post(client, path, jet)  # without it: answered
+
+
 @pytest.mark.parametrize("path", ["/v1/dutch-roll/mode-shape", "/v1/dutch-roll/response"])
 async def test_pictures_as_json_and_svg(
     client: httpx.AsyncClient, jet: dict[str, Any], path: str

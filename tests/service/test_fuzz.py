@@ -79,6 +79,7 @@ DOMAIN_RULES = (
     "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
+    "'jacobian' adds columns to the exact and improved answers",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 
