@@ -106,8 +106,39 @@ def build_openapi(app: FastAPI) -> dict[str, Any]:
             _add(components, key, sub)
         _add(components, name, schema)
     document["components"]["schemas"] = dict(sorted(components.items()))
+    _rename(document, _RENAMES)
     app.openapi_schema = document
     return document
+
+
+# Components whose Python type cannot carry the name: the echoed inertias are drcore's
+# InertiaAxes (a report type); the name is the choice of axes, as generators expect.
+_RENAMES = {"InertiaAxes": "StabilityAxisInertias", "InertiaAxesChoice": "InertiaAxes"}
+
+
+def _rename(document: dict[str, Any], renames: dict[str, str]) -> None:
+    """Rename components (all at once) and every reference to them."""
+    schemas_ = document["components"]["schemas"]
+    document["components"]["schemas"] = dict(
+        sorted((renames.get(name, name), schema) for name, schema in schemas_.items())
+    )
+    for old, new in renames.items():
+        if document["components"]["schemas"].get(new, {}).get("title") == old:
+            document["components"]["schemas"][new]["title"] = new
+    refs = {_REF.format(model=old): _REF.format(model=new) for old, new in renames.items()}
+
+    def walk(node: Any) -> None:
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str) and ref in refs:
+                node["$ref"] = refs[ref]
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for value in node:
+                walk(value)
+
+    walk(document)
 
 
 def _add(components: dict[str, Any], name: str, schema: dict[str, Any]) -> None:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 import gc
 from collections.abc import Iterator, Sequence
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
@@ -73,7 +73,7 @@ _SENSITIVITY = TypeAdapter(schemas.SensitivityRequest)
 _MODE_SHAPE = TypeAdapter(schemas.ModeShapeRequest)
 _RESPONSE = TypeAdapter(schemas.ResponseRequest)
 Format = Annotated[
-    Literal["json", "svg"] | None,
+    schemas.PictureFormat | None,
     Query(description="svg: the picture, as with Accept: image/svg+xml; json: the numbers."),
 ]
 _SVG_RESPONSES: dict[int | str, dict[str, Any]] = {

@@ -30,10 +30,13 @@ from service.schemas.requests import Derivatives as Derivatives
 from service.schemas.requests import DutchRollRequest as DutchRollRequest
 from service.schemas.requests import FieldName as FieldName
 from service.schemas.requests import HandlingQualitiesRequest as HandlingQualitiesRequest
+from service.schemas.requests import InertiaAxesChoice as InertiaAxesChoice
 from service.schemas.requests import Method as Method
 from service.schemas.requests import ModeShapeRequest as ModeShapeRequest
+from service.schemas.requests import PictureFormat as PictureFormat
 from service.schemas.requests import ResponseInitial as ResponseInitial
 from service.schemas.requests import ResponseRequest as ResponseRequest
+from service.schemas.requests import SensitivityParameter as SensitivityParameter
 from service.schemas.requests import SensitivityRequest as SensitivityRequest
 from service.schemas.requests import SweepParameter as SweepParameter
 from service.schemas.requests import SweepRange as SweepRange
@@ -101,6 +104,7 @@ __all__ = [
     "Health",
     "ImprovedColumns",
     "InertiaAxes",
+    "InertiaAxesChoice",
     "MethodColumns",
     "ModeResult",
     "ModeShape",
@@ -112,6 +116,7 @@ __all__ = [
     "PartialModeResult",
     "PartialReport",
     "Phasor",
+    "PictureFormat",
     "Problem",
     "ProblemError",
     "RatioColumns",
@@ -123,6 +128,7 @@ __all__ = [
     "RollLevel",
     "RollSpiralLevel",
     "RowError",
+    "SensitivityParameter",
     "SensitivityRequest",
     "SensitivityResult",
     "SingleMode",

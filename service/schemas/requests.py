@@ -58,6 +58,23 @@ class Units(StrEnum):
     si = "si"
 
 
+# The component InertiaAxes of the document (service.openapi names it: drcore's report type of
+# the same name, the inertias echoed, is StabilityAxisInertias there).
+class InertiaAxesChoice(StrEnum):
+    """The axes of ixx, izz and ixz: stability (the derivatives' axes, the default) or body
+    (rotated into the stability axes by alpha_deg)."""
+
+    stability = "stability"
+    body = "body"
+
+
+class PictureFormat(StrEnum):
+    """What a picture operation answers: svg, the picture; json, its numbers."""
+
+    json = "json"
+    svg = "svg"
+
+
 FieldName = StrEnum("FieldName", {n: n for n in field_names()})  # type: ignore[misc]
 FieldName.__doc__ = (
     "A field of the answer: a mode-result field, a column's name, or a group (warnings, "
@@ -207,7 +224,13 @@ HandlingQualitiesRequest = with_config(_FORBID)(
 )
 """MIL-F-8785C class, category and optional flight phase."""
 
-SensitivityParameter = Literal[SENSITIVITY_PARAMETERS]  # type: ignore[valid-type]
+SensitivityParameter = StrEnum(  # type: ignore[misc]
+    "SensitivityParameter", {p: p for p in SENSITIVITY_PARAMETERS}
+)
+SensitivityParameter.__doc__ = (
+    "An input to differentiate with respect to: a derivative, an inertia, the flight condition "
+    "or the size (sensitivity's parameters, the columns' jacobian)."
+)
 SensitivityParameters = Annotated[
     list[SensitivityParameter],
     Field(min_length=1, description="Inputs to differentiate with respect to; default "
@@ -248,7 +271,7 @@ _AIRCRAFT_INPUTS: dict[str, Any] = {
     "derivatives": Derivatives,
     "inertia_axes": NotRequired[
         Annotated[
-            Literal["stability", "body"] | None,
+            InertiaAxesChoice | None,
             Field(
                 description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them "
                 "into the stability axes of the derivatives."

@@ -12,6 +12,8 @@ from typing_extensions import TypedDict
 import drcore
 import drcore.input_table
 from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
+from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.report.table import (
     HQ_COLUMNS,
     METHOD_COLUMNS,
@@ -59,6 +61,19 @@ class ReportWarning(TypedDict):
     ]
 
 
+def _per_method(name: str, value: Any, doc: str, methods: Iterable[str] = drcore.METHODS) -> Any:
+    """An object with a property per method, each optional (the methods asked for are sent):
+    a generator makes a typed field of each, where a map of any key gives it an untyped one."""
+    shape = TypedDict(name, {m: NotRequired[value] for m in methods})  # type: ignore[misc]
+    shape.__doc__ = doc
+    return shape
+
+
+MethodResults = _per_method(
+    "MethodResults", ModeResult, "Each requested method's Dutch-roll mode result."
+)
+
+
 class DutchRollReport(TypedDict):
     """The evaluation of one aircraft."""
 
@@ -67,7 +82,7 @@ class DutchRollReport(TypedDict):
     ratios: Ratios
     roll_damping_ratio: float
     time_scale_s: float
-    methods: dict[str, ModeResult]
+    methods: MethodResults
     other_modes: OtherModes
     warnings: list[ReportWarning]
     handling_qualities: HandlingQualities | None
@@ -124,6 +139,13 @@ class PartialModeResult(TypedDict, total=False):
     components: Components | None
 
 
+PartialMethodResults = _per_method(
+    "PartialMethodResults",
+    PartialModeResult,
+    "Each requested method's mode result, narrowed to the fields asked for.",
+)
+
+
 class PartialReport(TypedDict):
     """A report narrowed by the request's ``fields``: ``name``, ``units`` and ``methods``
     always, the other fields of :class:`DutchRollReport` when asked for."""
@@ -133,7 +155,7 @@ class PartialReport(TypedDict):
     ratios: NotRequired[Ratios]
     roll_damping_ratio: NotRequired[float]
     time_scale_s: NotRequired[float]
-    methods: dict[str, PartialModeResult]
+    methods: PartialMethodResults
     other_modes: NotRequired[OtherModes]
     warnings: NotRequired[list[ReportWarning]]
 
@@ -282,18 +304,41 @@ class SweepWarning(ReportWarning):
     points: int
 
 
+SweepMethodSeries = _per_method(
+    "SweepMethodSeries", SweepSeries, "Each requested method's series over the swept input."
+)
+
+
 class SweepResult(TypedDict):
     """Each method's series over the swept input."""
 
     name: str | None
     parameter: str
     values: list[float]
-    methods: dict[str, SweepSeries]
+    methods: SweepMethodSeries
     other_modes: NotRequired[SweepOtherModes]
     ratios: NotRequired[SweepRatios]
     plausibility: NotRequired[SweepPlausibility]
     warnings: list[SweepWarning]
     handling_qualities: NotRequired[dict[str, list[int | None]]]
+
+
+SensitivityByInput = TypedDict(  # type: ignore[misc]
+    "SensitivityByInput",
+    {p: NotRequired[float | None] for p in SENSITIVITY_PARAMETERS},
+)
+SensitivityByInput.__doc__ = "A quantity's partial derivative by each input asked for."
+SensitivityQuantities = TypedDict(  # type: ignore[misc]
+    "SensitivityQuantities",
+    {q: SensitivityByInput for q in SENSITIVITY_QUANTITIES},
+)
+SensitivityQuantities.__doc__ = "Each Dutch-roll quantity's partial derivatives."
+SensitivityMethodResults = _per_method(
+    "SensitivityMethodResults",
+    SensitivityQuantities,
+    "Each requested method's partial derivatives.",
+    ("exact", "improved"),
+)
 
 
 class SensitivityResult(TypedDict):
@@ -303,7 +348,7 @@ class SensitivityResult(TypedDict):
     name: str | None
     units: str
     parameters: list[str]
-    methods: dict[str, dict[str, dict[str, float | None]]]
+    methods: SensitivityMethodResults
     ranking: list[str]
     warnings: list[ReportWarning]
 

@@ -92,7 +92,7 @@ def test_the_python_client(python_client: Any, live: LiveServer) -> None:
             client=client, body=models.DutchRollRequest.from_dict({**jet, "methods": ["exact"]})
         )
         assert isinstance(single, models.DutchRollReport)
-        exact = single.methods["exact"]
+        exact = single.methods.exact
         want = drcore.evaluate(jet, ["exact"])["methods"]["exact"]
         # Required and nullable: a float, or None where the quantity does not exist; never Unset.
         assert exact.damping_ratio == want["damping_ratio"]
@@ -121,7 +121,7 @@ def test_the_python_client(python_client: Any, live: LiveServer) -> None:
             ),
         )
         assert isinstance(sweep, models.SweepResult)
-        assert len(sweep.methods["exact"].natural_frequency_rad_s) == 2
+        assert len(sweep.methods.exact.natural_frequency_rad_s) == 2
 
 
 TYPED = Path(__file__).parent / "typed_clients"
@@ -163,6 +163,9 @@ def _every_operation() -> dict[str, Any]:
         "columns_exact_damping_ratio": [exact["damping_ratio"]] * 2,
         "sweep_exact_frequency": sweep["natural_frequency_rad_s"],
         "sensitivity_parameters": drcore.sensitivity(jet)["parameters"],
+        "sensitivity_exact_damping_ratio_ixx": drcore.sensitivity(jet)["methods"]["exact"][
+            "damping_ratio"
+        ]["ixx"],
         "mode_shape_method": "exact",
         "response_t_s": drcore.response(jet, num=3)["t_s"],
     }

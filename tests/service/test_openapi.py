@@ -82,6 +82,44 @@ def _refs(node: Any) -> set[str]:
     return set()
 
 
+def _enums(node: Any, where: str = "") -> dict[tuple[Any, ...], list[str]]:
+    """Every enum in ``node``: its values, and where each appears."""
+    found: dict[tuple[Any, ...], list[str]] = {}
+
+    def walk(value: Any, at: str) -> None:
+        if isinstance(value, dict):
+            if "enum" in value:
+                found.setdefault(tuple(value["enum"]), []).append(at)
+            for key, item in value.items():
+                walk(item, f"{at}/{key}")
+        elif isinstance(value, list):
+            for i, item in enumerate(value):
+                walk(item, f"{at}/{i}")
+
+    walk(node, where)
+    return found
+
+
+async def test_each_enum_is_one_component(served: dict[str, Any]) -> None:
+    # A generator makes a type of each enum it meets: an enum written twice is two types.
+    enums = _enums(served)
+    assert {k: v for k, v in enums.items() if len(v) > 1} == {}
+    components = served["components"]["schemas"]
+    named = {
+        "InertiaAxes": ("stability", "body"),
+        "PictureFormat": ("json", "svg"),
+        "Method": ("exact", "traditional", "improved", "full"),
+    }
+    for name, values in named.items():
+        assert tuple(components[name]["enum"]) == values and components[name]["title"] == name
+        assert enums[values] == [f"/components/schemas/{name}"]
+    parameters = tuple(components["SensitivityParameter"]["enum"])
+    assert enums[parameters] == ["/components/schemas/SensitivityParameter"]  # both lists'
+    # The inertias echoed in a report are an object of their own name.
+    inertias = components["StabilityAxisInertias"]
+    assert set(inertias["properties"]) == {"ixx", "izz", "ixz"}
+
+
 async def test_every_reference_resolves(served: dict[str, Any]) -> None:
     components = served["components"]["schemas"]
     for ref in _refs(served):

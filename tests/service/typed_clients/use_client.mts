@@ -28,7 +28,7 @@ async function main(base: string): Promise<Record<string, unknown>> {
   const single = await client.POST("/v1/dutch-roll", {
     body: { ...jet, methods: ["exact", "improved"] },
   });
-  out.single_exact_damping_ratio = single.data?.methods["exact"]?.damping_ratio;
+  out.single_exact_damping_ratio = single.data?.methods.exact?.damping_ratio;
 
   const rows = await client.POST("/v1/dutch-roll/batch", {
     body: { aircraft: [jet, jet], methods: ["exact"] },
@@ -45,10 +45,11 @@ async function main(base: string): Promise<Record<string, unknown>> {
     body: { aircraft: jet, parameter: "ixx", values: [115000.0, 230000.0] },
   });
   out.sweep_exact_frequency =
-    typeof sweep.data === "object" ? sweep.data.methods["exact"]?.natural_frequency_rad_s : null;
+    typeof sweep.data === "object" ? sweep.data.methods.exact?.natural_frequency_rad_s : null;
 
   const sensitivity = await client.POST("/v1/dutch-roll/sensitivity", { body: jet });
   out.sensitivity_parameters = sensitivity.data?.parameters;
+  out.sensitivity_exact_damping_ratio_ixx = sensitivity.data?.methods.exact?.damping_ratio.ixx;
 
   const shape = await client.POST("/v1/dutch-roll/mode-shape", { body: jet });
   out.mode_shape_method = typeof shape.data === "object" ? shape.data.method : null;

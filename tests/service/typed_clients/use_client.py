@@ -66,7 +66,8 @@ def main(base: str) -> dict[str, object]:
             body=DutchRollRequest.from_dict({**jet.to_dict(), "methods": ["exact", "improved"]}),
         )
         assert isinstance(single, DutchRollReport)
-        exact = single.methods["exact"]
+        exact = single.methods.exact  # a property per method, sent when asked for
+        assert not isinstance(exact, Unset)
         out["single_exact_damping_ratio"] = exact.damping_ratio
 
         rows = evaluate_dutch_roll_batch.sync(
@@ -93,13 +94,18 @@ def main(base: str) -> dict[str, object]:
             ),
         )
         assert isinstance(sweep, SweepResult)
-        out["sweep_exact_frequency"] = sweep.methods["exact"].natural_frequency_rad_s
+        series = sweep.methods.exact
+        assert not isinstance(series, Unset)
+        out["sweep_exact_frequency"] = series.natural_frequency_rad_s
 
         sens = dutch_roll_sensitivity.sync(
             client=client, body=SensitivityRequest.from_dict(jet.to_dict())
         )
         assert isinstance(sens, SensitivityResult)
         out["sensitivity_parameters"] = sens.parameters
+        by_input = sens.methods.exact
+        assert not isinstance(by_input, Unset)
+        out["sensitivity_exact_damping_ratio_ixx"] = by_input.damping_ratio.ixx
 
         shape = dutch_roll_mode_shape.sync(
             client=client, body=ModeShapeRequest.from_dict(jet.to_dict())
