@@ -8,6 +8,7 @@ from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
+from fastapi.encoders import jsonable_encoder as jsonable
 from fastapi.routing import APIRoute
 from fastapi.telemetry import TelemetryConfig
 from starlette.middleware import Middleware
@@ -75,6 +76,23 @@ def _document_operations(document: dict[str, Any]) -> None:
         paths[path]["post"]["responses"]["415"] = _NOT_JSON
     for path in _BOUNDED_ROUTES:
         paths[path]["post"]["responses"]["503"] = _OVER_BOUND
+    jet = drcore.examples()["jet-transport"]
+    examples = {
+        **dutch_roll.response_examples(),
+        "getExample": jet,
+        "listExamples": {
+            "examples": [{"id": k, "request": v} for k, v in drcore.examples().items()]
+        },
+        "healthz": {"status": "ok"},
+        "readyz": {"status": "ready"},
+    }
+    for item in paths.values():
+        for operation in item.values():
+            content = operation["responses"]["200"].get("content", {})
+            if operation.get("operationId") in examples and "application/json" in content:
+                content["application/json"]["example"] = jsonable(
+                    examples[operation["operationId"]]
+                )
     document_security(document, _UNAUTHORIZED)
 
 

@@ -117,6 +117,20 @@ _EXAMPLES = drcore.examples()
 _JET, _LIGHT = _EXAMPLES["jet-transport"], _EXAMPLES["light-airplane"]
 
 
+def response_examples() -> dict[str, Any]:
+    """An example answer of each operation, by operation id: the answers to the first example
+    of its request (the jet), as drcore gives them. Made when the OpenAPI document is built,
+    not at import: they need the compiled kernel."""
+    return {
+        "evaluateDutchRoll": drcore.evaluate(_JET),
+        "evaluateDutchRollBatch": {"results": drcore.evaluate_batch([_JET, _LIGHT])},
+        "sweepDutchRoll": drcore.sweep(_JET, "ixx", [115000.0, 230000.0]),
+        "dutchRollSensitivity": drcore.sensitivity(_JET, ["Cn_beta", "ixx"]),
+        "dutchRollModeShape": drcore.mode_shape(_JET),
+        "dutchRollResponse": drcore.response(_JET, num=3, duration_s=10.0),
+    }
+
+
 @router.post(
     "",
     operation_id="evaluateDutchRoll",

@@ -147,6 +147,59 @@ async def test_the_documentation_examples_are_valid_requests(
             assert response.status_code == 200, (path, name, response.text)
 
 
+# Each operation's example answer, and the request it answers (the first example of its body).
+ANSWERED = {
+    ("post", "/v1/dutch-roll"): lambda jet, light: jet,
+    ("post", "/v1/dutch-roll/batch"): lambda jet, light: {"aircraft": [jet, light]},
+    ("post", "/v1/dutch-roll/sweep"): lambda jet, light: {
+        "aircraft": jet, "parameter": "ixx", "values": [115000.0, 230000.0]
+    },
+    ("post", "/v1/dutch-roll/sensitivity"): lambda jet, light: {
+        **jet, "parameters": ["Cn_beta", "ixx"]
+    },
+    ("post", "/v1/dutch-roll/mode-shape"): lambda jet, light: jet,
+    ("post", "/v1/dutch-roll/response"): lambda jet, light: {**jet, "num": 3, "duration_s": 10.0},
+    ("get", "/v1/examples"): None,
+    ("get", "/v1/examples/{id}"): None,
+    ("get", "/healthz"): None,
+    ("get", "/readyz"): None,
+}  # fmt: skip
+
+
+@pytest.mark.parametrize(("method", "path"), list(ANSWERED), ids=lambda x: str(x))
+async def test_every_answer_has_an_example_that_is_the_answer(
+    client: httpx.AsyncClient,
+    served: dict[str, Any],
+    jet: dict[str, Any],
+    light: dict[str, Any],
+    method: str,
+    path: str,
+) -> None:
+    import jsonschema
+    from referencing import Registry, Resource
+    from referencing.jsonschema import DRAFT202012
+
+    content = served["paths"][path][method]["responses"]["200"]["content"]["application/json"]
+    example = content["example"]
+    # The example is an answer the schema describes...
+    resource = Resource.from_contents(served, default_specification=DRAFT202012)
+    pointer = "/".join(
+        p.replace("~", "~0").replace("/", "~1")
+        for p in ("paths", path, method, "responses", "200", "content", "application/json")
+    )
+    schema = {"$ref": f"urn:drcore#/{pointer}/schema"}
+    registry = Registry().with_resource("urn:drcore", resource)
+    jsonschema.Draft202012Validator(schema, registry=registry).validate(example)
+    # ...and the service's answer to its request.
+    request = ANSWERED[method, path]
+    if request is not None:
+        response = await client.post(path, json=request(jet, light))
+    else:
+        response = await client.get(path.replace("{id}", "jet-transport"))
+    assert response.status_code == 200
+    assert response.json() == example
+
+
 async def test_docs_page(client: httpx.AsyncClient) -> None:
     response = await client.get("/docs")
     assert response.status_code == 200
