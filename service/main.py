@@ -68,6 +68,19 @@ _OVER_BOUND = problem_response(
 _NOT_JSON = problem_response("The body is not JSON (Content-Type application/json or +json).")
 
 
+def _rounded(value: Any) -> Any:
+    """``value`` with each float to 6 significant digits: an example reads as well, and the
+    committed document does not depend on the last bits the compiled kernel gives on one
+    processor."""
+    if isinstance(value, float):
+        return float(f"{value:.6g}")
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_rounded(v) for v in value]
+    return value
+
+
 def _document_operations(document: dict[str, Any]) -> None:
     """The responses that the service's operational layer adds to the routes' own."""
     paths = document["paths"]
@@ -90,8 +103,8 @@ def _document_operations(document: dict[str, Any]) -> None:
         for operation in item.values():
             content = operation["responses"]["200"].get("content", {})
             if operation.get("operationId") in examples and "application/json" in content:
-                content["application/json"]["example"] = jsonable(
-                    examples[operation["operationId"]]
+                content["application/json"]["example"] = _rounded(
+                    jsonable(examples[operation["operationId"]])
                 )
     document_security(document, _UNAUTHORIZED)
 

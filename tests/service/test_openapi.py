@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+import numpy as np
 import pytest
 
 from service.openapi import render_openapi
@@ -197,7 +198,23 @@ async def test_every_answer_has_an_example_that_is_the_answer(
     else:
         response = await client.get(path.replace("{id}", "jet-transport"))
     assert response.status_code == 200
-    assert response.json() == example
+    _assert_close(response.json(), example)  # the example's numbers: 6 significant digits
+
+
+def _assert_close(got: Any, want: Any, where: str = "") -> None:
+    """The same JSON value, numbers within the example's rounding (6 significant digits)."""
+    if isinstance(want, dict):
+        assert isinstance(got, dict) and list(got) == list(want), where
+        for key in want:
+            _assert_close(got[key], want[key], f"{where}.{key}")
+    elif isinstance(want, list):
+        assert isinstance(got, list) and len(got) == len(want), where
+        for i, (g, w) in enumerate(zip(got, want, strict=True)):
+            _assert_close(g, w, f"{where}[{i}]")
+    elif isinstance(want, float) and not isinstance(got, bool):
+        np.testing.assert_allclose(got, want, rtol=5e-6, atol=0, err_msg=where)
+    else:
+        assert got == want, where
 
 
 async def test_docs_page(client: httpx.AsyncClient) -> None:
