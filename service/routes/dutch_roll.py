@@ -38,6 +38,7 @@ from service.openapi import PROBLEM_RESPONSES, request_body
 from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
 from service.routing import RequestRoute
+from service.schemas.responses import LEVEL_COLUMNS
 from service.svg import SVG_MEDIA_TYPE, sweep_chart
 from service.unique_keys import refuse_duplicate_keys
 
@@ -401,8 +402,17 @@ def _encode_column(column: Any, bad: list[int]) -> Any:
 
 
 def _encode_group(fields: dict[str, Any], bad: list[int]) -> dict[str, Any]:
-    """drcore's column arrays as JSON columns (:func:`_encode_column`)."""
-    return {name: _encode_column(column, bad) for name, column in fields.items()}
+    """drcore's column arrays as JSON columns (:func:`_encode_column`); a column of Levels as
+    integers (1, 2, 3) or null, as the reports have them (drcore gives them as floats, NaN
+    where there is none)."""
+    return {
+        name: _levels(column) if name in LEVEL_COLUMNS else _encode_column(column, bad)
+        for name, column in fields.items()
+    }
+
+
+def _levels(column: Any) -> list[int | None]:
+    return [int(x) if x == x else None for x in column.tolist()]  # NaN != NaN: no Level
 
 
 @router.post(

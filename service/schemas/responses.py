@@ -174,11 +174,19 @@ class ComplexColumn(TypedDict):
     im: list[float | None]
 
 
+LEVEL_COLUMNS = frozenset(
+    (*(c.name for c in HQ_COLUMNS), *(hq_level_column(m).name for m in drcore.METHODS))
+)
+"""The columns of MIL-F-8785C Levels: integers (1, 2, 3) or null, as in the reports."""
+
+
 def _column_type(c: Column, series: bool = False) -> Any:
     if c.kind == "complex":
         tp: Any = list[Complex | None] if series else ComplexColumn
     elif c.kind in ("bool", "warning", "flag"):
         tp = list[bool | None]
+    elif c.name in LEVEL_COLUMNS:
+        tp = list[int | None]
     else:
         tp = list[float | None]
     return NotRequired[Annotated[tp, Field(description=c.description)]]

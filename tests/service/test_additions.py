@@ -50,7 +50,11 @@ async def test_batch_rows_mix_and_columns_have_levels(
         {"columns": cols, "units": "imperial", "handling_qualities": HQ},
     )
     assert got["columns"]["exact"]["hq_level"] == [2.0]
-    assert got["handling_qualities"]["roll_level"] == [1.0]  # a group beside the methods
+    assert got["handling_qualities"]["roll_level"] == [1]  # a group beside the methods
+    # Levels are integers, as in the reports (the columns' floats written as such).
+    levels = [got["handling_qualities"][k] for k in ("roll_level", "spiral_level")]
+    levels += [got["columns"][m]["hq_level"] for m in got["columns"]]
+    assert all(type(v) is int or v is None for column in levels for v in column), levels
 
 
 async def test_sweep_has_levels(client: httpx.AsyncClient, jet: dict[str, Any]) -> None:
