@@ -25,6 +25,10 @@ _HEX = frozenset(b"0123456789abcdefABCDEF")
 # 16 KiB, by default): past it there is nothing left to follow.
 _MAX_LINE = 64 * 1024
 _VERSIONS = (b"HTTP/1.1", b"HTTP/1.0")
+# The header fields that frame a body (or end HTTP/1.1 on the connection), each at a line start.
+_FRAMING_FIELDS = re.compile(
+    rb"\n(content-length|transfer-encoding|upgrade)[ \t]*:([^\r\n]*)", re.IGNORECASE
+)
 
 _HEAD, _LENGTH, _SIZE, _EXT, _DATA, _FOOTER, _TRAILER, _STOPPED = range(8)
 
@@ -116,63 +120,61 @@ class ChunkSizes:
     def _section(self, data: bytes, i: int) -> int:
         """Read a head or a trailer section up to its blank line; the offset after it."""
         before = len(self.buffer)
-        buffer = self.buffer + data[i:]
-        if buffer[:1] == b"\n" or buffer[:2] == b"\r\n":
-            end = 1 if buffer[:1] == b"\n" else 2
+        if before:
+            buffer, base = self.buffer + data[i:], 0
+        else:  # the usual case, a whole head in one read: no copy
+            buffer, base = data, i
+        first = buffer[base : base + 2]
+        if first[:1] == b"\n" or first == b"\r\n":
+            end = base + (1 if first[:1] == b"\n" else 2)
             # An empty trailer section ends the body; an empty head is one h11 refuses.
             self.state = _HEAD if self.state == _TRAILER else _STOPPED
-        elif buffer == b"\r":
-            self.buffer = buffer
+        elif first == b"\r" and len(buffer) == base + 1:
+            self.buffer = buffer[base:]
             return len(data)
         else:
-            match = _BLANK_LINE.search(buffer, max(0, before - 2))
+            match = _BLANK_LINE.search(buffer, max(base, before - 2))
             if match is None:
-                self.buffer = buffer
-                if len(buffer) > _MAX_LINE:
+                self.buffer = buffer[base:]
+                if len(self.buffer) > _MAX_LINE:
                     self.state = _STOPPED
                 return len(data)
             end = match.end()
             if self.state == _HEAD:
-                self._frame(buffer[:end])
+                self._frame(buffer[base:end])
             else:
                 self.state = _HEAD
         self.buffer = b""
-        return i + end - before
+        return i + end - base - before
 
     def _frame(self, head: bytes) -> None:
         """The state after a request head: its body's framing, as h11 reads it."""
-        lines = [line.removesuffix(b"\r") for line in head.split(b"\n")[:-2]]
-        request = lines[0].split(b" ")
+        self.state, self.remaining, self.size = _STOPPED, 0, 0
+        line_end = head.find(b"\n")
+        request = head[:line_end].removesuffix(b"\r").split(b" ")
         if len(request) != 3 or request[2] not in _VERSIONS or request[0] == b"CONNECT":
-            self.state = _STOPPED  # h11 refuses it, or the application answers 505 and closes
-            return
+            return  # h11 refuses it, or the application answers 505 and closes
+        if b"\n " in head or b"\n\t" in head:
+            return  # a folded header field
         lengths: set[bytes] = set()
         encodings: list[bytes] = []
-        for line in lines[1:]:
-            name, colon, value = line.partition(b":")
-            if not colon or line[:1] in b" \t":  # not a header field, or a folded one
-                self.state = _STOPPED
-                return
+        for name, value in _FRAMING_FIELDS.findall(head, line_end):
             name = name.lower()
+            if name == b"upgrade":
+                return  # the connection may stop being HTTP/1.1
             if name == b"content-length":
                 lengths.update(v.strip(b" \t") for v in value.split(b","))
-            elif name == b"transfer-encoding":
-                encodings.append(value.strip(b" \t").lower())
-            elif name == b"upgrade":
-                self.state = _STOPPED  # the connection may stop being HTTP/1.1
-                return
-        if encodings:
-            chunked = encodings == [b"chunked"] and not lengths and request[2] == b"HTTP/1.1"
-            # Anything else is refused, by h11 or by the application, and the connection closed.
-            self.state, self.remaining = (_SIZE, 0) if chunked else (_STOPPED, 0)
-            self.size = 0
-        elif lengths:
-            (length,) = lengths if len(lengths) == 1 else (b"",)
-            if not length.isdigit():
-                self.state = _STOPPED
             else:
+                encodings.append(value.strip(b" \t").lower())
+        if encodings:
+            # Anything but chunked alone is refused, by h11 or by the application, and closed.
+            if encodings == [b"chunked"] and not lengths and request[2] == b"HTTP/1.1":
+                self.state = _SIZE
+        elif len(lengths) == 1:
+            length = lengths.pop()
+            if length.isdigit():
                 self.state, self.remaining = _LENGTH, int(length)
                 if self.remaining == 0:
                     self.state = _HEAD
-        else:
+        elif not lengths:
             self.state = _HEAD
