@@ -9,7 +9,6 @@ from drcore.report.types import CoupledMode as CoupledMode
 from drcore.report.types import DutchRollLevel as DutchRollLevel
 from drcore.report.types import EigenComponent as EigenComponent
 from drcore.report.types import ErrorVsExact as ErrorVsExact
-from drcore.report.types import HandlingQualities as HandlingQualities
 from drcore.report.types import HQRequirement as HQRequirement
 from drcore.report.types import InertiaAxes as InertiaAxes
 from drcore.report.types import ModeResult as ModeResult
@@ -53,6 +52,7 @@ from service.schemas.responses import Example as Example
 from service.schemas.responses import ExampleList as ExampleList
 from service.schemas.responses import FreeResponse as FreeResponse
 from service.schemas.responses import FullColumns as FullColumns
+from service.schemas.responses import HandlingQualities as HandlingQualities
 from service.schemas.responses import Health as Health
 from service.schemas.responses import ImprovedColumns as ImprovedColumns
 from service.schemas.responses import MethodColumns as MethodColumns

@@ -26,14 +26,15 @@ from drcore.report.table import (
 from drcore.report.types import (
     Complex,
     Components,
+    DutchRollLevel,
     EigenComponent,
     ErrorVsExact,
-    HandlingQualities,
     InertiaAxes,
     ModeResult,
     OtherModes,
     Ratios,
 )
+from drcore.report.types import HandlingQualities as _DrcoreHandlingQualities
 from service.schemas.requests import Aircraft
 
 # ---------------------------------------------------------------------------------------------
@@ -72,6 +73,15 @@ def _per_method(name: str, value: Any, doc: str, methods: Iterable[str] = drcore
 MethodResults = _per_method(
     "MethodResults", ModeResult, "Each requested method's Dutch-roll mode result."
 )
+DutchRollLevels = _per_method(
+    "DutchRollLevels", DutchRollLevel, "Each requested method's Dutch-roll Level."
+)
+# drcore's HandlingQualities, with the Dutch roll's Levels by named method.
+HandlingQualities = TypedDict(  # type: ignore[misc]
+    "HandlingQualities",
+    {**_DrcoreHandlingQualities.__annotations__, "dutch_roll": DutchRollLevels},
+)
+HandlingQualities.__doc__ = _DrcoreHandlingQualities.__doc__
 
 
 class DutchRollReport(TypedDict):
@@ -317,6 +327,15 @@ SweepMethodSeries = _per_method(
 )
 
 
+SweepLevels = TypedDict(  # type: ignore[misc]
+    "SweepLevels", {c.name: list[int | None] for c in HQ_COLUMNS}
+)
+SweepLevels.__doc__ = (
+    "With `handling_qualities`: the exact solver's other modes' MIL-F-8785C Levels at each "
+    "point (1, 2, 3; null where Level 3 is not met or the mode does not exist)."
+)
+
+
 class SweepResult(TypedDict):
     """Each method's series over the swept input."""
 
@@ -328,7 +347,7 @@ class SweepResult(TypedDict):
     ratios: NotRequired[SweepRatios]
     plausibility: NotRequired[SweepPlausibility]
     warnings: list[SweepWarning]
-    handling_qualities: NotRequired[dict[str, list[int | None]]]
+    handling_qualities: NotRequired[SweepLevels]
 
 
 SensitivityByInput = TypedDict(  # type: ignore[misc]

@@ -121,6 +121,35 @@ async def test_each_enum_is_one_component(served: dict[str, Any]) -> None:
     assert set(inertias["properties"]) == {"ixx", "izz", "ixz"}
 
 
+async def test_answers_by_method_have_a_property_per_method(served: dict[str, Any]) -> None:
+    # Not a map of any key: a generated client gets a typed field per method.
+    import drcore
+
+    components = served["components"]["schemas"]
+    by_method = {
+        "MethodResults": drcore.METHODS,
+        "PartialMethodResults": drcore.METHODS,
+        "SweepMethodSeries": drcore.METHODS,
+        "DutchRollLevels": drcore.METHODS,
+        "SensitivityMethodResults": ("exact", "improved"),
+    }
+    for name, methods in by_method.items():
+        assert set(components[name]["properties"]) == set(methods), name
+        assert "additionalProperties" not in components[name]
+    refs = {
+        ("DutchRollReport", "methods"): "MethodResults",
+        ("PartialReport", "methods"): "PartialMethodResults",
+        ("SweepResult", "methods"): "SweepMethodSeries",
+        ("SensitivityResult", "methods"): "SensitivityMethodResults",
+        ("HandlingQualities", "dutch_roll"): "DutchRollLevels",
+        ("SensitivityQuantities", "damping_ratio"): "SensitivityByInput",
+    }
+    for (owner, field), target in refs.items():
+        assert components[owner]["properties"][field] == {
+            "$ref": f"#/components/schemas/{target}"
+        }, (owner, field)
+
+
 async def test_every_reference_resolves(served: dict[str, Any]) -> None:
     components = served["components"]["schemas"]
     for ref in _refs(served):
