@@ -328,11 +328,12 @@ SweepMethodSeries = _per_method(
 
 
 SweepLevels = TypedDict(  # type: ignore[misc]
-    "SweepLevels", {c.name: list[int | None] for c in HQ_COLUMNS}
+    "SweepLevels", {c.name: NotRequired[list[int | None]] for c in HQ_COLUMNS}
 )
 SweepLevels.__doc__ = (
     "With `handling_qualities`: the exact solver's other modes' MIL-F-8785C Levels at each "
-    "point (1, 2, 3; null where Level 3 is not met or the mode does not exist)."
+    "point (1, 2, 3; null where Level 3 is not met or the mode does not exist), those that "
+    "`fields` asks for."
 )
 
 
