@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 import gc
 from collections.abc import Iterator, Sequence
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
@@ -38,7 +38,9 @@ from service.openapi import PROBLEM_RESPONSES, request_body
 from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
 from service.routing import RequestRoute
+from service.schemas.responses import LEVEL_COLUMNS
 from service.svg import SVG_MEDIA_TYPE, sweep_chart
+from service.unique_keys import refuse_duplicate_keys
 
 __all__ = ["router"]
 
@@ -75,7 +77,7 @@ _RESPONSE = TypeAdapter(schemas.ResponseRequest)
 # The JSON operations' negotiated picture (``?format=svg``, ``Accept: image/svg+xml``) still
 # answers, for the clients that pinned it, but is left out of their documents: a 200 of one
 # content type is what a generated client can parse. Each picture has its own operation.
-Format = Annotated[Literal["json", "svg"] | None, Query(include_in_schema=False)]
+Format = Annotated[schemas.PictureFormat | None, Query(include_in_schema=False)]
 _SVG_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The picture, an SVG document.",
@@ -93,10 +95,14 @@ def _svg(request: Request, fmt: str | None) -> bool:
 
 
 def _parse(adapter: TypeAdapter[Any], body: bytes) -> Any:
+    """The body read by ``adapter``; a 422 problem if it does not pass, or if a key repeats in
+    one of its objects (checked once the schema has bounded what there is to check)."""
     try:
-        return adapter.validate_json(body)
+        data = adapter.validate_json(body)
     except ValidationError as exc:
         raise ProblemException(validation_problem(exc)) from None
+    refuse_duplicate_keys(body)
+    return data
 
 
 def _as_columns(rows: list[dict[str, Any]]) -> dict[str, list[Any]]:
@@ -111,6 +117,20 @@ def _as_columns(rows: list[dict[str, Any]]) -> dict[str, list[Any]]:
 
 _EXAMPLES = drcore.examples()
 _JET, _LIGHT = _EXAMPLES["jet-transport"], _EXAMPLES["light-airplane"]
+
+
+def response_examples() -> dict[str, Any]:
+    """An example answer of each operation, by operation id: the answers to the first example
+    of its request (the jet), as drcore gives them. Made when the OpenAPI document is built,
+    not at import: they need the compiled kernel."""
+    return {
+        "evaluateDutchRoll": drcore.evaluate(_JET),
+        "evaluateDutchRollBatch": {"results": drcore.evaluate_batch([_JET, _LIGHT])},
+        "sweepDutchRoll": drcore.sweep(_JET, "ixx", [115000.0, 230000.0]),
+        "dutchRollSensitivity": drcore.sensitivity(_JET, ["Cn_beta", "ixx"]),
+        "dutchRollModeShape": drcore.mode_shape(_JET),
+        "dutchRollResponse": drcore.response(_JET, num=3, duration_s=10.0),
+    }
 
 
 @router.post(
@@ -224,6 +244,7 @@ def _batch(body: bytes, limit: int, state: State) -> Response:
         with _collector_paused():
             data = read.validate_json(body)
         checked = True
+        refuse_duplicate_keys(body)
     except ValidationError as exc:
         _too_many(exc, limit)
         # Something is wrong: read the envelope alone (its problems fail the request), then
@@ -382,8 +403,17 @@ def _encode_column(column: Any, bad: list[int]) -> Any:
 
 
 def _encode_group(fields: dict[str, Any], bad: list[int]) -> dict[str, Any]:
-    """drcore's column arrays as JSON columns (:func:`_encode_column`)."""
-    return {name: _encode_column(column, bad) for name, column in fields.items()}
+    """drcore's column arrays as JSON columns (:func:`_encode_column`); a column of Levels as
+    integers (1, 2, 3) or null, as the reports have them (drcore gives them as floats, NaN
+    where there is none)."""
+    return {
+        name: _levels(column) if name in LEVEL_COLUMNS else _encode_column(column, bad)
+        for name, column in fields.items()
+    }
+
+
+def _levels(column: Any) -> list[int | None]:
+    return [int(x) if x == x else None for x in column.tolist()]  # NaN != NaN: no Level
 
 
 _SWEEP_EXAMPLES = {

@@ -14,6 +14,7 @@ from service.schemas.requests import (
     _FORBID,
     Aircraft,
     FiniteNumber,
+    LinearModel,
     _exactly_one_of,
     _whole,
 )
@@ -82,7 +83,7 @@ class YawDamperRequest(Aircraft):
     ]
     model: NotRequired[
         Annotated[
-            Literal["exact", "full"],
+            LinearModel,
             Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
         ]
     ]
