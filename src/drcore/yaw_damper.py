@@ -222,7 +222,10 @@ def _range(gain_range: Any, gain: float | None) -> tuple[float, float]:
 
 def _options(
     gain: Any, target: Any, washout_s: Any, gain_range: Any, model: Any, points: Any,
+    gain_column: bool = False,
 ) -> tuple[float | None, int, float, float, float, float, bool, int]:  # fmt: skip
+    """The options checked; with ``gain_column`` the gain stands for a column, whose gains
+    are each checked against the range by the caller."""
     if (gain is None) == (target is None):
         raise InputError("gain/target", "exactly one of 'gain' or 'target'",
                          "neither" if gain is None else "both")  # fmt: skip
@@ -233,7 +236,7 @@ def _options(
         if washout_s is None
         else _finite("washout_s", washout_s, WASHOUT_RANGE[0], high=WASHOUT_RANGE[1])
     )
-    low, high = _range(gain_range, k)
+    low, high = _range(gain_range, None if gain_column else k)
     if model not in MODELS:
         raise InputError("model", "'exact' or 'full'", repr(model)[:60])
     if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 1001:
@@ -558,10 +561,11 @@ def yaw_damper_columns(
     """
     if errors not in ("raise", "collect"):
         raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
-    scalar_gain = gain if gain is None or np.ndim(gain) == 0 else 0.0
+    column = gain is not None and np.ndim(gain) > 0
+    scalar_gain = 0.0 if column else gain
     scalar_tau = washout_s if washout_s is None or np.ndim(washout_s) == 0 else 1.0
     _, kind, value, _, low, high, full, points = _options(
-        scalar_gain, target, scalar_tau, gain_range, model, locus_points
+        scalar_gain, target, scalar_tau, gain_range, model, locus_points, gain_column=column
     )
     batch = normalize(columns, units, collect=True, handling_qualities=handling_qualities,
                       check=False)  # fmt: skip
@@ -569,7 +573,7 @@ def yaw_damper_columns(
     n = batch.n
     tau = np.full(n, np.nan)
     if washout_s is not None:
-        tau = np.broadcast_to(np.asarray(washout_s, dtype=np.float64), (n,)).copy()
+        tau = _per_row("washout_s", washout_s, n)
         lo_w, hi_w = WASHOUT_RANGE
         bad = ~(np.isnan(tau) | ((tau >= lo_w) & (tau <= hi_w)))
         if bad.any():
@@ -578,13 +582,20 @@ def yaw_damper_columns(
                              index=j)  # fmt: skip
     k = None
     if gain is not None:
-        k = np.broadcast_to(np.asarray(gain, dtype=np.float64), (n,)).copy()
+        k = _per_row("gain", gain, n)
         bad = ~(np.isfinite(k) & (k >= 0.0) & (k <= GAIN_MAX))
         if bad.any():
             j = int(np.flatnonzero(bad)[0])
             raise InputError("gain", f"in 0 .. {GAIN_MAX:g}", repr(k[j]), index=j)
         if gain_range is None:
             high = max(high, float(k.max()) if n else high)
+        elif np.ndim(gain) > 0:
+            # A column's gains each inside the range given (a number's was checked above).
+            bad = (k < low) | (k > high)
+            if bad.any():
+                j = int(np.flatnonzero(bad)[0])
+                raise InputError("gain", f"within gain_range [{low:g}, {high:g}]",
+                                 repr(float(k[j])), index=j)  # fmt: skip
     lo, hi = np.full(n, low), np.full(n, high)
     s = _solve(batch, full, tau, k, kind, value, lo, hi, points)
     _errors(batch, s.status)
@@ -599,5 +610,18 @@ def yaw_damper_columns(
     out["reason"] = [None if i in batch.errors else _reason(s, i, kind, float(tau[i]))
                      for i in range(n)]  # fmt: skip
     if errors == "collect":
-        out["errors"] = dict(batch.errors)
+        out["errors"] = dict(sorted(batch.errors.items()))
     return out
+
+
+def _per_row(name: str, value: ArrayLike, n: int) -> F64:
+    """``value``, one number or a column of ``n``, as ``n`` floats; another length is an
+    InputError naming ``name``."""
+    try:
+        x = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(name, "a number or a column of numbers", repr(value)[:60]) from None
+    if x.ndim > 1 or (x.ndim == 1 and x.shape[0] not in (1, n)):
+        raise InputError(name, f"one number or a column of {n} (like the other columns)",
+                         f"shape {x.shape}")  # fmt: skip
+    return np.broadcast_to(x, (n,)).copy()

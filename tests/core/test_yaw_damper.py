@@ -235,6 +235,46 @@ def test_bad_options_are_refused_by_name(options: dict[str, Any], param: str) ->
     assert err.value.param == param
 
 
+@pytest.mark.parametrize(
+    ("options", "param", "index"),
+    [
+        ({"gain": [0.5, 3.0, 0.2], "gain_range": [0.1, 2.0]}, "gain", 1),
+        ({"gain": [0.5, 0.05, 0.2], "gain_range": [0.1, 2.0]}, "gain", 1),
+        ({"gain": [0.5, 0.5]}, "gain", None),
+        ({"gain": 0.5, "washout_s": [2.0, 2.0]}, "washout_s", None),
+        ({"gain": [0.5, 0.5, 0.5], "target": {"damping_ratio": 0.3}}, "gain/target", None),
+    ],
+)  # fmt: skip
+def test_a_fleets_bad_gain_or_washout_column_is_refused_by_name(
+    options: dict[str, Any], param: str, index: int | None
+) -> None:
+    cols = fleet_columns(3, seed=5)
+    with pytest.raises(drcore.InputError) as err:
+        drcore.yaw_damper_columns(cols, **options)
+    assert err.value.param == param and err.value.index == index
+
+
+def test_a_fleets_gain_column_inside_a_range_not_from_zero_is_each_rows_closed_loop() -> None:
+    cols = fleet_columns(3, seed=5)
+    gains = np.array([0.5, 1.5, 0.2])
+    res = drcore.yaw_damper_columns(cols, gain=gains, gain_range=[0.1, 2.0], errors="collect")
+    for i in range(3):
+        one = drcore.yaw_damper(row_of(cols, i), gain=float(gains[i]), gain_range=[0.1, 2.0],
+                                locus_points=26)  # fmt: skip
+        assert res["gain"][i] == gains[i]
+        assert res["damping_ratio"][i] == one["dutch_roll"]["damping_ratio"]
+
+
+def test_a_fleets_errors_are_by_row() -> None:
+    cols = fleet_columns(4, seed=5)
+    cols["Cn_dr"] = np.array([-0.1, -0.1, 0.0, -0.1])  # row 2: no rudder (the damper's check)
+    cols["span"] = np.where(np.arange(4) == 3, -1.0, cols["span"])  # row 3: an input check
+    res = drcore.yaw_damper_columns(cols, gain=0.5, errors="collect")
+    assert list(res["errors"]) == [2, 3]
+    assert [res["errors"][i].param for i in (2, 3)] == ["Cn_dr", "span"]
+    assert np.isnan(res["gain"][2:]).all() and np.isfinite(res["gain"][:2]).all()
+
+
 def test_an_unreachable_target_is_null_with_the_reason() -> None:
     ac = with_controls("jet-transport")
     res = drcore.yaw_damper(ac, target={"damping_ratio": 0.95})
