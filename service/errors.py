@@ -218,6 +218,10 @@ def _listed(raw: Sequence[Any], prefix: Loc) -> dict[str, Any]:
     return doc
 
 
+_FLEET_OPTIONS = frozenset(("gain", "target", "washout_s", "gain_range", "model", "locus_points"))
+"""The options of the yaw damper's columns beside the columns (no column has these names)."""
+
+
 def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str | int]:
     """Where the parameter a drcore :class:`InputError` names sits in a request of ``shape``.
 
@@ -231,6 +235,8 @@ def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str
             "handling_qualities"
         ):  # the envelope's, beside the columns
             return ["body", *_parts(param)]
+        if param.split(".")[0].split("/")[0] in _FLEET_OPTIONS:  # the yaw damper's, per row
+            return ["body", *_parts(param), *([] if exc.index is None else [exc.index])]
         if param in ("columns", "aircraft"):  # about a whole row, not one column
             return ["body", "columns"]
         return ["body", "columns", param, *([] if exc.index is None else [exc.index])]

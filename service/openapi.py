@@ -38,6 +38,7 @@ _COMPONENTS: dict[str, Any] = {
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
     "YawDamperRequest": schemas.YawDamperRequest,
+    "YawDamperColumnsRequest": schemas.YawDamperColumnsRequest,
     "Problem": schemas.Problem,
     "OtherMode": schemas.OtherMode,  # no longer referred to (SingleMode, CoupledMode); kept
 }

@@ -72,6 +72,9 @@ from service.schemas.responses import SweepSeries as SweepSeries
 from service.schemas.responses import SweepWarning as SweepWarning
 from service.schemas.responses import TraditionalColumns as TraditionalColumns
 from service.schemas.yaw_damper import YawDamperClosedMode as YawDamperClosedMode
+from service.schemas.yaw_damper import YawDamperColumns as YawDamperColumns
+from service.schemas.yaw_damper import YawDamperColumnsRequest as YawDamperColumnsRequest
+from service.schemas.yaw_damper import YawDamperColumnsResult as YawDamperColumnsResult
 from service.schemas.yaw_damper import YawDamperDutchRoll as YawDamperDutchRoll
 from service.schemas.yaw_damper import YawDamperLevels as YawDamperLevels
 from service.schemas.yaw_damper import YawDamperLocus as YawDamperLocus
@@ -144,6 +147,9 @@ __all__ = [
     "SweepWarning",
     "TraditionalColumns",
     "YawDamperClosedMode",
+    "YawDamperColumns",
+    "YawDamperColumnsRequest",
+    "YawDamperColumnsResult",
     "YawDamperDutchRoll",
     "YawDamperLevels",
     "YawDamperLocus",

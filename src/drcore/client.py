@@ -73,6 +73,7 @@ from drcore.evaluate import _check_parameters, _check_sensitive
 from drcore.inputs import Aircraft
 from drcore.outputs import DEFAULT_METHODS, SENSITIVE, WARNING_CODES, jacobian_columns
 from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
+from drcore.yaw_damper import DEFAULT_GAIN_RANGE, GAIN_MAX
 
 try:
     import httpx
@@ -101,6 +102,7 @@ DEFAULT_COOLDOWN_S = 30.0
 
 _PREFIX = "/v1/dutch-roll"
 _BATCH = f"{_PREFIX}/batch"
+_YAW_DAMPER_COLUMNS = f"{_PREFIX}/yaw-damper/columns"
 _EXAMPLES = "/v1/examples"
 _SVG = "image/svg+xml"
 _LIMIT = re.compile(r"at most (\d+) aircraft")
@@ -388,6 +390,42 @@ def _column_arrays(columns: Mapping[str, ArrayLike | None]) -> tuple[dict[str, A
         raise InputError("columns", "arrays of one length", f"lengths {sorted(lengths)}")
     n = lengths.pop() if lengths else 1
     return {k: a if a.ndim >= 1 else np.full(n, a.item()) for k, a in arrays.items()}, n
+
+
+def _per_row(name: str, value: Any, n: int) -> NDArray[np.float64] | float | None:
+    """A gain or washout: one number (sent as it is), or a column of ``n`` (as floats)."""
+    if value is None:
+        return None
+    try:
+        x = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(name, "a number or a column of numbers", repr(value)[:60]) from None
+    if x.ndim == 0:
+        return float(x)
+    if x.ndim > 1 or x.shape[0] not in (1, n):
+        raise InputError(name, f"one number or a column of {n} (like the other columns)",
+                         f"shape {x.shape}")  # fmt: skip
+    return np.broadcast_to(x, (n,))
+
+
+def _sent(x: NDArray[np.float64] | float, rows: NDArray[np.intp]) -> Any:
+    """A request's part of a gain or washout column (NaN, no washout, as null)."""
+    if isinstance(x, float):
+        return x
+    return [None if v != v else v for v in x[rows].tolist()]
+
+
+def _decode_fleet(name: str, value: Any) -> Any:
+    """A column of the yaw damper's answer as the library's: complex128 from its parts,
+    float64 from numbers, flags and Levels (NaN where null); the reasons a list."""
+    if name == "reason":
+        return list(value)
+    if isinstance(value, dict):
+        out = np.empty(len(value["re"]), dtype=np.complex128)
+        out.real = np.array(value["re"], dtype=np.float64)
+        out.imag = np.array(value["im"], dtype=np.float64)
+        return out
+    return np.array(value, dtype=np.float64)
 
 
 # --- plans: what a call sends, and how its answers become the library's result ------------------
@@ -775,6 +813,84 @@ class _Base:
 
         return _Plan(requests, finish, check, [len(p) for p in places])
 
+    def _plan_yaw_damper_columns(
+        self, columns: Mapping[str, ArrayLike | None], units: str | Sequence[str] | NDArray[Any],
+        gain: Any, target: Mapping[str, Any] | None, washout_s: Any,
+        gain_range: Sequence[float] | None, model: str,
+        handling_qualities: Mapping[str, Any] | None, locus_points: int, errors: str,
+    ) -> _Plan[dict[str, Any]]:  # fmt: skip
+        if errors not in ("raise", "collect"):
+            raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+        collect = errors == "collect"
+        arrays, n = _column_arrays(columns)
+        if isinstance(units, str):
+            groups = [(units, np.arange(n))]
+        else:
+            per_row = np.asarray(units).astype(str).ravel()
+            if per_row.shape[0] != n:
+                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
+            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        k, tau = _per_row("gain", gain, n), _per_row("washout_s", washout_s, n)
+        if isinstance(k, np.ndarray) and gain_range is None and n:
+            # The library widens the default range to the fleet's largest gain: every
+            # request is sent that one range (a gain it cannot take is the server's to name).
+            top = float(k.max())
+            if np.isfinite(k).all() and float(k.min()) >= 0.0 and top <= GAIN_MAX:
+                gain_range = [DEFAULT_GAIN_RANGE[0], max(DEFAULT_GAIN_RANGE[1], top)]
+        options = _given(target=target, gain_range=gain_range,
+                         handling_qualities=handling_qualities)  # fmt: skip
+        options |= {"model": model, "locus_points": locus_points}
+        step = self.max_batch_items
+        requests: list[tuple[str, bytes | None]] = []
+        places: list[NDArray[np.intp]] = []  # the rows of each request
+        for unit, rows in groups:
+            for start in range(0, max(len(rows), 1), step):
+                part = rows[start : start + step]
+                places.append(part)
+                body: dict[str, Any] = {
+                    "columns": {c: a[part] for c, a in arrays.items()},
+                    "units": unit,
+                    **options,
+                }
+                if k is not None:
+                    body["gain"] = _sent(k, part)
+                if tau is not None:
+                    body["washout_s"] = _sent(tau, part)
+                requests.append((_YAW_DAMPER_COLUMNS, _dumps(body)))
+
+        def check(i: int, answer: Any) -> None:
+            if answer.get("row_errors") and not collect:
+                e = answer["row_errors"][0]
+                raise _row_problem(e, int(places[i][e["row"]]))
+
+        def finish(answers: list[Any]) -> dict[str, Any]:
+            problems = {
+                int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
+                for a, at in zip(answers, places, strict=True)
+                for e in a.get("row_errors", ())
+            }
+            if problems and not collect:
+                raise problems[min(problems)]
+            out: dict[str, Any] = {}
+            for a, at in zip(answers, places, strict=True):
+                for name, value in a["columns"].items():
+                    col = _decode_fleet(name, value)
+                    if name not in out:  # the first request's shows the column's kind
+                        out[name] = (
+                            [None] * n if isinstance(col, list)
+                            else np.full(n, np.nan, dtype=col.dtype)
+                        )  # fmt: skip
+                    if isinstance(col, list):
+                        for j, r in enumerate(at.tolist()):
+                            out[name][r] = col[j]
+                    else:
+                        out[name][at] = col
+            if collect:
+                out["errors"] = dict(sorted(problems.items()))
+            return out
+
+        return _Plan(requests, finish, check, [len(p) for p in places])
+
 
 class Client(_Base):
     """drcore over HTTP, synchronously: the library's entry points, same arguments, same answers.
@@ -1140,6 +1256,34 @@ class Client(_Base):
         result: dict[str, Any] = self._run(plan)
         return result
 
+    def yaw_damper_columns(
+        self,
+        columns: Mapping[str, ArrayLike | None],
+        units: str | Sequence[str] | NDArray[Any] = "imperial",
+        gain: float | ArrayLike | None = None,
+        target: Mapping[str, Any] | None = None,
+        washout_s: float | ArrayLike | None = None,
+        *,
+        gain_range: Sequence[float] | None = None,
+        model: str = "exact",
+        handling_qualities: Mapping[str, Any] | None = None,
+        locus_points: int = 26,
+        errors: str = "raise",
+        progress: bool = False,
+    ) -> dict[str, Any]:
+        """:func:`drcore.yaw_damper_columns` over HTTP (``POST
+        /v1/dutch-roll/yaw-damper/columns``, in requests of at most ``max_batch_items``
+        rows): the same columns, NaN where null; a bad row raises, or with
+        ``errors="collect"`` is a :class:`ProblemError` under ``"errors"``."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_yaw_damper_columns(columns, units, gain, target, washout_s,
+                                                 gain_range, model, handling_qualities,
+                                                 locus_points, errors)  # fmt: skip
+
+        result: dict[str, Any] = self._run(plan, progress)
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -1473,4 +1617,29 @@ class AsyncClient(_Base):
                                          handling_qualities, locus_points)  # fmt: skip
 
         result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def yaw_damper_columns(
+        self,
+        columns: Mapping[str, ArrayLike | None],
+        units: str | Sequence[str] | NDArray[Any] = "imperial",
+        gain: float | ArrayLike | None = None,
+        target: Mapping[str, Any] | None = None,
+        washout_s: float | ArrayLike | None = None,
+        *,
+        gain_range: Sequence[float] | None = None,
+        model: str = "exact",
+        handling_qualities: Mapping[str, Any] | None = None,
+        locus_points: int = 26,
+        errors: str = "raise",
+        progress: bool = False,
+    ) -> dict[str, Any]:
+        """:meth:`Client.yaw_damper_columns`, awaited; the requests concurrently."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_yaw_damper_columns(columns, units, gain, target, washout_s,
+                                                 gain_range, model, handling_qualities,
+                                                 locus_points, errors)  # fmt: skip
+
+        result: dict[str, Any] = await self._run(plan, progress)
         return result

@@ -363,10 +363,10 @@ CLIENT_ONLY = {"progress": "a tqdm bar over the requests a call is split into"}
 """Keyword-only parameters a twin may add after the library's, with a default."""
 EXEMPT = {
     "warmup": "compiles the in-process kernel; a server warms its own at start (/readyz)",
-    "yaw_damper_columns": "a fleet's yaw-damper gains have no HTTP operation yet",
 }
 """Public functions without a twin, and why. Constants and classes need none."""
 HQ = {"class": "IV", "category": "B"}
+HQ_III_B = {"class": "III", "category": "B"}
 
 
 def _public_functions() -> list[str]:
@@ -417,6 +417,15 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
     cols = _jet_columns()
     bad = {**jet, "span": -1.0}
     jet_c = {**jet, "derivatives": jet["derivatives"] | CONTROL_DERIVATIVES["jet-transport"]}
+    # Twelve jets whose rudder power falls from the paper's to a tenth (the last few cannot
+    # reach a damping ratio of 0.3 in [0.1, 2] s), in two units' rows for the second call.
+    fleet: dict[str, Any] = {k: np.full(12, float(v)) for k, v in jet.items()
+                             if k not in ("name", "units", "derivatives")}  # fmt: skip
+    fleet |= {k: np.full(12, float(v)) for k, v in jet_c["derivatives"].items()}
+    fleet["Cn_dr"] = np.linspace(-0.1, -0.01, 12)
+    units = np.where(np.arange(12) % 4 == 1, "si", "imperial")
+    broken = fleet | {"span": np.where(np.arange(12) == 7, -1.0, fleet["span"]),
+                      "Cn_dr": np.where(np.arange(12) == 3, 0.0, fleet["Cn_dr"])}  # fmt: skip
     return {
         "evaluate": [
             ((jet,), {}),
@@ -471,6 +480,20 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
                 (jet_c, None, {"level": 1}, 2.0),
                 {"handling_qualities": {"class": "III", "category": "B"}, "locus_points": 11},
             ),
+        ],
+        "yaw_damper_columns": [
+            ((fleet, "imperial", None, {"level": 1}, 2.0), {"handling_qualities": HQ_III_B}),
+            ((fleet, units, np.linspace(0.0, 6.0, 12)), {"model": "full"}),
+            (
+                (fleet, "imperial", None, {"damping_ratio": 0.3}),
+                {
+                    "washout_s": np.where(np.arange(12) % 3 == 0, np.nan, 2.0),
+                    "gain_range": [0.1, 2.0],
+                    "locus_points": 9,
+                    "errors": "collect",
+                },
+            ),
+            ((broken, "imperial", 0.5), {"errors": "collect"}),
         ],
     }
 

@@ -27,6 +27,7 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/response/svg"): "dutchRollResponseSvg",
     ("post", "/v1/dutch-roll/yaw-damper"): "dutchRollYawDamper",
     ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",
+    ("post", "/v1/dutch-roll/yaw-damper/columns"): "dutchRollYawDamperColumns",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",
