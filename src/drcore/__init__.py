@@ -13,6 +13,7 @@ Examples
 (-0.00963, 0.11127)
 """
 
+from drcore.design import requirements
 from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import (
     SWEEP_PARAMETERS,
@@ -44,6 +45,7 @@ __all__ = [
     "evaluate_columns",
     "examples",
     "mode_shape",
+    "requirements",
     "response",
     "sensitivity",
     "sweep",

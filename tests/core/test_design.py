@@ -1,0 +1,300 @@
+"""Level boundaries (drcore.design, issue 21 item 2): each boundary found agrees with the change
+of Level on a dense sweep (evaluate_columns, a different path: no search) to the sweep's
+resolution; the aircraft at the value returned has the Level claimed and, a tolerance back
+toward its own value, the current one; and where Table VI's zeta omega_n, Table VII or Table
+VIII binds, scipy's roots of the SPEC's matrix (tests/core/reference.py) put the damping rate,
+the roll time constant or the spiral time to double on the minimum."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+import drcore
+from drcore import design
+from drcore.input_table import by_name
+
+from .reference import assert_finite_report, reference_matrices
+
+JET_HQ = {"class": "III", "category": "B"}  # the README's jet: Level 2
+LIGHT_HQ = {"class": "I", "category": "B"}
+DENSE = 4001
+
+
+def _cases() -> list[tuple[str, dict[str, Any], dict[str, str]]]:
+    ex = drcore.examples()
+    return [("jet", ex["jet-transport"], JET_HQ), ("light", ex["light-airplane"], LIGHT_HQ)]
+
+
+@pytest.fixture(scope="module")
+def answers() -> dict[str, dict[str, Any]]:
+    return {name: design.requirements(ac, hq) for name, ac, hq in _cases()}
+
+
+def _with(ac: dict[str, Any], param: str, value: float) -> dict[str, Any]:
+    if by_name(param).derivative:
+        return {**ac, "derivatives": {**ac["derivatives"], param: value}}
+    return {**ac, param: value}
+
+
+def _levels(ac: dict[str, Any], hq: dict[str, str], param: str, values: np.ndarray,
+            methods: tuple[str, ...]) -> dict[str, np.ndarray]:  # fmt: skip
+    """Each mode's Level (NaN: none) along ``values`` of ``param``, by evaluate_columns."""
+    cols = {k: v for k, v in ac.items() if k not in ("name", "units", "derivatives")}
+    cols |= ac["derivatives"]
+    cols[param] = values
+    res = drcore.evaluate_columns(cols, ac["units"], ("exact", *methods), handling_qualities=hq)
+    out = {m: np.ma.filled(res[m]["hq_level"].astype(float), np.nan) for m in methods}
+    for mode in ("roll", "spiral"):
+        out[mode] = np.ma.filled(res["handling_qualities"][f"{mode}_level"].astype(float), np.nan)
+    return out
+
+
+def _member(level: np.ndarray, target: int) -> np.ndarray:
+    return np.isfinite(level) & (np.nan_to_num(level, nan=9.0) <= target)
+
+
+def _runs(changed: np.ndarray) -> list[tuple[int, int]]:
+    """The runs [start, stop) of True in ``changed``."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], changed.astype(np.int8), [0]])))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
+
+
+def _step(x: np.ndarray, at: float) -> float:
+    """The dense grid's spacing at ``at``."""
+    k = int(np.clip(np.searchsorted(x, at), 1, x.size - 1))
+    return float(x[k] - x[k - 1])
+
+
+@pytest.mark.parametrize("case", ["jet", "light"])
+@pytest.mark.parametrize("param", design.DEFAULT_PARAMETERS)
+def test_boundaries_agree_with_a_dense_sweep(
+    case: str, param: str, answers: dict[str, dict[str, Any]]
+) -> None:
+    """Along each input, the nearest change of Level on a 4001-point sweep (evenly, or evenly
+    in the logarithm for the inertias) is where the search put it, to the sweep's spacing."""
+    _, ac, hq = next(c for c in _cases() if c[0] == case)
+    ans = answers[case]
+    spec = by_name(param)
+    assert spec.plausible is not None
+    x0 = ans["roll"][param]["value"]
+    lo, hi = spec.plausible[0]
+    lo, hi = min(lo, x0), max(hi, x0)
+    positive = spec.domain == "positive"
+    x = np.geomspace(lo, hi, DENSE) if positive else np.linspace(lo, hi, DENSE)
+    u, u0 = (np.log(x), math.log(x0)) if positive else (x, x0)
+    cell = (u[-1] - u[0]) / (design.GRID - 1)
+    methods = tuple(ans["methods"])
+    levels = _levels(ac, hq, param, x, methods)
+    entries = {m: ans["methods"][m]["dutch_roll"][param] for m in methods}
+    entries |= {mode: ans[mode][param] for mode in ("roll", "spiral")}
+    checked = 0
+    for mode, e in entries.items():
+        c = e["level"]
+        for side in ("better", "worse"):
+            if side == "better" and c == 1:
+                assert e["better"] is None
+                continue
+            if side == "worse" and c is None:
+                assert e["worse"] is None
+                continue
+            target = (3 if c is None else c - 1) if side == "better" else c
+            inside0 = side == "worse"
+            runs = _runs(_member(levels[mode], target) != inside0)
+            got = e[side]
+            # Each run of the other membership, nearest first: the search finds the first, or
+            # steps over runs narrower than its grid's cell (as documented) to a later one.
+            runs.sort(key=lambda r: min(abs(u[r[0]] - u0), abs(u[r[1] - 1] - u0)))
+            for start, stop in runs:
+                edge = x[start] if u[start] > u0 else x[stop - 1]  # its end nearer x0
+                if got is not None and abs(got["value"] - edge) <= 1.01 * _step(x, edge):
+                    break
+                assert u[stop - 1] - u[start] < cell, (mode, side, got, edge)
+            else:
+                assert got is None, (mode, side, got)
+            checked += got is not None
+    assert checked or all(e["better"] is None and e["worse"] is None for e in entries.values())
+
+
+def _boundaries(ans: dict[str, Any]) -> list[tuple[str, str, str, dict[str, Any], str]]:
+    """(mode key, input, side, entry, where) of every boundary of an answer."""
+    out = []
+    for m, res in ans["methods"].items():
+        for p, e in res["dutch_roll"].items():
+            out += [(m, p, s, e, "dutch_roll") for s in ("better", "worse") if e[s] is not None]
+    for mode in ("roll", "spiral"):
+        for p, e in ans[mode].items():
+            out += [(mode, p, s, e, mode) for s in ("better", "worse") if e[s] is not None]
+    return out
+
+
+def _level_of(rep: dict[str, Any], key: str) -> int | None:
+    hq = rep["handling_qualities"]
+    mode = hq[key] if key in ("roll", "spiral") else hq["dutch_roll"][key]
+    return None if mode is None else mode["level"]  # None: not such a mode (coupled)
+
+
+@pytest.mark.parametrize("case", ["jet", "light"])
+def test_the_level_at_each_boundary_is_as_claimed(
+    case: str, answers: dict[str, dict[str, Any]]
+) -> None:
+    """drcore.evaluate at each value returned gives the Level claimed; a tolerance back toward
+    the aircraft's own value, a Level on the aircraft's side of the boundary (the current one,
+    or a better one passed on the way to a worse)."""
+    _, ac, hq = next(c for c in _cases() if c[0] == case)
+    ans = answers[case]
+    bounds = _boundaries(ans)
+    assert len(bounds) >= 10
+    methods = list(ans["methods"])
+    for key, p, side, e, _ in bounds:
+        v, x0 = e[side]["value"], e["value"]
+        rep = drcore.evaluate(_with(ac, p, v), methods, handling_qualities=hq)
+        assert _level_of(rep, key) == e[side]["level"], (key, p, side)
+        back = v + math.copysign(2 * design.RTOL * max(abs(v), abs(x0), 1e-2), x0 - v)
+        rep = drcore.evaluate(_with(ac, p, back), methods, handling_qualities=hq)
+        near = _level_of(rep, key)
+        level = e[side]["level"]
+        if side == "better":
+            assert level is not None and (e["level"] is None or level < e["level"])
+            assert near is None or near > level, (key, p, side, back)
+        else:
+            assert level is None or level > e["level"]
+            assert near is not None and near <= e["level"], (key, p, side, back)
+
+
+# Table VI for Category B, every class (SPEC section 6, written out here): per Level the
+# minimum zeta, zeta omega_n (rad/s) and omega_n (rad/s), the increment of zeta omega_n per
+# (rad/s)^2 of omega_n^2 |phi/beta| above 20; Class III needs no zeta above 0.7. Table VII for
+# Class III and Class I in Category B, Table VIII for Category B (s).
+TABLE_VI_B = ((0.08, 0.15, 0.4), (0.02, 0.05, 0.4), (0.0, 0.0, 0.4))
+INCREMENT = (0.014, 0.009, 0.005)
+ROLL_MAX_B = (1.4, 3.0, 10.0)
+SPIRAL_MIN_B = (20.0, 8.0, 4.0)
+
+
+def _scipy_modes(ac: dict[str, Any]) -> tuple[complex, float, float, float]:
+    """The exact Dutch-roll root (1/s, upper), its |phi/beta|, the roll time constant and the
+    spiral's root (1/s), from scipy's eigenvectors of the SPEC's matrix."""
+    a, _ = reference_matrices(ac)
+    a[0, 1] = 0.0
+    w, v = scipy.linalg.eig(a)
+    scale = 2 * ac["airspeed"] / ac["span"]
+    k = int(np.argmax(w.imag))
+    real = np.sort(w[(np.abs(w.imag) < 1e-12) & (np.abs(w) > 1e-9)].real)
+    return w[k] * scale, abs(v[4, k] / v[0, k]), -1.0 / (real[0] * scale), real[-1] * scale
+
+
+@pytest.mark.parametrize("case", ["jet", "light"])
+def test_binding_minima_against_scipy(case: str, answers: dict[str, dict[str, Any]]) -> None:
+    """At each boundary of the exact Dutch roll, the roll or the spiral, scipy's roots and
+    eigenvector of the SPEC's matrix at the value returned put the governing quantity on its
+    minimum (Tables VI-VIII written out above, the zeta omega_n increment from scipy's
+    |phi/beta|): zeta omega_n = the damping rate, zeta, omega_n, tau_R, ln 2 / the spiral
+    root."""
+    _, ac, hq = next(c for c in _cases() if c[0] == case)
+    ans = answers[case]
+    checked: set[str] = set()
+    for key, p, side, e, _ in _boundaries(ans):
+        b = e[side]
+        if key not in ("exact", "roll", "spiral") or b["governing"] == "mode_change":
+            continue
+        level = b["level"] if side == "better" else e["level"]  # the Level entered or left
+        dutch, phi_beta, tau, spiral = _scipy_modes(_with(ac, p, b["value"]))
+        sigma, wn = -dutch.real, abs(dutch)
+        zeta_min, zw_min, wn_min = TABLE_VI_B[level - 1]
+        x = wn * wn * phi_beta
+        zw_min += INCREMENT[level - 1] * max(x - 20.0, 0.0)
+        got, want = {
+            "zeta_omega_n": (sigma, zw_min),
+            "zeta": (sigma / wn, min(zeta_min, 0.7) if hq["class"] == "III" else zeta_min),
+            "omega_n": (wn, wn_min),
+            "roll_time_constant": (tau, ROLL_MAX_B[level - 1]),
+            "spiral_time_to_double": (math.log(2) / spiral, SPIRAL_MIN_B[level - 1]),
+        }[b["governing"]]
+        np.testing.assert_allclose(got, want, rtol=1e-6, err_msg=f"{key} {p} {side} {b}")
+        checked.add(b["governing"])
+    assert {"zeta_omega_n", "roll_time_constant", "spiral_time_to_double"} <= checked
+
+
+def test_the_readme_jet_in_one_call() -> None:
+    """The README's question (the jet, Class III, Category B, Level 2: how much more yaw
+    damping makes it Level 1?) in one call. Its Newton example held Level 1's required zeta
+    fixed (0.1035 at the current omega_n) and overshot to C_n,rbar = -0.22304; with omega_n
+    moving along, the boundary (zeta omega_n = 0.15 rad/s) is nearer. The smallest relative
+    change of one input is I_zz's."""
+    jet = drcore.examples()["jet-transport"]
+    ans = drcore.requirements(jet, JET_HQ)
+    e = ans["methods"]["exact"]["dutch_roll"]["Cn_rbar"]
+    assert e["level"] == 2
+    assert e["better"]["level"] == 1 and e["better"]["governing"] == "zeta_omega_n"
+    np.testing.assert_allclose(e["better"]["value"], -0.2224887, atol=1e-7)
+    small = ans["methods"]["exact"]["smallest_change"]
+    assert small["input"] == "izz" and small["level"] == 1
+    np.testing.assert_allclose(small["value"], 3.1235305e6, rtol=1e-7)
+    np.testing.assert_allclose(small["relative_change"], 1 - small["value"] / 4.07e6, rtol=1e-12)
+    # Every other input's Level-1 value is a larger relative change (or none in range).
+    for p, entry in ans["methods"]["exact"]["dutch_roll"].items():
+        if entry["better"] is not None and entry["value"] != 0 and p != "izz":
+            rel = abs(entry["better"]["value"] / entry["value"] - 1)
+            assert rel > small["relative_change"], p
+    assert ans["standard"] == "MIL-F-8785C" and ans["units"] == "imperial"
+    assert ans["kernel_calls"] <= 25  # for 11 inputs, three modes, two methods
+
+
+def test_one_input_takes_a_few_kernel_calls(jet: dict[str, Any]) -> None:
+    ans = drcore.requirements(jet, JET_HQ, ["Cn_rbar"])
+    assert ans["parameters"] == ["Cn_rbar"] and list(ans["roll"]) == ["Cn_rbar"]
+    assert ans["kernel_calls"] <= 12
+
+
+def test_other_methods_and_units(light: dict[str, Any]) -> None:
+    """Traditional (no gradient: secant steps) and SI units: the Levels at the values
+    returned are as claimed."""
+    si = drcore.examples()["light-airplane"]
+    ans = drcore.requirements(light, LIGHT_HQ, ["Cn_beta", "Cn_rbar", "izz"], ["traditional"])
+    assert list(ans["methods"]) == ["traditional"]
+    for key, p, side, e, _ in _boundaries(ans):
+        rep = drcore.evaluate(_with(si, p, e[side]["value"]), ["traditional"],
+                              handling_qualities=LIGHT_HQ)  # fmt: skip
+        assert _level_of(rep, key) == e[side]["level"]
+
+
+def test_degenerate_aircraft_answer_nulls_not_nan(jet: dict[str, Any]) -> None:
+    """Directionally unstable (no oscillatory Dutch roll): Level none, a better value where
+    C_n,beta restores one, and every number finite."""
+    bad = _with(jet, "Cn_beta", -0.05)
+    ans = drcore.requirements(bad, JET_HQ)
+    assert_finite_report(ans)
+    e = ans["methods"]["exact"]["dutch_roll"]["Cn_beta"]
+    assert e["level"] is None and e["worse"] is None
+    assert e["better"] is not None and e["better"]["value"] > -0.05
+
+
+def test_the_aircraft_may_carry_its_handling_qualities(jet: dict[str, Any]) -> None:
+    a = drcore.requirements({**jet, "handling_qualities": JET_HQ}, None, ["Cn_rbar"])
+    b = drcore.requirements(jet, JET_HQ, ["Cn_rbar"])
+    assert a["methods"] == b["methods"]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field", "said"),
+    [
+        ({"handling_qualities": None}, "handling_qualities", "class and category"),
+        ({"parameters": ["Cn_rbarr"]}, "parameters", "'Cn_rbarr'"),
+        ({"parameters": []}, "parameters", "at least one"),
+        ({"parameters": ["mass"]}, "parameters", "'mass'"),  # the jet gives its weight
+        ({"methods": ["exakt"]}, "methods", "exakt"),
+    ],
+)
+def test_bad_requests_name_the_field(
+    jet: dict[str, Any], kwargs: dict[str, Any], field: str, said: str
+) -> None:
+    args = {"handling_qualities": JET_HQ, **kwargs}
+    with pytest.raises(drcore.InputError) as info:
+        drcore.requirements(jet, **args)
+    assert info.value.param == field
+    assert said in str(info.value)
