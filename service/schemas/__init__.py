@@ -21,6 +21,12 @@ from drcore.report.types import RollLevel as RollLevel
 from drcore.report.types import RollSpiralLevel as RollSpiralLevel
 from drcore.report.types import SingleMode as SingleMode
 from drcore.report.types import SpiralLevel as SpiralLevel
+from service.schemas.design import Boundary as Boundary
+from service.schemas.design import BoundaryEntry as BoundaryEntry
+from service.schemas.design import MethodBoundaries as MethodBoundaries
+from service.schemas.design import RequirementsRequest as RequirementsRequest
+from service.schemas.design import RequirementsResult as RequirementsResult
+from service.schemas.design import SmallestChange as SmallestChange
 from service.schemas.requests import AVL_ALIASES as AVL_ALIASES
 from service.schemas.requests import DEFAULT_METHODS as DEFAULT_METHODS
 from service.schemas.requests import Aircraft as Aircraft
@@ -78,6 +84,8 @@ __all__ = [
     "BatchItemError",
     "BatchRequest",
     "BatchResponse",
+    "Boundary",
+    "BoundaryEntry",
     "Columns",
     "ColumnsResponse",
     "Complex",
@@ -101,6 +109,7 @@ __all__ = [
     "Health",
     "ImprovedColumns",
     "InertiaAxes",
+    "MethodBoundaries",
     "MethodColumns",
     "ModeResult",
     "ModeShape",
@@ -118,6 +127,8 @@ __all__ = [
     "Ratios",
     "Readiness",
     "ReportWarning",
+    "RequirementsRequest",
+    "RequirementsResult",
     "ResponseInitial",
     "ResponseRequest",
     "RollLevel",
@@ -126,6 +137,7 @@ __all__ = [
     "SensitivityRequest",
     "SensitivityResult",
     "SingleMode",
+    "SmallestChange",
     "SpiralLevel",
     "SweepOtherModes",
     "SweepRange",

@@ -52,6 +52,7 @@ from typing import Any, Generic, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from drcore.design import DEFAULT_METHODS as REQUIREMENTS_METHODS
 from drcore.errors import DrcoreError, InputError
 from drcore.inputs import Aircraft
 from drcore.outputs import DEFAULT_METHODS, WARNING_CODES
@@ -376,6 +377,21 @@ class _Base:
         }
         return self._plan_single("/v1/dutch-roll/sweep", body)
 
+    def _plan_requirements(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        parameters: Iterable[str] | None,
+        methods: Iterable[str] | str,
+    ) -> _Plan[Any]:
+        body = _aircraft(aircraft)
+        if handling_qualities is not None:
+            body["handling_qualities"] = dict(handling_qualities)
+        if parameters is not None:
+            body["parameters"] = [parameters] if isinstance(parameters, str) else list(parameters)
+        body["methods"] = _methods(methods)
+        return self._plan_single("/v1/dutch-roll/requirements", body)
+
     def _plan_batch(
         self,
         aircraft: Sequence[Aircraft | Mapping[str, Any]],
@@ -636,6 +652,18 @@ class Client(_Base):
         result: dict[str, Any] = self._run(plan)
         return result
 
+    def requirements(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        parameters: Iterable[str] | None = None,
+        methods: Iterable[str] | str = REQUIREMENTS_METHODS,
+    ) -> dict[str, Any]:
+        """:func:`drcore.requirements` over HTTP: the Level boundaries along each input."""
+        args = (aircraft, handling_qualities, parameters, methods)
+        result: dict[str, Any] = self._run(lambda: self._plan_requirements(*args))
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -779,4 +807,16 @@ class AsyncClient(_Base):
         """:meth:`Client.sweep`, awaited."""
         plan = lambda: self._plan_sweep(aircraft, parameter, values, methods, options)  # noqa: E731
         result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def requirements(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        parameters: Iterable[str] | None = None,
+        methods: Iterable[str] | str = REQUIREMENTS_METHODS,
+    ) -> dict[str, Any]:
+        """:meth:`Client.requirements`, awaited."""
+        args = (aircraft, handling_qualities, parameters, methods)
+        result: dict[str, Any] = await self._run(lambda: self._plan_requirements(*args))
         return result

@@ -437,14 +437,21 @@ def requirements(
     """The Level boundaries of one aircraft along each input, holding the others.
 
     For each input, method and mode: the current value and Level; ``better``, the input's
-    value nearest the current one (either direction, within the input's plausible range for
-    the aircraft's units, widened to the current value) at which the mode reaches a better
-    Level, with that Level and the requirement that binds there; ``worse``, the same for the
-    next worse Level; None where no value in the range does. Found by a grid of
-    :data:`GRID` values, then Newton's method on the exact gradients (SPEC section 9),
-    bracketed, to :data:`RTOL`: each value returned is on the far side of its boundary, so
-    that the aircraft evaluated at it has the Level stated, and within the tolerance of a value
-    that has the current one. A boundary closer to another one than a grid cell may be missed.
+    value nearest the current one (either direction; in ratio for a positive input, in
+    difference for a derivative; within the input's plausible range for the aircraft's units,
+    widened to the current value) at which the mode reaches a better Level, with that Level
+    and the requirement that binds there (:data:`GOVERNING`); ``worse``, the same for a worse
+    Level than the current one; None where no value in the range does. ``smallest_change``:
+    of the inputs searched, the one whose Level-1 value of the Dutch roll is the smallest
+    relative change from its current value (an input at 0 has none), None when the Dutch roll
+    is Level 1 or no input reaches it.
+
+    Found by a grid of :data:`GRID` values per input (all in one kernel call), then Newton's
+    method on each boundary's margin with the exact gradients (SPEC section 9), bracketed, to
+    :data:`RTOL` (all boundaries in one kernel call a step): each value returned is on the far
+    side of its boundary, so that the aircraft evaluated at it has the Level stated. A window
+    of another Level narrower than a grid cell may be stepped over. Body-axis inertias are
+    searched as the stability-axis values the kernel uses.
 
     Parameters
     ----------
@@ -464,7 +471,7 @@ def requirements(
     -------
     dict
         ``name``, ``units``, ``standard``, ``parameters``, ``methods``: ``{method:
-        {"dutch_roll": {input: entry}, "smallest_change": {"input", "value", "from",
+        {"dutch_roll": {input: entry}, "smallest_change": {"input", "from", "to",
         "relative_change", "level"} | None}}``, ``roll`` and ``spiral``: ``{input: entry}``,
         an entry ``{"value", "level", "better": {"value", "level", "governing"} | None,
         "worse": ...}`` (a Level None: none met), and ``kernel_calls``.
@@ -562,7 +569,7 @@ def requirements(
                     cands.append((abs(hit["value"] - x0[j]) / abs(x0[j]), p, j, hit))
             if cands:
                 rel, p, j, hit = min(cands, key=lambda c: c[0])
-                smallest = {"input": p, "value": hit["value"], "from": float(x0[j]),
+                smallest = {"input": p, "from": float(x0[j]), "to": hit["value"],
                             "relative_change": float(rel), "level": hit["level"]}  # fmt: skip
         out_methods[m] = {
             "dutch_roll": {p: entry(k, j) for j, p in enumerate(params)},

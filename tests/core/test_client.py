@@ -287,6 +287,18 @@ async def test_the_api_key_is_sent(jet: Any) -> None:
         assert await client.evaluate(jet) == drcore.evaluate(jet)
 
 
+def test_requirements_on_the_library_and_on_the_client(engine: Any, jet: dict[str, Any]) -> None:
+    """The Level boundaries: the library's answer, number for number; a bad input name is a
+    ValueError naming the field."""
+    hq = {"class": "III", "category": "B"}
+    want = drcore.requirements(jet, hq, ["Cn_rbar", "izz"])
+    assert engine.requirements(jet, hq, ["Cn_rbar", "izz"]) == want
+    own = engine.requirements({**jet, "handling_qualities": hq}, None, "Cn_rbar")
+    assert own["methods"] == drcore.requirements(jet, hq, ["Cn_rbar"])["methods"]
+    with pytest.raises(ValueError, match="parameters"):
+        engine.requirements(jet, hq, ["Cn_rbarr"])
+
+
 @pytest.mark.anyio
 async def test_request_posts_any_endpoint(jet: Any) -> None:
     """The extension point for endpoints without a wrapper yet."""

@@ -7,7 +7,9 @@ the roll time constant or the spiral time to double on the minimum."""
 
 from __future__ import annotations
 
+import doctest
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -234,8 +236,9 @@ def test_the_readme_jet_in_one_call() -> None:
     np.testing.assert_allclose(e["better"]["value"], -0.2224887, atol=1e-7)
     small = ans["methods"]["exact"]["smallest_change"]
     assert small["input"] == "izz" and small["level"] == 1
-    np.testing.assert_allclose(small["value"], 3.1235305e6, rtol=1e-7)
-    np.testing.assert_allclose(small["relative_change"], 1 - small["value"] / 4.07e6, rtol=1e-12)
+    np.testing.assert_allclose(small["to"], 3.1235305e6, rtol=1e-7)
+    rel = 1 - small["to"] / small["from"]
+    np.testing.assert_allclose(small["relative_change"], rel, rtol=1e-12)
     # Every other input's Level-1 value is a larger relative change (or none in range).
     for p, entry in ans["methods"]["exact"]["dutch_roll"].items():
         if entry["better"] is not None and entry["value"] != 0 and p != "izz":
@@ -298,3 +301,10 @@ def test_bad_requests_name_the_field(
         drcore.requirements(jet, **args)
     assert info.value.param == field
     assert said in str(info.value)
+
+
+def test_the_docs_example_runs() -> None:
+    """docs/design.md's example, as a doctest: its numbers are what drcore says."""
+    path = Path(__file__).resolve().parents[2] / "docs" / "design.md"
+    result = doctest.testfile(str(path), module_relative=False, optionflags=doctest.ELLIPSIS)
+    assert result.attempted >= 8 and result.failed == 0
