@@ -20,7 +20,7 @@ import drcore
 from drcore import design
 from drcore.input_table import by_name
 
-from .reference import assert_finite_report, reference_matrices
+from .reference import assert_finite_report, random_columns, reference_matrices, row
 
 JET_HQ = {"class": "III", "category": "B"}  # the README's jet: Level 2
 LIGHT_HQ = {"class": "I", "category": "B"}
@@ -178,16 +178,62 @@ ROLL_MAX_B = (1.4, 3.0, 10.0)
 SPIRAL_MIN_B = (20.0, 8.0, 4.0)
 
 
-def _scipy_modes(ac: dict[str, Any]) -> tuple[complex, float, float, float]:
-    """The exact Dutch-roll root (1/s, upper), its |phi/beta|, the roll time constant and the
-    spiral's root (1/s), from scipy's eigenvectors of the SPEC's matrix."""
+def _scipy_modes(ac: dict[str, Any], near: dict[str, complex]) -> dict[str, Any]:
+    """The exact Dutch-roll root (1/s), its |phi/beta|, the roll and spiral roots (1/s), from
+    scipy's eigenvalues and eigenvectors of the SPEC's matrix: each the root nearest drcore's
+    (``near``; which root is which mode is the identification's rule, SPEC section 2)."""
     a, _ = reference_matrices(ac)
     a[0, 1] = 0.0
     w, v = scipy.linalg.eig(a)
-    scale = 2 * ac["airspeed"] / ac["span"]
-    k = int(np.argmax(w.imag))
-    real = np.sort(w[(np.abs(w.imag) < 1e-12) & (np.abs(w) > 1e-9)].real)
-    return w[k] * scale, abs(v[4, k] / v[0, k]), -1.0 / (real[0] * scale), real[-1] * scale
+    w = w * (2 * ac["airspeed"] / ac["span"])
+    pick = {mode: int(np.argmin(np.abs(w - z))) for mode, z in near.items()}
+    k = pick["dutch"]
+    return {"dutch": w[k], "phi_beta": abs(v[4, k] / v[0, k]),
+            **{m: w[pick[m]].real for m in ("roll", "spiral") if m in pick}}  # fmt: skip
+
+
+def _per_s(value: dict[str, float] | None) -> complex:
+    return complex(value["re"], abs(value["im"])) if value is not None else complex(np.nan)
+
+
+def _against_scipy(ac: dict[str, Any], hq: dict[str, str], ans: dict[str, Any]) -> set[str]:
+    """Each continuous boundary of the exact Dutch roll, roll and spiral against scipy (see
+    the test); the governing requirements checked."""
+    assert hq["category"] == "B"
+    checked: set[str] = set()
+    for key, p, side, e, _ in _boundaries(ans):
+        b = e[side]
+        if key not in ("exact", "roll", "spiral") or b["governing"] == "mode_change":
+            continue
+        level = b["level"] if side == "better" else e["level"]  # the Level entered or left
+        at = _with(ac, p, b["value"])
+        rep = drcore.evaluate(at, ["exact"])
+        near = {"dutch": _per_s(rep["methods"]["exact"]["eigenvalue_per_s"])}
+        for mode in ("roll", "spiral"):
+            if rep["other_modes"][mode] is not None:
+                near[mode] = _per_s(rep["other_modes"][mode]["eigenvalue_per_s"])
+        roots = _scipy_modes(at, near)
+        sigma, wn = -roots["dutch"].real, abs(roots["dutch"])
+        zeta_min, zw_min, wn_min = TABLE_VI_B[level - 1]
+        zw_min += INCREMENT[level - 1] * max(wn * wn * roots["phi_beta"] - 20.0, 0.0)
+        zeta_req = max(zeta_min, zw_min / wn)
+        if hq["class"] == "III":
+            zeta_req = min(zeta_req, 0.7)
+        g = b["governing"]
+        if g == "zeta_omega_n":
+            got, want = sigma, zw_min
+        elif g == "zeta":
+            got, want = sigma / wn, zeta_req
+        elif g == "omega_n":
+            got, want = wn, wn_min
+        elif g == "roll_time_constant":
+            got, want = -1.0 / roots["roll"], ROLL_MAX_B[level - 1]
+        else:
+            got, want = math.log(2) / roots["spiral"], SPIRAL_MIN_B[level - 1]
+        # rtol, and atol for a minimum of 0 (Level 3: zeta > 0).
+        np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-7, err_msg=f"{key} {p} {b}")
+        checked.add(b["governing"])
+    return checked
 
 
 @pytest.mark.parametrize("case", ["jet", "light"])
@@ -196,30 +242,20 @@ def test_binding_minima_against_scipy(case: str, answers: dict[str, dict[str, An
     eigenvector of the SPEC's matrix at the value returned put the governing quantity on its
     minimum (Tables VI-VIII written out above, the zeta omega_n increment from scipy's
     |phi/beta|): zeta omega_n = the damping rate, zeta, omega_n, tau_R, ln 2 / the spiral
-    root."""
+    root. (A mode_change boundary is a jump, not a minimum reached.)"""
     _, ac, hq = next(c for c in _cases() if c[0] == case)
-    ans = answers[case]
-    checked: set[str] = set()
-    for key, p, side, e, _ in _boundaries(ans):
-        b = e[side]
-        if key not in ("exact", "roll", "spiral") or b["governing"] == "mode_change":
-            continue
-        level = b["level"] if side == "better" else e["level"]  # the Level entered or left
-        dutch, phi_beta, tau, spiral = _scipy_modes(_with(ac, p, b["value"]))
-        sigma, wn = -dutch.real, abs(dutch)
-        zeta_min, zw_min, wn_min = TABLE_VI_B[level - 1]
-        x = wn * wn * phi_beta
-        zw_min += INCREMENT[level - 1] * max(x - 20.0, 0.0)
-        got, want = {
-            "zeta_omega_n": (sigma, zw_min),
-            "zeta": (sigma / wn, min(zeta_min, 0.7) if hq["class"] == "III" else zeta_min),
-            "omega_n": (wn, wn_min),
-            "roll_time_constant": (tau, ROLL_MAX_B[level - 1]),
-            "spiral_time_to_double": (math.log(2) / spiral, SPIRAL_MIN_B[level - 1]),
-        }[b["governing"]]
-        np.testing.assert_allclose(got, want, rtol=1e-6, err_msg=f"{key} {p} {side} {b}")
-        checked.add(b["governing"])
+    checked = _against_scipy(ac, hq, answers[case])
     assert {"zeta_omega_n", "roll_time_constant", "spiral_time_to_double"} <= checked
+
+
+def test_binding_minima_against_scipy_on_a_random_fleet() -> None:
+    """The same on six aircraft of the wide random fleet, each class in Category B."""
+    cols = random_columns(6, seed=7)
+    checked: set[str] = set()
+    for i, cls in enumerate(("I", "II-C", "II-L", "III", "IV", "I")):
+        ac, hq = row(cols, i), {"class": cls, "category": "B"}
+        checked |= _against_scipy(ac, hq, drcore.requirements(ac, hq))
+    assert len(checked) >= 4, checked
 
 
 def test_the_readme_jet_in_one_call() -> None:
@@ -308,3 +344,30 @@ def test_the_docs_example_runs() -> None:
     path = Path(__file__).resolve().parents[2] / "docs" / "design.md"
     result = doctest.testfile(str(path), module_relative=False, optionflags=doctest.ELLIPSIS)
     assert result.attempted >= 8 and result.failed == 0
+
+
+@pytest.mark.parametrize("seed", [5, 6])
+def test_the_levels_claimed_hold_on_a_random_fleet(seed: int) -> None:
+    """Over aircraft of the wide random fleet (low roll damping, directional instability, the
+    coupled roll-spiral among them), in each class and category: every answer is finite, and
+    drcore.evaluate at each value returned has the Level claimed, a tolerance back a Level on
+    the current side."""
+    cols = random_columns(6, seed=seed)
+    for i, (cls, cat) in enumerate(
+        [("I", "A"), ("II-L", "C"), ("III", "B"), ("IV", "A"), ("II-C", "C"), ("I", "B")]
+    ):
+        ac = row(cols, i)
+        hq = {"class": cls, "category": cat}
+        ans = drcore.requirements(ac, hq)
+        assert_finite_report(ans)
+        for key, p, side, e, _ in _boundaries(ans):
+            v, x0 = e[side]["value"], e["value"]
+            rep = drcore.evaluate(_with(ac, p, v), list(ans["methods"]), handling_qualities=hq)
+            assert _level_of(rep, key) == e[side]["level"], (i, key, p, side)
+            back = v + math.copysign(2 * design.RTOL * max(abs(v), abs(x0), 1e-2), x0 - v)
+            rep = drcore.evaluate(_with(ac, p, back), list(ans["methods"]), handling_qualities=hq)
+            near = _level_of(rep, key)
+            if side == "better":
+                assert near is None or near > e[side]["level"], (i, key, p, side)
+            else:
+                assert near is not None and near <= e["level"], (i, key, p, side)
