@@ -10,8 +10,9 @@ values and minima of MIL-F-8785C Tables VI-VIII at each point, and the exact gra
 and omega_n (SPEC section 9). This module only places the points: a coarse grid across the
 input's plausible range (one kernel call for every input at once), then a bracketed Newton
 iteration on each boundary's margin (one kernel call per iteration for every boundary at once).
-The requirement tables are read only through the kernel's outputs named in :data:`_HQ` and
-:func:`_margins` (the one place to adapt when the tables become data).
+The requirement tables are read only through the kernel's outputs named in :func:`_hq_outputs`
+and read by :func:`_margins`, and :data:`INCREMENT_FROM` (whether the zeta omega_n increment
+applies, so that its slope is unknown): the one place to adapt when the tables become data.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from drcore.input_table import RAW, SENSITIVITY, STABILITY, by_name
 from drcore.inputs import Aircraft, Batch, normalize
 from drcore.kernel import Solution, solve
 from drcore.outputs import SENSITIVE, check_methods
+from drcore.physics.handling import INCREMENT_FROM
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -113,7 +115,8 @@ def _margins(sol: Solution, methods: tuple[str, ...], params: tuple[str, ...],
 
     Dutch roll: min(zeta - required zeta, omega_n / min omega_n - 1), Level L met iff both are
     >= 0 (as the kernel decides); roll: the maximum time constant less tau_R (s); spiral:
-    1 / the minimum time to double less 1 / its time to double (0 where it converges).
+    1 / the minimum time to double less 1 / its time to double (taken as 0 where it
+    converges, which meets every Level).
     Only ``keys`` (default all) are read; the others' are NaN, as the slopes without
     ``slopes``."""
     n = param_of_row.size
@@ -131,7 +134,7 @@ def _margins(sol: Solution, methods: tuple[str, ...], params: tuple[str, ...],
         level[k] = col(f"{m}.hq.level")
         rated[k] = col(f"{m}.oscillatory") > 0.5
         z, w = col(f"{m}.hq.damping_ratio.value"), col(f"{m}.hq.natural_frequency.value")
-        incremented = col(f"{m}.hq.omega_n2_phi_beta") > 20.0
+        incremented = col(f"{m}.hq.omega_n2_phi_beta") > INCREMENT_FROM
         if slopes and m in SENSITIVE:  # each row's gradient along its own input
             dz, dw = np.full(n, np.nan), np.full(n, np.nan)
             for j in used:
@@ -184,8 +187,8 @@ class _Search:
     """The aircraft's row, and how to place a value of each input in it."""
 
     batch: Batch
-    methods: tuple[str, ...]  # reported, with "exact" for the roll and spiral
-    solved: tuple[str, ...]
+    methods: tuple[str, ...]  # the reported methods, whose Dutch roll is searched
+    solved: tuple[str, ...]  # and exact among them, for the roll and spiral
     params: tuple[str, ...]
     calls: int = 0
     wanted: list[str] = field(default_factory=list)
@@ -196,9 +199,9 @@ class _Search:
     def points(self, param: NDArray[np.int64], values: F64,
                keys: frozenset[int] | None = None, slopes: bool = False) -> _Points:  # fmt: skip
         """One kernel call: the aircraft with input ``params[param[i]]`` at ``values[i]`` (as
-        it is where ``param[i]`` is -1)
-        (the verdicts of ``keys`` only, default all; with ``slopes``, the gradients of the
-        methods that have them along the inputs of these points only, which cost the most)."""
+        it is where ``param[i]`` is -1); the verdicts of ``keys`` only (default all), and with
+        ``slopes`` the gradients of the methods that have them, along these points' inputs
+        only (they cost the most: 6.4 ms for 350 points with all eleven, 1.4 ms without)."""
         n = values.size
         raw = np.repeat(self.batch.raw[:1], n, axis=0)
         given = np.repeat(self.batch.given[:1], n, axis=0)
@@ -264,10 +267,10 @@ def _refine(search: _Search, br: _Brackets, ends: _Points) -> tuple[F64, F64, ND
 
     A step is Newton's from the end whose slope is known and whose margin is the smaller, where
     it stays inside; else the secant's, where both margins are known; else, and whenever the
-    last step halved neither the bracket nor the step (a jump in the margin: a mode that appears or
-    vanishes, or a poor secant), :data:`SECTIONS` points across it at once. A step shorter than
-    the tolerance is made the tolerance, toward the other end, so that the bracket closes from
-    both sides.
+    last step halved neither the bracket nor the step (a jump in the margin: a mode that
+    appears or vanishes, or a poor secant), :data:`SECTIONS` points across it at once. A step
+    shorter than the tolerance is made the tolerance, toward the other end, so that the bracket
+    closes from both sides.
     """
     param, key, target, floor = br.param, br.key, br.target, br.floor
     a, b, rows_a, rows_b = br.a.copy(), br.b.copy(), br.rows_a, br.rows_b
@@ -278,9 +281,9 @@ def _refine(search: _Search, br: _Brackets, ends: _Points) -> tuple[F64, F64, ND
     a_met = _met(ends.level[key, rows_a], target)
     a_rated, b_rated = ends.rated[key, rows_a].copy(), ends.rated[key, rows_b].copy()
     # The latest point of each bracket (Newton's origin) and the one before (the secant's).
-    near_a = np.abs(fa) <= np.abs(fb)
-    cx, cf, cs = np.where(near_a, a, b), np.where(near_a, fa, fb), np.where(near_a, sa, sb)
-    px, pf = np.where(near_a, b, a), np.where(near_a, fb, fa)
+    cur_a = np.abs(fa) <= np.abs(fb)  # whether the latest point is the end a
+    cx, cf, cs = np.where(cur_a, a, b), np.where(cur_a, fa, fb), np.where(cur_a, sa, sb)
+    px, pf = np.where(cur_a, b, a), np.where(cur_a, fb, fa)
     width0 = np.full(a.size, np.inf)
     step0 = np.full(a.size, np.inf)
 
@@ -302,7 +305,7 @@ def _refine(search: _Search, br: _Brackets, ends: _Points) -> tuple[F64, F64, ND
         ok_n, ok_s, ok_f = (np.isfinite(x) & (x > lo) & (x < hi) for x in (newton, secant, falsi))
         x = np.where(ok_n, newton, np.where(ok_s, secant, falsi))
         inside = ok_n | ok_s | ok_f
-        other = np.where(cx[i] == ai, bi, ai)
+        other = np.where(cur_a[i], bi, ai)
         short = np.abs(x - cx[i]) < tol
         x = np.where(short, cx[i] + 0.9 * tol * np.sign(other - cx[i]), x)
         x = np.minimum(np.maximum(x, lo + 0.5 * tol), hi - 0.5 * tol)
@@ -345,8 +348,10 @@ def _refine(search: _Search, br: _Brackets, ends: _Points) -> tuple[F64, F64, ND
         px[i], pf[i] = cx[i], cf[i]
         one = ~sections
         cx[i[one]], cf[i[one]], cs[i[one]] = xs[start[one]], f[start[one]], s[start[one]]
+        cur_a[i[one]] = ~crossed[one]
         j = i[sections]
         near_a = np.abs(fa[j]) <= np.abs(fb[j])
+        cur_a[j] = near_a
         cx[j] = np.where(near_a, a[j], b[j])
         cf[j] = np.where(near_a, fa[j], fb[j])
         cs[j] = np.where(near_a, sa[j], sb[j])
