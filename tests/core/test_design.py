@@ -290,16 +290,43 @@ def test_one_input_takes_a_few_kernel_calls(jet: dict[str, Any]) -> None:
     assert ans["kernel_calls"] <= 12
 
 
+# The light airplane in SI units (SPEC section 4's values converted: ft 0.3048 m, lbf
+# 4.4482216152605 N; a slug 14.593902937 kg; g the imperial 32.174 ft/s^2 converted, not the
+# SI standard, which differs by 1.5e-6).
+_FT, _LBF, _SLUG = 0.3048, 4.4482216152605, 14.593902937
+LIGHT_SI = {
+    "units": "si", "wing_area": 185.0 * _FT**2, "span": 33.0 * _FT, "weight": 2800.0 * _LBF,
+    "ixx": 1000.0 * _SLUG * _FT**2, "izz": 3500.0 * _SLUG * _FT**2, "airspeed": 180.0 * _FT,
+    "density": 0.0023769 * _SLUG / _FT**3, "gravity": 32.174 * _FT,
+    "derivatives": drcore.examples()["light-airplane"]["derivatives"],
+}  # fmt: skip
+
+
 def test_other_methods_and_units(light: dict[str, Any]) -> None:
-    """Traditional (no gradient: secant steps) and SI units: the Levels at the values
-    returned are as claimed."""
-    si = drcore.examples()["light-airplane"]
-    ans = drcore.requirements(light, LIGHT_HQ, ["Cn_beta", "Cn_rbar", "izz"], ["traditional"])
-    assert list(ans["methods"]) == ["traditional"]
-    for key, p, side, e, _ in _boundaries(ans):
-        rep = drcore.evaluate(_with(si, p, e[side]["value"]), ["traditional"],
-                              handling_qualities=LIGHT_HQ)  # fmt: skip
-        assert _level_of(rep, key) == e[side]["level"]
+    """Traditional (no gradient: secant steps), and SI units (the SI plausible ranges): the
+    Levels at the values returned are as claimed; the same aircraft in SI has its boundaries
+    where the imperial one has them, converted (to the tolerance)."""
+    params = ["Cn_beta", "Cn_rbar", "izz"]
+    for ac in (light, LIGHT_SI):
+        ans = drcore.requirements(ac, LIGHT_HQ, params, ["traditional", "exact"])
+        assert list(ans["methods"]) == ["traditional", "exact"] and ans["units"] == ac["units"]
+        for key, p, side, e, _ in _boundaries(ans):
+            rep = drcore.evaluate(_with(ac, p, e[side]["value"]), ["traditional", "exact"],
+                                  handling_qualities=LIGHT_HQ)  # fmt: skip
+            assert _level_of(rep, key) == e[side]["level"], (ac["units"], key, p, side)
+    imp = drcore.requirements(light, LIGHT_HQ, ["Cn_rbar"])["methods"]["exact"]["dutch_roll"]
+    si = drcore.requirements(LIGHT_SI, LIGHT_HQ, ["Cn_rbar"])["methods"]["exact"]["dutch_roll"]
+    for side in ("better", "worse"):
+        if imp["Cn_rbar"][side] is None:
+            assert si["Cn_rbar"][side] is None
+            continue
+        np.testing.assert_allclose(si["Cn_rbar"][side]["value"], imp["Cn_rbar"][side]["value"],
+                                   rtol=1e-8)  # fmt: skip
+
+
+def test_an_aircraft_object_answers_as_its_dict(jet: dict[str, Any]) -> None:
+    a = drcore.requirements(drcore.Aircraft.from_dict(jet), JET_HQ, ["Cn_rbar"])
+    assert a == drcore.requirements(jet, JET_HQ, ["Cn_rbar"])
 
 
 def test_degenerate_aircraft_answer_nulls_not_nan(jet: dict[str, Any]) -> None:
