@@ -10,9 +10,10 @@ values and minima of MIL-F-8785C Tables VI-VIII at each point, and the exact gra
 and omega_n (SPEC section 9). This module only places the points: a coarse grid across the
 input's plausible range (one kernel call for every input at once), then a bracketed Newton
 iteration on each boundary's margin (one kernel call per iteration for every boundary at once).
-The requirement tables are read only through the kernel's outputs named in :func:`_hq_outputs`
-and read by :func:`_margins`, and :data:`INCREMENT_FROM` (whether the zeta omega_n increment
-applies, so that its slope is unknown): the one place to adapt when the tables become data.
+The requirement set (:mod:`drcore.standards`, the aircraft's or MIL-F-8785C) is read only through
+the kernel's outputs named in :func:`_hq_outputs` and read by :func:`_margins`, and, in
+:func:`_increment_from`, its table's cell saying where the zeta omega_n increment starts
+(beyond it the margin's slope is unknown): the one place that knows the table's layout.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ from drcore.input_table import RAW, SENSITIVITY, STABILITY, by_name
 from drcore.inputs import Aircraft, Batch, normalize
 from drcore.kernel import Solution, solve
 from drcore.outputs import SENSITIVE, check_methods
-from drcore.physics.handling import INCREMENT_FROM
+from drcore.physics import handling
+from drcore.standards import RequirementSet, requirement_set
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -110,7 +112,7 @@ class _Points:
 
 def _margins(sol: Solution, methods: tuple[str, ...], params: tuple[str, ...],
              param_of_row: NDArray[np.int64], keys: frozenset[int] | None,
-             slopes: bool) -> _Points:  # fmt: skip
+             slopes: bool, increment_from: float) -> _Points:  # fmt: skip
     """Each Level's margin at each point, from the kernel's values and minima.
 
     Dutch roll: min(zeta - required zeta, omega_n / min omega_n - 1), Level L met iff both are
@@ -118,7 +120,7 @@ def _margins(sol: Solution, methods: tuple[str, ...], params: tuple[str, ...],
     1 / the minimum time to double less 1 / its time to double (taken as 0 where it
     converges, which meets every Level).
     Only ``keys`` (default all) are read; the others' are NaN, as the slopes without
-    ``slopes``."""
+    ``slopes`` (and where omega_n^2 |phi/beta| exceeds ``increment_from``)."""
     n = param_of_row.size
     nk = len(methods) + 2
     level = np.full((nk, n), np.nan)
@@ -134,7 +136,7 @@ def _margins(sol: Solution, methods: tuple[str, ...], params: tuple[str, ...],
         level[k] = col(f"{m}.hq.level")
         rated[k] = col(f"{m}.oscillatory") > 0.5
         z, w = col(f"{m}.hq.damping_ratio.value"), col(f"{m}.hq.natural_frequency.value")
-        incremented = col(f"{m}.hq.omega_n2_phi_beta") > INCREMENT_FROM
+        incremented = col(f"{m}.hq.omega_n2_phi_beta") > increment_from
         if slopes and m in SENSITIVE:  # each row's gradient along its own input
             dz, dw = np.full(n, np.nan), np.full(n, np.nan)
             for j in used:
@@ -192,9 +194,23 @@ class _Search:
     params: tuple[str, ...]
     calls: int = 0
     wanted: list[str] = field(default_factory=list)
+    standard: RequirementSet = field(default_factory=requirement_set)
+    inc_from: float = float("nan")  # set from the table in __post_init__
 
     def __post_init__(self) -> None:
         self.wanted = _hq_outputs(self.methods)
+        assert self.batch.hq is not None
+        if self.batch.standards:
+            self.standard = self.batch.standards[int(self.batch.hq[0, 3])]
+        self.inc_from = self.increment_from()
+
+    def increment_from(self) -> float:
+        """omega_n^2 |phi/beta| (rad/s)^2 beyond which the aircraft's requirement set raises
+        the minimum zeta omega_n: its table's cell (the one reading of the table's layout,
+        :mod:`drcore.physics.handling`)."""
+        cls, cat, phase = (int(c) for c in self.batch.hq[0, :3])  # type: ignore[index]
+        row = handling.combination(cls, cat, phase)
+        return float(self.standard.table[row, handling.RQ_INC_FROM])
 
     def points(self, param: NDArray[np.int64], values: F64,
                keys: frozenset[int] | None = None, slopes: bool = False) -> _Points:  # fmt: skip
@@ -226,9 +242,10 @@ class _Search:
                 if m in SENSITIVE and (keys is None or k in keys)
                 for q in ("damping_ratio", "natural_frequency_rad_s") for p in used
             ]  # fmt: skip
-        sol = solve(raw, given, np.repeat(self.batch.imperial[:1], n), self.solved, wanted, hq=hq)
+        sol = solve(raw, given, np.repeat(self.batch.imperial[:1], n), self.solved, wanted,
+                    hq=hq, standards=self.batch.standards)  # fmt: skip
         self.calls += 1
-        return _margins(sol, self.methods, self.params, param, keys, slopes)
+        return _margins(sol, self.methods, self.params, param, keys, slopes, self.inc_from)
 
 
 def _met(level: F64, target: NDArray[np.int64]) -> NDArray[np.bool_]:
@@ -584,7 +601,7 @@ def requirements(
     return {
         "name": batch.names[0],
         "units": batch.units[0],
-        "standard": _standard(handling_qualities),
+        "standard": search.standard.name,
         "parameters": list(params),
         "methods": out_methods,
         "roll": {p: entry(nm, j) for j, p in enumerate(params)},
@@ -595,8 +612,3 @@ def requirements(
 
 def _strip(found: dict[str, Any]) -> dict[str, Any]:
     return {"value": found["value"], "level": found["level"], "governing": found["governing"]}
-
-
-def _standard(handling_qualities: Mapping[str, Any] | None) -> str:
-    """The requirement set's name (MIL-F-8785C, the only one until sets are data)."""
-    return "MIL-F-8785C"

@@ -284,6 +284,22 @@ def test_the_readme_jet_in_one_call() -> None:
     assert ans["kernel_calls"] <= 25  # for 11 inputs, three modes, two methods
 
 
+def test_another_requirement_set_moves_the_boundary(jet: dict[str, Any]) -> None:
+    """The textbook reading of MIL-F-8785C asks Category C, Class III for zeta omega_n 0.15
+    rather than 0.10: the jet in Category C is then Level 2 (0.125 rad/s), and its C_n,rbar
+    boundary to Level 1 is Category B's; the answer names the set."""
+    hq = {"class": "III", "category": "C"}
+    default = drcore.requirements(jet, hq, ["Cn_rbar"])
+    assert default["standard"] == "MIL-F-8785C"
+    assert default["methods"]["exact"]["dutch_roll"]["Cn_rbar"]["level"] == 1
+    book = drcore.requirements(jet, {**hq, "requirements": "MIL-F-8785C (textbook)"}, ["Cn_rbar"])
+    assert book["standard"] == "MIL-F-8785C (textbook)"
+    e = book["methods"]["exact"]["dutch_roll"]["Cn_rbar"]
+    assert e["level"] == 2 and e["better"]["governing"] == "zeta_omega_n"
+    b = drcore.requirements(jet, JET_HQ, ["Cn_rbar"])["methods"]["exact"]["dutch_roll"]["Cn_rbar"]
+    np.testing.assert_allclose(e["better"]["value"], b["better"]["value"], rtol=1e-8)
+
+
 def test_one_input_takes_a_few_kernel_calls(jet: dict[str, Any]) -> None:
     ans = drcore.requirements(jet, JET_HQ, ["Cn_rbar"])
     assert ans["parameters"] == ["Cn_rbar"] and list(ans["roll"]) == ["Cn_rbar"]
