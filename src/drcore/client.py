@@ -543,6 +543,20 @@ class _Base:
             body.setdefault("handling_qualities", dict(handling_qualities))
         return self._plan_single(_PREFIX, body)
 
+    def _plan_yaw_damper(
+        self, aircraft: Aircraft | Mapping[str, Any], gain: float | None,
+        target: Mapping[str, Any] | None, washout_s: float | None,
+        gain_range: Sequence[float] | None, model: str,
+        handling_qualities: Mapping[str, Any] | None, locus_points: int,
+    ) -> _Plan[Any]:  # fmt: skip
+        given = {"gain": gain, "target": target, "washout_s": washout_s,
+                 "gain_range": None if gain_range is None else list(gain_range)}  # fmt: skip
+        body = {**_aircraft(aircraft), **{k: v for k, v in given.items() if v is not None}}
+        body |= {"model": model, "locus_points": locus_points}
+        if handling_qualities is not None:  # an aircraft's own wins, as in the library
+            body.setdefault("handling_qualities", dict(handling_qualities))
+        return self._plan_single(f"{_PREFIX}/yaw-damper", body)
+
     def _plan_sweep(
         self,
         aircraft: Aircraft | Mapping[str, Any],
@@ -1121,6 +1135,27 @@ class Client(_Base):
         result: str = self._run(plan)
         return result
 
+    def yaw_damper(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        gain: float | None = None,
+        target: Mapping[str, Any] | None = None,
+        washout_s: float | None = None,
+        *,
+        gain_range: Sequence[float] | None = None,
+        model: str = "exact",
+        handling_qualities: Mapping[str, Any] | None = None,
+        locus_points: int = 51,
+    ) -> dict[str, Any]:
+        """:func:`drcore.yaw_damper` over HTTP."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_yaw_damper(aircraft, gain, target, washout_s, gain_range, model,
+                                         handling_qualities, locus_points)  # fmt: skip
+
+        result: dict[str, Any] = self._run(plan)
+        return result
+
     def requirements(
         self,
         aircraft: Aircraft | Mapping[str, Any],
@@ -1445,6 +1480,27 @@ class AsyncClient(_Base):
             return self._plan_response(aircraft, initial, duration_s, num, model, svg=True)
 
         result: str = await self._run(plan)
+        return result
+
+    async def yaw_damper(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        gain: float | None = None,
+        target: Mapping[str, Any] | None = None,
+        washout_s: float | None = None,
+        *,
+        gain_range: Sequence[float] | None = None,
+        model: str = "exact",
+        handling_qualities: Mapping[str, Any] | None = None,
+        locus_points: int = 51,
+    ) -> dict[str, Any]:
+        """:meth:`Client.yaw_damper`, awaited."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_yaw_damper(aircraft, gain, target, washout_s, gain_range, model,
+                                         handling_qualities, locus_points)  # fmt: skip
+
+        result: dict[str, Any] = await self._run(plan)
         return result
 
     async def requirements(

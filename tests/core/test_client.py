@@ -19,6 +19,7 @@ import pytest
 import drcore
 import drcore.client
 from drcore.client import AsyncClient, Client, ProblemError, TransportError
+from drcore.examples import CONTROL_DERIVATIVES
 from service.config import Settings
 from service.main import create_app
 from tests.service.live import LiveServer, free_port
@@ -374,6 +375,7 @@ CLIENT_ONLY = {"progress": "a tqdm bar over the requests a call is split into"}
 """Keyword-only parameters a twin may add after the library's, with a default."""
 EXEMPT = {
     "warmup": "compiles the in-process kernel; a server warms its own at start (/readyz)",
+    "yaw_damper_columns": "a fleet's yaw-damper gains have no HTTP operation yet",
 }
 """Public functions without a twin, and why. Constants and classes need none."""
 HQ = {"class": "IV", "category": "B"}
@@ -426,6 +428,7 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
     jet, light = ex["jet-transport"], ex["light-airplane"]
     cols = _jet_columns()
     bad = {**jet, "span": -1.0}
+    jet_c = {**jet, "derivatives": jet["derivatives"] | CONTROL_DERIVATIVES["jet-transport"]}
     return {
         "evaluate": [
             ((jet,), {}),
@@ -474,6 +477,13 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
             ((light, {"p_deg_s": 2.0, "phi_deg": -1.0}, 3.0, 7, "full"), {}),
         ],
         "examples": [((), {})],
+        "yaw_damper": [
+            ((jet_c,), {"gain": 0.05}),
+            (
+                (jet_c, None, {"level": 1}, 2.0),
+                {"handling_qualities": {"class": "III", "category": "B"}, "locus_points": 11},
+            ),
+        ],
         "requirements": [
             ((jet, {"class": "III", "category": "B"}, ["Cn_rbar", "izz"]), {}),
             ((light, HQ, "Cn_beta", ["traditional"]), {}),

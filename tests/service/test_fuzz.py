@@ -84,6 +84,12 @@ DOMAIN_RULES = (
     "a rule for every class and category",
     "at a worse Level",
     "given only in a rule of Category 'A' alone",
+    # The yaw damper's: the rudder's C_n,dr given and non-zero, a Level's class and category,
+    # the gain inside its range and the range's ends in order.
+    "the yaw damper moves the rudder",
+    "given with target.level",
+    "within gain_range",
+    "Parameter 'gain_range.1' must be",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 
