@@ -39,6 +39,7 @@ _COMPONENTS: dict[str, Any] = {
     "ResponseRequest": schemas.ResponseRequest,
     "YawDamperRequest": schemas.YawDamperRequest,
     "YawDamperColumnsRequest": schemas.YawDamperColumnsRequest,
+    "RequirementsRequest": schemas.RequirementsRequest,
     "Problem": schemas.Problem,
     "OtherMode": schemas.OtherMode,  # no longer referred to (SingleMode, CoupledMode); kept
 }

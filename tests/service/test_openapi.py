@@ -29,6 +29,7 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/yaw-damper"): "dutchRollYawDamper",
     ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",
     ("post", "/v1/dutch-roll/yaw-damper/columns"): "dutchRollYawDamperColumns",
+    ("post", "/v1/dutch-roll/requirements"): "dutchRollRequirements",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",
