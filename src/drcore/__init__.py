@@ -29,6 +29,7 @@ from drcore.evaluate import (
 from drcore.examples import examples
 from drcore.inputs import Aircraft
 from drcore.outputs import DEFAULT_METHODS, METHODS, WARNING_CODES
+from drcore.uncertainty import uncertainty
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -47,6 +48,7 @@ __all__ = [
     "response",
     "sensitivity",
     "sweep",
+    "uncertainty",
     "warmup",
 ]
 
