@@ -13,7 +13,15 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-SCRIPTS = ["core.py", "plausibility.py", "http.py", "load.py", "client.py", "dask_scale.py"]
+SCRIPTS = [
+    "core.py",
+    "plausibility.py",
+    "uncertainty.py",
+    "http.py",
+    "load.py",
+    "client.py",
+    "dask_scale.py",
+]
 
 
 def main() -> int:

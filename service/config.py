@@ -34,6 +34,9 @@ class Settings(BaseSettings):
     # pretty-printed bodies and long names while still refusing absurd uploads early.
     max_body_bytes: int = Field(64 * 1024 * 1024, ge=1)
     max_sweep_points: int = Field(1000, ge=1)
+    # Samples of one uncertainty request: a million take some 2-4 s of both cores (all modes and
+    # the three default methods); more is refused with a 413 naming ``samples``.
+    max_samples: int = Field(1_000_000, ge=1)
     log_level: LogLevel = "info"
     # One JSON line per request on stdout (logger ``service.access``), at level info.
     access_log: bool = True

@@ -71,6 +71,17 @@ from service.schemas.responses import SweepResult as SweepResult
 from service.schemas.responses import SweepSeries as SweepSeries
 from service.schemas.responses import SweepWarning as SweepWarning
 from service.schemas.responses import TraditionalColumns as TraditionalColumns
+from service.schemas.uncertainty import Distribution as Distribution
+from service.schemas.uncertainty import FirstOrder as FirstOrder
+from service.schemas.uncertainty import LevelIntervals as LevelIntervals
+from service.schemas.uncertainty import LevelProbabilities as LevelProbabilities
+from service.schemas.uncertainty import ModeUncertainty as ModeUncertainty
+from service.schemas.uncertainty import QuantityStatistics as QuantityStatistics
+from service.schemas.uncertainty import UncertainInput as UncertainInput
+from service.schemas.uncertainty import UncertaintyMethod as UncertaintyMethod
+from service.schemas.uncertainty import UncertaintyRequest as UncertaintyRequest
+from service.schemas.uncertainty import UncertaintyResult as UncertaintyResult
+from service.schemas.uncertainty import UncertaintyWarning as UncertaintyWarning
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -85,6 +96,7 @@ __all__ = [
     "Components",
     "CoupledMode",
     "Derivatives",
+    "Distribution",
     "DutchRollLevel",
     "DutchRollReport",
     "DutchRollRequest",
@@ -93,6 +105,7 @@ __all__ = [
     "ExactColumns",
     "Example",
     "ExampleList",
+    "FirstOrder",
     "FreeResponse",
     "FullColumns",
     "HQRequirement",
@@ -101,10 +114,13 @@ __all__ = [
     "Health",
     "ImprovedColumns",
     "InertiaAxes",
+    "LevelIntervals",
+    "LevelProbabilities",
     "MethodColumns",
     "ModeResult",
     "ModeShape",
     "ModeShapeRequest",
+    "ModeUncertainty",
     "NeutralModes",
     "OtherMode",
     "OtherModeColumns",
@@ -114,6 +130,7 @@ __all__ = [
     "Phasor",
     "Problem",
     "ProblemError",
+    "QuantityStatistics",
     "RatioColumns",
     "Ratios",
     "Readiness",
@@ -135,4 +152,9 @@ __all__ = [
     "SweepSeries",
     "SweepWarning",
     "TraditionalColumns",
+    "UncertainInput",
+    "UncertaintyMethod",
+    "UncertaintyRequest",
+    "UncertaintyResult",
+    "UncertaintyWarning",
 ]

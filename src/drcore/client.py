@@ -13,6 +13,7 @@ line::
     engine.evaluate_batch(list_of_aircraft)          # a list of reports
     engine.evaluate_columns(columns, "imperial")     # {method: {field: array}}, masked
     engine.sweep(aircraft, "ixx", values)
+    engine.uncertainty(aircraft, hq, {"Cn_beta": {"sd_rel": 0.3}})  # P(Level) by Monte Carlo
 
 The answers are the library's: the same dicts, and for columns the same structure, dtypes and
 masks (complex ``{"re", "im"}`` pairs become complex arrays, ``null`` a masked entry, booleans
@@ -67,6 +68,7 @@ DEFAULT_MAX_BATCH_ITEMS = 10_000
 """The server's default item limit per batch (``DRCORE_MAX_BATCH_ITEMS``)."""
 
 _BATCH = "/v1/dutch-roll/batch"
+_UNCERTAINTY = "/v1/dutch-roll/uncertainty"
 _LIMIT = re.compile(r"at most (\d+) aircraft")
 _RETRIED_STATUS = frozenset((502, 503, 504))
 _RETRIED = (httpx.NetworkError, httpx.TimeoutException, httpx.RemoteProtocolError)
@@ -358,6 +360,24 @@ class _Base:
         body = {**_aircraft(aircraft), "methods": _methods(methods), **options}
         return self._plan_single("/v1/dutch-roll", body)
 
+    def _plan_uncertainty(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int,
+        seed: int | None,
+        options: Any,
+    ) -> _Plan[Any]:
+        body = {**_aircraft(aircraft), "uncertain": dict(uncertain), "samples": samples}
+        if handling_qualities is not None:
+            body["handling_qualities"] = dict(handling_qualities)
+        if seed is not None:
+            body["seed"] = seed
+        if "methods" in options:
+            options = {**options, "methods": _methods(options["methods"])}
+        return self._plan_single(_UNCERTAINTY, {**body, **options})
+
     def _plan_sweep(
         self,
         aircraft: Aircraft | Mapping[str, Any],
@@ -636,6 +656,23 @@ class Client(_Base):
         result: dict[str, Any] = self._run(plan)
         return result
 
+    def uncertainty(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int = 100_000,
+        seed: int | None = None,
+        **options: Any,
+    ) -> dict[str, Any]:
+        """:func:`drcore.uncertainty` over HTTP (one aircraft; ``correlation=``, ``methods=``,
+        ``modes=`` as the library's; at most the server's ``DRCORE_MAX_SAMPLES`` samples)."""
+        plan = lambda: self._plan_uncertainty(  # noqa: E731
+            aircraft, handling_qualities, uncertain, samples, seed, options
+        )
+        result: dict[str, Any] = self._run(plan)
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -778,5 +815,21 @@ class AsyncClient(_Base):
     ) -> dict[str, Any]:
         """:meth:`Client.sweep`, awaited."""
         plan = lambda: self._plan_sweep(aircraft, parameter, values, methods, options)  # noqa: E731
+        result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def uncertainty(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int = 100_000,
+        seed: int | None = None,
+        **options: Any,
+    ) -> dict[str, Any]:
+        """:meth:`Client.uncertainty`, awaited."""
+        plan = lambda: self._plan_uncertainty(  # noqa: E731
+            aircraft, handling_qualities, uncertain, samples, seed, options
+        )
         result: dict[str, Any] = await self._run(plan)
         return result

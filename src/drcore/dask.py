@@ -29,11 +29,12 @@ dask.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
-from typing import Any
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import Any, TypeVar
 
 import dask.array as da
 import numpy as np
+from dask.base import compute
 from dask.delayed import delayed
 from numpy.typing import ArrayLike, NDArray
 
@@ -42,7 +43,7 @@ from drcore.evaluate import evaluate_columns as library_columns
 from drcore.examples import examples
 from drcore.outputs import DEFAULT_METHODS, check_methods
 
-__all__ = ["evaluate_columns", "is_dask"]
+__all__ = ["evaluate_columns", "is_dask", "map_chunks"]
 
 
 def is_dask(value: object) -> bool:
@@ -178,3 +179,45 @@ def evaluate_columns(
             group[name] = da.concatenate(pieces) if len(pieces) > 1 else pieces[0]
         out[method] = group
     return out
+
+
+R = TypeVar("R")
+
+
+def map_chunks(
+    func: Callable[..., R], columns: Mapping[str, ArrayLike | None], *args: Any
+) -> list[R]:
+    """``func(chunk_columns, *args)`` for each chunk of rows of ``columns`` (dask arrays, numpy
+    arrays of the same length and scalars, as :func:`evaluate_columns` takes them), one dask
+    task each on the current scheduler; their results, computed, in order of the rows.
+
+    Examples
+    --------
+    >>> import dask.array as da
+    >>> cols = {"x": da.arange(5, chunks=2), "y": 10.0}
+    >>> map_chunks(lambda c, k: float((c["x"] + c["y"]).sum() * k), cols, 2)
+    [42.0, 50.0, 28.0]
+    """
+    lazy = [v for v in columns.values() if is_dask(v)]
+    if not lazy:
+        raise InputError("columns", "at least one dask array", "none")
+    first = da.asarray(lazy[0])
+    if first.ndim != 1:
+        raise InputError("columns", "1-D arrays", f"{first.ndim} dimensions")
+    n, chunks = first.shape[0], first.chunks[0]
+    parts: dict[str, Any] = {}
+    fixed: dict[str, Any] = {}
+    for name, value in columns.items():
+        if is_dask(value) or (value is not None and np.ndim(value) >= 1):
+            array = da.asarray(value)
+            if array.shape != (n,):
+                raise InputError(name, f"a column of {n} rows", f"shape {array.shape}")
+            parts[name] = array.rechunk((chunks,)).to_delayed().ravel()
+        else:
+            fixed[name] = value
+    call = delayed(func, pure=True)
+    tasks = [
+        call({**fixed, **{k: p[i] for k, p in parts.items()}}, *args) for i in range(len(chunks))
+    ]
+    results: list[R] = list(compute(*tasks))
+    return results

@@ -28,16 +28,10 @@ Level does.
 
 Dask
 ----
-A dask array of samples (a design's own Monte Carlo, or samples from measured data) is
-evaluated as :func:`drcore.evaluate_columns` evaluates any dask columns, lazily chunk by chunk::
-
-    cols = {**jet_columns, "Cn_beta": cn_beta_samples}          # dask arrays of samples
-    res = drcore.evaluate_columns(cols, "imperial", ["exact"],
-                                  fields=["damping_ratio", "natural_frequency_rad_s"])
-    res["exact"]["damping_ratio"]                                # lazy, chunked as the samples
-
-and :func:`levels_of_samples` turns numpy columns of samples (a computed chunk, or the whole)
-into this module's answer (it reads the Levels, which dask columns do not carry).
+:func:`levels_of_samples` takes columns of samples (one's own draws, measured data); its columns
+may be dask arrays, as :func:`drcore.evaluate_columns`'s may: each chunk of rows is one task
+counting its Levels on the current dask scheduler, and the counts are summed
+(:func:`drcore.dask.map_chunks`).
 """
 
 from __future__ import annotations
@@ -781,9 +775,14 @@ def levels_of_samples(
     handling_qualities: Mapping[str, Any],
     methods: Iterable[str] | str = DEFAULT_METHODS,
 ) -> dict[str, Any]:
-    """P(Level) of given samples (columns of aircraft, one row a sample: measured data, or a
-    computed chunk of dask samples): per method the Dutch roll's ``{"p_level",
-    "interval_95", "samples"}``, and the same of ``roll``, ``spiral``, ``roll_spiral``.
+    """P(Level) of given samples (columns of aircraft, a row a sample: measured data, another
+    sampler's draws): per method the Dutch roll's ``{"p_level", "interval_95", "samples"}``,
+    and the same of ``roll``, ``spiral``, ``roll_spiral``. A sample that fails the input checks
+    raises, as :func:`drcore.evaluate_columns` does.
+
+    Columns may be dask arrays (and numpy arrays of the same length, and scalars): each chunk of
+    rows is then one task counting its Levels (on any dask scheduler), and the counts are
+    summed; the answer is computed, not lazy.
 
     Examples
     --------
@@ -791,29 +790,55 @@ def levels_of_samples(
     >>> from drcore import examples
     >>> jet = examples()["jet-transport"]
     >>> cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
-    >>> cols.update(jet["derivatives"], Cn_beta=np.linspace(0.05, 0.2, 4))
+    >>> cols.update(jet["derivatives"], Cn_rbar=np.linspace(-0.4, -0.1, 5))
     >>> r = levels_of_samples(cols, "imperial", {"class": "III", "category": "B"}, ["exact"])
     >>> r["methods"]["exact"]["dutch_roll"]["p_level"]
-    {'1': 0.0, '2': 1.0, '3': 0.0, 'none': 0.0}
+    {'1': 0.6, '2': 0.4, '3': 0.0, 'none': 0.0}
     """
     chosen = check_methods(methods)
-    batch = normalize(columns, units, handling_qualities=handling_qualities)
-    gathered = _wanted(chosen, MODES)
-    outputs = [mode.level for mode in gathered.values()]
-    sol = solve(batch.raw, batch.given, batch.imperial, chosen, outputs, batch.hq)
-    answer: dict[str, Any] = {"samples": batch.n, "methods": {m: {} for m in chosen}}
-    for key, mode in gathered.items():
-        level = sol.column(mode.level)
-        counts = np.array([np.count_nonzero(level == L) for L in (1, 2, 3)])
-        counts = np.append(counts, batch.n - counts.sum())
-        lo, hi = wilson(counts, batch.n)
+    if any(type(c).__module__.startswith("dask.") for c in columns.values()):
+        counts = _dask_counts(columns, units, handling_qualities, chosen)
+    else:
+        counts = _level_counts(columns, units, handling_qualities, chosen)
+    n = int(next(iter(counts.values())).sum())
+    answer: dict[str, Any] = {"samples": n, "methods": {m: {} for m in chosen}}
+    for key, count in counts.items():
+        lo, hi = wilson(count, n)
         res = {
-            "p_level": {L: float(counts[j] / batch.n) for j, L in enumerate(_LEVEL_KEYS)},
+            "p_level": {L: _scalar(count[j] / n) for j, L in enumerate(_LEVEL_KEYS)},
             "interval_95": {L: [float(lo[j]), float(hi[j])] for j, L in enumerate(_LEVEL_KEYS)},
-            "samples": batch.n,
+            "samples": n,
         }
         if key.endswith(".dutch_roll"):
             answer["methods"][key.partition(".")[0]]["dutch_roll"] = res
         else:
             answer[key] = res
     return answer
+
+
+def _level_counts(
+    columns: Mapping[str, Any], units: str, handling_qualities: Mapping[str, Any],
+    methods: tuple[str, ...],
+) -> dict[str, NDArray[np.int64]]:  # fmt: skip
+    """Each mode's count of samples at Levels 1, 2, 3 and none."""
+    batch = normalize(columns, units, handling_qualities=handling_qualities)
+    gathered = _wanted(methods, MODES)
+    outputs = [mode.level for mode in gathered.values()]
+    sol = solve(batch.raw, batch.given, batch.imperial, methods, outputs, batch.hq)
+    out: dict[str, NDArray[np.int64]] = {}
+    for key, mode in gathered.items():
+        level = sol.column(mode.level)
+        counts = np.array([np.count_nonzero(level == L) for L in (1, 2, 3)], dtype=np.int64)
+        out[key] = np.append(counts, batch.n - counts.sum())
+    return out
+
+
+def _dask_counts(
+    columns: Mapping[str, Any], units: str, handling_qualities: Mapping[str, Any],
+    methods: tuple[str, ...],
+) -> dict[str, NDArray[np.int64]]:  # fmt: skip
+    """:func:`_level_counts` of each chunk of dask columns, as dask tasks, summed."""
+    from drcore import dask
+
+    results = dask.map_chunks(_level_counts, columns, units, handling_qualities, methods)
+    return {key: sum((r[key] for r in results), np.zeros(4, np.int64)) for key in results[0]}

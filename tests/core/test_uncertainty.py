@@ -346,3 +346,17 @@ def test_the_docs_example_runs_and_its_table_is_measured() -> None:
     namespace: dict[str, Any] = {}
     exec(compile(code.group(1), str(DOCS), "exec"), namespace)
     assert "| N |" in text and "python bench/uncertainty.py --table" in text
+
+
+def test_levels_of_dask_samples_are_the_numpy_samples(jet: dict[str, Any]) -> None:
+    da = pytest.importorskip("dask.array")
+    import dask
+
+    cols = _columns(jet)
+    samples = np.random.default_rng(1).uniform(-0.4, -0.1, 3000)
+    want = mc.levels_of_samples({**cols, "Cn_rbar": samples}, "imperial", HQ, ["exact"])
+    lazy = {**cols, "Cn_rbar": da.from_array(samples, chunks=700), "ixx": np.full(3000, 1.15e5)}
+    with dask.config.set(scheduler="sync"):
+        got = mc.levels_of_samples(lazy, "imperial", HQ, ["exact"])
+    assert got == want
+    assert got["samples"] == 3000

@@ -79,6 +79,20 @@ DOMAIN_RULES = (
     "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
+    # The uncertainty request's distributions and correlation (drcore.uncertainty).
+    "greater than low",
+    "relative to a non-zero value",
+    "an input the aircraft gives",
+    "a pair of the uncertain inputs",
+    "a key 'a,b' naming two uncertain inputs",
+    "two different inputs",
+    "each pair once",
+    "matrix (the uncertain inputs in the order given)",
+    "a symmetric matrix",
+    "1 on the diagonal",
+    "a positive semi-definite matrix",
+    "whose inertias are in stability axes",
+    "bounds a float can hold",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 
@@ -109,8 +123,11 @@ def _schema(**overrides: Any) -> Any:
     return schema
 
 
-open_schema = _schema()
-keyed_schema = _schema(api_keys=[KEY])
+FUZZ_MAX_SAMPLES = 2000
+"""The uncertainty operation's sample limit here: a schema-valid request may ask for up to the
+default limit's million samples (seconds each); above this it is a quick 413."""
+open_schema = _schema(max_samples=FUZZ_MAX_SAMPLES)
+keyed_schema = _schema(api_keys=[KEY], max_samples=FUZZ_MAX_SAMPLES)
 
 _SETTINGS = settings(
     max_examples=MAX_EXAMPLES,
