@@ -79,10 +79,13 @@ async def dutch_roll_uncertainty(request: Request) -> Response:
 def _uncertainty(body: bytes, limit: int) -> Response:
     data: dict[str, Any] = _parse(_REQUEST, body)
     samples = data.pop("samples", DEFAULT_SAMPLES)
+    options = {k: data.pop(k) for k in _OPTIONS if k in data}
+    hq = data.pop("handling_qualities")
+    # The aircraft checked by drcore first (its cross-field rules are drcore's), so that a bad
+    # aircraft is a 422 whatever the number of samples, as a sweep's is whatever its points.
+    drcore.Aircraft.from_dict({**data, "handling_qualities": hq})
     if samples > limit:
         detail = f"An uncertainty request takes at most {limit} samples; got {samples}."
         raise ProblemException(too_large_problem(["body", "samples"], detail))
-    options = {k: data.pop(k) for k in _OPTIONS if k in data}
-    hq = data.pop("handling_qualities")
     result = drcore.uncertainty(data, hq, options.pop("uncertain"), samples, **options)
     return JSONResponse(dumps(result))

@@ -10,7 +10,14 @@ there: its InputError is the service's 422 naming the field.
 
 from typing import Annotated, Any, Literal, NotRequired, Required
 
-from pydantic import BeforeValidator, ConfigDict, Field, with_config
+from pydantic import (
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    WithJsonSchema,
+    with_config,
+)
 from typing_extensions import TypedDict
 
 import drcore
@@ -43,6 +50,14 @@ UncertainInput = Literal[drcore.SWEEP_PARAMETERS]  # type: ignore[valid-type]
 """The inputs that may be uncertain: every input but the control derivatives."""
 
 Correlation = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1.0, le=1.0)]
+Pair = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_]+, ?[A-Za-z_]+$", max_length=40)]
+"""A correlation's key: two input names, ``"a,b"``."""
+_PAIR_SCHEMA = {
+    "type": "object",
+    "propertyNames": {"pattern": r"^[A-Za-z_]+, ?[A-Za-z_]+$", "maxLength": 40},
+    "additionalProperties": {"type": "number", "minimum": -1.0, "maximum": 1.0},
+}
+Pairs = Annotated[dict[Pair, Correlation], WithJsonSchema(_PAIR_SCHEMA)]
 
 
 _FORMS = (("sd",), ("sd_rel",), ("low", "high"), ("half_width_rel",))
@@ -99,7 +114,7 @@ class UncertaintyRequest(Aircraft):
     ]  # fmt: skip
     correlation: NotRequired[
         Annotated[
-            list[list[Correlation]] | dict[str, Correlation],
+            list[list[Correlation]] | Pairs,
             Field(description="Of the inputs' normal scores (a Gaussian copula): a k x k "
                   "matrix over the uncertain inputs in the order given, or pairs "
                   "{'a,b': rho}, the others 0. Symmetric, unit diagonal, positive "

@@ -531,9 +531,12 @@ def uncertainty(
     inputs = _inputs(batch, uncertain)
     names = [u.name for u in inputs]
     corr = _correlation(correlation, names)
-    summary = _run(batch, inputs, corr, chosen, wanted_modes, n, the_seed)
-    first = _first_order(batch, inputs, corr, chosen)
-    return _answer(batch, inputs, corr, chosen, summary, first, n, the_seed, units is None)
+    # Spreads wide enough to overflow an input or a statistic are valid requests: what
+    # overflows is not finite, and every figure that is not finite is answered as None.
+    with np.errstate(all="ignore"):
+        summary = _run(batch, inputs, corr, chosen, wanted_modes, n, the_seed)
+        first = _first_order(batch, inputs, corr, chosen)
+        return _answer(batch, inputs, corr, chosen, summary, first, n, the_seed, units is None)
 
 
 def _run(

@@ -360,3 +360,20 @@ def test_levels_of_dask_samples_are_the_numpy_samples(jet: dict[str, Any]) -> No
         got = mc.levels_of_samples(lazy, "imperial", HQ, ["exact"])
     assert got == want
     assert got["samples"] == 3000
+
+
+@pytest.mark.parametrize(
+    "uncertain",
+    [
+        {"Cn_beta": {"sd": 1e300}},
+        {"ixx": {"sd_rel": 1e300}, "Cn_rbar": {"low": -1e300, "high": 1e300}},
+        {"airspeed": {"half_width_rel": 0.999999}, "span": {"sd": 1e-300}},
+    ],
+)
+def test_extreme_spreads_answer_nulls_not_nan_or_warnings(
+    jet: dict[str, Any], uncertain: dict[str, Any]
+) -> None:
+    """pytest turns warnings into errors: an overflow anywhere would fail this."""
+    u = drcore.uncertainty(jet, HQ, uncertain, samples=500, seed=0)
+    assert all(math.isfinite(x) for x in _walk(u))
+    assert u["samples"] == 500

@@ -88,6 +88,7 @@ DOMAIN_RULES = (
     "two different inputs",
     "each pair once",
     "matrix (the uncertain inputs in the order given)",
+    "matrix of numbers (the uncertain inputs in the order given)",
     "a symmetric matrix",
     "1 on the diagonal",
     "a positive semi-definite matrix",
@@ -123,7 +124,7 @@ def _schema(**overrides: Any) -> Any:
     return schema
 
 
-FUZZ_MAX_SAMPLES = 2000
+FUZZ_MAX_SAMPLES = 200
 """The uncertainty operation's sample limit here: a schema-valid request may ask for up to the
 default limit's million samples (seconds each); above this it is a quick 413."""
 open_schema = _schema(max_samples=FUZZ_MAX_SAMPLES)

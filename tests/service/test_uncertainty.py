@@ -104,7 +104,17 @@ async def test_samples_over_the_limit_are_a_413_naming_samples(
         ({"correlation": {"Cn_beta,Cn_rbar": 0.5}}, ["body", "correlation", "Cn_beta,Cn_rbar"]),
         (
             {"correlation": {"Cn_beta,Cl_pbar": 1.5}},
-            ["body", "correlation", "dict[str,constrained-float]", "Cn_beta,Cl_pbar"],
+            ["body", "correlation", "dict[constrained-str,constrained-float]", "Cn_beta,Cl_pbar"],
+        ),
+        (
+            {"correlation": {"Cn_beta\n  ,Cl_pbar": 0.5}},
+            [
+                "body",
+                "correlation",
+                "dict[constrained-str,constrained-float]",
+                "Cn_beta\n  ,Cl_pbar",
+                "[key]",
+            ],
         ),
         ({"samples": 0}, ["body", "samples"]),
         ({"samples": "many"}, ["body", "samples"]),
