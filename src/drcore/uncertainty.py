@@ -297,13 +297,14 @@ def wilson(k: ArrayLike, n: ArrayLike, z: float = Z95) -> tuple[F64, F64]:
 
 @njit(cache=True, error_model="numpy")
 def _chunk_moments(
-    x: np.ndarray, q: np.ndarray, mx: np.ndarray, vx: np.ndarray, cxq: np.ndarray
-) -> tuple[int, float, float]:
+    raw: np.ndarray, cols: np.ndarray, q: np.ndarray, mx: np.ndarray, vx: np.ndarray,
+    cxq: np.ndarray,
+) -> tuple[int, float, float]:  # fmt: skip
     """Over the rows where ``q`` is finite: their number, the mean of ``q`` and its sum of
-    squared deviations; the means of ``x``'s columns, their sums of squared deviations and of
-    products with ``q``'s deviations into ``mx``, ``vx``, ``cxq`` (two passes: no temporaries
-    and no sum of squares of large values)."""
-    m, k = x.shape
+    squared deviations; the means of the inputs x (``raw``'s columns ``cols``), their sums of
+    squared deviations and of products with ``q``'s deviations into ``mx``, ``vx``, ``cxq``
+    (two passes: no temporaries and no sum of squares of large values)."""
+    m, k = raw.shape[0], cols.shape[0]
     n = 0
     mq = 0.0
     for i in range(m):
@@ -311,7 +312,7 @@ def _chunk_moments(
             n += 1
             mq += q[i]
             for j in range(k):
-                mx[j] += x[i, j]
+                mx[j] += raw[i, cols[j]]
     if n == 0:
         return 0, 0.0, 0.0
     mq /= n
@@ -323,7 +324,7 @@ def _chunk_moments(
             dq = q[i] - mq
             vq += dq * dq
             for j in range(k):
-                dx = x[i, j] - mx[j]
+                dx = raw[i, cols[j]] - mx[j]
                 vx[j] += dx * dx
                 cxq[j] += dx * dq
     return n, mq, vq
@@ -341,12 +342,12 @@ class _Moments:
         self.vq = np.zeros(designs)
         self.cxq = np.zeros((designs, k))
 
-    def add(self, d: int, x: F64, q: F64) -> None:
-        """Rows ``x`` (m, k) and values ``q`` (m,) of design ``d``, the rows where ``q`` is
-        not finite left out."""
-        k = x.shape[1]
+    def add(self, d: int, raw: F64, cols: NDArray[np.int64], q: F64) -> None:
+        """Design ``d``'s samples: their inputs ``raw`` (m, fields), the uncertain ones in
+        columns ``cols``, and values ``q`` (m,); the rows where ``q`` is not finite left out."""
+        k = cols.shape[0]
         mxb, vxb, cxqb = np.zeros(k), np.zeros(k), np.zeros(k)
-        nb, mqb, vqb = _chunk_moments(x, q, mxb, vxb, cxqb)
+        nb, mqb, vqb = _chunk_moments(raw, cols, q, mxb, vxb, cxqb)
         if nb == 0:
             return
         na = self.n[d]
@@ -558,6 +559,11 @@ def _run(
     factor = _factor(corr)
     streams = np.random.SeedSequence(seed).spawn(-(-n // CHUNK))
     columns = [u.column for u in inputs]
+    cols = np.array(columns, dtype=np.int64)
+    # Each input's value is low + scale * score: the mean and sd of a normal (its score), the
+    # low bound and width of a uniform (its score's probability).
+    low = np.stack([u.a for u in inputs], axis=1)
+    scale = np.stack([u.b if u.kind == "normal" else u.b - u.a for u in inputs], axis=1)
     # The rows of one kernel call, reused: the nominal designs' rows are written once per
     # group of designs, and only the uncertain inputs' columns per chunk of samples.
     rows = min(CHUNK, n) * max(1, min(designs, CHUNK // min(CHUNK, n)))
@@ -588,25 +594,31 @@ def _run(
                 imperial = np.repeat(batch.imperial[d0:d1], m)
                 hq = None if batch.hq is None else np.repeat(batch.hq[d0:d1], m, axis=0)
                 filled = (d0, d1, m)
-            x = np.empty((g, m, k))
-            for j, u in enumerate(inputs):
-                a, b = u.a[d0:d1, None], u.b[d0:d1, None]
-                scale = b if u.kind == "normal" else b - a
-                np.multiply(scale, scores[None, :, j], out=x[:, :, j])
-                x[:, :, j] += a
-                raw[:, :, u.column] = x[:, :, j]
+            _fill(raw, scores, low[d0:d1], scale[d0:d1], cols)
             sol = solve(raw.reshape(g * m, -1), given.reshape(g * m, -1), imperial, methods,
                         outputs, hq)  # fmt: skip
-            _gather(sol, gathered, x, d0, g, m, start, invalid)
+            _gather(sol, gathered, raw, cols, d0, g, m, start, invalid)
     return gathered, invalid
 
 
+@njit(cache=True, error_model="numpy")
+def _fill(
+    raw: np.ndarray, scores: np.ndarray, low: np.ndarray, scale: np.ndarray, cols: np.ndarray
+) -> None:
+    """The uncertain inputs of ``raw`` (designs, m, fields): input j of design t, sample i is
+    ``low[t, j] + scale[t, j] * scores[i, j]``, in column ``cols[j]``."""
+    for t in range(raw.shape[0]):
+        for i in range(raw.shape[1]):
+            for j in range(cols.shape[0]):
+                raw[t, i, cols[j]] = low[t, j] + scale[t, j] * scores[i, j]
+
+
 def _gather(
-    sol: Solution, gathered: dict[str, _Mode], x: F64, d0: int, g: int, m: int, start: int,
-    invalid: NDArray[np.int64],
+    sol: Solution, gathered: dict[str, _Mode], raw: F64, cols: NDArray[np.int64], d0: int,
+    g: int, m: int, start: int, invalid: NDArray[np.int64],
 ) -> None:  # fmt: skip
-    """One kernel call's rows (``g`` designs of ``m`` samples, the samples' uncertain inputs
-    ``x`` (g, m, k)) into what each mode gathers."""
+    """One kernel call's rows (``g`` designs of ``m`` samples, their inputs ``raw`` (g, m,
+    fields), the uncertain ones in columns ``cols``) into what each mode gathers."""
     valid = (sol.status == 0).reshape(g, m)
     everywhere = bool(valid.all())
     n_valid = valid.sum(axis=1)
@@ -628,7 +640,7 @@ def _gather(
                 valid, col, np.nan)  # fmt: skip
         q = mode.values[0][d0 : d0 + g, start : start + m]
         for t in range(g):
-            mode.moments.add(d0 + t, x[t], q[t])
+            mode.moments.add(d0 + t, raw[t], cols, q[t])
 
 
 def _copula_pearson(corr: F64, inputs: list[_Input]) -> F64:
