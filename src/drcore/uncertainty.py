@@ -256,12 +256,20 @@ def _correlation(correlation: Any, names: list[str]) -> F64:
 
 
 def _factor(c: F64) -> F64 | None:
-    """L with L L^T = c (None: the identity); by eigenvectors, which a semi-definite c (a
-    correlation of exactly 1) has too, where a Cholesky factor does not."""
-    if np.array_equal(c, np.eye(c.shape[0])):
+    """The lower-triangular L with L L^T = c, nearly (None: c is the identity).
+
+    A Cholesky factor is unique, so that one seed gives the same samples on every machine to
+    rounding (eigenvectors, which LAPACK may return rotated or signed differently on another
+    CPU's kernels, would not). A semi-definite c (a correlation of exactly 1), which has none,
+    is first moved into the definite ones by the tolerance it was checked to, and every c the
+    same way (so that no path turns on whether a factor exists): (c + e I) / (1 + e), with
+    e = 2 k :data:`_TOL`, correlations shrunk by a factor 1 - e at most.
+    """
+    k = c.shape[0]
+    if np.array_equal(c, np.eye(k)):
         return None
-    w, v = np.linalg.eigh(c)
-    out: F64 = v * np.sqrt(np.clip(w, 0.0, None))
+    e = 2.0 * k * _TOL
+    out: F64 = np.linalg.cholesky((c + e * np.eye(k)) / (1.0 + e))
     return out
 
 

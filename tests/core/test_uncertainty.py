@@ -222,7 +222,7 @@ def test_a_correlation_of_one_makes_two_inputs_one(jet: dict[str, Any]) -> None:
     u = drcore.uncertainty(jet, HQ, unc, samples=2000, seed=0, methods=["exact"],
                            correlation={"Cn_rbar,Cn_beta": 1.0})  # fmt: skip
     drivers = u["methods"]["exact"]["dutch_roll"]["drivers"]
-    assert drivers["Cn_rbar"] == pytest.approx(0.5, abs=1e-6)
+    assert drivers["Cn_rbar"] == pytest.approx(0.5, abs=1e-5)
     assert u["correlation"] == [[1.0, 1.0], [1.0, 1.0]]
 
 
