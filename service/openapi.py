@@ -38,6 +38,7 @@ _COMPONENTS: dict[str, Any] = {
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
     "UncertaintyRequest": schemas.UncertaintyRequest,
+    "YawDamperRequest": schemas.YawDamperRequest,
     "Problem": schemas.Problem,
     "OtherMode": schemas.OtherMode,  # no longer referred to (SingleMode, CoupledMode); kept
 }

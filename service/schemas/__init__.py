@@ -82,6 +82,14 @@ from service.schemas.uncertainty import UncertaintyMethod as UncertaintyMethod
 from service.schemas.uncertainty import UncertaintyRequest as UncertaintyRequest
 from service.schemas.uncertainty import UncertaintyResult as UncertaintyResult
 from service.schemas.uncertainty import UncertaintyWarning as UncertaintyWarning
+from service.schemas.yaw_damper import YawDamperClosedMode as YawDamperClosedMode
+from service.schemas.yaw_damper import YawDamperDutchRoll as YawDamperDutchRoll
+from service.schemas.yaw_damper import YawDamperLevels as YawDamperLevels
+from service.schemas.yaw_damper import YawDamperLocus as YawDamperLocus
+from service.schemas.yaw_damper import YawDamperModes as YawDamperModes
+from service.schemas.yaw_damper import YawDamperRequest as YawDamperRequest
+from service.schemas.yaw_damper import YawDamperResult as YawDamperResult
+from service.schemas.yaw_damper import YawDamperTarget as YawDamperTarget
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -157,4 +165,12 @@ __all__ = [
     "UncertaintyRequest",
     "UncertaintyResult",
     "UncertaintyWarning",
+    "YawDamperClosedMode",
+    "YawDamperDutchRoll",
+    "YawDamperLevels",
+    "YawDamperLocus",
+    "YawDamperModes",
+    "YawDamperRequest",
+    "YawDamperResult",
+    "YawDamperTarget",
 ]

@@ -166,6 +166,9 @@ async def test_the_client_twins(jet: dict[str, Any]) -> None:
             await remote.uncertainty(jet, HQ, {"Cn_beta": {"sd": -1.0}}, samples=10)
         assert err.value.status == 422
         assert err.value.errors[0]["loc"] == ["body", "uncertain", "Cn_beta", "sd"]
+        with pytest.raises(drcore.InputError) as refused:  # columns of designs: in process only
+            await remote.uncertainty({"span": [1.0]}, HQ, UNCERTAIN, units="imperial")
+        assert refused.value.param == "units"
 
 
 async def test_a_body_over_the_single_aircraft_limit_is_a_413_unread(
