@@ -215,6 +215,7 @@ class UncertaintyResult(TypedDict):
     seed: int
     invalid_samples: int
     uncertain: dict[str, ResolvedDistribution]
+    standard: Annotated[str, Field(description="The requirement set's name.")]
     correlation: list[list[float]]
     interval: Literal["wilson"]
     quantiles: Annotated[list[float], Field(examples=[list(QUANTILES)])]

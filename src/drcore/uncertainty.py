@@ -500,7 +500,8 @@ def uncertainty(
     Returns
     -------
     dict
-        ``samples``, ``seed``, ``invalid_samples`` (samples failing the input checks, left out),
+        ``samples``, ``seed``, ``invalid_samples`` (samples failing the input checks, left
+        out), ``standard`` (the requirement set's name, per design with ``units``),
         ``uncertain`` (each distribution as resolved), ``correlation`` (the matrix),
         ``interval`` (``"wilson"``), ``quantiles`` (their probabilities), ``methods``
         (``{method: {"dutch_roll": mode}}``), ``roll``, ``spiral``, ``roll_spiral`` and
@@ -604,7 +605,7 @@ def _run(
                 filled = (d0, d1, m)
             _fill(raw, scores, low[d0:d1], scale[d0:d1], cols)
             sol = solve(raw.reshape(g * m, -1), given.reshape(g * m, -1), imperial, methods,
-                        outputs, hq)  # fmt: skip
+                        outputs, hq, batch.standards)  # fmt: skip
             _gather(sol, gathered, raw, cols, d0, g, m, start, invalid)
     return gathered, invalid
 
@@ -673,7 +674,8 @@ def _first_order(
     if not sensitive or any(u.name not in GRADIENT_INPUTS for u in inputs):
         return {}
     wanted = [f"{m}.d.damping_ratio.{u.name}" for m in sensitive for u in inputs]
-    sol = solve(batch.raw, batch.given, batch.imperial, sensitive, wanted, batch.hq)
+    sol = solve(batch.raw, batch.given, batch.imperial, sensitive, wanted, batch.hq,
+                batch.standards)  # fmt: skip
     sd = np.stack([u.sd() for u in inputs], axis=1)  # (designs, k)
     pearson = _copula_pearson(corr, inputs)
     out: dict[str, tuple[F64, F64]] = {}
@@ -772,6 +774,9 @@ def _answer(
         "quantiles": list(QUANTILES),
         "methods": {m: {} for m in methods},
     }
+    assert batch.hq is not None  # checked by _batch
+    names_of_sets = [batch.standards[int(p)].name for p in batch.hq[:, 3].tolist()]
+    answer["standard"] = names_of_sets[0] if single else names_of_sets
     if single:
         answer = {"name": batch.names[0], "units": batch.units[0], **answer}
     for key, mode in modes.items():
@@ -847,7 +852,8 @@ def _level_counts(
     batch = normalize(columns, units, handling_qualities=handling_qualities)
     gathered = _wanted(methods, MODES)
     outputs = [mode.level for mode in gathered.values()]
-    sol = solve(batch.raw, batch.given, batch.imperial, methods, outputs, batch.hq)
+    sol = solve(batch.raw, batch.given, batch.imperial, methods, outputs, batch.hq,
+                batch.standards)  # fmt: skip
     out: dict[str, NDArray[np.int64]] = {}
     for key, mode in gathered.items():
         level = sol.column(mode.level)

@@ -377,3 +377,21 @@ def test_extreme_spreads_answer_nulls_not_nan_or_warnings(
     u = drcore.uncertainty(jet, HQ, uncertain, samples=500, seed=0)
     assert all(math.isfinite(x) for x in _walk(u))
     assert u["samples"] == 500
+
+
+def test_the_requirement_set_is_the_one_asked_for(jet: dict[str, Any]) -> None:
+    """The set's name echoed, and its Levels are the ones sampled: P(Level 1) of a uniform
+    input is the fraction of a sweep judged by the same set."""
+    u = drcore.uncertainty(jet, HQ, {"Cn_rbar": {"sd": 0.01}}, samples=10, seed=0)
+    assert u["standard"] == "MIL-F-8785C"
+    hq = {**HQ, "requirements": "MIL-F-8785C (textbook)"}
+    cols = _columns(jet)
+    cols["Cn_rbar"] = np.linspace(-0.4, -0.1, 200_001)
+    swept = drcore.evaluate_columns(cols, "imperial", ["exact"], handling_qualities=hq,
+                                    fields=["hq_level"])  # fmt: skip
+    expected = float(np.mean(swept["exact"]["hq_level"].filled(0) == 1))
+    t = drcore.uncertainty(jet, hq, {"Cn_rbar": {"low": -0.4, "high": -0.1}}, samples=20_000,
+                           seed=9, methods=["exact"], modes=["dutch_roll"])  # fmt: skip
+    assert t["standard"] == "MIL-F-8785C (textbook)"
+    lo, hi = t["methods"]["exact"]["dutch_roll"]["interval_95"]["1"]
+    assert lo <= expected <= hi
