@@ -37,6 +37,7 @@ _COMPONENTS: dict[str, Any] = {
     "SensitivityRequest": schemas.SensitivityRequest,
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
+    "UncertaintyRequest": schemas.UncertaintyRequest,
     "YawDamperRequest": schemas.YawDamperRequest,
     "YawDamperColumnsRequest": schemas.YawDamperColumnsRequest,
     "RequirementsRequest": schemas.RequirementsRequest,

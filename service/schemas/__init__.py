@@ -80,6 +80,17 @@ from service.schemas.responses import SweepResult as SweepResult
 from service.schemas.responses import SweepSeries as SweepSeries
 from service.schemas.responses import SweepWarning as SweepWarning
 from service.schemas.responses import TraditionalColumns as TraditionalColumns
+from service.schemas.uncertainty import Distribution as Distribution
+from service.schemas.uncertainty import FirstOrder as FirstOrder
+from service.schemas.uncertainty import LevelIntervals as LevelIntervals
+from service.schemas.uncertainty import LevelProbabilities as LevelProbabilities
+from service.schemas.uncertainty import ModeUncertainty as ModeUncertainty
+from service.schemas.uncertainty import QuantityStatistics as QuantityStatistics
+from service.schemas.uncertainty import UncertainInput as UncertainInput
+from service.schemas.uncertainty import UncertaintyMethod as UncertaintyMethod
+from service.schemas.uncertainty import UncertaintyRequest as UncertaintyRequest
+from service.schemas.uncertainty import UncertaintyResult as UncertaintyResult
+from service.schemas.uncertainty import UncertaintyWarning as UncertaintyWarning
 from service.schemas.yaw_damper import YawDamperClosedMode as YawDamperClosedMode
 from service.schemas.yaw_damper import YawDamperColumns as YawDamperColumns
 from service.schemas.yaw_damper import YawDamperColumnsRequest as YawDamperColumnsRequest
@@ -107,6 +118,7 @@ __all__ = [
     "Components",
     "CoupledMode",
     "Derivatives",
+    "Distribution",
     "DutchRollLevel",
     "DutchRollReport",
     "DutchRollRequest",
@@ -115,6 +127,7 @@ __all__ = [
     "ExactColumns",
     "Example",
     "ExampleList",
+    "FirstOrder",
     "FreeResponse",
     "FullColumns",
     "HQRequirement",
@@ -124,11 +137,14 @@ __all__ = [
     "ImprovedColumns",
     "InertiaAxes",
     "InertiaAxesChoice",
+    "LevelIntervals",
+    "LevelProbabilities",
     "MethodBoundaries",
     "MethodColumns",
     "ModeResult",
     "ModeShape",
     "ModeShapeRequest",
+    "ModeUncertainty",
     "NeutralModes",
     "OtherMode",
     "OtherModeColumns",
@@ -139,6 +155,7 @@ __all__ = [
     "PictureFormat",
     "Problem",
     "ProblemError",
+    "QuantityStatistics",
     "RatioColumns",
     "Ratios",
     "Readiness",
@@ -164,6 +181,11 @@ __all__ = [
     "SweepSeries",
     "SweepWarning",
     "TraditionalColumns",
+    "UncertainInput",
+    "UncertaintyMethod",
+    "UncertaintyRequest",
+    "UncertaintyResult",
+    "UncertaintyWarning",
     "YawDamperClosedMode",
     "YawDamperColumns",
     "YawDamperColumnsRequest",

@@ -598,7 +598,9 @@ class SweepRange(TypedDict):
     num: Annotated[int, Field(strict=True, ge=1), BeforeValidator(_whole)]
 
 
-SweepParameter = Literal[drcore.SWEEP_PARAMETERS]  # type: ignore[valid-type]
+InputName = StrEnum("InputName", {n: n for n in drcore.SWEEP_PARAMETERS})  # type: ignore[misc]
+InputName.__doc__ = "An input of the aircraft that can be varied (every one but the controls')."
+SweepParameter = InputName
 
 _SWEEP_LIST = TypeAdapter(Annotated[list[FiniteNumber], Field(min_length=1)])
 _SWEEP_RANGE = TypeAdapter(SweepRange)

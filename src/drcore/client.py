@@ -15,6 +15,7 @@ line::
     engine.sweep(aircraft, "ixx", values)
     engine.sensitivity(aircraft, ["Cn_beta"])
     engine.mode_shape(aircraft), engine.response(aircraft), engine.examples()
+    engine.uncertainty(aircraft, hq, {"Cn_beta": {"sd_rel": 0.3}})  # P(Level) by Monte Carlo
 
 Every public function of :mod:`drcore` (``drcore.__all__``) has its twin here, with the same
 signature (``tests/core/test_client.py`` walks ``drcore.__all__`` and fails on a missing
@@ -106,6 +107,7 @@ _BATCH = f"{_PREFIX}/batch"
 _YAW_DAMPER_COLUMNS = f"{_PREFIX}/yaw-damper/columns"
 _EXAMPLES = "/v1/examples"
 _SVG = "image/svg+xml"
+_UNCERTAINTY = f"{_PREFIX}/uncertainty"
 _LIMIT = re.compile(r"at most (\d+) aircraft")
 _RETRIED_STATUS = frozenset((502, 503, 504))
 _RETRIED = (httpx.NetworkError, httpx.TimeoutException, httpx.RemoteProtocolError)
@@ -594,6 +596,30 @@ class _Base:
         if handling_qualities is not None:  # an aircraft's own wins, as in the library
             body.setdefault("handling_qualities", dict(handling_qualities))
         return self._plan_single(f"{_PREFIX}/yaw-damper", body)
+
+    def _plan_uncertainty(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int,
+        seed: int | None,
+        correlation: Sequence[Sequence[float]] | Mapping[str, float] | None,
+        methods: Iterable[str] | str,
+        modes: Iterable[str] | str | None,
+        units: str | Sequence[str] | NDArray[Any] | None,
+    ) -> _Plan[Any]:
+        if units is not None:  # the service's operation takes one aircraft
+            raise InputError("units", "None over HTTP (columns of designs: drcore.uncertainty "
+                             "in process)", repr(units)[:60])  # fmt: skip
+        body = {**_aircraft(aircraft), "uncertain": dict(uncertain), "samples": samples,
+                "methods": _methods(methods)}  # fmt: skip
+        if handling_qualities is not None:
+            body["handling_qualities"] = dict(handling_qualities)
+        for key, value in (("seed", seed), ("correlation", correlation), ("modes", modes)):
+            if value is not None:
+                body[key] = [value] if key == "modes" and isinstance(value, str) else value
+        return self._plan_single(_UNCERTAINTY, body)
 
     def _plan_sweep(
         self,
@@ -1312,6 +1338,30 @@ class Client(_Base):
         result: dict[str, Any] = self._run(lambda: self._plan_requirements(*args))
         return result
 
+    def uncertainty(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int = 100_000,
+        seed: int | None = None,
+        *,
+        correlation: Sequence[Sequence[float]] | Mapping[str, float] | None = None,
+        methods: Iterable[str] | str = DEFAULT_METHODS,
+        modes: Iterable[str] | str | None = None,
+        units: str | Sequence[str] | NDArray[Any] | None = None,
+    ) -> dict[str, Any]:
+        """:func:`drcore.uncertainty` over HTTP, for one aircraft (``units``, columns of
+        designs, is refused: the service's operation takes one; at most the server's
+        ``DRCORE_MAX_SAMPLES`` samples)."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_uncertainty(aircraft, handling_qualities, uncertain, samples, seed,
+                                          correlation, methods, modes, units)  # fmt: skip
+
+        result: dict[str, Any] = self._run(plan)
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -1682,4 +1732,26 @@ class AsyncClient(_Base):
         """:meth:`Client.requirements`, awaited."""
         args = (aircraft, handling_qualities, parameters, methods)
         result: dict[str, Any] = await self._run(lambda: self._plan_requirements(*args))
+        return result
+
+    async def uncertainty(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int = 100_000,
+        seed: int | None = None,
+        *,
+        correlation: Sequence[Sequence[float]] | Mapping[str, float] | None = None,
+        methods: Iterable[str] | str = DEFAULT_METHODS,
+        modes: Iterable[str] | str | None = None,
+        units: str | Sequence[str] | NDArray[Any] | None = None,
+    ) -> dict[str, Any]:
+        """:meth:`Client.uncertainty`, awaited."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_uncertainty(aircraft, handling_qualities, uncertain, samples, seed,
+                                          correlation, methods, modes, units)  # fmt: skip
+
+        result: dict[str, Any] = await self._run(plan)
         return result

@@ -486,6 +486,26 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
             ((light, {"p_deg_s": 2.0, "phi_deg": -1.0}, 3.0, 7, "full"), {}),
         ],
         "examples": [((), {})],
+        "uncertainty": [
+            (
+                (jet, {"class": "III", "category": "B"}, {"Cn_rbar": {"sd_rel": 0.3}}),
+                {"samples": 2000, "seed": 1},
+            ),
+            (
+                (
+                    light,
+                    HQ,
+                    {"Cn_beta": {"low": 0.05, "high": 0.1}, "ixx": {"sd_rel": 0.1}},
+                    500,
+                    7,
+                ),
+                {
+                    "correlation": [[1.0, 0.4], [0.4, 1.0]],
+                    "methods": "exact",
+                    "modes": ["dutch_roll", "roll"],
+                },
+            ),
+        ],
         "yaw_damper": [
             ((jet_c,), {"gain": 0.05}),
             (

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import get_args
 
 import pytest
 
@@ -47,7 +46,7 @@ def test_the_service_schema_is_the_tables() -> None:
     schemas = pytest.importorskip("service.schemas")
     top = [k for k in schemas.Aircraft.__annotations__ if k in RAW]
     assert top == list(input_table.TOP_FIELDS)
-    assert set(get_args(schemas.SweepParameter)) == set(RAW) - set(input_table.CONTROLS)
+    assert {p.value for p in schemas.SweepParameter} == set(RAW) - set(input_table.CONTROLS)
     for name in input_table.TOP_FIELDS:
         text = schemas.Aircraft.__annotations__[name]
         assert input_table.by_name(name).meaning in str(text), name

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, get_args
+from typing import Any
 
 import pytest
 from pydantic import TypeAdapter
@@ -23,7 +23,7 @@ def test_method_names() -> None:
 
 
 def test_sweep_parameters() -> None:
-    assert set(get_args(schemas.SweepParameter)) == set(drcore.SWEEP_PARAMETERS)
+    assert tuple(p.value for p in schemas.SweepParameter) == drcore.SWEEP_PARAMETERS
 
 
 def test_aircraft_fields() -> None:
