@@ -24,6 +24,7 @@ from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
 from service.routes import docs, dutch_roll, examples, health, metrics, yaw_damper
 from service.security import ApiKeyMiddleware, document_security
+from service.startup import SelfCheck
 
 __all__ = ["app", "create_app"]
 
@@ -62,7 +63,12 @@ _BOUNDED_ROUTES = ("/v1/dutch-roll/batch", "/v1/dutch-roll/sweep", "/v1/dutch-ro
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(
     "The evaluation did not finish within the compute bound of one request, or the server "
-    "holds as many unread answers as it has room for (with Retry-After)."
+    "holds as many unread answers as it has room for, or its numerical core is still compiling "
+    "at start-up (with Retry-After)."
+)
+_STARTING = problem_response(
+    "The service is starting and its numerical core was still compiling when the compute bound "
+    "of the request ran out (with Retry-After)."
 )
 _NOT_JSON = problem_response("The body is not JSON (Content-Type application/json or +json).")
 
@@ -73,6 +79,7 @@ def _document_operations(document: dict[str, Any]) -> None:
     for path in (p for p, ops in paths.items() if "post" in ops):  # every route with a body
         paths[path]["post"]["responses"]["408"] = _TIMED_OUT_BODY
         paths[path]["post"]["responses"]["415"] = _NOT_JSON
+        paths[path]["post"]["responses"]["503"] = _STARTING
     for path in _BOUNDED_ROUTES:
         paths[path]["post"]["responses"]["503"] = _OVER_BOUND
     document_security(document, _UNAUTHORIZED)
@@ -85,6 +92,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     # unauthorized request is refused before its body is read; then every rule of the request
     # itself, in one layer (service.middleware).
     budget = ResponseBudget(settings.response_buffer_bytes, settings.response_wait_s)
+    # The kernel compiles (or loads) in a thread of its own, so that the server listens at once.
+    startup = SelfCheck(health.self_check)
     middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
         middleware.append(
@@ -106,6 +115,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             budget=budget,
             max_body_bytes=settings.max_body_bytes,
             body_timeout_s=settings.body_timeout_s,
+            startup=startup,
+            startup_wait_s=settings.request_timeout_s,
             path_limits=dict.fromkeys(
                 dutch_roll.SINGLE_AIRCRAFT_PATHS + yaw_damper.PATHS,
                 dutch_roll.SINGLE_AIRCRAFT_BYTES,
@@ -117,10 +128,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        app.state.ready = health.self_check()
+        app.state.ready = False
+        startup.start(lambda passed: setattr(app.state, "ready", passed))
         try:
             yield
         finally:
+            startup.stop()
             app.state.ready = False
             compute.close()
 
@@ -147,6 +160,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.compute = compute
     app.state.response_budget = budget
     app.state.ready = None  # not yet checked: /readyz checks on first call without a lifespan
+    app.state.self_check = startup
     install_handlers(app)
     for module in (dutch_roll, yaw_damper, examples, health, metrics, docs):
         app.include_router(module.router)

@@ -32,6 +32,7 @@ from service.budget import (
 from service.connection import CONNECTION
 from service.errors import internal_problem, problem, too_large_problem
 from service.responses import ProblemResponse
+from service.startup import RETRY_AFTER_S, SelfCheck
 
 __all__ = ["RequestMiddleware"]
 
@@ -90,7 +91,10 @@ class RequestMiddleware:
     3. **type**: a ``POST`` to one of ``post_paths`` whose ``Content-Type`` is not JSON is a 415
        before its body is read (a browser page can post ``text/plain``, a form or an untyped
        body to another origin without a CORS preflight, but not ``application/json``);
-    4. **budget**: a ``POST`` whose body may be over :data:`SMALL_BODY_BYTES` waits, before its
+    4. **start-up**: a ``POST`` that arrives while the numerical core is still compiling
+       (``startup`` running) waits for it, up to ``startup_wait_s``, without holding the event
+       loop; then a 503 problem with ``Retry-After``;
+    5. **budget**: a ``POST`` whose body may be over :data:`SMALL_BODY_BYTES` waits, before its
        body is read, until the answer its declared size would have fits beside the answers
        held and the bodies arriving (up to the budget's ``wait_s``; then a 503 problem with
        ``Retry-After``). While its body arrives it counts in ``budget.arriving`` for
@@ -98,16 +102,16 @@ class RequestMiddleware:
        announces 60 MB and sends one byte counts 12 bytes). Its evaluation is charged its
        expected answer when admitted (:func:`service.budget.reserve_answer`), once the body is
        in, where only the answers held count: no body waits on another;
-    5. **time**: a body not all arrived within ``body_timeout_s`` of the head is a 408 problem
+    6. **time**: a body not all arrived within ``body_timeout_s`` of the head is a 408 problem
        (``Connection: close``); a client that shut down its sending side with the body
        incomplete is dropped (:mod:`service.connection`);
-    6. **HEAD** is served as ``GET`` without a body;
-    7. **backpressure**: a response body over :data:`CHUNK_BYTES` is handed to the server a
+    7. **HEAD** is served as ``GET`` without a body;
+    8. **backpressure**: a response body over :data:`CHUNK_BYTES` is handed to the server a
        piece at a time, each once the client has taken the earlier ones (uvicorn waits for its
        buffer to drain before a write while it is over the high-water mark), so a client that
        does not read holds a piece or two, and a streamed answer's next block is not made
        until the client has taken this one;
-    8. **the last line**: an exception no handler took is a bare 500 problem, logged with its
+    9. **the last line**: an exception no handler took is a bare 500 problem, logged with its
        traceback; the client sees nothing of what failed (after the response has started, the
        server drops the connection).
     """
@@ -120,8 +124,12 @@ class RequestMiddleware:
         max_body_bytes: int,
         body_timeout_s: float = 60.0,
         path_limits: Mapping[str, int] | None = None,
+        startup: SelfCheck | None = None,
+        startup_wait_s: float = 30.0,
     ) -> None:
         self.app = app
+        self.startup = startup
+        self.startup_wait_s = startup_wait_s
         self.post_paths = post_paths
         self.budget = budget
         self.max_body_bytes = max_body_bytes
@@ -158,6 +166,17 @@ class RequestMiddleware:
         method = scope["method"]
         if method == "POST" and scope["path"] in self.post_paths and not _is_json(content_type):
             await self._not_json(scope, receive, send, content_type)
+            return
+        startup = self.startup
+        # While the kernel compiles, a request evaluated on the event loop would wait there for
+        # it and stall every other (the probes too): it waits here instead.
+        if (
+            method == "POST"
+            and startup is not None
+            and startup.running
+            and not await startup.wait(self.startup_wait_s)
+        ):
+            await self._starting(scope, receive, send)
             return
         state = scope.get("state")
         if state is None:
@@ -287,6 +306,14 @@ class RequestMiddleware:
         # The rest of the body is left unread: the server closes the connection after answering.
         body = too_large_problem(["body"], detail)
         await _answer(scope, receive, send, 413, body, Connection="close")
+
+    async def _starting(self, scope: Scope, receive: Receive, send: Send) -> None:
+        detail = (
+            "The service is starting: its numerical core is still being compiled "
+            f"({self.startup_wait_s:g} s after this request arrived)."
+        )
+        body = problem(503, "not-ready", "Service Unavailable", detail)
+        await _answer(scope, receive, send, 503, body, **{"Retry-After": str(RETRY_AFTER_S)})
 
     async def _timed_out(self, scope: Scope, receive: Receive, send: Send) -> None:
         logger.warning(

@@ -12,6 +12,7 @@ from service import schemas
 from service.errors import problem
 from service.openapi import problem_response
 from service.responses import JSONResponse, ProblemResponse, dumps
+from service.startup import RETRY_AFTER_S, SelfCheck
 
 __all__ = ["router", "self_check"]
 
@@ -34,10 +35,16 @@ def self_check() -> bool:
 
 
 def is_ready(app: FastAPI) -> bool:
-    """The application has passed its self-check (at startup, or now) and is not stopping."""
+    """The application has passed its self-check (started by the lifespan, or now when there
+    was none) and is not stopping."""
     if getattr(app.state, "ready", None) is None:
         app.state.ready = self_check()
     return bool(app.state.ready)
+
+
+def _starting(app: FastAPI) -> bool:
+    check: SelfCheck | None = getattr(app.state, "self_check", None)
+    return check is not None and check.running
 
 
 @router.get(
@@ -64,7 +71,16 @@ async def readyz(request: Request) -> Response:
     """``{"status": "ready"}`` once the numerical core has passed its self-check (the paper's
     jet transport, evaluated at startup) and until the server begins to stop; a 503 problem
     otherwise. Never asks for an API key."""
+    # While the kernel compiles (a first start) or loads, the server already listens: the
+    # 503 says which, with Retry-After.
     if is_ready(request.app):
         return JSONResponse(_READY)
-    detail = "The service is not ready: it is starting or stopping, or its self-check failed."
-    return ProblemResponse(problem(503, "not-ready", "Service Unavailable", detail), 503)
+    if _starting(request.app):
+        detail = (
+            "The service is starting: its numerical core is being compiled (on a first start, "
+            "tens of seconds) or loaded from its cache."
+        )
+    else:
+        detail = "The service is not ready: it is stopping, or its self-check failed."
+    headers = {"Retry-After": str(RETRY_AFTER_S)}
+    return ProblemResponse(problem(503, "not-ready", "Service Unavailable", detail), 503, headers)

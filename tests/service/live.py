@@ -72,7 +72,8 @@ class LiveServer:
         self.proc: subprocess.Popen[bytes] | None = None
 
     def start(self, timeout: float = 30.0) -> LiveServer:
-        """Start it and wait until every worker answers ``/healthz``."""
+        """Start it and wait until every worker is ready (``/readyz``: the server listens, and
+        answers ``/healthz``, before its kernel is loaded)."""
         command = [sys.executable, "-m", "service", "--host", "127.0.0.1", "--port"]
         command += [str(self.port), "--workers", str(self.workers)]
         self.proc = subprocess.Popen(
@@ -83,15 +84,26 @@ class LiveServer:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"the server exited with {self.proc.returncode}:\n{self.log()}")
             with contextlib.suppress(httpx.TransportError):
-                up = httpx.get(f"{self.base}/healthz", timeout=2).status_code == 200
-                if up and (self.workers == 1 or len(self.pids()) > self.workers):
+                if self._ready() and (self.workers == 1 or len(self.pids()) > self.workers):
                     break
             if time.monotonic() > deadline:
                 raise RuntimeError(f"the server did not come up within {timeout} s:\n{self.log()}")
             time.sleep(0.1)
         if self.workers > 1:
-            time.sleep(0.5)  # the last worker to start may not have finished its startup
+            # Whichever worker took the connection was ready: ask until fresh connections,
+            # which the workers share, find every one of them so.
+            ready = 0
+            while ready < 4 * self.workers:
+                ready = ready + 1 if self._ready() else 0
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"a worker was not ready within {timeout} s")
+                time.sleep(0.05)
         return self
+
+    def _ready(self) -> bool:
+        with contextlib.suppress(httpx.TransportError):
+            return httpx.get(f"{self.base}/readyz", timeout=2).status_code == 200
+        return False
 
     def pids(self) -> list[int]:
         """The server's processes: the main one and its workers (and their helpers)."""

@@ -187,8 +187,82 @@ async def test_the_lifespan_checks_at_startup_and_unreadies_at_shutdown() -> Non
     app = create_app(Settings())
     assert app.state.ready is None
     async with app.router.lifespan_context(app):
+        assert app.state.self_check.join(timeout=120) is True
         assert app.state.ready is True
     assert app.state.ready is False
+
+
+class _SlowCheck:
+    """A self-check that takes as long as the test says (the kernel compiling)."""
+
+    def __init__(self) -> None:
+        self.release = threading.Event()
+        self.calls = 0
+
+    def __call__(self) -> bool:
+        self.calls += 1
+        assert self.release.wait(30)
+        return True
+
+
+def _serve_during_startup(
+    monkeypatch: pytest.MonkeyPatch, **settings: Any
+) -> tuple[Any, _SlowCheck]:
+    from service.config import Settings
+    from service.main import create_app
+    from service.routes import health
+
+    check = _SlowCheck()
+    monkeypatch.setattr(health, "self_check", check)
+    return create_app(Settings(**settings)), check
+
+
+async def test_the_server_answers_while_the_core_compiles(
+    monkeypatch: pytest.MonkeyPatch, jet: dict[str, Any]
+) -> None:
+    """The lifespan returns at once: /healthz 200 and /readyz 503 with Retry-After while the
+    self-check (the kernel's compile on a first start) runs; a POST meanwhile waits for it off
+    the event loop (the probes still answer) and is then evaluated; /readyz 200 after."""
+    app, check = _serve_during_startup(monkeypatch)
+    transport = httpx.ASGITransport(app=app)
+    async with (
+        app.router.lifespan_context(app),
+        httpx.AsyncClient(transport=transport, base_url="http://t") as client,
+    ):
+        assert check.calls == 1
+        assert (await client.get("/healthz")).status_code == 200
+        starting = await client.get("/readyz")
+        problem = assert_problem(starting, 503)
+        assert starting.headers["retry-after"] == "1"
+        assert problem["type"].endswith("not-ready") and "starting" in problem["detail"]
+        post = asyncio.ensure_future(client.post("/v1/dutch-roll", json=jet))
+        await asyncio.sleep(0.2)
+        assert not post.done()  # waiting for the core...
+        assert (await client.get("/healthz")).status_code == 200  # ...not holding the loop
+        check.release.set()
+        answer = await asyncio.wait_for(post, 30)
+        assert answer.status_code == 200
+        assert answer.json()["methods"]["exact"]["eigenvalue"]["re"] < 0
+        assert (await client.get("/readyz")).json() == {"status": "ready"}
+    assert check.calls == 1
+
+
+async def test_a_post_waits_for_the_core_up_to_the_compute_bound(
+    monkeypatch: pytest.MonkeyPatch, jet: dict[str, Any]
+) -> None:
+    app, check = _serve_during_startup(monkeypatch, request_timeout_s=0.2)
+    transport = httpx.ASGITransport(app=app)
+    try:
+        async with (
+            app.router.lifespan_context(app),
+            httpx.AsyncClient(transport=transport, base_url="http://t") as client,
+        ):
+            refused = await client.post("/v1/dutch-roll", json=jet)
+            problem = assert_problem(refused, 503)
+            assert refused.headers["retry-after"] == "1"
+            assert problem["type"].endswith("not-ready") and "compiled" in problem["detail"]
+    finally:
+        check.release.set()
 
 
 # -- metrics --------------------------------------------------------------------------------

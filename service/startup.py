@@ -1,0 +1,81 @@
+"""The numerical core's self-check at start-up, in a thread of its own.
+
+With an empty numba cache the first :func:`drcore.warmup` compiles the kernel (seconds to tens
+of seconds); with a warm one it loads it (well under a second). Run in the lifespan itself, it
+would keep the server from listening until it is done: no ``/healthz`` either, and an
+orchestrator would restart a process that is only compiling. So the lifespan starts it here and
+returns at once: ``/healthz`` answers 200 from the first moment, ``/readyz`` 503 (with
+``Retry-After``) until the check has passed, and a ``POST`` that arrives meanwhile waits for it
+off the event loop (:class:`service.middleware.RequestMiddleware`) rather than compile on the
+loop and stall every other request behind it.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+from collections.abc import Callable
+from concurrent.futures import Future
+
+__all__ = ["RETRY_AFTER_S", "SelfCheck"]
+
+RETRY_AFTER_S = 1
+"""The ``Retry-After`` (seconds) of an answer refused while the core is not ready."""
+
+
+class SelfCheck:
+    """``check()`` run once in a daemon thread; its answer (a bool) when it is done."""
+
+    def __init__(self, check: Callable[[], bool]) -> None:
+        self._check = check
+        self._future: Future[bool] | None = None
+        self._stopped = False
+
+    def start(self, on_done: Callable[[bool], None]) -> None:
+        """Start the check (once; a second call does nothing). ``on_done(passed)`` is called in
+        its thread when it finishes, unless :meth:`stop` was called first: the application's
+        readiness follows it."""
+        if self._future is not None:
+            return
+        future: Future[bool] = Future()
+        self._future = future
+
+        def run() -> None:
+            try:
+                passed = bool(self._check())
+            except Exception:  # the check says False for its own failures; anything else too
+                passed = False
+            if not self._stopped:
+                on_done(passed)
+            future.set_result(passed)
+
+        threading.Thread(target=run, name="drcore-self-check", daemon=True).start()
+
+    def stop(self) -> None:
+        """The server is stopping: a check still running no longer changes the readiness."""
+        self._stopped = True
+
+    @property
+    def running(self) -> bool:
+        """Started and not yet finished."""
+        return self._future is not None and not self._future.done()
+
+    def join(self, timeout: float | None = None) -> bool | None:
+        """Wait (blocking) up to ``timeout`` s; the answer, or None if not done by then."""
+        if self._future is None:
+            return None
+        try:
+            return self._future.result(timeout)
+        except TimeoutError:
+            return None
+
+    async def wait(self, timeout: float) -> bool:
+        """Wait (on the event loop, without blocking it) up to ``timeout`` s for a running
+        check; True when it is not running any more."""
+        if self._future is None or self._future.done():
+            return True
+        try:
+            await asyncio.wait_for(asyncio.shield(asyncio.wrap_future(self._future)), timeout)
+        except TimeoutError:
+            return False
+        return True
