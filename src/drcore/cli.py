@@ -2,7 +2,8 @@
 
 The JSON is the HTTP request shape (AVL's derivative names and body-axis inertias included);
 ``--avl case.st`` takes the derivatives (and Sref, Bref, Alpha where the JSON lacks them) from
-AVL's stability-derivative output instead.
+AVL's stability-derivative output instead; ``--machupx derivatives.json`` takes them from
+MachUpX's derivatives (its stability-axis keys, :mod:`drcore.machupx`), and says so.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import evaluate, evaluate_batch, evaluate_batch_blocks
 from drcore.input_table import INPUTS
 from drcore.inputs import suggest
+from drcore.machupx import MACHUPX_KEYS, merge_machupx, read_machupx
 from drcore.outputs import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
 
@@ -198,6 +200,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         "converted to per radian",
     )
     parser.add_argument(
+        "--machupx",
+        metavar="JSON_FILE",
+        help="MachUpX's derivatives (Scene.derivatives' file, or the JSON of "
+        "stability_derivatives and damping_derivatives): its stability-axis ones (Cy_s,b ... "
+        "Cn_s,rbar, from a run with stab_frame=True); the JSON then gives no derivatives",
+    )
+    parser.add_argument(
+        "--machupx-aircraft",
+        metavar="NAME",
+        help="the aircraft of the MachUpX file to read (default: its only one)",
+    )
+    parser.add_argument(
         "--methods",
         default=None,
         help=f"comma-separated, any of {', '.join(METHODS)}; wins over a 'methods' key in the "
@@ -210,6 +224,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         "tqdm: pip install tqdm)",
     )
     args = parser.parse_args(argv)
+    if args.avl is not None and args.machupx is not None:
+        parser.error("--avl and --machupx both give the derivatives: choose one")
+    if args.machupx_aircraft is not None and args.machupx is None:
+        parser.error("--machupx-aircraft names an aircraft of the --machupx file")
     try:
         if args.file == "-":
             text = sys.stdin.read()
@@ -222,6 +240,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             with open(args.avl, encoding="utf-8") as fh:
                 st = read_avl_st(fh.read(), _control_numbers(args.avl_controls))
             items = [merge_avl(a, st) if isinstance(a, dict) else a for a in items]
+        if args.machupx is not None:
+            with open(args.machupx, encoding="utf-8") as fh:
+                mx = read_machupx(fh.read(), args.machupx_aircraft)
+            items = [merge_machupx(a, mx) if isinstance(a, dict) else a for a in items]
+            keys = ", ".join(MACHUPX_KEYS.values())
+            print(f"drcore: from {args.machupx}, MachUpX's stability-axis derivatives: {keys}",
+                  file=sys.stderr)  # fmt: skip
         if args.methods is not None:
             methods = [m.strip() for m in args.methods.split(",") if m.strip()]
         chosen = DEFAULT_METHODS if methods is None else methods
