@@ -257,28 +257,20 @@ def _row(
             need |= 2
     if need != 0:
         return need
-    _put(out, zout, slots, RATIO_BASE, i, r.Yb)
-    _put(out, zout, slots, RATIO_BASE + 1, i, r.Yp)
-    _put(out, zout, slots, RATIO_BASE + 2, i, r.Yr)
-    _put(out, zout, slots, RATIO_BASE + 3, i, r.gy)
-    _put(out, zout, slots, RATIO_BASE + 4, i, r.lb)
-    _put(out, zout, slots, RATIO_BASE + 5, i, r.lp)
-    _put(out, zout, slots, RATIO_BASE + 6, i, r.lr)
-    _put(out, zout, slots, RATIO_BASE + 7, i, r.nb)
-    _put(out, zout, slots, RATIO_BASE + 8, i, r.np)
-    _put(out, zout, slots, RATIO_BASE + 9, i, r.nr)
-    _put(out, zout, slots, RATIO_BASE + 10, i, r.ts)
+    ratios = (r.Yb, r.Yp, r.Yr, r.gy, r.lb, r.lp, r.lr, r.nb, r.np, r.nr, r.ts)
+    for j in range(len(ratios)):
+        _put(out, zout, slots, RATIO_BASE + j, i, ratios[j])
     abs_lp = abs(r.lp)
     # Only the methods with a wanted output are written (``methods`` still says which solver
     # the other modes come from).
     if methods & 1 and parts & (PART_MODE << EXACT):
-        q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
+        q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch,
                     W_COUPLED if sol_e.coupled else 0, NAN, req, parts)  # fmt: skip
     else:  # for the approximations' errors (NaN where exact did not run)
         q_e = quantities(sol_e.dutch, 1.0 / r1.ts)
     if methods & 2 and parts & (PART_MODE << TRADITIONAL):
         within = abs_lp >= traditional.VALIDITY_LIMIT
-        q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
+        q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad,
                   0 if within else W_TRAD, agrees(trad, sol_e.dutch), req, parts)  # fmt: skip
         if methods & 1:
             _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
@@ -289,7 +281,7 @@ def _row(
         warned = slots[IMPROVED * _NM + WARNINGS] >= 0
         if warned and imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
-        q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
+        q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp,
                   flags, agrees(imp, sol_e.dutch), req, parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
@@ -301,11 +293,11 @@ def _row(
         if methods & 1:
             _errors(out, zout, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
     if methods & 1 and parts & PART_SENS_EXACT:
-        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], cond, r1, sol_e.dutch, EXACT)
+        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], cond, r1, sol_e.dutch)
     if methods & 4 and parts & PART_SENS_IMPROVED:
-        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp, IMPROVED)
+        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp)
     if methods & 8 and parts & (PART_MODE << FULL):
-        _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
+        _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch,
               W_COUPLED if sol_f.coupled else 0, NAN, req, parts)  # fmt: skip
     if methods & 1:
         _other(out, zout, slots, i, r1, sol_e)
@@ -382,7 +374,9 @@ def _unset(
             _unset_column(k, real, cplx, missing, missing_c, anywhere)
     else:
         for k in prange(columns):
-            _unset_column(k, real, cplx, missing, missing_c, anywhere)
+            # prange's index is unsigned: made int64, or _unset_column compiles twice.
+            c: int = np.int64(k)  # type: ignore[assignment]
+            _unset_column(c, real, cplx, missing, missing_c, anywhere)
 
 
 @njit(cache=True, error_model="numpy")

@@ -3,6 +3,11 @@ outputs a call wants (``slots``, from :func:`drcore.outputs.plan`), NaN where a 
 exist: a method's Dutch roll, eigenvector and warning bits (:func:`_mode`), its sensitivities,
 handling qualities and errors against exact, and the other modes. :func:`drcore.kernel._row`
 calls them for each aircraft.
+
+A compiled function called with a constant (a module's int, ``True``) is compiled again for
+that constant's literal type: the output indices and method numbers passed here are computed
+(``base + k``) or made ``np.int64`` where they would be bare constants, so that each writer is
+compiled once (bench/startup.py counts the specializations).
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ import numpy as np
 from numba import njit
 
 from drcore.outputs import (
+    _NM,
     AGREES,
     ERRORS,
     EVALUABLE,
@@ -38,8 +44,10 @@ from drcore.outputs import (
     VECTOR,
     W_DISAGREES,
     W_DIVERGENT,
+    W_IMP,
     W_NONOSC,
     W_NOT_EVALUABLE,
+    W_TRAD,
     W_VECTOR,
     WARNINGS,
     WITHIN,
@@ -89,17 +97,19 @@ def _mode(
     base: int,
     r: Ratios,
     p: Pair,
-    within: bool,
-    kind: int,
     flags: int,
     agreement: float,
     req: np.ndarray,
     parts: int,
 ) -> Quantities:
-    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own);
-    ``agreement`` is :func:`drcore.kernel.agrees` against exact (NaN for exact and full
-    themselves); the eigenvector only where ``parts`` has the method's ``PART_VECTOR`` bit
-    (``kind`` is its index in :data:`drcore.outputs.METHODS`). Returns the pair's quantities."""
+    """Write one method's Dutch-roll result and its warning bits (``flags`` and its own; the
+    method, its index in :data:`drcore.outputs.METHODS`, is ``base // _NM``, and it is within its
+    validity unless ``flags`` has its outside-validity bit); ``agreement`` is
+    :func:`drcore.kernel.agrees` against exact (NaN for exact and full themselves); the
+    eigenvector only where ``parts`` has the method's ``PART_VECTOR`` bit. Returns the pair's
+    quantities."""
+    kind = base // _NM
+    within = flags & (W_TRAD | W_IMP) == 0
     inv_ts = 1.0 / r.ts
     q = quantities(p, inv_ts)
     _put(out, zout, slots, base + EVALUABLE, i, 1.0 if p.ok else 0.0)
@@ -164,16 +174,17 @@ def _mode(
 @njit(cache=True, error_model="numpy")
 def _sensitivities(
     out: np.ndarray, zout: np.ndarray, slots: np.ndarray, base: int, i: int, x: np.ndarray,
-    cond: tuple[float, float, float], r: Ratios, p: Pair, kind: int,
+    cond: tuple[float, float, float], r: Ratios, p: Pair,
 ) -> None:  # fmt: skip
-    """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root, where wanted
-    (``cond``: the aircraft's resolved mass, density and gravity)."""
+    """d(sigma, omega_d, omega_n, zeta) / d input of the exact or improved root (the method
+    ``base // _NM``), where wanted (``cond``: the aircraft's resolved mass, density and
+    gravity)."""
     k0 = base + SENS
     d = np.empty((4, len(sensitivity.PARAMETERS)))
     g = np.zeros(9, dtype=np.complex128)
     ok = p.ok and p.oscillatory
     if ok:
-        if kind == EXACT:
+        if base // _NM == EXACT:
             ok = sensitivity.exact_dlam(r, p.lam, g)
         else:
             ok = sensitivity.improved_dlam(r, g)
@@ -223,7 +234,7 @@ def _handling_other(
     """Tables VII-VIII and the roll-spiral rule of the aircraft's requirement set (``req``
     its row, ``hq`` its class, category, phase and set codes), from the exact solver's
     modes."""
-    k = HQ_OTHER
+    k: int = np.int64(HQ_OTHER)  # type: ignore[assignment]
     if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
         for j in range(19):
             _put(out, zout, slots, k + j, i, NAN)
@@ -304,8 +315,10 @@ def _other(
     rs_roll, rs_spiral, ok = _roll_spiral(r, sol)
     coupled = ok and sol.coupled
     single = ok and not sol.coupled
-    _put(out, zout, slots, OTHER_OK, i, 1.0 if ok else 0.0)
-    _put(out, zout, slots, OTHER_COUPLED, i, 1.0 if coupled else 0.0)
+    k_ok: int = np.int64(OTHER_OK)  # type: ignore[assignment]
+    k_coupled: int = np.int64(OTHER_COUPLED)  # type: ignore[assignment]
+    _put(out, zout, slots, k_ok, i, 1.0 if ok else 0.0)
+    _put(out, zout, slots, k_coupled, i, 1.0 if coupled else 0.0)
     for k, root, rs in ((ROLL, sol.roll, rs_roll), (SPIRAL, sol.spiral, rs_spiral)):
         t = -1.0 / rs
         decays = single and rs < 0.0
@@ -316,7 +329,8 @@ def _other(
         _put(out, zout, slots, k + 4, i, -LN2 * t if single and rs > 0.0 else NAN)
     pair = Pair(sol.roll, sol.spiral, coupled, coupled)
     q = quantities(pair, 1.0 / r.ts)
-    _put_complex(out, zout, slots, ROLL_SPIRAL, i, sol.roll if coupled else complex(NAN, NAN))
+    k_pair: int = np.int64(ROLL_SPIRAL)  # type: ignore[assignment]
+    _put_complex(out, zout, slots, k_pair, i, sol.roll if coupled else complex(NAN, NAN))
     _put_complex(out, zout, slots, ROLL_SPIRAL + 2, i, q.per_s)
     _put(out, zout, slots, ROLL_SPIRAL + 4, i, q.damping_rate)
     _put(out, zout, slots, ROLL_SPIRAL + 5, i, q.damped_frequency)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 from drcore.physics.ratios import Ratios
@@ -279,7 +280,8 @@ def normalize(v: Vector) -> tuple[Vector, bool]:
         # power of two (below) would change no digit of the result here.
         return _rotated(v, k, q0 + q1 + q2 + q3 + q4 + q5, best), True
     # The squares over- or underflow: the largest component by modulus.
-    top, k = abs(v[0]), 0
+    top = abs(v[0])
+    k = np.int64(0)  # type: ignore[assignment]  # not the literal 0: one _rotated for both calls
     for j in range(1, 6):
         m = abs(v[j])
         if m > top:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
 from drcore.physics.modes import (
@@ -36,7 +38,10 @@ def roots(r: Ratios) -> Pair:
     center = 0.5 * (r.Yb + r.nr)
     radicand = (1.0 - r.Yr) * r.nb + r.Yb * r.nr - center * center
     size = abs((1.0 - r.Yr) * r.nb) + abs(r.Yb * r.nr) + center * center
-    return pair_from_quadratic(center, 0.5 * (abs(r.Yb) + abs(r.nr)), radicand, size, True)
+    # ``ok`` as pair_from_quadratic tests it anyway: a bool, not the literal True, which would
+    # compile it again for this caller alone.
+    ok = math.isfinite(center)
+    return pair_from_quadratic(center, 0.5 * (abs(r.Yb) + abs(r.nr)), radicand, size, ok)
 
 
 @njit(cache=True, error_model="numpy")
