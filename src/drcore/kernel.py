@@ -34,6 +34,7 @@ import math
 import threading
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numba
 import numpy as np
@@ -408,11 +409,35 @@ def _unset_column(
 
 @njit(cache=True, error_model="numpy")
 def _response(
-    raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray, dt: float,
-    out: np.ndarray,
+    raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray,
+    t_num: float, t_den: float, out: np.ndarray,
 ) -> bool:  # fmt: skip
     _, r = resolve(raw, given, imperial)
-    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, dt, out)
+    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, t_num, t_den, out)
+
+
+_EXACT_INT = 2.0**53
+"""Whole numbers up to this are exact doubles."""
+
+
+def time_step(duration: float, num: int) -> tuple[float, float]:
+    """The step ``duration / (num - 1)`` of :func:`free_response` as a ratio (t_num, t_den),
+    whole numbers where they can be: ``duration``'s shortest decimal p / q (its repr) over
+    (num - 1) q, so that sample k's time (k p) / ((num - 1) q) is one correctly rounded
+    division of exact numbers, the double nearest the decimal time (0.3, not 0.1 * 3). Where
+    k p or (num - 1) q would not be exact, ``duration`` over ``num - 1``.
+
+    Examples
+    --------
+    >>> time_step(30.0, 301), time_step(0.1, 3)
+    ((30.0, 300.0), (1.0, 20.0))
+    """
+    if num < 2:
+        return 0.0, 1.0
+    p, q = Fraction(repr(float(duration))).as_integer_ratio()
+    if p * (num - 1) <= _EXACT_INT and q * (num - 1) <= _EXACT_INT:
+        return float(p), float(q * (num - 1))
+    return float(duration), float(num - 1)
 
 
 def free_response(
@@ -423,10 +448,10 @@ def free_response(
     phi, psi (deg, deg/s) at ``num`` even steps from 0 to ``duration``; None where it does not
     stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``; ``x0_deg``: beta, p, r, phi."""
     out = np.empty((num, 6))
-    dt = duration / (num - 1) if num > 1 else 0.0
+    t_num, t_den = time_step(duration, num)
     ok = _response(np.ascontiguousarray(raw, dtype=np.float64), np.ascontiguousarray(given),
                    bool(imperial), model == "full", np.ascontiguousarray(x0_deg, dtype=np.float64),
-                   dt, out)  # fmt: skip
+                   t_num, t_den, out)  # fmt: skip
     return out if ok else None
 
 

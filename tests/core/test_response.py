@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -40,6 +41,30 @@ def test_against_scipy_expm(name: str) -> None:
         want = [deg(x[0]), deg(x[1] / ts), deg(x[2] / ts), deg(x[4]), deg(x[5])]
         have = [got[q][k] for q in ("beta_deg", "p_deg_s", "r_deg_s", "phi_deg", "psi_deg")]
         assert have == pytest.approx(want, rel=1e-7, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("duration", "num"),
+    [(30.0, 301), (2.5, 11), (0.1, 7), (0.7, 100_001), (1e-14, 3), (123.456, 1000), (1e300, 4)],
+)
+def test_the_times_are_the_decimal_ones(duration: float, num: int) -> None:
+    """Each sample's time is the double nearest k duration / (num - 1) taken exactly from the
+    duration's decimal (Fraction: exact rationals, float() rounded once), so that 0.3 s prints
+    as 0.3, not as 3 * 0.1 = 0.30000000000000004."""
+    got = drcore.response(drcore.examples()["jet-transport"], duration_s=duration, num=num)["t_s"]
+    d = Fraction(repr(duration))
+    want = [float(d * k / (num - 1)) for k in range(num)]
+    if duration == 1e300:  # beyond exact whole numbers: duration * k / (num - 1), within an ulp
+        np.testing.assert_allclose(got, want, rtol=2.3e-16, atol=0.0)
+    else:
+        assert got == want
+    assert got[-1] == duration
+
+
+def test_the_default_record_prints_short() -> None:
+    got = drcore.response(drcore.examples()["jet-transport"])["t_s"]
+    assert [repr(t) for t in got[:4]] == ["0.0", "0.1", "0.2", "0.3"]
+    assert repr(got[7]) == "0.7" and got[-1] == 30.0
 
 
 def test_full_model_equals_exact_without_ixz() -> None:

@@ -107,10 +107,16 @@ def free_response(r: Ratios, x0: np.ndarray, dtau: float, out: np.ndarray) -> bo
 
 
 @njit(cache=True, error_model="numpy")
-def free_response_deg(r: Ratios, x0_deg: np.ndarray, dt: float, out: np.ndarray) -> bool:
+def free_response_deg(
+    r: Ratios, x0_deg: np.ndarray, t_num: float, t_den: float, out: np.ndarray
+) -> bool:
     """SPEC section 8 in engineering units: from the initial (beta deg, p deg/s, r deg/s,
     phi deg), the rows of ``out`` (num, 6) are t (s), beta, p, r, phi, psi (deg, deg/s) at
-    t = 0, dt, 2 dt, ...; with p = pbar (2 V0 / b) and tau = t (2 V0 / b)."""
+    t = 0, dt, 2 dt, ... with dt = ``t_num / t_den``; with p = pbar (2 V0 / b) and
+    tau = t (2 V0 / b). Sample k's time is (k t_num) / t_den, one rounding where ``t_num`` and
+    ``t_den`` are whole numbers small enough that k t_num is exact: the double nearest the
+    decimal time (0.3 s, where k dt would give 3 * 0.1 = 0.30000000000000004)."""
+    dt = t_num / t_den
     n = out.shape[0]
     x0 = np.zeros(6)
     x0[0] = math.radians(x0_deg[0])
@@ -122,7 +128,7 @@ def free_response_deg(r: Ratios, x0_deg: np.ndarray, dt: float, out: np.ndarray)
         return False
     deg = 180.0 / math.pi
     for k in range(n):
-        out[k, 0] = k * dt
+        out[k, 0] = (k * t_num) / t_den
         out[k, 1] = states[k, 0] * deg
         out[k, 2] = states[k, 1] / r.ts * deg
         out[k, 3] = states[k, 2] / r.ts * deg
