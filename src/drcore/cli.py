@@ -25,11 +25,23 @@ from drcore.machupx import MACHUPX_KEYS, merge_machupx, read_machupx
 from drcore.outputs import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
 
-__all__ = ["format_table", "main"]
+__all__ = ["format_table", "main", "sig4"]
 
 
-def _num(x: float | None, fmt: str = ".4g") -> str:
-    return "-" if x is None else format(x, fmt)
+def sig4(x: float) -> str:
+    """``x`` to 4 significant figures, shown as such: trailing zeros kept ("1.700", not "1.7";
+    "0.0001000"), no bare point ("1234", not "1234.").
+
+    Examples
+    --------
+    >>> [sig4(v) for v in (1.7, 1234.0, 0.0001, -2.5e-7, 0.0, 12345.0)]
+    ['1.700', '1234', '0.0001000', '-2.500e-07', '0.000', '1.234e+04']
+    """
+    return format(x, "#.4g").removesuffix(".")
+
+
+def _num(x: float | None) -> str:
+    return "-" if x is None else sig4(x)
 
 
 def _complex(z: Mapping[str, object] | None) -> str:
@@ -94,7 +106,8 @@ def format_table(report: DutchRollReport) -> str:
     col = max(24, *(len(c) for _, cells in rows for c in cells)) + 2
     lines = [
         report["name"] or "aircraft",
-        f"R_l,pbar = {report['roll_damping_ratio']:.4g}   b/2V0 = {report['time_scale_s']:.4g} s",
+        f"R_l,pbar = {sig4(report['roll_damping_ratio'])}   "
+        f"b/2V0 = {sig4(report['time_scale_s'])} s",
         "",
         " " * width + "".join(m.rjust(col) for m in methods),
     ]
@@ -107,7 +120,7 @@ def format_table(report: DutchRollReport) -> str:
                 lam = mode["eigenvalue_per_s"]["re"]
                 tc = mode.get("time_constant_s")
                 lines.append(
-                    f"{name}: {lam:.4g} 1/s" + (f", time constant {tc:.4g} s" if tc else "")
+                    f"{name}: {sig4(lam)} 1/s" + (f", time constant {sig4(tc)} s" if tc else "")
                 )
         rs = om.get("roll_spiral")
         if rs:

@@ -31,6 +31,23 @@ def test_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "traditional_outside_validity" in out
 
 
+def test_numbers_show_four_significant_figures(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Trailing zeros kept: the jet's exact damping rate 0.12499... is 0.1250, the improved
+    natural frequency 1.4500... is 1.450 (not 0.125 and 1.45)."""
+    jet = drcore.examples()["jet-transport"]
+    rep = drcore.evaluate(jet)
+    assert main([str(_write(tmp_path, jet))]) == 0
+    rows = {line[:33].strip(): line[33:].split() for line in capsys.readouterr().out.splitlines()}
+    for label, key in (("damping rate (1/s)", "damping_rate_per_s"),
+                       ("natural frequency (rad/s)", "natural_frequency_rad_s")):  # fmt: skip
+        want = [f"{rep['methods'][m][key]:#.4g}" for m in ("exact", "traditional", "improved")]
+        assert rows[label] == want
+    assert rows["damping rate (1/s)"][0] == "0.1250"
+    assert rows["natural frequency (rad/s)"][2] == "1.450"
+
+
 def test_a_unit_mistake_is_shown(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _write(tmp_path, {**drcore.examples()["jet-transport"], "density": 1.225})
     assert main([str(path)]) == 0
