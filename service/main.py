@@ -93,7 +93,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     # itself, in one layer (service.middleware).
     budget = ResponseBudget(settings.response_buffer_bytes, settings.response_wait_s)
     # The kernel compiles (or loads) in a thread of its own, so that the server listens at once.
-    startup = SelfCheck(health.self_check)
+    startup = SelfCheck(health.self_check, health.finish_warmup)
     middleware = [Middleware(AccessMiddleware, access_log=settings.access_log)]
     if settings.cors_origins:
         middleware.append(

@@ -1,18 +1,22 @@
 """The numerical core's self-check at start-up, in a thread of its own.
 
-With an empty numba cache the first :func:`drcore.warmup` compiles the kernel (seconds to tens
-of seconds); with a warm one it loads it (well under a second). Run in the lifespan itself, it
-would keep the server from listening until it is done: no ``/healthz`` either, and an
-orchestrator would restart a process that is only compiling. So the lifespan starts it here and
-returns at once: ``/healthz`` answers 200 from the first moment, ``/readyz`` 503 (with
-``Retry-After``) until the check has passed, and a ``POST`` that arrives meanwhile waits for it
-off the event loop (:class:`service.middleware.RequestMiddleware`) rather than compile on the
-loop and stall every other request behind it.
+With an empty numba cache the first :func:`drcore.warmup` compiles the kernel (tens of seconds
+on a small machine); with a warm one it loads it (well under a second). The check compiles what
+single aircraft and small batches run (:func:`drcore.evaluate.warmup_small`); the parallel loop
+of large batches is compiled after it, in the same thread, while the service already answers.
+
+Run in the lifespan itself, the check would keep the server from listening until it is done:
+no ``/healthz`` either, and an orchestrator would restart a process that is only compiling. So
+the lifespan starts it here and returns at once: ``/healthz`` answers 200 from the first
+moment, ``/readyz`` 503 (with ``Retry-After``) until the check has passed, and a ``POST`` that
+arrives meanwhile waits for it off the event loop (:class:`service.middleware.RequestMiddleware`)
+rather than compile on the loop and stall every other request behind it.
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import threading
 from collections.abc import Callable
 from concurrent.futures import Future
@@ -24,10 +28,13 @@ RETRY_AFTER_S = 1
 
 
 class SelfCheck:
-    """``check()`` run once in a daemon thread; its answer (a bool) when it is done."""
+    """``check()`` run once in a daemon thread; its answer (a bool) when it is done; then
+    ``then()`` in the same thread, once the readiness is set (the rest of the compile, which
+    the check does not wait for)."""
 
-    def __init__(self, check: Callable[[], bool]) -> None:
+    def __init__(self, check: Callable[[], bool], then: Callable[[], object] | None = None) -> None:
         self._check = check
+        self._then = then
         self._future: Future[bool] | None = None
         self._stopped = False
 
@@ -48,6 +55,10 @@ class SelfCheck:
             if not self._stopped:
                 on_done(passed)
             future.set_result(passed)
+            if passed and self._then is not None and not self._stopped:
+                # Should it fail, the first large batch compiles the loop itself.
+                with contextlib.suppress(Exception):
+                    self._then()
 
         threading.Thread(target=run, name="drcore-self-check", daemon=True).start()
 

@@ -8,13 +8,14 @@ from fastapi import APIRouter, FastAPI, Request
 from starlette.responses import Response
 
 import drcore
+from drcore.evaluate import warmup_small
 from service import schemas
 from service.errors import problem
 from service.openapi import problem_response
 from service.responses import JSONResponse, ProblemResponse, dumps
 from service.startup import RETRY_AFTER_S, SelfCheck
 
-__all__ = ["router", "self_check"]
+__all__ = ["finish_warmup", "router", "self_check"]
 
 router = APIRouter(tags=["health"])
 
@@ -25,13 +26,19 @@ _JET = drcore.examples()["jet-transport"]
 
 def self_check() -> bool:
     """Whether the numerical core is compiled (or loaded from its cache) and answers the paper's
-    jet transport as it should: a damped oscillatory exact root with finite parts."""
+    jet transport as it should: a damped oscillatory exact root with finite parts. What a large
+    batch's parallel loop adds is compiled by :func:`finish_warmup`, after."""
     try:
-        drcore.warmup()
+        warmup_small()
         z = drcore.evaluate(_JET, ["exact"])["methods"]["exact"]["eigenvalue"]
     except Exception:
         return False
     return z is not None and math.isfinite(z["re"]) and math.isfinite(z["im"]) and z["re"] < 0
+
+
+def finish_warmup() -> None:
+    """The rest of :func:`drcore.warmup` (the parallel loop), once the service is ready."""
+    drcore.warmup()
 
 
 def is_ready(app: FastAPI) -> bool:

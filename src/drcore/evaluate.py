@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from drcore.errors import InputError
 from drcore.input_table import INPUTS, SENSITIVITY_DEFAULT
 from drcore.inputs import RAW, Aircraft, Batch, add_failed_checks, in_stability_axes, normalize
-from drcore.kernel import Solution, free_response, solve
+from drcore.kernel import SERIAL_ROWS, Solution, free_response, solve
 from drcore.outputs import (
     AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
@@ -773,12 +773,29 @@ def response(
 
 def warmup() -> None:
     """Compile, or load from numba's disk cache, every compiled function the entry points use:
-    one small evaluation of every method in each form, an aircraft for LAPACK among them.
+    one small evaluation of every method in each form, an aircraft for LAPACK among them, and
+    one of enough aircraft for the parallel loop.
 
     Examples
     --------
     >>> import drcore
     >>> drcore.warmup()
+    """
+    warmup_small()
+    light = _warmup_columns()
+    many = {**light, "Cl_pbar": np.full(SERIAL_ROWS, light["Cl_pbar"])}
+    evaluate_columns(many, "imperial", ["exact"], fields=["eigenvalue"])
+
+
+def warmup_small() -> None:
+    """:func:`warmup` but the parallel loop: what an aircraft, or a batch or columns of fewer
+    than :data:`drcore.kernel.SERIAL_ROWS`, runs. With an empty cache, the greater part of the
+    compile; a service is ready to answer once this is done, and compiles the rest after.
+
+    Examples
+    --------
+    >>> from drcore.evaluate import warmup_small
+    >>> warmup_small()
     """
     from drcore.examples import examples
     from drcore.outputs import METHODS
@@ -787,8 +804,7 @@ def warmup() -> None:
     # Almost no roll damping: a poor seed, so the exact roots come from LAPACK's rows.
     weak = {**light, "derivatives": {**light["derivatives"], "Cl_pbar": -1e-6}}
     evaluate_batch([light, weak], METHODS)
-    columns = {k: v for k, v in light.items() if k not in ("name", "units", "derivatives")}
-    columns |= light["derivatives"]
+    columns = _warmup_columns()
     evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)
     # The yaw damper's passes: a target's scan and bisection, and a Level's checks.
     from drcore.examples import CONTROL_DERIVATIVES
@@ -797,6 +813,15 @@ def warmup() -> None:
     rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
     yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
                locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
+
+
+def _warmup_columns() -> dict[str, Any]:
+    from drcore.examples import examples
+
+    light = examples()["light-airplane"]
+    columns: dict[str, Any] = {k: v for k, v in light.items() if k not in ("name", "units")}
+    derivatives: dict[str, Any] = columns.pop("derivatives")
+    return columns | derivatives
 
 
 def _series(group: dict[str, Any]) -> dict[str, list[Any]]:

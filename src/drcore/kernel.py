@@ -322,8 +322,8 @@ def _row(
     return 0
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def _rows(
+@njit(cache=True, error_model="numpy")
+def _rows_serial(
     raw: np.ndarray,
     given: np.ndarray,
     imperial: np.ndarray,
@@ -338,28 +338,49 @@ def _rows(
     hq: np.ndarray,
     reqs: np.ndarray,
     parts: int,
-    serial: bool,
 ) -> None:
     """:func:`_row` for every aircraft (``rows`` empty), ``need`` set where LAPACK's roots are
-    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again. ``serial``
-    (as :func:`parallel` says): on the calling thread, with no parallel region."""
+    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again; on the
+    calling thread, with no parallel region (for the few aircraft :func:`parallel` runs so).
+
+    A function of its own rather than a branch of :func:`_rows_parallel`: compiled apart, it is
+    all a first start needs to answer single aircraft and small batches (the service is ready
+    once it is), and the parallel loop is compiled after, or on the first large batch."""
     again = rows.shape[0] > 0
     m = rows.shape[0] if again else raw.shape[0]
-    # The same body twice: a few aircraft run on this thread, with no parallel region to launch
-    # (the body is one call: a shared function around it would be one more call an aircraft).
-    if serial:
-        for t in range(m):
-            i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-            wt = w[t] if again else w[0]
-            need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
-                           hq, reqs, parts)  # fmt: skip
-    else:
-        for t in prange(m):
-            # numba's prange index is unsigned: both made int64, or they would unify to a float.
-            j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-            wt = w[t] if again else w[0]
-            need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
-                           hq, reqs, parts)  # fmt: skip
+    for t in range(m):
+        i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+        wt = w[t] if again else w[0]
+        need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
+                       hq, reqs, parts)  # fmt: skip
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _rows_parallel(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    zout: np.ndarray,
+    status: np.ndarray,
+    need: np.ndarray,
+    rows: np.ndarray,
+    w: np.ndarray,
+    hq: np.ndarray,
+    reqs: np.ndarray,
+    parts: int,
+) -> None:
+    """:func:`_rows_serial`'s loop over numba's threads (``prange``), for many aircraft."""
+    again = rows.shape[0] > 0
+    m = rows.shape[0] if again else raw.shape[0]
+    for t in prange(m):
+        # numba's prange index is unsigned: both made int64, or they would unify to a float.
+        j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+        wt = w[t] if again else w[0]
+        need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
+                       hq, reqs, parts)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -611,19 +632,20 @@ def solve(
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
     with parallel(n) as serial:
-        _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-              _NO_ROOTS, codes, reqs, p.parts, serial)  # fmt: skip
+        loop = _rows_serial if serial else _rows_parallel
+        loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
+             _NO_ROOTS, codes, reqs, p.parts)  # fmt: skip
         if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
-            _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
-                  codes, reqs, p.parts, serial)  # fmt: skip
+            loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
+                 codes, reqs, p.parts)  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status,
                     inputs=raw, standards=tuple(s.name for s in sets))  # fmt: skip
 
 
 _ALL = np.empty(0, dtype=np.int64)
-"""No rows given to :func:`_rows`: every aircraft."""
+"""No rows given to :func:`_rows_serial` or :func:`_rows_parallel`: every aircraft."""
 _NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
 _NO_HQ = np.full((1, 4), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""

@@ -192,6 +192,22 @@ async def test_the_lifespan_checks_at_startup_and_unreadies_at_shutdown() -> Non
     assert app.state.ready is False
 
 
+@pytest.mark.parametrize("passes", [True, False])
+async def test_the_rest_of_the_compile_follows_a_passed_check(passes: bool) -> None:
+    from service.startup import SelfCheck
+
+    events: list[str] = []
+    check = SelfCheck(lambda: passes, lambda: events.append("then"))
+    check.start(lambda passed: events.append(f"ready={passed}"))
+    assert check.join(timeout=10) is passes
+    for _ in range(100):  # ``then`` runs after the answer is given
+        if len(events) == (2 if passes else 1):
+            break
+        await asyncio.sleep(0.01)
+    assert events == ([f"ready={passes}", "then"] if passes else ["ready=False"])
+    assert not check.running and await check.wait(0.1)
+
+
 class _SlowCheck:
     """A self-check that takes as long as the test says (the kernel compiling)."""
 
