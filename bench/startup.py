@@ -8,8 +8,9 @@ Prints one JSON line per measurement:
   cache it filled. Targets: ``/healthz`` within 5 s, ``/readyz`` within 15 s of starting, on a
   quiet build machine with an empty cache.
 - warmup: ``drcore.warmup()`` in a fresh process (its import apart), with an empty cache and
-  with a warm one, and the number of compiled specializations (numba's ``signatures`` of every
-  compiled function of drcore) after it.
+  with a warm one, of which ``drcore.evaluate.warmup_small()`` (what the service's readiness
+  waits for; the rest is the parallel loop), and the number of compiled specializations
+  (numba's ``signatures`` of every compiled function of drcore) after it.
 
 The machine is shared and its load moves compile times by tens of percent: the load average
 is printed beside each line, and ``--root`` measures another checkout (an older commit, say)
@@ -43,6 +44,11 @@ import importlib, json, pkgutil, time
 t0 = time.perf_counter()
 import drcore, drcore.physics
 t1 = time.perf_counter()
+# What a service waits for, where it is apart (drcore.evaluate is also the function's name).
+small = getattr(importlib.import_module("drcore.evaluate"), "warmup_small", None)
+if small is not None:
+    small()
+ts = time.perf_counter()
 drcore.warmup()
 t2 = time.perf_counter()
 from numba.extending import is_jitted
@@ -57,7 +63,8 @@ for name in names:
     for attr, obj in vars(module).items():
         if is_jitted(obj) and obj.py_func.__module__ == name:
             counts[name + "." + attr] = len(obj.signatures)
-print(json.dumps({"import_s": t1 - t0, "warmup_s": t2 - t1, "counts": counts}))
+small_s = ts - t1 if small is not None else None
+print(json.dumps({"import_s": t1 - t0, "small_s": small_s, "warmup_s": t2 - t1, "counts": counts}))
 """
 
 
@@ -134,7 +141,9 @@ def warmup(root: Path, cache: str) -> dict[str, Any]:
                           capture_output=True, text=True, check=True)  # fmt: skip
     got = json.loads(done.stdout.strip().splitlines()[-1])
     counts: dict[str, int] = got["counts"]
+    small = got["small_s"]
     return {"import_s": round(got["import_s"], 2), "warmup_s": round(got["warmup_s"], 2),
+            "warmup_small_s": None if small is None else round(small, 2),
             "specializations": sum(counts.values()),
             "functions_compiled": sum(1 for n in counts.values() if n),
             "duplicated": {k: n for k, n in sorted(counts.items()) if n > 1},

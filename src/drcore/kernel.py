@@ -383,22 +383,27 @@ def _rows_parallel(
                        hq, reqs, parts)  # fmt: skip
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def _unset(
+@njit(cache=True, error_model="numpy")
+def _unset_serial(
     real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
-    anywhere: np.ndarray, serial: bool,
+    anywhere: np.ndarray,
 ) -> None:  # fmt: skip
-    """:meth:`Solution.unset`, a column at a time in parallel (``cplx`` as floats: re, im), or
-    with ``serial`` on the calling thread."""
-    columns = real.shape[0] + cplx.shape[0]
-    if serial:
-        for k in range(columns):
-            _unset_column(k, real, cplx, missing, missing_c, anywhere)
-    else:
-        for k in prange(columns):
-            # prange's index is unsigned: made int64, or _unset_column compiles twice.
-            c: int = np.int64(k)  # type: ignore[assignment]
-            _unset_column(c, real, cplx, missing, missing_c, anywhere)
+    """:meth:`Solution.unset`, a column at a time (``cplx`` as floats: re, im), on the calling
+    thread; apart from :func:`_unset_parallel` as :func:`_rows_serial` is from its twin."""
+    for k in range(real.shape[0] + cplx.shape[0]):
+        _unset_column(k, real, cplx, missing, missing_c, anywhere)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _unset_parallel(
+    real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
+    anywhere: np.ndarray,
+) -> None:  # fmt: skip
+    """:func:`_unset_serial`, its columns over numba's threads."""
+    for k in prange(real.shape[0] + cplx.shape[0]):
+        # prange's index is unsigned: made int64, or _unset_column compiles twice.
+        c: int = np.int64(k)  # type: ignore[assignment]
+        _unset_column(c, real, cplx, missing, missing_c, anywhere)
 
 
 @njit(cache=True, error_model="numpy")
@@ -406,7 +411,7 @@ def _unset_column(
     k: int, real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
     anywhere: np.ndarray,
 ) -> None:  # fmt: skip
-    """Column ``k`` of :func:`_unset`: a row of ``real``, then the rows of ``cplx``."""
+    """Column ``k`` of :func:`_unset_serial`: a row of ``real``, then the rows of ``cplx``."""
     nr = real.shape[0]
     found = False
     if k < nr:
@@ -564,8 +569,8 @@ class Solution:
                    np.empty(self.cplx.shape, dtype=np.bool_))  # fmt: skip
         anywhere = np.empty(self.real.shape[0] + self.cplx.shape[0], dtype=np.bool_)
         with parallel(self.n) as serial:
-            _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere,
-                   serial)  # fmt: skip
+            unset = _unset_serial if serial else _unset_parallel
+            unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere)
         return missing[0], missing[1], anywhere
 
     def blank(self, rows: NDArray[np.intp]) -> None:
