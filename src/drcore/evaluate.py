@@ -773,24 +773,34 @@ def response(
 
 def warmup() -> None:
     """Compile, or load from numba's disk cache, every compiled function the entry points use:
-    one small evaluation of every method in each form, an aircraft for LAPACK among them, and
-    one of enough aircraft for the parallel loop.
+    one small evaluation of every method in each form, an aircraft for LAPACK among them, one
+    of enough aircraft for the parallel loop, and the yaw damper's passes.
 
     Examples
     --------
     >>> import drcore
     >>> drcore.warmup()
     """
+    from drcore.examples import CONTROL_DERIVATIVES, examples
+    from drcore.yaw_damper import yaw_damper
+
     warmup_small()
-    light = _warmup_columns()
-    many = {**light, "Cl_pbar": np.full(SERIAL_ROWS, light["Cl_pbar"])}
+    columns = _warmup_columns()
+    many = {**columns, "Cl_pbar": np.full(SERIAL_ROWS, columns["Cl_pbar"])}
     evaluate_columns(many, "imperial", ["exact"], fields=["eigenvalue"])
+    # The yaw damper's passes (its own operation's): a target's scan and bisection, and a
+    # Level's checks.
+    light = examples()["light-airplane"]
+    rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
+    yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
+               locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
 
 
 def warmup_small() -> None:
-    """:func:`warmup` but the parallel loop: what an aircraft, or a batch or columns of fewer
-    than :data:`drcore.kernel.SERIAL_ROWS`, runs. With an empty cache, the greater part of the
-    compile; a service is ready to answer once this is done, and compiles the rest after.
+    """:func:`warmup` but the parallel loop and the yaw damper: what an aircraft, or a batch
+    or columns of fewer than :data:`drcore.kernel.SERIAL_ROWS`, runs. With an empty cache, the
+    greater part of the compile; a service is ready to answer once this is done, and compiles
+    the rest after (a yaw-damper request before then compiles its passes itself).
 
     Examples
     --------
@@ -806,13 +816,6 @@ def warmup_small() -> None:
     evaluate_batch([light, weak], METHODS)
     columns = _warmup_columns()
     evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)
-    # The yaw damper's passes: a target's scan and bisection, and a Level's checks.
-    from drcore.examples import CONTROL_DERIVATIVES
-    from drcore.yaw_damper import yaw_damper
-
-    rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
-    yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
-               locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
 
 
 def _warmup_columns() -> dict[str, Any]:
