@@ -106,6 +106,14 @@ def _three(req: np.ndarray, at: int) -> tuple[float, float, float]:
     return req[at], req[at + 1], req[at + 2]
 
 
+# Where _three is called: each column as an int64, not the module constant, whose literal type
+# would compile _three once per caller.
+_AT_OMEGA_N: int = np.int64(RQ_OMEGA_N)  # type: ignore[assignment]
+_AT_ROLL: int = np.int64(RQ_ROLL)  # type: ignore[assignment]
+_AT_SPIRAL: int = np.int64(RQ_SPIRAL)  # type: ignore[assignment]
+_AT_ROLL_SPIRAL: int = np.int64(RQ_ROLL_SPIRAL)  # type: ignore[assignment]
+
+
 @njit(cache=True, error_model="numpy")
 def dutch_roll_minima(req: np.ndarray, omega_n: float, phi_beta: float) -> DutchRollMinima:
     """Table VI for Levels 1-3 (SPEC section 6) from a requirement set's row ``req`` (the
@@ -121,7 +129,7 @@ def dutch_roll_minima(req: np.ndarray, omega_n: float, phi_beta: float) -> Dutch
         r = max(req[RQ_ZETA + k], zw[k] / omega_n) if omega_n > 0.0 else NAN
         out[k] = min(r, req[RQ_CAP])
     return DutchRollMinima((out[0], out[1], out[2]), (zw[0], zw[1], zw[2]),
-                           _three(req, RQ_OMEGA_N))  # fmt: skip
+                           _three(req, _AT_OMEGA_N))  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
@@ -139,19 +147,19 @@ def dutch_roll_level(zeta: float, omega_n: float, m: DutchRollMinima) -> float:
 @njit(cache=True, error_model="numpy")
 def roll_maxima(req: np.ndarray) -> tuple[float, float, float]:
     """Table VII: the maximum roll-mode time constant (s) for Levels 1-3."""
-    return _three(req, RQ_ROLL)
+    return _three(req, _AT_ROLL)
 
 
 @njit(cache=True, error_model="numpy")
 def spiral_minima(req: np.ndarray) -> tuple[float, float, float]:
     """Table VIII: the minimum spiral time to double amplitude (s) for Levels 1-3."""
-    return _three(req, RQ_SPIRAL)
+    return _three(req, _AT_SPIRAL)
 
 
 @njit(cache=True, error_model="numpy")
 def roll_spiral_minima(req: np.ndarray) -> tuple[float, float, float]:
     """The minimum zeta omega_n (rad/s) of a coupled roll-spiral oscillation, Levels 1-3."""
-    return _three(req, RQ_ROLL_SPIRAL)
+    return _three(req, _AT_ROLL_SPIRAL)
 
 
 @njit(cache=True, error_model="numpy")
