@@ -75,6 +75,12 @@ NAN = math.nan
 
 # The names of the closed loop's roots, in the order of a row of the tracked roots.
 DR, DR2, ROLL, SPIRAL, WASHOUT = range(5)
+# The indices as int64 where they are passed to a compiled function: a module int is a literal
+# type, and the callee would be compiled once per value passed.
+_DR: int = np.int64(DR)  # type: ignore[assignment]
+_DR2: int = np.int64(DR2)  # type: ignore[assignment]
+_ROLL: int = np.int64(ROLL)  # type: ignore[assignment]
+_SPIRAL: int = np.int64(SPIRAL)  # type: ignore[assignment]
 
 PERM4 = np.array(list(itertools.permutations(range(4))), dtype=np.int64)
 PERM5 = np.array(list(itertools.permutations(range(5))), dtype=np.int64)
@@ -182,8 +188,8 @@ def _tidy(lab: np.ndarray, n: int) -> None:
     # A complex root's partner is its conjugate: where the roots of two pairs were named
     # across them (after the Dutch roll's pair has split into two real roots and each has met
     # another real root), the conjugate takes the partner's name.
-    _partner(lab, DR, DR2, n, tol)
-    _partner(lab, ROLL, SPIRAL, n, tol)
+    _partner(lab, _DR, _DR2, n, tol)
+    _partner(lab, _ROLL, _SPIRAL, n, tol)
     a, c = lab[DR], lab[DR2]
     if abs(a.imag) > tol or abs(c.imag) > tol:
         if a.imag < c.imag:
@@ -642,7 +648,7 @@ def _newton_dutch(m: np.ndarray, n: int, pred: np.ndarray, lab: np.ndarray) -> b
     size = _size(pred, n)
     tol = REAL * size
     lam, ok = newton_root(m, n, pred[DR], size)
-    if not (ok and abs(lam - pred[DR]) < 0.5 * _separation(pred, n, DR)):
+    if not (ok and abs(lam - pred[DR]) < 0.5 * _separation(pred, n, _DR)):
         return False
     if abs(lam.imag) > tol:
         lab[DR] = complex(lam.real, abs(lam.imag))
@@ -652,7 +658,7 @@ def _newton_dutch(m: np.ndarray, n: int, pred: np.ndarray, lab: np.ndarray) -> b
         was_complex: bool = abs(pred[DR].imag) > tol
         return was_complex
     lam2, ok = newton_root(m, n, pred[DR2], size)
-    if not (ok and abs(lam2 - pred[DR2]) < 0.5 * _separation(pred, n, DR2)):
+    if not (ok and abs(lam2 - pred[DR2]) < 0.5 * _separation(pred, n, _DR2)):
         return False
     if not (abs(lam2.imag) <= tol and abs(lam2 - lam) > tol):
         return False
