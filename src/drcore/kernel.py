@@ -34,6 +34,7 @@ import math
 import threading
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numba
 import numpy as np
@@ -257,28 +258,20 @@ def _row(
             need |= 2
     if need != 0:
         return need
-    _put(out, zout, slots, RATIO_BASE, i, r.Yb)
-    _put(out, zout, slots, RATIO_BASE + 1, i, r.Yp)
-    _put(out, zout, slots, RATIO_BASE + 2, i, r.Yr)
-    _put(out, zout, slots, RATIO_BASE + 3, i, r.gy)
-    _put(out, zout, slots, RATIO_BASE + 4, i, r.lb)
-    _put(out, zout, slots, RATIO_BASE + 5, i, r.lp)
-    _put(out, zout, slots, RATIO_BASE + 6, i, r.lr)
-    _put(out, zout, slots, RATIO_BASE + 7, i, r.nb)
-    _put(out, zout, slots, RATIO_BASE + 8, i, r.np)
-    _put(out, zout, slots, RATIO_BASE + 9, i, r.nr)
-    _put(out, zout, slots, RATIO_BASE + 10, i, r.ts)
+    ratios = (r.Yb, r.Yp, r.Yr, r.gy, r.lb, r.lp, r.lr, r.nb, r.np, r.nr, r.ts)
+    for j in range(len(ratios)):
+        _put(out, zout, slots, RATIO_BASE + j, i, ratios[j])
     abs_lp = abs(r.lp)
     # Only the methods with a wanted output are written (``methods`` still says which solver
     # the other modes come from).
     if methods & 1 and parts & (PART_MODE << EXACT):
-        q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch, True, EXACT,
+        q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch,
                     W_COUPLED if sol_e.coupled else 0, NAN, req, parts)  # fmt: skip
     else:  # for the approximations' errors (NaN where exact did not run)
         q_e = quantities(sol_e.dutch, 1.0 / r1.ts)
     if methods & 2 and parts & (PART_MODE << TRADITIONAL):
         within = abs_lp >= traditional.VALIDITY_LIMIT
-        q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad, within, TRADITIONAL,
+        q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad,
                   0 if within else W_TRAD, agrees(trad, sol_e.dutch), req, parts)  # fmt: skip
         if methods & 1:
             _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
@@ -289,7 +282,7 @@ def _row(
         warned = slots[IMPROVED * _NM + WARNINGS] >= 0
         if warned and imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
-        q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp, within, IMPROVED,
+        q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp,
                   flags, agrees(imp, sol_e.dutch), req, parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
@@ -301,11 +294,11 @@ def _row(
         if methods & 1:
             _errors(out, zout, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
     if methods & 1 and parts & PART_SENS_EXACT:
-        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], cond, r1, sol_e.dutch, EXACT)
+        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], cond, r1, sol_e.dutch)
     if methods & 4 and parts & PART_SENS_IMPROVED:
-        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp, IMPROVED)
+        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp)
     if methods & 8 and parts & (PART_MODE << FULL):
-        _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch, True, FULL,
+        _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch,
               W_COUPLED if sol_f.coupled else 0, NAN, req, parts)  # fmt: skip
     if methods & 1:
         _other(out, zout, slots, i, r1, sol_e)
@@ -329,8 +322,8 @@ def _row(
     return 0
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def _rows(
+@njit(cache=True, error_model="numpy")
+def _rows_serial(
     raw: np.ndarray,
     given: np.ndarray,
     imperial: np.ndarray,
@@ -345,44 +338,72 @@ def _rows(
     hq: np.ndarray,
     reqs: np.ndarray,
     parts: int,
-    serial: bool,
 ) -> None:
     """:func:`_row` for every aircraft (``rows`` empty), ``need`` set where LAPACK's roots are
-    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again. ``serial``
-    (as :func:`parallel` says): on the calling thread, with no parallel region."""
+    needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again; on the
+    calling thread, with no parallel region (for the few aircraft :func:`parallel` runs so).
+
+    A function of its own rather than a branch of :func:`_rows_parallel`: compiled apart, it is
+    all a first start needs to answer single aircraft and small batches (the service is ready
+    once it is), and the parallel loop is compiled after, or on the first large batch."""
     again = rows.shape[0] > 0
     m = rows.shape[0] if again else raw.shape[0]
-    # The same body twice: a few aircraft run on this thread, with no parallel region to launch
-    # (the body is one call: a shared function around it would be one more call an aircraft).
-    if serial:
-        for t in range(m):
-            i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-            wt = w[t] if again else w[0]
-            need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
-                           hq, reqs, parts)  # fmt: skip
-    else:
-        for t in prange(m):
-            # numba's prange index is unsigned: both made int64, or they would unify to a float.
-            j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-            wt = w[t] if again else w[0]
-            need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
-                           hq, reqs, parts)  # fmt: skip
+    for t in range(m):
+        i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+        wt = w[t] if again else w[0]
+        need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
+                       hq, reqs, parts)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _unset(
+def _rows_parallel(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    zout: np.ndarray,
+    status: np.ndarray,
+    need: np.ndarray,
+    rows: np.ndarray,
+    w: np.ndarray,
+    hq: np.ndarray,
+    reqs: np.ndarray,
+    parts: int,
+) -> None:
+    """:func:`_rows_serial`'s loop over numba's threads (``prange``), for many aircraft."""
+    again = rows.shape[0] > 0
+    m = rows.shape[0] if again else raw.shape[0]
+    for t in prange(m):
+        # numba's prange index is unsigned: both made int64, or they would unify to a float.
+        j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
+        wt = w[t] if again else w[0]
+        need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
+                       hq, reqs, parts)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def _unset_serial(
     real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
-    anywhere: np.ndarray, serial: bool,
+    anywhere: np.ndarray,
 ) -> None:  # fmt: skip
-    """:meth:`Solution.unset`, a column at a time in parallel (``cplx`` as floats: re, im), or
-    with ``serial`` on the calling thread."""
-    columns = real.shape[0] + cplx.shape[0]
-    if serial:
-        for k in range(columns):
-            _unset_column(k, real, cplx, missing, missing_c, anywhere)
-    else:
-        for k in prange(columns):
-            _unset_column(k, real, cplx, missing, missing_c, anywhere)
+    """:meth:`Solution.unset`, a column at a time (``cplx`` as floats: re, im), on the calling
+    thread; apart from :func:`_unset_parallel` as :func:`_rows_serial` is from its twin."""
+    for k in range(real.shape[0] + cplx.shape[0]):
+        _unset_column(k, real, cplx, missing, missing_c, anywhere)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _unset_parallel(
+    real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
+    anywhere: np.ndarray,
+) -> None:  # fmt: skip
+    """:func:`_unset_serial`, its columns over numba's threads."""
+    for k in prange(real.shape[0] + cplx.shape[0]):
+        # prange's index is unsigned: made int64, or _unset_column compiles twice.
+        c: int = np.int64(k)  # type: ignore[assignment]
+        _unset_column(c, real, cplx, missing, missing_c, anywhere)
 
 
 @njit(cache=True, error_model="numpy")
@@ -390,7 +411,7 @@ def _unset_column(
     k: int, real: np.ndarray, cplx: np.ndarray, missing: np.ndarray, missing_c: np.ndarray,
     anywhere: np.ndarray,
 ) -> None:  # fmt: skip
-    """Column ``k`` of :func:`_unset`: a row of ``real``, then the rows of ``cplx``."""
+    """Column ``k`` of :func:`_unset_serial`: a row of ``real``, then the rows of ``cplx``."""
     nr = real.shape[0]
     found = False
     if k < nr:
@@ -414,11 +435,35 @@ def _unset_column(
 
 @njit(cache=True, error_model="numpy")
 def _response(
-    raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray, dt: float,
-    out: np.ndarray,
+    raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray,
+    t_num: float, t_den: float, out: np.ndarray,
 ) -> bool:  # fmt: skip
     _, r = resolve(raw, given, imperial)
-    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, dt, out)
+    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, t_num, t_den, out)
+
+
+_EXACT_INT = 2.0**53
+"""Whole numbers up to this are exact doubles."""
+
+
+def time_step(duration: float, num: int) -> tuple[float, float]:
+    """The step ``duration / (num - 1)`` of :func:`free_response` as a ratio (t_num, t_den),
+    whole numbers where they can be: ``duration``'s shortest decimal p / q (its repr) over
+    (num - 1) q, so that sample k's time (k p) / ((num - 1) q) is one correctly rounded
+    division of exact numbers, the double nearest the decimal time (0.3, not 0.1 * 3). Where
+    k p or (num - 1) q would not be exact, ``duration`` over ``num - 1``.
+
+    Examples
+    --------
+    >>> time_step(30.0, 301), time_step(0.1, 3)
+    ((30.0, 300.0), (1.0, 20.0))
+    """
+    if num < 2:
+        return 0.0, 1.0
+    p, q = Fraction(repr(float(duration))).as_integer_ratio()
+    if p * (num - 1) <= _EXACT_INT and q * (num - 1) <= _EXACT_INT:
+        return float(p), float(q * (num - 1))
+    return float(duration), float(num - 1)
 
 
 def free_response(
@@ -429,10 +474,10 @@ def free_response(
     phi, psi (deg, deg/s) at ``num`` even steps from 0 to ``duration``; None where it does not
     stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``; ``x0_deg``: beta, p, r, phi."""
     out = np.empty((num, 6))
-    dt = duration / (num - 1) if num > 1 else 0.0
+    t_num, t_den = time_step(duration, num)
     ok = _response(np.ascontiguousarray(raw, dtype=np.float64), np.ascontiguousarray(given),
                    bool(imperial), model == "full", np.ascontiguousarray(x0_deg, dtype=np.float64),
-                   dt, out)  # fmt: skip
+                   t_num, t_den, out)  # fmt: skip
     return out if ok else None
 
 
@@ -524,8 +569,8 @@ class Solution:
                    np.empty(self.cplx.shape, dtype=np.bool_))  # fmt: skip
         anywhere = np.empty(self.real.shape[0] + self.cplx.shape[0], dtype=np.bool_)
         with parallel(self.n) as serial:
-            _unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere,
-                   serial)  # fmt: skip
+            unset = _unset_serial if serial else _unset_parallel
+            unset(self.real, self.cplx.view(np.float64), missing[0], missing[1], anywhere)
         return missing[0], missing[1], anywhere
 
     def blank(self, rows: NDArray[np.intp]) -> None:
@@ -592,19 +637,20 @@ def solve(
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
     with parallel(n) as serial:
-        _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-              _NO_ROOTS, codes, reqs, p.parts, serial)  # fmt: skip
+        loop = _rows_serial if serial else _rows_parallel
+        loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
+             _NO_ROOTS, codes, reqs, p.parts)  # fmt: skip
         if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
-            _rows(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
-                  codes, reqs, p.parts, serial)  # fmt: skip
+            loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
+                 codes, reqs, p.parts)  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status,
                     inputs=raw, standards=tuple(s.name for s in sets))  # fmt: skip
 
 
 _ALL = np.empty(0, dtype=np.int64)
-"""No rows given to :func:`_rows`: every aircraft."""
+"""No rows given to :func:`_rows_serial` or :func:`_rows_parallel`: every aircraft."""
 _NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
 _NO_HQ = np.full((1, 4), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""
