@@ -13,6 +13,7 @@ Examples
 (-0.00963, 0.11127)
 """
 
+from drcore.controls import transfer_functions
 from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import (
     SWEEP_PARAMETERS,
@@ -47,6 +48,7 @@ __all__ = [
     "response",
     "sensitivity",
     "sweep",
+    "transfer_functions",
     "warmup",
 ]
 

@@ -12,10 +12,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from drcore.controls import CONTROLS, response_input
 from drcore.errors import InputError
 from drcore.input_table import INPUTS, SENSITIVITY_DEFAULT
 from drcore.inputs import RAW, Aircraft, Batch, add_failed_checks, in_stability_axes, normalize
-from drcore.kernel import Solution, free_response, solve
+from drcore.kernel import Solution, forced_response, solve
 from drcore.outputs import (
     AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
@@ -694,10 +695,12 @@ def response(
     duration_s: float = 30.0,
     num: int = 301,
     model: str = "exact",
+    input: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The free response of the linear lateral model after an initial disturbance (SPEC
-    section 8): x(tau) = exp(A tau) x0, with A Eq. 1's matrix (``"exact"``) or the full
-    model's (``"full"``, with I_xz and C_Y,pbar).
+    """The response of the linear lateral model after an initial disturbance (SPEC section 8),
+    forced by an aileron or rudder input if one is given (section 10): x(tau) = exp(A tau) x0
+    free, with A Eq. 1's matrix (``"exact"``) or the full model's (``"full"``, with I_xz and
+    C_Y,pbar); with the input dx/dtau = A x + B u, exact for its piecewise-constant shapes.
 
     Parameters
     ----------
@@ -707,12 +710,20 @@ def response(
         The record's length (s), > 0.
     num : int
         Samples, 2 .. 100001, evenly from 0 to ``duration_s`` inclusive.
+    input : mapping, optional
+        ``control`` (``"aileron"`` or ``"rudder"``: one the aircraft has derivatives of),
+        ``shape`` (``"step"``, ``"pulse"``: ``amplitude_deg`` for ``width_s``, or
+        ``"doublet"``: ``amplitude_deg`` for ``width_s`` then its opposite for ``width_s``),
+        ``amplitude_deg`` (default 1), ``width_s`` (default 1; none for a step), ``start_s``
+        (default 0). Default none: the free response.
 
     Returns
     -------
     dict
         ``model``, ``initial``, ``t_s``, ``beta_deg``, ``p_deg_s``, ``r_deg_s``, ``phi_deg``,
-        ``psi_deg`` (lists).
+        ``psi_deg`` (lists); with an input also ``input`` (as given, defaults filled in) and
+        the control's deflection (``aileron_deg`` or ``rudder_deg``) at each sample, from a
+        change on (a series is right-continuous).
 
     Examples
     --------
@@ -746,13 +757,15 @@ def response(
     if isinstance(num, bool) or not isinstance(num, int) or not 2 <= num <= 100_001:
         raise InputError("num", "an integer in 2 .. 100001", repr(num)[:60])
     batch = normalize([aircraft])
-    out = free_response(batch.raw[0], batch.given[0], bool(batch.imperial[0]), model, x0,
-                        float(duration_s), num)  # fmt: skip
+    forcing = None if input is None else response_input(input, batch.given[0])
+    breaks, levels = (None, None) if forcing is None else forcing[:2]
+    out = forced_response(batch.raw[0], batch.given[0], bool(batch.imperial[0]), model, x0,
+                          float(duration_s), num, breaks, levels)  # fmt: skip
     if out is None:
         raise InputError("duration_s", "a duration over which the response stays finite "
                          "(a divergent mode overflows)", repr(duration_s)[:60])  # fmt: skip
     cols = out.T.tolist()
-    return {
+    answer = {
         "model": model,
         "initial": {k: float(x0[i]) for i, k in enumerate(RESPONSE_INITIAL)},
         "t_s": cols[0],
@@ -762,6 +775,11 @@ def response(
         "phi_deg": cols[4],
         "psi_deg": cols[5],
     }
+    if forcing is not None:
+        control = forcing[2]["control"]
+        answer["input"] = forcing[2]
+        answer[f"{control}_deg"] = cols[6 + CONTROLS.index(control)]
+    return answer
 
 
 def warmup() -> None:

@@ -120,8 +120,8 @@ from drcore.outputs import Plan as Plan
 from drcore.outputs import _parts as _parts
 from drcore.outputs import default_outputs as default_outputs
 from drcore.outputs import plan as plan
-from drcore.physics import exact, improved, plausibility, response, traditional
-from drcore.physics.checks import RAW, resolve, resolve_condition
+from drcore.physics import controls, exact, improved, plausibility, response, traditional
+from drcore.physics.checks import RAW, resolve_condition
 from drcore.physics.modes import NAN, Pair, modulus, quantities
 from drcore.physics.ratios import Ratios, eq1, primed
 from drcore.writers import _errors as _errors
@@ -146,7 +146,7 @@ __all__ = [
     "WARNING_CODES",
     "Solution",
     "check_methods",
-    "free_response",
+    "forced_response",
     "jacobian_columns",
     "offset",
     "parallel",
@@ -406,24 +406,36 @@ def _unset_column(
 @njit(cache=True, error_model="numpy")
 def _response(
     raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray, dt: float,
-    out: np.ndarray,
+    breaks_s: np.ndarray, levels_deg: np.ndarray, out: np.ndarray,
 ) -> bool:  # fmt: skip
-    _, r = resolve(raw, given, imperial)
-    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, dt, out)
+    _, r, cond = resolve_condition(raw, given, imperial)
+    mass, rho, _ = cond
+    model = r if full else eq1(r)
+    b6 = np.empty((6, 2))
+    controls.control_matrix(raw, given, mass, rho, model, b6)
+    return response.response_deg(primed(r) if full else model, b6, x0_deg, dt, breaks_s,
+                                 levels_deg, out)  # fmt: skip
 
 
-def free_response(
+def forced_response(
     raw: NDArray[np.float64], given: NDArray[np.bool_], imperial: bool, model: str,
     x0_deg: NDArray[np.float64], duration: float, num: int,
+    breaks_s: NDArray[np.float64] | None = None, levels_deg: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64] | None:  # fmt: skip
-    """The free response of one checked aircraft (SPEC section 8): rows t (s), beta, p, r,
-    phi, psi (deg, deg/s) at ``num`` even steps from 0 to ``duration``; None where it does not
-    stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``; ``x0_deg``: beta, p, r, phi."""
-    out = np.empty((num, 6))
+    """The response of one checked aircraft (SPEC sections 8 and 10): rows t (s), beta, p, r,
+    phi, psi (deg, deg/s), aileron, rudder (deg) at ``num`` even steps from 0 to ``duration``;
+    None where it does not stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``;
+    ``x0_deg``: beta, p, r, phi; the input (default none): (aileron, rudder) ``levels_deg``
+    (k + 1, 2) in deg, changing at the ascending ``breaks_s`` (k,) in s (see
+    :func:`drcore.physics.response.forced_response`)."""
+    out = np.empty((num, 8))
     dt = duration / (num - 1) if num > 1 else 0.0
+    if breaks_s is None or levels_deg is None:
+        breaks_s, levels_deg = np.empty(0), np.zeros((1, 2))
     ok = _response(np.ascontiguousarray(raw, dtype=np.float64), np.ascontiguousarray(given),
                    bool(imperial), model == "full", np.ascontiguousarray(x0_deg, dtype=np.float64),
-                   dt, out)  # fmt: skip
+                   dt, np.ascontiguousarray(breaks_s, dtype=np.float64),
+                   np.ascontiguousarray(levels_deg, dtype=np.float64), out)  # fmt: skip
     return out if ok else None
 
 

@@ -1,0 +1,264 @@
+"""The responses to the controls (SPEC section 10): the aileron or rudder input of
+:func:`drcore.response`, and :func:`transfer_functions` with the frequency response.
+
+The numbers are the compiled kernel's (:mod:`drcore.physics.response`,
+:mod:`drcore.physics.transfer`); this module checks the requests and lays out the answers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drcore.errors import InputError
+from drcore.inputs import Aircraft, normalize
+from drcore.physics import transfer
+from drcore.physics.controls import has_control
+
+__all__ = [
+    "CONTROLS",
+    "INPUT_SHAPES",
+    "MAX_FREQUENCIES",
+    "TRANSFER_INPUTS",
+    "TRANSFER_OUTPUTS",
+    "missing_control",
+    "response_input",
+    "transfer_functions",
+]
+
+CONTROLS = ("aileron", "rudder")
+"""The controls, in the order of B's columns."""
+INPUT_SHAPES = ("step", "pulse", "doublet")
+TRANSFER_OUTPUTS = transfer.OUTPUTS
+TRANSFER_INPUTS = transfer.INPUTS
+MAX_FREQUENCIES = 10_000
+"""The most frequencies a frequency response takes."""
+MODELS = ("exact", "full")
+_SUFFIX = {"aileron": "da", "rudder": "dr"}
+
+
+def _number(value: Any) -> bool:
+    return (
+        not isinstance(value, bool) and isinstance(value, int | float) and bool(np.isfinite(value))
+    )
+
+
+def missing_control(control: str, why: str) -> InputError:
+    """The error for a control the aircraft has none of the derivatives of, named by its yawing
+    moment derivative (``derivatives.Cn_dr``) or rolling moment's for the aileron."""
+    d = _SUFFIX[control]
+    main = f"Cl_{d}" if control == "aileron" else f"Cn_{d}"
+    return InputError(
+        f"derivatives.{main}",
+        f"the {control}'s derivatives (CY_{d}, Cl_{d}, Cn_{d}): at least one",
+        f"none of them ({why})",
+    )
+
+
+def response_input(
+    spec: Any, given: NDArray[np.bool_]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], dict[str, Any]]:
+    """The input of :func:`drcore.response` checked against the aircraft's ``given`` fields:
+    the times (s) at which it changes, its (aileron, rudder) levels (deg) before, between and
+    after them (see :func:`drcore.kernel.forced_response`), and the input as answered (its
+    defaults filled in)."""
+    if not isinstance(spec, Mapping):
+        raise InputError("input", "an object with control, shape, amplitude_deg, width_s, "
+                         "start_s", repr(spec)[:60])  # fmt: skip
+    known = ("control", "shape", "amplitude_deg", "width_s", "start_s")
+    for key in spec:
+        if key not in known:
+            raise InputError(f"input.{key}", "one of " + ", ".join(known), "an unknown field")
+    control = spec.get("control")
+    if control not in CONTROLS:
+        raise InputError("input.control", "'aileron' or 'rudder'", repr(control)[:60])
+    shape = spec.get("shape")
+    if shape not in INPUT_SHAPES:
+        raise InputError("input.shape", "'step', 'pulse' or 'doublet'", repr(shape)[:60])
+    amplitude = spec.get("amplitude_deg", 1.0)
+    if not _number(amplitude):
+        raise InputError("input.amplitude_deg", "a finite number", repr(amplitude)[:60])
+    start = spec.get("start_s", 0.0)
+    if not (_number(start) and 0.0 <= start <= 1e6):
+        raise InputError("input.start_s", "a number in 0 .. 1e6", repr(start)[:60])
+    width = spec.get("width_s")
+    if shape == "step":
+        if width is not None:
+            raise InputError("input.width_s", "absent for a step (a pulse or a doublet has a "
+                             "width)", repr(width)[:60])  # fmt: skip
+    else:
+        width = 1.0 if width is None else width
+        if not (_number(width) and 0.0 < width <= 1e6):
+            raise InputError("input.width_s", "a number > 0 and <= 1e6", repr(width)[:60])
+    j = CONTROLS.index(control)
+    if not has_control(given, j):
+        raise missing_control(control, f"input.control is {control!r}")
+    amp, t0 = float(amplitude), float(start)
+    if width is None:
+        breaks, values = [t0], [0.0, amp]
+    elif shape == "pulse":
+        breaks, values = [t0, t0 + width], [0.0, amp, 0.0]
+    else:
+        breaks, values = [t0, t0 + width, t0 + 2 * width], [0.0, amp, -amp, 0.0]
+    levels = np.zeros((len(values), 2))
+    levels[:, j] = values
+    echo = {"control": control, "shape": shape, "amplitude_deg": amp,
+            "width_s": None if width is None else float(width), "start_s": t0}  # fmt: skip
+    return np.array(breaks, dtype=np.float64), levels, echo
+
+
+def _names(value: Any, allowed: Sequence[str], field: str) -> list[str] | None:
+    if value is None:
+        return None
+    if isinstance(value, str) or not isinstance(value, Iterable):
+        raise InputError(field, "a list of " + ", ".join(allowed), repr(value)[:60])
+    names = list(value)
+    if not names:
+        raise InputError(field, "at least one of " + ", ".join(allowed), "an empty list")
+    for k, name in enumerate(names):
+        if name not in allowed:
+            raise InputError(f"{field}.{k}", "one of " + ", ".join(allowed), repr(name)[:60])
+    if len(set(names)) != len(names):
+        raise InputError(field, "distinct names", repr(names)[:60])
+    return names
+
+
+def _frequencies(value: Any) -> NDArray[np.float64] | None:
+    if value is None:
+        return None
+    if isinstance(value, str | Mapping) or not isinstance(value, Iterable):
+        raise InputError("frequencies_rad_s", "a list of positive numbers", repr(value)[:60])
+    w = list(value)
+    if not 1 <= len(w) <= MAX_FREQUENCIES:
+        raise InputError("frequencies_rad_s", f"1 .. {MAX_FREQUENCIES} frequencies",
+                         f"{len(w)}")  # fmt: skip
+    for k, x in enumerate(w):
+        if not (_number(x) and 0.0 < x <= 1e12):
+            raise InputError(f"frequencies_rad_s.{k}", "a number > 0 and <= 1e12 (rad/s)",
+                             repr(x)[:60])  # fmt: skip
+    return np.array(w, dtype=np.float64)
+
+
+def _complex_list(z: NDArray[np.complex128]) -> list[dict[str, float] | None]:
+    ok = np.isfinite(z).tolist()
+    return [
+        {"re": c.real, "im": c.imag} if good else None
+        for c, good in zip(z.tolist(), ok, strict=True)
+    ]
+
+
+def _floats(x: NDArray[np.float64]) -> list[float | None]:
+    ok = np.isfinite(x).tolist()
+    return [v if good else None for v, good in zip(x.tolist(), ok, strict=True)]
+
+
+def transfer_functions(
+    aircraft: Aircraft | Mapping[str, Any],
+    outputs: Iterable[str] | None = None,
+    inputs: Iterable[str] | None = None,
+    model: str = "exact",
+    frequencies_rad_s: Iterable[float] | None = None,
+) -> dict[str, Any]:
+    """The transfer functions G(s) = C (s I - A_s)^-1 B_s of the lateral model from the aileron
+    and the rudder to beta, p, r and phi (SPEC section 10), with their frequency response.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or mapping
+        One aircraft with the derivatives of at least one control.
+    outputs : list of str, optional
+        Any of ``beta``, ``p``, ``r``, ``phi``; default all four.
+    inputs : list of str, optional
+        Any of ``aileron``, ``rudder``; default the controls the aircraft has. A control it has
+        none of the derivatives of is an :class:`~drcore.InputError` naming them.
+    model : str
+        ``"exact"`` (Eq. 1) or ``"full"`` (with I_xz and C_Y,pbar).
+    frequencies_rad_s : list of float, optional
+        Where to evaluate G(j w), rad/s, > 0; default 200 points log-evenly from the smallest
+        pole's modulus / 100 to the largest's * 100.
+
+    Returns
+    -------
+    dict
+        ``model``, ``frequencies_rad_s`` and ``functions``: per (output, input) pair
+        ``output``, ``input``, ``numerator`` and ``denominator`` (coefficients, highest power
+        of s first, s in 1/s, the numerator without leading zeros; outputs in rad or rad/s
+        per rad), ``poles`` and ``zeros`` (``{"re", "im"}`` in 1/s, by modulus), ``gain``
+        (scipy.signal.tf2zpk's k), ``magnitude_db`` and ``phase_deg`` (unwrapped) at the
+        frequencies; null where a value does not exist.
+
+    Examples
+    --------
+    >>> import drcore
+    >>> from drcore.examples import CONTROL_DERIVATIVES
+    >>> jet = drcore.examples()["jet-transport"]
+    >>> jet["derivatives"] |= CONTROL_DERIVATIVES["jet-transport"]
+    >>> tf = drcore.transfer_functions(jet, outputs=["r"], inputs=["rudder"])
+    >>> f = tf["functions"][0]
+    >>> len(f["denominator"]), round(f["gain"], 4)
+    (5, -0.4406)
+    """
+    if model not in MODELS:
+        raise InputError("model", "'exact' or 'full'", repr(model)[:60])
+    outs = _names(outputs, TRANSFER_OUTPUTS, "outputs") or list(TRANSFER_OUTPUTS)
+    ins = _names(inputs, TRANSFER_INPUTS, "inputs")
+    w = _frequencies(frequencies_rad_s)
+    batch = normalize([aircraft])
+    has = [bool(has_control(batch.given[0], j)) for j in range(2)]
+    if ins is None:
+        ins = [c for c, h in zip(TRANSFER_INPUTS, has, strict=True) if h]
+        if not ins:
+            raise missing_control("aileron", "no control's derivatives are given")
+    for c in ins:
+        if not has[TRANSFER_INPUTS.index(c)]:
+            raise missing_control(c, f"inputs asks for the {c}")
+    codes = np.zeros(1, dtype=np.int64)
+    den = np.empty((1, 5))
+    num = np.empty((1, 4, 2, 4))
+    has_out = np.zeros((1, 2), dtype=np.bool_)
+    transfer.coefficient_rows(batch.raw, batch.given, batch.imperial, model == "full", codes,
+                              den, num, has_out)  # fmt: skip
+    pairs = [(TRANSFER_OUTPUTS.index(o), TRANSFER_INPUTS.index(c)) for o in outs for c in ins]
+    nums = [transfer.trimmed(num[0, i, j]) for i, j in pairs]
+    found = transfer.roots([den[0], *nums])
+    poles, zeros = found[0], found[1:]
+    if w is None:
+        w = np.empty(transfer.DEFAULT_POINTS)
+        transfer.default_frequencies(poles, w)
+    k = len(pairs)
+    zero_pad = np.zeros((k, 3), dtype=np.complex128)
+    nzeros = np.zeros(k, dtype=np.int64)
+    for t, z in enumerate(zeros):
+        zero_pad[t, : z.size] = z
+        nzeros[t] = z.size
+    mag = np.empty((k, w.size))
+    phase = np.empty((k, w.size))
+    transfer.frequency_rows(
+        np.array([num[0, i, j] for i, j in pairs]).reshape(k, 4),
+        np.repeat(den, k, axis=0),
+        zero_pad,
+        nzeros,
+        np.repeat(poles[None, :], k, axis=0),
+        np.repeat(w[None, :], k, axis=0),
+        mag,
+        phase,
+    )
+    functions = []
+    for t, (i, j) in enumerate(pairs):
+        numerator = nums[t]
+        lead = float(numerator[0])
+        functions.append({
+            "output": TRANSFER_OUTPUTS[i],
+            "input": TRANSFER_INPUTS[j],
+            "numerator": _floats(numerator),
+            "denominator": _floats(den[0]),
+            "poles": _complex_list(poles),
+            "zeros": _complex_list(zeros[t]),
+            "gain": lead if np.isfinite(lead) else None,
+            "magnitude_db": _floats(mag[t]),
+            "phase_deg": _floats(phase[t]),
+        })  # fmt: skip
+    return {"model": model, "frequencies_rad_s": w.tolist(), "functions": functions}

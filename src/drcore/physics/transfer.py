@@ -1,0 +1,227 @@
+"""Transfer functions and the frequency response of the lateral model (SPEC section 10).
+
+G(s) = C (s I - A_s)^-1 B_s over the (beta, p, r, phi) system in seconds of
+:func:`drcore.physics.controls.system`, s in 1/s, the outputs in rad or rad/s per rad of
+deflection. The coefficients are compiled, one aircraft at a time in a loop over a fleet
+(:func:`coefficient_rows`), by Faddeev-LeVerrier on the 4x4 A_s: with M_0 = I,
+c_k = -tr(A M_(k-1)) / k and M_k = A M_(k-1) + c_k I, the characteristic polynomial is
+s^4 + c_1 s^3 + ... + c_4 and adj(s I - A) = sum_k s^(3-k) M_k, so the numerator of output i
+over input j has the coefficients (M_k B)_ij, highest power first. Real arithmetic, no
+eigenvectors, no division but by k.
+
+The poles and zeros are the roots of these polynomials, by numpy in stacked calls (the
+eigenvalues of the companion matrices, as :func:`numpy.roots` forms them, one call per
+polynomial degree for a whole fleet: :func:`roots`); the gain is scipy.signal.tf2zpk's k, the
+numerator's leading coefficient over the denominator's (1). The frequency response is compiled
+again (:func:`frequency_rows`): the magnitude from the coefficients, the phase unwrapped from
+the roots, each factor's change of angle from a reference frequency, so that it is continuous
+whatever the grid.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from drcore.physics.controls import has_control, system
+from drcore.physics.response import _matmul
+
+__all__ = [
+    "DEFAULT_POINTS",
+    "INPUTS",
+    "OUTPUTS",
+    "WIDEN",
+    "coefficient_rows",
+    "coefficients",
+    "default_frequencies",
+    "frequency_rows",
+    "roots",
+    "trimmed",
+]
+
+OUTPUTS = ("beta", "p", "r", "phi")
+"""The outputs, the rows of C = I: sideslip (rad), roll and yaw rate (rad/s), bank (rad)."""
+INPUTS = ("aileron", "rudder")
+"""The inputs, the columns of B_s (rad)."""
+DEFAULT_POINTS = 200
+"""Frequencies of the default grid."""
+WIDEN = 100.0
+"""The default grid runs log-evenly from the smallest non-zero pole's modulus over this to the
+largest's times this: two decades either side, continuous in the poles (no rounding to whole
+decades, whose choice would turn on a pole's last bit)."""
+
+
+@njit(cache=True, error_model="numpy")
+def coefficients(a: np.ndarray, b: np.ndarray, den: np.ndarray, num: np.ndarray) -> None:
+    """The characteristic polynomial of ``a`` (4, 4) into ``den`` (5,) and the numerators of
+    C (s I - a)^-1 ``b`` (4, 2) into ``num`` (4, 2, 4): output, input, then the coefficients
+    of s^3 .. s^0; both highest power first, by Faddeev-LeVerrier."""
+    n = a.shape[0]
+    m = np.eye(n)
+    den[0] = 1.0
+    for k in range(1, n + 1):
+        mb = _matmul(m, b)
+        for i in range(n):
+            for j in range(b.shape[1]):
+                num[i, j, k - 1] = mb[i, j]
+        am = _matmul(a, m)
+        tr = 0.0
+        for i in range(n):
+            tr += am[i, i]
+        c = -tr / k
+        den[k] = c
+        m = am
+        for i in range(n):
+            m[i, i] += c
+
+
+@njit(cache=True, error_model="numpy")
+def coefficient_rows(
+    raw: np.ndarray, given: np.ndarray, imperial: np.ndarray, full: bool, codes: np.ndarray,
+    den: np.ndarray, num: np.ndarray, has: np.ndarray,
+) -> None:  # fmt: skip
+    """For each aircraft i of the input rows ``raw`` (N, fields): the code of its failed input
+    check (0: none) into ``codes[i]``, the denominator (5,) and numerators (4, 2, 4) of
+    :func:`coefficients` of its (beta, p, r, phi) system of Eq. 1 (``full`` False) or of the
+    full model into ``den[i]`` and ``num[i]`` (NaN where a check failed), and whether it has
+    the aileron and the rudder into ``has[i]`` (2,)."""
+    a = np.empty((4, 4))
+    b = np.empty((4, 2))
+    for i in range(raw.shape[0]):
+        code, _ = system(raw[i], given[i], imperial[i], full, a, b)
+        codes[i] = code
+        has[i, 0] = has_control(given[i], 0)
+        has[i, 1] = has_control(given[i], 1)
+        if code != 0 or not (np.isfinite(a).all() and np.isfinite(b).all()):
+            den[i, :] = np.nan
+            num[i, :, :, :] = np.nan
+            continue
+        coefficients(a, b, den[i], num[i])
+
+
+def trimmed(p: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A polynomial's coefficients without their leading exact zeros (as scipy.signal's
+    ``normalize`` drops them); ``[0.0]`` for the zero polynomial. Exact zeros only: those of
+    the structure (a row of B that is zero, a derivative given as 0), never a small value."""
+    nz = np.flatnonzero(p)
+    return p[nz[0] :] if nz.size else p[-1:] * 0.0
+
+
+def roots(polys: list[NDArray[np.float64]]) -> list[NDArray[np.complex128]]:
+    """The roots of each polynomial (coefficients highest power first, leading one non-zero, as
+    :func:`trimmed` leaves them), as :func:`numpy.roots` finds them: trailing exact zeros are
+    roots at 0, the rest the eigenvalues of the companion matrix; one stacked
+    :func:`numpy.linalg.eigvals` call for all polynomials of a degree. Each polynomial's roots
+    by modulus, the upper of a conjugate pair first (the order of a Bode plot's break
+    frequencies); NaN for a polynomial that is not finite or whose matrix LAPACK fails on."""
+    out: list[NDArray[np.complex128]] = [np.empty(0, dtype=np.complex128)] * len(polys)
+    cores: dict[int, list[tuple[int, NDArray[np.float64], int]]] = {}
+    for t, p in enumerate(polys):
+        nz = np.flatnonzero(p)
+        if nz.size == 0 or p.size < 2:
+            continue
+        core = p[: nz[-1] + 1]
+        cores.setdefault(core.size - 1, []).append((t, core, p.size - core.size))
+    for degree, group in cores.items():
+        w = np.zeros((len(group), degree), dtype=np.complex128)
+        if degree > 0:
+            stack = np.array([c for _, c, _ in group])
+            comp = np.zeros((len(group), degree, degree))
+            with np.errstate(all="ignore"):
+                comp[:, 0, :] = -stack[:, 1:] / stack[:, :1]
+            idx = np.arange(1, degree)
+            comp[:, idx, idx - 1] = 1.0
+            finite = np.isfinite(comp).all(axis=(1, 2))
+            comp[~finite] = np.eye(degree)
+            try:
+                w = np.linalg.eigvals(comp).astype(np.complex128)
+            except np.linalg.LinAlgError:
+                w = np.full((len(group), degree), np.nan + 0j)
+                for g in range(len(group)):  # only when LAPACK failed on some matrix
+                    with contextlib.suppress(np.linalg.LinAlgError):
+                        w[g] = np.linalg.eigvals(comp[g])
+            w[~finite] = np.nan
+        for g, (t, _, zeros) in enumerate(group):
+            z = np.concatenate([w[g], np.zeros(zeros, dtype=np.complex128)])
+            key = np.where(np.isfinite(z), np.abs(z), np.inf)
+            out[t] = z[np.lexsort((-z.imag, key))]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def default_frequencies(poles: np.ndarray, out: np.ndarray) -> None:
+    """The default grid into ``out`` (points,), rad/s: log-even from the smallest finite
+    non-zero modulus of ``poles`` over :data:`WIDEN` to the largest times it (0.01 to 100 rad/s
+    when there is none); one point: their geometric mean."""
+    lo = math.inf
+    hi = 0.0
+    for p in poles:
+        m = abs(p)
+        if math.isfinite(m) and m > 0.0:
+            lo = min(lo, m)
+            hi = max(hi, m)
+    if hi == 0.0:
+        lo = hi = 1.0
+    a = math.log10(lo / WIDEN)
+    z = math.log10(hi * WIDEN)
+    n = out.shape[0]
+    for k in range(n):
+        out[k] = 10.0 ** (a + (z - a) * k / (n - 1)) if n > 1 else 10.0 ** (0.5 * (a + z))
+
+
+@njit(cache=True, error_model="numpy")
+def _horner(p: np.ndarray, s: complex) -> complex:
+    acc = 0j
+    for c in p:
+        acc = acc * s + c
+    return acc
+
+
+@njit(cache=True, error_model="numpy")
+def _phase_from(
+    zeros: np.ndarray, poles: np.ndarray, w0: float, w: float
+) -> float:  # fmt: skip
+    """The continuous change of arg G(j w) from ``w0`` to ``w`` (rad): each factor (j w - z)
+    moves along a line that does not pass through z, by less than a half turn, which the angle
+    of (j w - z) / (j w0 - z) gives exactly."""
+    d = 0.0
+    for z in zeros:
+        q = (1j * w - z) / (1j * w0 - z)
+        d += math.atan2(q.imag, q.real)
+    for p in poles:
+        q = (1j * w - p) / (1j * w0 - p)
+        d -= math.atan2(q.imag, q.real)
+    return d
+
+
+@njit(cache=True, error_model="numpy")
+def frequency_rows(
+    num: np.ndarray, den: np.ndarray, zeros: np.ndarray, nzeros: np.ndarray, poles: np.ndarray,
+    w: np.ndarray, mag_db: np.ndarray, phase_deg: np.ndarray,
+) -> None:  # fmt: skip
+    """For each function t: ``num[t]`` (4,) and ``den[t]`` (5,) its coefficients (leading zeros
+    allowed), ``zeros[t, :nzeros[t]]`` and ``poles[t]`` its roots, ``w[t]`` (F,) frequencies
+    (rad/s): 20 log10 |G(j w)| into ``mag_db[t]`` and the phase of G(j w) (deg) into
+    ``phase_deg[t]``, unwrapped: arg G at the first frequency where G is finite and non-zero, in
+    (-180, 180], and from it the continuous change of :func:`_phase_from`. NaN where G(j w) is
+    zero or not finite (a zero or a pole on the axis; the zero function everywhere)."""
+    for t in range(num.shape[0]):
+        ref = -1
+        ref_phase = 0.0
+        for k in range(w.shape[1]):
+            g = _horner(num[t], 1j * w[t, k]) / _horner(den[t], 1j * w[t, k])
+            m = abs(g)
+            if math.isfinite(m) and m > 0.0:
+                mag_db[t, k] = 20.0 * math.log10(m)
+                if ref < 0:
+                    ref = k
+                    ref_phase = math.atan2(g.imag, g.real)
+                d = _phase_from(zeros[t, : nzeros[t]], poles[t], w[t, ref], w[t, k])
+                phase_deg[t, k] = math.degrees(ref_phase + d)
+            else:
+                mag_db[t, k] = np.nan
+                phase_deg[t, k] = np.nan
