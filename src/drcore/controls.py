@@ -199,7 +199,7 @@ def transfer_functions(
     >>> tf = drcore.transfer_functions(jet, outputs=["r"], inputs=["rudder"])
     >>> f = tf["functions"][0]
     >>> len(f["denominator"]), round(f["gain"], 4)
-    (5, -0.4406)
+    (5, -1.3191)
     """
     if model not in MODELS:
         raise InputError("model", "'exact' or 'full'", repr(model)[:60])

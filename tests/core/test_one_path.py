@@ -121,6 +121,7 @@ def test_the_fleet_takes_every_path() -> None:
 ARRANGERS = [
     *sorted((SRC / "report").glob("*.py")),
     SRC / "evaluate.py",
+    SRC / "controls.py",
     SRC / "inputs.py",
     SRC / "outputs.py",
     *sorted(

@@ -6,8 +6,9 @@ deflection. The coefficients are compiled, one aircraft at a time in a loop over
 (:func:`coefficient_rows`), by Faddeev-LeVerrier on the 4x4 A_s: with M_0 = I,
 c_k = -tr(A M_(k-1)) / k and M_k = A M_(k-1) + c_k I, the characteristic polynomial is
 s^4 + c_1 s^3 + ... + c_4 and adj(s I - A) = sum_k s^(3-k) M_k, so the numerator of output i
-over input j has the coefficients (M_k B)_ij, highest power first. Real arithmetic, no
-eigenvectors, no division but by k.
+over input j has the coefficients (M_k B)_ij, highest power first; the constant terms, where
+the recurrence's sums cancel, by determinants instead (:func:`coefficients`). Real arithmetic,
+no eigenvectors.
 
 The poles and zeros are the roots of these polynomials, by numpy in stacked calls (the
 eigenvalues of the companion matrices, as :func:`numpy.roots` forms them, one call per
@@ -56,14 +57,43 @@ decades, whose choice would turn on a pole's last bit)."""
 
 
 @njit(cache=True, error_model="numpy")
+def _det(m: np.ndarray) -> float:
+    """det(m) of a small square matrix by Gaussian elimination with partial pivoting (m kept)."""
+    u = m.copy()
+    n = u.shape[0]
+    d = 1.0
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(u[r, c]) > abs(u[p, c]):
+                p = r
+        if u[p, c] == 0.0:
+            return 0.0
+        if p != c:
+            for k in range(n):
+                u[c, k], u[p, k] = u[p, k], u[c, k]
+            d = -d
+        d *= u[c, c]
+        for r in range(c + 1, n):
+            f = u[r, c] / u[c, c]
+            for k in range(c, n):
+                u[r, k] -= f * u[c, k]
+    return d
+
+
+@njit(cache=True, error_model="numpy")
 def coefficients(a: np.ndarray, b: np.ndarray, den: np.ndarray, num: np.ndarray) -> None:
-    """The characteristic polynomial of ``a`` (4, 4) into ``den`` (5,) and the numerators of
-    C (s I - a)^-1 ``b`` (4, 2) into ``num`` (4, 2, 4): output, input, then the coefficients
-    of s^3 .. s^0; both highest power first, by Faddeev-LeVerrier."""
+    """The characteristic polynomial of ``a`` (n, n) into ``den`` (n + 1,) and the numerators
+    of C (s I - a)^-1 ``b`` (n, m) into ``num`` (n, m, n): output, input, then the coefficients
+    of s^(n-1) .. s^0; both highest power first. Faddeev-LeVerrier but for the constant terms,
+    where its sums cancel (to 2e-9 of c_n for a spiral root 2e4 times smaller than the roll's):
+    c_n = det(-a) and M_(n-1) b = adj(-a) b, whose i-th row is (-1)^(n-1) det(a with its
+    column i replaced by b) (Cramer), by elimination with pivoting, accurate to the
+    determinants' condition and defined for a singular ``a``."""
     n = a.shape[0]
     m = np.eye(n)
     den[0] = 1.0
-    for k in range(1, n + 1):
+    for k in range(1, n):
         mb = _matmul(m, b)
         for i in range(n):
             for j in range(b.shape[1]):
@@ -77,6 +107,14 @@ def coefficients(a: np.ndarray, b: np.ndarray, den: np.ndarray, num: np.ndarray)
         m = am
         for i in range(n):
             m[i, i] += c
+    sign = 1.0 if n % 2 == 0 else -1.0
+    den[n] = sign * _det(a)
+    col = a.copy()
+    for j in range(b.shape[1]):
+        for i in range(n):
+            col[:, :] = a
+            col[:, i] = b[:, j]
+            num[i, j, n - 1] = -sign * _det(col)
 
 
 @njit(cache=True, error_model="numpy")
