@@ -37,6 +37,7 @@ _COMPONENTS: dict[str, Any] = {
     "SensitivityRequest": schemas.SensitivityRequest,
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
+    "TransferFunctionsRequest": schemas.TransferFunctionsRequest,
     "Problem": schemas.Problem,
     "OtherMode": schemas.OtherMode,  # no longer referred to (SingleMode, CoupledMode); kept
 }

@@ -1,4 +1,5 @@
-"""The mode-shape phasor diagram (like the paper's Fig. 1) and the free-response chart, as SVG.
+"""The mode-shape phasor diagram (like the paper's Fig. 1), the response chart and the Bode
+plot of the transfer functions, as SVG.
 
 The numbers drawn are drcore's, unchanged: this module only places them.
 """
@@ -11,7 +12,7 @@ from xml.sax.saxutils import escape
 
 from service.svg import _Scale, _segments, _text, nice_ticks
 
-__all__ = ["phasor_chart", "response_chart"]
+__all__ = ["bode_chart", "phasor_chart", "response_chart"]
 
 _HEAD = (
     "<style>.grid{stroke:#e2e2e2;stroke-width:1}.axis{stroke:#000;stroke-width:1}"
@@ -120,28 +121,37 @@ def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
 
 
 def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
-    """The free response: beta, phi, psi (deg) above, p and r (deg/s) below, against time."""
+    """The response: beta, phi, psi (deg) above, p and r (deg/s) below, against time; with a
+    control input, its deflection (deg) in a third panel at the bottom."""
+    control = (resp.get("input") or {}).get("control")
     width, height = 780, 660
     left, right = 90, 600
-    panels = ((70, 300), (350, 580))
+    panels: tuple[tuple[int, int], ...] = ((70, 300), (350, 580))
+    groups: tuple[tuple[tuple[str, str], ...], ...] = (
+        (("beta", "beta_deg"), ("phi", "phi_deg"), ("psi", "psi_deg")),
+        (("p", "p_deg_s"), ("r", "r_deg_s")),
+    )
+    labels: tuple[str, ...] = ("angle (deg)", "rate (deg/s)")
+    if control:
+        height = 800
+        panels = (*panels, (630, 720))
+        groups = (*groups, ((control, f"{control}_deg"),))
+        labels = (*labels, f"{control} (deg)")
     ts = [float(t) for t in resp["t_s"]]
-    title = f"Free response after an initial disturbance ({resp['model']} model)"
+    what = f"{control} {resp['input']['shape']}" if control else "an initial disturbance"
+    title = f"Response to {what} ({resp['model']} model)"
     out = _open(width, height, title)
     out.append(_text((left + right) / 2, 28, title, class_="title"))
     if name:
         out.append(_text((left + right) / 2, 48, name))
     xticks = nice_ticks(ts[0], ts[-1])
     xscale = _Scale(xticks[0], xticks[-1], left, right)
-    groups = (
-        (("beta", "beta_deg"), ("phi", "phi_deg"), ("psi", "psi_deg")),
-        (("p", "p_deg_s"), ("r", "r_deg_s")),
-    )
-    labels = ("angle (deg)", "rate (deg/s)")
     legend_y = 80
-    for (top, bottom), group, ylabel, show in zip(panels, groups, labels, (False, True),
-                                                  strict=True):  # fmt: skip
+    shows = [k == len(panels) - 1 for k in range(len(panels))]
+    for (top, bottom), group, ylabel, show in zip(panels, groups, labels, shows, strict=True):
         values = [float(v) for _, key in group for v in resp[key] if v is not None]
-        yticks = nice_ticks(min(values), max(values)) if values else [-1.0, 1.0]
+        yticks = nice_ticks(min(values), max(values), 4 if bottom - top < 150 else 6) if (
+            values) else [-1.0, 1.0]  # fmt: skip
         yscale = _Scale(yticks[0], yticks[-1], bottom, top)
         for t in yticks:
             y = yscale(t)
@@ -161,7 +171,7 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
         mid = (top + bottom) / 2
         out.append(_text(28, mid, ylabel, transform=f"rotate(-90 28 {mid:.1f})", class_="label"))
         for state, key in group:
-            colour = _COLOUR[state]
+            colour = _COLOUR.get(state, "#b8860b")
             for run in _segments(ts, resp[key]):
                 points = " ".join(f"{xscale(x):.2f},{yscale(y):.2f}" for x, y in run)
                 out.append(f'<polyline points="{points}" fill="none" stroke="{colour}" '
@@ -173,6 +183,99 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
                              anchor="start"))  # fmt: skip
             legend_y += 24
         legend_y += 12
-    out.append(_text((left + right) / 2, panels[1][1] + 48, "time (s)", class_="label"))
+    out.append(_text((left + right) / 2, panels[-1][1] + 48, "time (s)", class_="label"))
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+_BODE_COLOURS = ("#000000", "#1f5fbf", "#c8281e", "#2a8a3a", "#7a4fa0", "#b8860b", "#0f8b8d",
+                 "#d4507a")  # fmt: skip
+_OUTPUT_SYMBOL = {"beta": "β", "p": "p", "r": "r", "phi": "φ"}
+_INPUT_SYMBOL = {"aileron": "δa", "rudder": "δr"}
+
+
+def _frequency_label(decade: int) -> str:
+    return f"{10.0**decade:g}" if -3 <= decade <= 4 else f"1e{decade}".replace("-", "−")
+
+
+def bode_chart(tf: dict[str, Any], name: str | None = None) -> str:
+    """The Bode plot of transfer functions (``tf`` as the transfer-functions route answers):
+    magnitude (dB) above, unwrapped phase (deg) below, against log frequency (rad/s), a line
+    per (output, input). A single frequency is drawn as points on a decade either side; a
+    function with no magnitude anywhere (the zero function) is listed with a note, and a chart
+    with nothing to draw is a flat frame with the note, never an error."""
+    width, height = 780, 660
+    left, right = 90, 600
+    panels = ((70, 300), (350, 580))
+    title = f"Bode plot ({tf['model']} model)"
+    out = _open(width, height, title)
+    out.append(_text((left + right) / 2, 28, title, class_="title"))
+    if name:
+        out.append(_text((left + right) / 2, 48, name))
+    ws = [float(w) for w in tf["frequencies_rad_s"]]
+    logs = [math.log10(w) for w in ws if w > 0.0 and math.isfinite(w)]
+    lo, hi = (min(logs), max(logs)) if logs else (-1.0, 1.0)
+    notes: list[str] = []
+    if not hi > lo:
+        lo, hi = lo - 1.0, hi + 1.0
+        notes.append("one frequency: drawn as points")
+    xscale = _Scale(lo, hi, left, right)
+    decades = list(range(math.ceil(lo - 1e-9), math.floor(hi + 1e-9) + 1))
+    xs = [math.log10(w) if w > 0.0 else None for w in ws]
+    funcs = tf["functions"]
+    keys = ("magnitude_db", "phase_deg")
+    labels = ("magnitude (dB)", "phase (deg)")
+    for f in funcs:
+        if all(v is None for v in f["magnitude_db"]):
+            notes.append(f"{_OUTPUT_SYMBOL[f['output']]}/{_INPUT_SYMBOL[f['input']]}: "
+                         "zero (no magnitude)")  # fmt: skip
+    if not funcs:
+        notes.append("no transfer function asked")
+    for (top, bottom), key, ylabel, show in zip(panels, keys, labels, (False, True),
+                                                strict=True):  # fmt: skip
+        values = [float(v) for f in funcs for v in f[key] if v is not None]
+        yticks = nice_ticks(min(values), max(values)) if values else [-1.0, 1.0]
+        yscale = _Scale(yticks[0], yticks[-1], bottom, top)
+        for t in yticks:
+            y = yscale(t)
+            out.append(f'<line x1="{left}" y1="{y:.1f}" x2="{right}" y2="{y:.1f}" class="grid"/>')
+            out.append(_text(left - 8, y + 4, f"{t:g}".replace("-", "−"), anchor="end"))
+        for d in decades:
+            x = xscale(float(d))
+            out.append(f'<line x1="{x:.1f}" y1="{top}" x2="{x:.1f}" y2="{bottom}" class="grid"/>')
+            if show:
+                out.append(_text(x, bottom + 20, _frequency_label(d)))
+        out.append(f'<rect x="{left}" y="{top}" width="{right - left}" '
+                   f'height="{bottom - top}" class="frame"/>')  # fmt: skip
+        mid = (top + bottom) / 2
+        out.append(_text(28, mid, ylabel, transform=f"rotate(-90 28 {mid:.1f})", class_="label"))
+        for k, f in enumerate(funcs):
+            colour = _BODE_COLOURS[k % len(_BODE_COLOURS)]
+            series = f"{f['output']}/{f['input']}"
+            pts = [(x, y) for x, y in zip(xs, f[key], strict=True) if x is not None]
+            for run in _segments([x for x, _ in pts], [y for _, y in pts]):
+                coords = [(xscale(x), yscale(y)) for x, y in run]
+                if len(coords) == 1:
+                    cx, cy = coords[0]
+                    out.append(f'<circle cx="{cx:.2f}" cy="{cy:.2f}" r="3" fill="{colour}" '
+                               f'data-series="{series}"/>')  # fmt: skip
+                    continue
+                points = " ".join(f"{x:.2f},{y:.2f}" for x, y in coords)
+                out.append(f'<polyline points="{points}" fill="none" stroke="{colour}" '
+                           f'stroke-width="2" data-series="{series}"/>')  # fmt: skip
+    legend_y = 80
+    for k, f in enumerate(funcs):
+        colour = _BODE_COLOURS[k % len(_BODE_COLOURS)]
+        out.append(f'<line x1="625" y1="{legend_y}" x2="661" y2="{legend_y}" '
+                   f'stroke="{colour}" stroke-width="2"/>')  # fmt: skip
+        label = f"{_OUTPUT_SYMBOL[f['output']]} / {_INPUT_SYMBOL[f['input']]}"
+        out.append(_text(669, legend_y + 4, label, anchor="start"))
+        legend_y += 24
+    for note in notes:
+        legend_y += 8
+        out.append(_text(625, legend_y + 4, note, anchor="start", fill="#555", font_size="11",
+                         class_="note"))  # fmt: skip
+        legend_y += 16
+    out.append(_text((left + right) / 2, panels[1][1] + 48, "frequency (rad/s)", class_="label"))
     out.append("</svg>")
     return "\n".join(out) + "\n"

@@ -22,6 +22,7 @@ from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
 
 import drcore
+from drcore.examples import CONTROL_DERIVATIVES
 from drcore.report.encoded import encode
 from service import schemas
 from service.compute import evaluate_bounded
@@ -508,21 +509,43 @@ async def dutch_roll_mode_shape(request: Request, format: Format = None) -> Resp
 @router.post(
     "/response",
     operation_id="dutchRollResponse",
-    summary="The free response after an initial disturbance",
+    summary="The response after an initial disturbance, or to an aileron or rudder input",
     response_model=schemas.FreeResponse,
     response_class=JSONResponse,
     responses=_SVG_RESPONSES,
     openapi_extra=request_body(
         "ResponseRequest",
-        {"jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0})},
+        {
+            "jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0}),
+            "rudder-doublet": (
+                "The jet's response to a rudder doublet",
+                {
+                    **_JET,
+                    "derivatives": {**_JET["derivatives"], **CONTROL_DERIVATIVES["jet-transport"]},
+                    "initial": {},
+                    "duration_s": 30.0,
+                    "input": {
+                        "control": "rudder",
+                        "shape": "doublet",
+                        "amplitude_deg": 2.0,
+                        "width_s": 2.0,
+                        "start_s": 1.0,
+                    },
+                },
+            ),
+        },
     ),
 )
 async def dutch_roll_response(request: Request, format: Format = None) -> Response:
     """x(t) = exp(A t) x0 of the exact (Eq. 1) or full linear model after ``initial`` (default
-    1 degree of sideslip): beta, phi, psi in degrees and p, r in degrees per second at ``num``
-    even steps from 0 to ``duration_s``; or as SVG the chart of them against time."""
+    1 degree of sideslip), forced by ``input`` if given (a step, pulse or doublet of aileron
+    or rudder, exact for these piecewise-constant inputs; the aircraft needs that control's
+    derivatives): beta, phi, psi in degrees and p, r in degrees per second at ``num`` even
+    steps from 0 to ``duration_s``, with the input's series; or as SVG the chart of them
+    against time."""
     data = _parse(_RESPONSE, await request.body())
-    options = {k: data.pop(k) for k in ("initial", "duration_s", "num", "model") if k in data}
+    keys = ("initial", "duration_s", "num", "model", "input")
+    options = {k: data.pop(k) for k in keys if k in data}
     result = drcore.response(data, **options)
     if _svg(request, format):
         return Response(response_chart(result, data.get("name")), media_type=SVG_MEDIA_TYPE)

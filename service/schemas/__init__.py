@@ -33,11 +33,13 @@ from service.schemas.requests import HandlingQualitiesRequest as HandlingQualiti
 from service.schemas.requests import Method as Method
 from service.schemas.requests import ModeShapeRequest as ModeShapeRequest
 from service.schemas.requests import ResponseInitial as ResponseInitial
+from service.schemas.requests import ResponseInput as ResponseInput
 from service.schemas.requests import ResponseRequest as ResponseRequest
 from service.schemas.requests import SensitivityRequest as SensitivityRequest
 from service.schemas.requests import SweepParameter as SweepParameter
 from service.schemas.requests import SweepRange as SweepRange
 from service.schemas.requests import SweepRequest as SweepRequest
+from service.schemas.requests import TransferFunctionsRequest as TransferFunctionsRequest
 from service.schemas.requests import Units as Units
 from service.schemas.requests import batch_readers as batch_readers
 from service.schemas.responses import BatchItemError as BatchItemError
@@ -63,6 +65,7 @@ from service.schemas.responses import ProblemError as ProblemError
 from service.schemas.responses import RatioColumns as RatioColumns
 from service.schemas.responses import Readiness as Readiness
 from service.schemas.responses import ReportWarning as ReportWarning
+from service.schemas.responses import ResponseInputEcho as ResponseInputEcho
 from service.schemas.responses import RowError as RowError
 from service.schemas.responses import SensitivityResult as SensitivityResult
 from service.schemas.responses import SweepOtherModes as SweepOtherModes
@@ -71,6 +74,8 @@ from service.schemas.responses import SweepResult as SweepResult
 from service.schemas.responses import SweepSeries as SweepSeries
 from service.schemas.responses import SweepWarning as SweepWarning
 from service.schemas.responses import TraditionalColumns as TraditionalColumns
+from service.schemas.responses import TransferFunction as TransferFunction
+from service.schemas.responses import TransferFunctions as TransferFunctions
 
 __all__ = [
     "DEFAULT_METHODS",
@@ -119,6 +124,8 @@ __all__ = [
     "Readiness",
     "ReportWarning",
     "ResponseInitial",
+    "ResponseInput",
+    "ResponseInputEcho",
     "ResponseRequest",
     "RollLevel",
     "RollSpiralLevel",
@@ -135,4 +142,7 @@ __all__ = [
     "SweepSeries",
     "SweepWarning",
     "TraditionalColumns",
+    "TransferFunction",
+    "TransferFunctions",
+    "TransferFunctionsRequest",
 ]

@@ -24,6 +24,7 @@ from typing_extensions import TypedDict
 
 import drcore
 import drcore.input_table
+from drcore.controls import MAX_FREQUENCIES
 from drcore.input_table import ALL_METHODS, INPUTS, Input
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M
 from drcore.physics.checks import GRAVITY
@@ -528,9 +529,39 @@ class ResponseInitial(TypedDict):
     phi_deg: NotRequired[_number("Bank angle (deg).")]
 
 
+@with_config(_FORBID)
+class ResponseInput(TypedDict):
+    """An aileron or rudder input, piecewise constant (deg, s)."""
+
+    control: Annotated[
+        Literal["aileron", "rudder"],
+        Field(description="The control deflected: one the aircraft has derivatives of."),
+    ]
+    shape: Annotated[
+        Literal["step", "pulse", "doublet"],
+        Field(description="step: amplitude_deg from start_s on; pulse: amplitude_deg for "
+              "width_s; doublet: amplitude_deg for width_s, then -amplitude_deg for width_s."),
+    ]  # fmt: skip
+    amplitude_deg: NotRequired[_number("Deflection (deg), in the sign of the derivatives; "
+                                       "default 1.")]  # fmt: skip
+    width_s: NotRequired[
+        Annotated[
+            PositiveNumber,
+            Field(le=1e6, description="A pulse's width or a doublet's half (s), default 1; "
+                  "not for a step."),
+        ]
+    ]  # fmt: skip
+    start_s: NotRequired[
+        Annotated[
+            FiniteNumber, Field(ge=0, le=1e6, description="When the input starts (s); default 0.")
+        ]
+    ]
+
+
 @with_config(_AIRCRAFT_CONFIG)
 class ResponseRequest(Aircraft):
-    """One aircraft, its initial disturbance and the record to compute."""
+    """One aircraft, its initial disturbance, an optional control input and the record to
+    compute."""
 
     initial: NotRequired[
         Annotated[ResponseInitial, Field(description="Default {'beta_deg': 1.0}.")]
@@ -551,3 +582,44 @@ class ResponseRequest(Aircraft):
             Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
         ]
     ]
+    input: NotRequired[
+        Annotated[ResponseInput, Field(description="A control input; default none (free).")]
+    ]
+
+
+TRANSFER_FREQUENCIES_MAX = MAX_FREQUENCIES
+
+
+@with_config(_AIRCRAFT_CONFIG)
+class TransferFunctionsRequest(Aircraft):
+    """One aircraft with the derivatives of a control, and the transfer functions to give."""
+
+    outputs: NotRequired[
+        Annotated[
+            list[Literal["beta", "p", "r", "phi"]],
+            Field(min_length=1, max_length=4, description="Outputs, any of beta (rad), p, r "
+                  "(rad/s), phi (rad); default all four."),
+        ]
+    ]  # fmt: skip
+    inputs: NotRequired[
+        Annotated[
+            list[Literal["aileron", "rudder"]],
+            Field(min_length=1, max_length=2, description="Inputs (rad), any of aileron, "
+                  "rudder; default the controls the aircraft has derivatives of."),
+        ]
+    ]  # fmt: skip
+    model: NotRequired[
+        Annotated[
+            Literal["exact", "full"],
+            Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
+        ]
+    ]
+    frequencies_rad_s: NotRequired[
+        Annotated[
+            list[Annotated[PositiveNumber, Field(le=1e12)]],
+            Field(min_length=1, max_length=TRANSFER_FREQUENCIES_MAX,
+                  description="Where to give the frequency response (rad/s); default 200 "
+                  "points log-evenly from the smallest pole's modulus / 100 to the largest's "
+                  "* 100."),
+        ]
+    ]  # fmt: skip

@@ -324,8 +324,19 @@ class ModeShape(TypedDict):
     warnings: list[ReportWarning]
 
 
+class ResponseInputEcho(TypedDict):
+    """The control input as computed (defaults filled in; width_s null for a step)."""
+
+    control: Literal["aileron", "rudder"]
+    shape: Literal["step", "pulse", "doublet"]
+    amplitude_deg: float
+    width_s: float | None
+    start_s: float
+
+
 class FreeResponse(TypedDict):
-    """The free response after the initial disturbance: series against t_s."""
+    """The response after the initial disturbance, forced by the control input if one was
+    given: series against t_s (the input's, aileron_deg or rudder_deg, right-continuous)."""
 
     model: str
     initial: dict[str, float]
@@ -335,6 +346,9 @@ class FreeResponse(TypedDict):
     r_deg_s: list[float]
     phi_deg: list[float]
     psi_deg: list[float]
+    input: NotRequired[ResponseInputEcho]
+    aileron_deg: NotRequired[list[float]]
+    rudder_deg: NotRequired[list[float]]
 
 
 class Example(TypedDict):
@@ -360,3 +374,26 @@ class Readiness(TypedDict):
     """Readiness."""
 
     status: Literal["ready"]
+
+
+class TransferFunction(TypedDict):
+    """One output over one input: G(s), s in 1/s, in rad or rad/s per rad of deflection."""
+
+    output: Literal["beta", "p", "r", "phi"]
+    input: Literal["aileron", "rudder"]
+    numerator: list[float | None]
+    denominator: list[float | None]
+    poles: list[Complex | None]
+    zeros: list[Complex | None]
+    gain: float | None
+    magnitude_db: list[float | None]
+    phase_deg: list[float | None]
+
+
+class TransferFunctions(TypedDict):
+    """The transfer functions (coefficients highest power of s first; the numerator without
+    leading zeros), with the frequency response at ``frequencies_rad_s``."""
+
+    model: Literal["exact", "full"]
+    frequencies_rad_s: list[float]
+    functions: list[TransferFunction]

@@ -376,6 +376,15 @@ class _Base:
         }
         return self._plan_single("/v1/dutch-roll/sweep", body)
 
+    def _plan_transfer_functions(
+        self, aircraft: Aircraft | Mapping[str, Any], options: dict[str, Any]
+    ) -> _Plan[Any]:
+        given = {k: v for k, v in options.items() if v is not None}
+        if "frequencies_rad_s" in given:
+            given["frequencies_rad_s"] = np.asarray(given["frequencies_rad_s"], dtype=np.float64)
+        body = {**_aircraft(aircraft), **given}
+        return self._plan_single("/v1/dutch-roll/transfer-functions", body)
+
     def _plan_batch(
         self,
         aircraft: Sequence[Aircraft | Mapping[str, Any]],
@@ -636,6 +645,21 @@ class Client(_Base):
         result: dict[str, Any] = self._run(plan)
         return result
 
+    def transfer_functions(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        frequencies_rad_s: ArrayLike | None = None,
+    ) -> dict[str, Any]:
+        """:func:`drcore.transfer_functions` over HTTP: the same answer, as a dict."""
+        options = {"outputs": None if outputs is None else list(outputs),
+                   "inputs": None if inputs is None else list(inputs), "model": model,
+                   "frequencies_rad_s": frequencies_rad_s}  # fmt: skip
+        result: dict[str, Any] = self._run(lambda: self._plan_transfer_functions(aircraft, options))
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -778,5 +802,21 @@ class AsyncClient(_Base):
     ) -> dict[str, Any]:
         """:meth:`Client.sweep`, awaited."""
         plan = lambda: self._plan_sweep(aircraft, parameter, values, methods, options)  # noqa: E731
+        result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def transfer_functions(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        frequencies_rad_s: ArrayLike | None = None,
+    ) -> dict[str, Any]:
+        """:meth:`Client.transfer_functions`, awaited."""
+        options = {"outputs": None if outputs is None else list(outputs),
+                   "inputs": None if inputs is None else list(inputs), "model": model,
+                   "frequencies_rad_s": frequencies_rad_s}  # fmt: skip
+        plan = lambda: self._plan_transfer_functions(aircraft, options)  # noqa: E731
         result: dict[str, Any] = await self._run(plan)
         return result

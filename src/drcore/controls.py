@@ -34,8 +34,9 @@ CONTROLS = ("aileron", "rudder")
 INPUT_SHAPES = ("step", "pulse", "doublet")
 TRANSFER_OUTPUTS = transfer.OUTPUTS
 TRANSFER_INPUTS = transfer.INPUTS
-MAX_FREQUENCIES = 10_000
-"""The most frequencies a frequency response takes."""
+MAX_FREQUENCIES = 2000
+"""The most frequencies a frequency response takes (a request of as many stays within the
+service's 64 KiB bound of an operation on one aircraft)."""
 MODELS = ("exact", "full")
 _SUFFIX = {"aileron": "da", "rudder": "dr"}
 

@@ -349,3 +349,16 @@ def test_new_columns_are_decoded_generically_and_joined() -> None:
     assert joined["new_float"].data.tolist() == [0.0, 3.5, 7.0]
     assert type(joined["new_flag"]) is np.ndarray and joined["new_flag"].tolist() == [1, 0, 1]
     assert joined["warn_new_code"].tolist() == [False, True, False]  # False where it was absent
+
+
+def test_transfer_functions_on_the_library_and_on_the_clients(engine: Any) -> None:
+    from drcore.examples import CONTROL_DERIVATIVES
+
+    jet = drcore.examples()["jet-transport"]
+    jet["derivatives"] |= CONTROL_DERIVATIVES["jet-transport"]
+    w = np.array([0.1, 1.0, 10.0])
+    got = engine.transfer_functions(jet, ["r", "phi"], ["rudder"], "full", w)
+    assert got == drcore.transfer_functions(jet, ["r", "phi"], ["rudder"], "full", w.tolist())
+    assert engine.transfer_functions(jet) == drcore.transfer_functions(jet)
+    with pytest.raises(drcore.DrcoreError, match="Cl_da"):
+        engine.transfer_functions(drcore.examples()["jet-transport"])

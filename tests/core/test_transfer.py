@@ -276,3 +276,13 @@ def test_a_missing_control_is_named() -> None:
         drcore.transfer_functions(ac, inputs=["aileron", "rudder"])
     assert err.value.param == "derivatives.Cn_dr"
     assert err.value.expected == "the rudder's derivatives (CY_dr, Cl_dr, Cn_dr): at least one"
+
+
+def test_the_documentation_s_examples_run() -> None:
+    """docs/controls.md's examples, executed: the figures it shows are these."""
+    import doctest
+    from pathlib import Path
+
+    doc = Path(__file__).resolve().parents[2] / "docs" / "controls.md"
+    result = doctest.testfile(str(doc), module_relative=False, optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted >= 8

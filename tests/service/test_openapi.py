@@ -22,6 +22,8 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/sensitivity"): "dutchRollSensitivity",
     ("post", "/v1/dutch-roll/mode-shape"): "dutchRollModeShape",
     ("post", "/v1/dutch-roll/response"): "dutchRollResponse",
+    ("post", "/v1/dutch-roll/transfer-functions"): "dutchRollTransferFunctions",
+    ("post", "/v1/dutch-roll/transfer-functions/svg"): "dutchRollTransferFunctionsSvg",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",

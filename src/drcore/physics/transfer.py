@@ -194,12 +194,13 @@ def roots(polys: list[NDArray[np.float64]]) -> list[NDArray[np.complex128]]:
 def default_frequencies(poles: np.ndarray, out: np.ndarray) -> None:
     """The default grid into ``out`` (points,), rad/s: log-even from the smallest finite
     non-zero modulus of ``poles`` over :data:`WIDEN` to the largest times it (0.01 to 100 rad/s
-    when there is none); one point: their geometric mean."""
+    when there is none; moduli outside 1e-100 .. 1e100 are left out, so that the grid stays
+    finite); one point: their geometric mean."""
     lo = math.inf
     hi = 0.0
     for p in poles:
         m = abs(p)
-        if math.isfinite(m) and m > 0.0:
+        if 1e-100 <= m <= 1e100:
             lo = min(lo, m)
             hi = max(hi, m)
     if hi == 0.0:
