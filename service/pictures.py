@@ -150,6 +150,8 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
     shows = [k == len(panels) - 1 for k in range(len(panels))]
     for (top, bottom), group, ylabel, show in zip(panels, groups, labels, shows, strict=True):
         values = [float(v) for _, key in group for v in resp[key] if v is not None]
+        if group[0][0] == control:  # the shape drawn, whether or not a sample caught it
+            values = [v for _, v in _input_shape(resp["input"], ts[0], ts[-1])]
         yticks = nice_ticks(min(values), max(values), 4 if bottom - top < 150 else 6) if (
             values) else [-1.0, 1.0]  # fmt: skip
         yscale = _Scale(yticks[0], yticks[-1], bottom, top)
@@ -172,7 +174,9 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
         out.append(_text(28, mid, ylabel, transform=f"rotate(-90 28 {mid:.1f})", class_="label"))
         for state, key in group:
             colour = _COLOUR.get(state, "#b8860b")
-            for run in _segments(ts, resp[key]):
+            runs = [_input_shape(resp["input"], ts[0], ts[-1])] if state == control else (
+                _segments(ts, resp[key]))  # fmt: skip
+            for run in runs:
                 points = " ".join(f"{xscale(x):.2f},{yscale(y):.2f}" for x, y in run)
                 out.append(f'<polyline points="{points}" fill="none" stroke="{colour}" '
                            f'stroke-width="2" data-series="{key}"/>')  # fmt: skip
@@ -186,6 +190,29 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
     out.append(_text((left + right) / 2, panels[-1][1] + 48, "time (s)", class_="label"))
     out.append("</svg>")
     return "\n".join(out) + "\n"
+
+
+def _input_shape(spec: dict[str, Any], t0: float, t1: float) -> list[tuple[float, float]]:
+    """The input's exact piecewise-constant shape over the record, as the corners of a line
+    (the samples would slant its edges)."""
+    amp, start, width = spec["amplitude_deg"], spec["start_s"], spec["width_s"] or 0.0
+    if spec["shape"] == "step":
+        pieces = [(start, amp)]
+    elif spec["shape"] == "pulse":
+        pieces = [(start, amp), (start + width, 0.0)]
+    else:
+        pieces = [(start, amp), (start + width, -amp), (start + 2 * width, 0.0)]
+    corners = [(t0, 0.0)]
+    level = 0.0
+    for t, value in pieces:
+        if t >= t1:
+            break
+        if t > t0:
+            corners.append((t, level))
+        corners.append((max(t, t0), value))
+        level = value
+    corners.append((t1, level))
+    return corners
 
 
 _BODE_COLOURS = ("#000000", "#1f5fbf", "#c8281e", "#2a8a3a", "#7a4fa0", "#b8860b", "#0f8b8d",

@@ -597,15 +597,17 @@ class TransferFunctionsRequest(Aircraft):
     outputs: NotRequired[
         Annotated[
             list[Literal["beta", "p", "r", "phi"]],
-            Field(min_length=1, max_length=4, description="Outputs, any of beta (rad), p, r "
-                  "(rad/s), phi (rad); default all four."),
+            Field(min_length=1, max_length=4, json_schema_extra={"uniqueItems": True},
+                  description="Outputs, each once, any of beta (rad), p, r (rad/s), phi (rad); "
+                  "default all four."),
         ]
     ]  # fmt: skip
     inputs: NotRequired[
         Annotated[
             list[Literal["aileron", "rudder"]],
-            Field(min_length=1, max_length=2, description="Inputs (rad), any of aileron, "
-                  "rudder; default the controls the aircraft has derivatives of."),
+            Field(min_length=1, max_length=2, json_schema_extra={"uniqueItems": True},
+                  description="Inputs (rad), each once, any of aileron, rudder; default the "
+                  "controls the aircraft has derivatives of."),
         ]
     ]  # fmt: skip
     model: NotRequired[

@@ -79,6 +79,8 @@ DOMAIN_RULES = (
     "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
+    "): at least one",  # a control input or transfer function of a control with no derivatives
+    "absent for a step",  # a step input's width_s
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 

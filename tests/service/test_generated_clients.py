@@ -57,8 +57,12 @@ def python_client(tmp_path_factory: pytest.TempPathFactory) -> Any:
         "PYTHONPATH": str(GENERATORS),
         "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
     }
+    # An SVG-only operation's answer is text to the generator (it knows text/*, not image/*).
+    config = where / "config.json"
+    config.write_text(json.dumps({"content_type_overrides": {"image/svg+xml": "text/plain"}}))
     command = [sys.executable, "-m", "openapi_python_client", "generate", "--path", str(SPEC)]
     command += ["--meta", "none", "--output-path", str(where / "drcore_api")]
+    command += ["--config", str(config)]
     proc = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output

@@ -167,6 +167,19 @@ async def test_the_response_to_a_rudder_doublet(client: httpx.AsyncClient) -> No
     assert "Response to rudder doublet" in svg.text
 
 
+async def test_a_pulse_between_two_samples_is_drawn(client: httpx.AsyncClient) -> None:
+    """The chart draws the input's exact shape: a pulse no sample falls in still shows."""
+    spec = {"control": "aileron", "shape": "pulse", "width_s": 0.01, "start_s": 3.333}
+    body = {**with_controls(), "duration_s": 10.0, "num": 11, "input": spec}
+    answer = (await client.post(RESPONSE, json=body)).json()
+    assert answer["aileron_deg"] == [0.0] * 11
+    svg = (await client.post(RESPONSE, json=body, params={"format": "svg"})).text
+    (line,) = [ln for ln in svg.splitlines() if 'data-series="aileron_deg"' in ln]
+    points = line.split('points="')[1].split('"')[0].split()
+    assert len(points) == 6  # the record's start, the pulse's four corners, its end
+    assert len({p.split(",")[1] for p in points}) == 2  # zero and the amplitude
+
+
 async def test_a_response_to_a_missing_control_is_a_422(client: httpx.AsyncClient) -> None:
     jet = drcore.examples()["jet-transport"]
     body = {**jet, "input": {"control": "rudder", "shape": "step"}}
