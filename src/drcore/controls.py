@@ -223,24 +223,20 @@ def transfer_functions(
     transfer.coefficient_rows(batch.raw, batch.given, batch.imperial, model == "full", codes,
                               den, num, has_out)  # fmt: skip
     pairs = [(TRANSFER_OUTPUTS.index(o), TRANSFER_INPUTS.index(c)) for o in outs for c in ins]
-    nums = [transfer.trimmed(num[0, i, j]) for i, j in pairs]
-    found = transfer.roots([den[0], *nums])
-    poles, zeros = found[0], found[1:]
+    k = len(pairs)
+    nums = np.array([num[0, i, j] for i, j in pairs]).reshape(k, 4)
+    pole_rows, _ = transfer.roots(den)
+    poles = pole_rows[0]
+    zeros, nzeros = transfer.roots(nums)
     if w is None:
         w = np.empty(transfer.DEFAULT_POINTS)
         transfer.default_frequencies(poles, w)
-    k = len(pairs)
-    zero_pad = np.zeros((k, 3), dtype=np.complex128)
-    nzeros = np.zeros(k, dtype=np.int64)
-    for t, z in enumerate(zeros):
-        zero_pad[t, : z.size] = z
-        nzeros[t] = z.size
     mag = np.empty((k, w.size))
     phase = np.empty((k, w.size))
     transfer.frequency_rows(
-        np.array([num[0, i, j] for i, j in pairs]).reshape(k, 4),
+        nums,
         np.repeat(den, k, axis=0),
-        zero_pad,
+        np.ascontiguousarray(zeros),
         nzeros,
         np.repeat(poles[None, :], k, axis=0),
         np.repeat(w[None, :], k, axis=0),
@@ -249,7 +245,7 @@ def transfer_functions(
     )
     functions = []
     for t, (i, j) in enumerate(pairs):
-        numerator = nums[t]
+        numerator = transfer.trimmed(nums[t])
         lead = float(numerator[0])
         functions.append({
             "output": TRANSFER_OUTPUTS[i],
@@ -257,7 +253,7 @@ def transfer_functions(
             "numerator": _floats(numerator),
             "denominator": _floats(den[0]),
             "poles": _complex_list(poles),
-            "zeros": _complex_list(zeros[t]),
+            "zeros": _complex_list(zeros[t, : nzeros[t]]),
             "gain": lead if np.isfinite(lead) else None,
             "magnitude_db": _floats(mag[t]),
             "phase_deg": _floats(phase[t]),

@@ -155,8 +155,11 @@ def test_a_random_fleet_in_one_call(full: bool) -> None:
     fl = fleet(300, seed=3)
     codes, den, num, has = rows_of(fl, full)
     assert (codes == 0).all() and has.all()
+    poles, count = transfer.roots(den)  # the fleet's poles in one stacked call
+    assert (count == 4).all()
     for t, ac in enumerate(fl):
         a, b = reference_system(ac, full)
+        assert_same_roots(poles[t], np.linalg.eigvals(a), rtol=1e-8)
         for j in range(2):
             rnum, rden = scipy.signal.ss2tf(a, b, np.eye(4), np.zeros((4, 2)), input=j)
             assert_allclose(den[t], rden, rtol=1e-10, atol=0)

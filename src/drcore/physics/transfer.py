@@ -29,7 +29,6 @@ from numba import njit
 from numpy.typing import NDArray
 
 from drcore.physics.controls import has_control, system
-from drcore.physics.response import _matmul
 
 __all__ = [
     "DEFAULT_POINTS",
@@ -57,9 +56,9 @@ decades, whose choice would turn on a pole's last bit)."""
 
 
 @njit(cache=True, error_model="numpy")
-def _det(m: np.ndarray) -> float:
-    """det(m) of a small square matrix by Gaussian elimination with partial pivoting (m kept)."""
-    u = m.copy()
+def _det(u: np.ndarray) -> float:
+    """det(u) of a small square matrix by Gaussian elimination with partial pivoting; ``u`` is
+    overwritten."""
     n = u.shape[0]
     d = 1.0
     for c in range(n):
@@ -90,31 +89,38 @@ def coefficients(a: np.ndarray, b: np.ndarray, den: np.ndarray, num: np.ndarray)
     c_n = det(-a) and M_(n-1) b = adj(-a) b, whose i-th row is (-1)^(n-1) det(a with its
     column i replaced by b) (Cramer), by elimination with pivoting, accurate to the
     determinants' condition and defined for a singular ``a``."""
-    n = a.shape[0]
+    n, nu = a.shape[0], b.shape[1]
     m = np.eye(n)
+    am = np.empty((n, n))
     den[0] = 1.0
     for k in range(1, n):
-        mb = _matmul(m, b)
         for i in range(n):
-            for j in range(b.shape[1]):
-                num[i, j, k - 1] = mb[i, j]
-        am = _matmul(a, m)
+            for j in range(nu):
+                acc = 0.0
+                for q in range(n):
+                    acc += m[i, q] * b[q, j]
+                num[i, j, k - 1] = acc
         tr = 0.0
         for i in range(n):
+            for j in range(n):
+                acc = 0.0
+                for q in range(n):
+                    acc += a[i, q] * m[q, j]
+                am[i, j] = acc
             tr += am[i, i]
         c = -tr / k
         den[k] = c
-        m = am
+        m[:, :] = am
         for i in range(n):
             m[i, i] += c
     sign = 1.0 if n % 2 == 0 else -1.0
-    den[n] = sign * _det(a)
-    col = a.copy()
-    for j in range(b.shape[1]):
+    u = a.copy()
+    den[n] = sign * _det(u)
+    for j in range(nu):
         for i in range(n):
-            col[:, :] = a
-            col[:, i] = b[:, j]
-            num[i, j, n - 1] = -sign * _det(col)
+            u[:, :] = a
+            u[:, i] = b[:, j]
+            num[i, j, n - 1] = -sign * _det(u)
 
 
 @njit(cache=True, error_model="numpy")
@@ -149,28 +155,30 @@ def trimmed(p: NDArray[np.float64]) -> NDArray[np.float64]:
     return p[nz[0] :] if nz.size else p[-1:] * 0.0
 
 
-def roots(polys: list[NDArray[np.float64]]) -> list[NDArray[np.complex128]]:
-    """The roots of each polynomial (coefficients highest power first, leading one non-zero, as
-    :func:`trimmed` leaves them), as :func:`numpy.roots` finds them: trailing exact zeros are
-    roots at 0, the rest the eigenvalues of the companion matrix; one stacked
-    :func:`numpy.linalg.eigvals` call for all polynomials of a degree. Each polynomial's roots
-    by modulus, the upper of a conjugate pair first (the order of a Bode plot's break
-    frequencies); NaN for a polynomial that is not finite or whose matrix LAPACK fails on."""
-    out: list[NDArray[np.complex128]] = [np.empty(0, dtype=np.complex128)] * len(polys)
-    cores: dict[int, list[tuple[int, NDArray[np.float64], int]]] = {}
-    for t, p in enumerate(polys):
-        nz = np.flatnonzero(p)
-        if nz.size == 0 or p.size < 2:
-            continue
-        core = p[: nz[-1] + 1]
-        cores.setdefault(core.size - 1, []).append((t, core, p.size - core.size))
-    for degree, group in cores.items():
-        w = np.zeros((len(group), degree), dtype=np.complex128)
+def roots(polys: NDArray[np.float64]) -> tuple[NDArray[np.complex128], NDArray[np.int64]]:
+    """The roots of each polynomial of ``polys`` (k, n + 1) (coefficients highest power first,
+    leading exact zeros allowed), as :func:`numpy.roots` finds them: trailing exact zeros are
+    roots at 0, the rest the eigenvalues of the companion matrix of what lies between; one
+    stacked :func:`numpy.linalg.eigvals` call for all polynomials of the same shape. Returns
+    the roots (k, n), each row's first ``count[t]`` (its degree) by modulus, the upper of a
+    conjugate pair first (the order of a Bode plot's break frequencies), then NaN; NaN too for
+    a polynomial that is not finite or whose matrix LAPACK fails on."""
+    k, width = polys.shape
+    n = width - 1
+    out = np.full((k, n), np.nan + 0j)
+    nonzero = polys != 0.0  # NaN counts: a polynomial that is not finite keeps its roots NaN
+    some = nonzero.any(axis=1)
+    lead = np.argmax(nonzero, axis=1)
+    trail = n - np.argmax(nonzero[:, ::-1], axis=1)
+    count = np.where(some, n - lead, 0).astype(np.int64)
+    for first, last in {(int(a), int(b)) for a, b in zip(lead[some], trail[some], strict=True)}:
+        rows = np.flatnonzero(some & (lead == first) & (trail == last))
+        degree = last - first
         if degree > 0:
-            stack = np.array([c for _, c, _ in group])
-            comp = np.zeros((len(group), degree, degree))
+            core = polys[rows, first : last + 1]
+            comp = np.zeros((rows.size, degree, degree))
             with np.errstate(all="ignore"):
-                comp[:, 0, :] = -stack[:, 1:] / stack[:, :1]
+                comp[:, 0, :] = -core[:, 1:] / core[:, :1]
             idx = np.arange(1, degree)
             comp[:, idx, idx - 1] = 1.0
             finite = np.isfinite(comp).all(axis=(1, 2))
@@ -178,16 +186,16 @@ def roots(polys: list[NDArray[np.float64]]) -> list[NDArray[np.complex128]]:
             try:
                 w = np.linalg.eigvals(comp).astype(np.complex128)
             except np.linalg.LinAlgError:
-                w = np.full((len(group), degree), np.nan + 0j)
-                for g in range(len(group)):  # only when LAPACK failed on some matrix
+                w = np.full((rows.size, degree), np.nan + 0j)
+                for g in range(rows.size):  # only when LAPACK failed on some matrix
                     with contextlib.suppress(np.linalg.LinAlgError):
                         w[g] = np.linalg.eigvals(comp[g])
             w[~finite] = np.nan
-        for g, (t, _, zeros) in enumerate(group):
-            z = np.concatenate([w[g], np.zeros(zeros, dtype=np.complex128)])
-            key = np.where(np.isfinite(z), np.abs(z), np.inf)
-            out[t] = z[np.lexsort((-z.imag, key))]
-    return out
+            out[rows, :degree] = w
+        out[rows, degree : n - first] = 0.0
+    key = np.where(np.isfinite(out), np.abs(out), np.inf)
+    order = np.lexsort((-np.nan_to_num(out.imag), key), axis=1)
+    return np.take_along_axis(out, order, axis=1), count
 
 
 @njit(cache=True, error_model="numpy")
