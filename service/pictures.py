@@ -138,8 +138,11 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
         groups = (*groups, ((control, f"{control}_deg"),))
         labels = (*labels, f"{control} (deg)")
     ts = [float(t) for t in resp["t_s"]]
-    what = f"{control} {resp['input']['shape']}" if control else "an initial disturbance"
-    title = f"Response to {what} ({resp['model']} model)"
+    title = (
+        f"Response to {control} {resp['input']['shape']} ({resp['model']} model)"
+        if control
+        else f"Free response after an initial disturbance ({resp['model']} model)"
+    )
     out = _open(width, height, title)
     out.append(_text((left + right) / 2, 28, title, class_="title"))
     if name:
