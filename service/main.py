@@ -24,6 +24,7 @@ from service.middleware import RequestMiddleware
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
 from service.routes import (
+    controls,
     docs,
     dutch_roll,
     examples,
@@ -165,6 +166,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             path_limits=dict.fromkeys(
                 (
                     *dutch_roll.SINGLE_AIRCRAFT_PATHS,
+                    *controls.SINGLE_AIRCRAFT_PATHS,
                     *yaw_damper.PATHS,
                     requirements.PATH,
                     uncertainty.PATH,
@@ -214,6 +216,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_handlers(app)
     for module in (
         dutch_roll,
+        controls,
         yaw_damper,
         requirements,
         uncertainty,

@@ -38,6 +38,7 @@ _COMPONENTS: dict[str, Any] = {
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
     "UncertaintyRequest": schemas.UncertaintyRequest,
+    "TransferFunctionsRequest": schemas.TransferFunctionsRequest,
     "YawDamperRequest": schemas.YawDamperRequest,
     "YawDamperColumnsRequest": schemas.YawDamperColumnsRequest,
     "RequirementsRequest": schemas.RequirementsRequest,

@@ -22,6 +22,7 @@ from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
 
 import drcore
+from drcore.examples import CONTROL_DERIVATIVES
 from drcore.report.encoded import encode
 from service import schemas
 from service.compute import evaluate_bounded
@@ -531,7 +532,23 @@ async def dutch_roll_sensitivity(request: Request) -> Response:
 
 _MODE_SHAPE_EXAMPLES = {"jet-transport": ("The jet's exact mode shape", _JET)}
 _RESPONSE_EXAMPLES = {
-    "jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0})
+    "jet-transport": ("The jet after 1 degree of sideslip", {**_JET, "duration_s": 30.0}),
+    "rudder-doublet": (
+        "The jet's response to a rudder doublet",
+        {
+            **_JET,
+            "derivatives": {**_JET["derivatives"], **CONTROL_DERIVATIVES["jet-transport"]},
+            "initial": {},
+            "duration_s": 30.0,
+            "input": {
+                "control": "rudder",
+                "shape": "doublet",
+                "amplitude_deg": 2.0,
+                "width_s": 2.0,
+                "start_s": 1.0,
+            },
+        },
+    ),
 }
 
 
@@ -577,7 +594,7 @@ def _mode_shape(body: bytes, svg: bool) -> Response:
 @router.post(
     "/response",
     operation_id="dutchRollResponse",
-    summary="The free response after an initial disturbance",
+    summary="The response after an initial disturbance, or to an aileron or rudder input",
     response_model=schemas.FreeResponse,
     response_class=JSONResponse,
     responses=PROBLEM_RESPONSES,
@@ -585,29 +602,33 @@ def _mode_shape(body: bytes, svg: bool) -> Response:
 )
 async def dutch_roll_response(request: Request, format: Format = None) -> Response:
     """x(t) = exp(A t) x0 of the exact (Eq. 1) or full linear model after ``initial`` (default
-    1 degree of sideslip): beta, phi, psi in degrees and p, r in degrees per second at ``num``
-    even steps from 0 to ``duration_s``. Its chart is ``POST /v1/dutch-roll/response/svg``
-    (also answered here for ``Accept: image/svg+xml`` or ``?format=svg``)."""
+    1 degree of sideslip), forced by ``input`` if given (a step, pulse or doublet of aileron
+    or rudder, exact for these piecewise-constant inputs; the aircraft needs that control's
+    derivatives): beta, phi, psi in degrees and p, r in degrees per second at ``num`` even
+    steps from 0 to ``duration_s``, with the input's series. Its chart is
+    ``POST /v1/dutch-roll/response/svg`` (also answered here for ``Accept: image/svg+xml`` or
+    ``?format=svg``)."""
     return _response(await request.body(), _svg(request, format))
 
 
 @router.post(
     "/response/svg",
     operation_id="dutchRollResponseSvg",
-    summary="The free response after an initial disturbance: the chart, as SVG",
+    summary="The response after an initial disturbance or to a control input: the chart, as SVG",
     response_class=Response,
     responses=_SVG_RESPONSES,
     openapi_extra=request_body("ResponseRequest", _RESPONSE_EXAMPLES),
 )
 async def dutch_roll_response_svg(request: Request) -> Response:
-    """The chart of beta, p, r, phi and psi against time (the body of
-    ``POST /v1/dutch-roll/response``)."""
+    """The chart of beta, p, r, phi and psi against time, and of the input if one is given
+    (the body of ``POST /v1/dutch-roll/response``)."""
     return _response(await request.body(), True)
 
 
 def _response(body: bytes, svg: bool) -> Response:
     data = _parse(_RESPONSE, body)
-    options = {k: data.pop(k) for k in ("initial", "duration_s", "num", "model") if k in data}
+    keys = ("initial", "duration_s", "num", "model", "input")
+    options = {k: data.pop(k) for k in keys if k in data}
     result = drcore.response(data, **options)
     if svg:
         return Response(response_chart(result, data.get("name")), media_type=SVG_MEDIA_TYPE)

@@ -13,6 +13,7 @@ Examples
 (-0.00963, 0.11127)
 """
 
+from drcore.controls import transfer_functions
 from drcore.design import requirements
 from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import (
@@ -51,6 +52,7 @@ __all__ = [
     "response",
     "sensitivity",
     "sweep",
+    "transfer_functions",
     "uncertainty",
     "warmup",
     "yaw_damper",

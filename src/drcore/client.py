@@ -691,10 +691,11 @@ class _Base:
         duration_s: float,
         num: int,
         model: str,
+        input: Mapping[str, Any] | None = None,
         svg: bool = False,
     ) -> _Plan[Any]:
         body = {**_aircraft(aircraft), "duration_s": duration_s, "num": num, "model": model}
-        body |= _given(initial=initial)
+        body |= _given(initial=initial, input=input)
         if svg:
             return self._plan_single(f"{_PREFIX}/response/svg", body, _SVG)
         return self._plan_single(f"{_PREFIX}/response", body)
@@ -719,6 +720,21 @@ class _Base:
             body["parameters"] = [parameters] if isinstance(parameters, str) else list(parameters)
         body["methods"] = _methods(methods)
         return self._plan_single("/v1/dutch-roll/requirements", body)
+
+    def _plan_transfer_functions(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None,
+        inputs: Iterable[str] | None,
+        model: str,
+        frequencies_rad_s: Iterable[float] | None,
+        svg: bool = False,
+    ) -> _Plan[Any]:
+        body = {**_aircraft(aircraft), "model": model}
+        body |= _given(outputs=outputs, inputs=inputs, frequencies_rad_s=frequencies_rad_s)
+        if svg:
+            return self._plan_single(f"{_PREFIX}/transfer-functions/svg", body, _SVG)
+        return self._plan_single(f"{_PREFIX}/transfer-functions", body)
 
     def _plan_batch(
         self,
@@ -1216,11 +1232,12 @@ class Client(_Base):
         duration_s: float = 30.0,
         num: int = 301,
         model: str = "exact",
+        input: Mapping[str, Any] | None = None,
     ) -> dict[str, Any]:
         """:func:`drcore.response` over HTTP."""
 
         def plan() -> _Plan[dict[str, Any]]:
-            return self._plan_response(aircraft, initial, duration_s, num, model)
+            return self._plan_response(aircraft, initial, duration_s, num, model, input)
 
         result: dict[str, Any] = self._run(plan)
         return result
@@ -1267,12 +1284,14 @@ class Client(_Base):
         duration_s: float = 30.0,
         num: int = 301,
         model: str = "exact",
+        input: Mapping[str, Any] | None = None,
     ) -> str:
         """:meth:`response`'s chart (``POST /v1/dutch-roll/response/svg``): the SVG document's
         text."""
 
         def plan() -> _Plan[str]:
-            return self._plan_response(aircraft, initial, duration_s, num, model, svg=True)
+            return self._plan_response(aircraft, initial, duration_s, num, model, input,
+                                       svg=True)  # fmt: skip
 
         result: str = self._run(plan)
         return result
@@ -1360,6 +1379,41 @@ class Client(_Base):
                                           correlation, methods, modes, units)  # fmt: skip
 
         result: dict[str, Any] = self._run(plan)
+        return result
+
+    def transfer_functions(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        frequencies_rad_s: Iterable[float] | None = None,
+    ) -> dict[str, Any]:
+        """:func:`drcore.transfer_functions` over HTTP."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_transfer_functions(aircraft, outputs, inputs, model,
+                                                 frequencies_rad_s)  # fmt: skip
+
+        result: dict[str, Any] = self._run(plan)
+        return result
+
+    def transfer_functions_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        frequencies_rad_s: Iterable[float] | None = None,
+    ) -> str:
+        """:meth:`transfer_functions`' Bode plot (``POST
+        /v1/dutch-roll/transfer-functions/svg``): the SVG document's text."""
+
+        def plan() -> _Plan[str]:
+            return self._plan_transfer_functions(aircraft, outputs, inputs, model,
+                                                 frequencies_rad_s, svg=True)  # fmt: skip
+
+        result: str = self._run(plan)
         return result
 
 
@@ -1618,11 +1672,12 @@ class AsyncClient(_Base):
         duration_s: float = 30.0,
         num: int = 301,
         model: str = "exact",
+        input: Mapping[str, Any] | None = None,
     ) -> dict[str, Any]:
         """:meth:`Client.response`, awaited."""
 
         def plan() -> _Plan[dict[str, Any]]:
-            return self._plan_response(aircraft, initial, duration_s, num, model)
+            return self._plan_response(aircraft, initial, duration_s, num, model, input)
 
         result: dict[str, Any] = await self._run(plan)
         return result
@@ -1667,11 +1722,13 @@ class AsyncClient(_Base):
         duration_s: float = 30.0,
         num: int = 301,
         model: str = "exact",
+        input: Mapping[str, Any] | None = None,
     ) -> str:
         """:meth:`Client.response_svg`, awaited."""
 
         def plan() -> _Plan[str]:
-            return self._plan_response(aircraft, initial, duration_s, num, model, svg=True)
+            return self._plan_response(aircraft, initial, duration_s, num, model, input,
+                                       svg=True)  # fmt: skip
 
         result: str = await self._run(plan)
         return result
@@ -1754,4 +1811,38 @@ class AsyncClient(_Base):
                                           correlation, methods, modes, units)  # fmt: skip
 
         result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def transfer_functions(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        frequencies_rad_s: Iterable[float] | None = None,
+    ) -> dict[str, Any]:
+        """:meth:`Client.transfer_functions`, awaited."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_transfer_functions(aircraft, outputs, inputs, model,
+                                                 frequencies_rad_s)  # fmt: skip
+
+        result: dict[str, Any] = await self._run(plan)
+        return result
+
+    async def transfer_functions_svg(
+        self,
+        aircraft: Aircraft | Mapping[str, Any],
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        frequencies_rad_s: Iterable[float] | None = None,
+    ) -> str:
+        """:meth:`Client.transfer_functions_svg`, awaited."""
+
+        def plan() -> _Plan[str]:
+            return self._plan_transfer_functions(aircraft, outputs, inputs, model,
+                                                 frequencies_rad_s, svg=True)  # fmt: skip
+
+        result: str = await self._run(plan)
         return result

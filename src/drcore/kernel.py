@@ -121,8 +121,8 @@ from drcore.outputs import Plan as Plan
 from drcore.outputs import _parts as _parts
 from drcore.outputs import default_outputs as default_outputs
 from drcore.outputs import plan as plan
-from drcore.physics import exact, improved, plausibility, response, traditional
-from drcore.physics.checks import RAW, resolve, resolve_condition
+from drcore.physics import controls, exact, improved, plausibility, response, traditional
+from drcore.physics.checks import RAW, resolve_condition
 from drcore.physics.handling import COMBINATIONS, RQ_WIDTH, combination
 from drcore.physics.modes import NAN, Pair, modulus, quantities
 from drcore.physics.ratios import Ratios, eq1, primed
@@ -149,7 +149,7 @@ __all__ = [
     "WARNING_CODES",
     "Solution",
     "check_methods",
-    "free_response",
+    "forced_response",
     "jacobian_columns",
     "offset",
     "parallel",
@@ -436,10 +436,16 @@ def _unset_column(
 @njit(cache=True, error_model="numpy")
 def _response(
     raw: np.ndarray, given: np.ndarray, imperial: bool, full: bool, x0_deg: np.ndarray,
-    t_num: float, t_den: float, out: np.ndarray,
+    t_num: float, t_den: float, breaks_s: np.ndarray, levels_deg: np.ndarray,
+    out: np.ndarray,
 ) -> bool:  # fmt: skip
-    _, r = resolve(raw, given, imperial)
-    return response.free_response_deg(primed(r) if full else eq1(r), x0_deg, t_num, t_den, out)
+    _, r, cond = resolve_condition(raw, given, imperial)
+    mass, rho, _ = cond
+    model = r if full else eq1(r)
+    b6 = np.empty((6, 2))
+    controls.control_matrix(raw, given, mass, rho, model, b6)
+    return response.response_deg(primed(r) if full else model, b6, x0_deg, t_num, t_den,
+                                 breaks_s, levels_deg, out)  # fmt: skip
 
 
 _EXACT_INT = 2.0**53
@@ -447,7 +453,7 @@ _EXACT_INT = 2.0**53
 
 
 def time_step(duration: float, num: int) -> tuple[float, float]:
-    """The step ``duration / (num - 1)`` of :func:`free_response` as a ratio (t_num, t_den),
+    """The step ``duration / (num - 1)`` of :func:`forced_response` as a ratio (t_num, t_den),
     whole numbers where they can be: ``duration``'s shortest decimal p / q (its repr) over
     (num - 1) q, so that sample k's time (k p) / ((num - 1) q) is one correctly rounded
     division of exact numbers, the double nearest the decimal time (0.3, not 0.1 * 3). Where
@@ -466,18 +472,25 @@ def time_step(duration: float, num: int) -> tuple[float, float]:
     return float(duration), float(num - 1)
 
 
-def free_response(
+def forced_response(
     raw: NDArray[np.float64], given: NDArray[np.bool_], imperial: bool, model: str,
     x0_deg: NDArray[np.float64], duration: float, num: int,
+    breaks_s: NDArray[np.float64] | None = None, levels_deg: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64] | None:  # fmt: skip
-    """The free response of one checked aircraft (SPEC section 8): rows t (s), beta, p, r,
-    phi, psi (deg, deg/s) at ``num`` even steps from 0 to ``duration``; None where it does not
-    stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``; ``x0_deg``: beta, p, r, phi."""
-    out = np.empty((num, 6))
+    """The response of one checked aircraft (SPEC sections 8 and 10): rows t (s), beta, p, r,
+    phi, psi (deg, deg/s), aileron, rudder (deg) at ``num`` even steps from 0 to ``duration``;
+    None where it does not stay finite. ``model``: ``"exact"`` (Eq. 1) or ``"full"``;
+    ``x0_deg``: beta, p, r, phi; the input (default none): (aileron, rudder) ``levels_deg``
+    (k + 1, 2) in deg, changing at the ascending ``breaks_s`` (k,) in s (see
+    :func:`drcore.physics.response.forced_response`)."""
+    out = np.empty((num, 8))
     t_num, t_den = time_step(duration, num)
+    if breaks_s is None or levels_deg is None:
+        breaks_s, levels_deg = np.empty(0), np.zeros((1, 2))
     ok = _response(np.ascontiguousarray(raw, dtype=np.float64), np.ascontiguousarray(given),
                    bool(imperial), model == "full", np.ascontiguousarray(x0_deg, dtype=np.float64),
-                   t_num, t_den, out)  # fmt: skip
+                   t_num, t_den, np.ascontiguousarray(breaks_s, dtype=np.float64),
+                   np.ascontiguousarray(levels_deg, dtype=np.float64), out)  # fmt: skip
     return out if ok else None
 
 

@@ -484,6 +484,11 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
         "response": [
             ((jet,), {}),
             ((light, {"p_deg_s": 2.0, "phi_deg": -1.0}, 3.0, 7, "full"), {}),
+            ((jet_c, {}, 5.0, 11, "exact", {"control": "rudder", "shape": "doublet"}), {}),
+        ],
+        "transfer_functions": [
+            ((jet_c,), {}),
+            ((jet_c, ["r", "phi"], ["rudder"], "full", np.array([0.1, 1.0, 10.0])), {}),
         ],
         "examples": [((), {})],
         "uncertainty": [
@@ -721,20 +726,25 @@ def test_the_pictures_are_svg_text(live: LiveServer, jet: dict[str, Any]) -> Non
     """sweep_svg, mode_shape_svg, response_svg: the service's drawing of the library's
     answer, as text, on the real server and in process; request() on a negotiated picture
     gives its text too (it raised JSONDecodeError)."""
-    from service.pictures import phasor_chart, response_chart
+    from service.pictures import bode_chart, phasor_chart, response_chart
     from service.svg import sweep_chart
 
     light = drcore.examples()["light-airplane"]
+    jet_c = {**jet, "derivatives": jet["derivatives"] | CONTROL_DERIVATIVES["jet-transport"]}
     values = [-0.6, -0.4, -0.2]
     want = {
         "sweep_svg": sweep_chart(drcore.sweep(jet, "Cl_pbar", values, ["exact"]), "imperial"),
         "mode_shape_svg": phasor_chart(drcore.mode_shape(light, "improved"), light["name"]),
         "response_svg": response_chart(drcore.response(jet, None, 5.0, 51), jet["name"]),
+        "transfer_functions_svg": bode_chart(
+            drcore.transfer_functions(jet_c, ["r"], ["rudder"]), jet_c["name"]
+        ),
     }
     calls = {
         "sweep_svg": ((jet, "Cl_pbar", values, ["exact"]), {}),
         "mode_shape_svg": ((light, "improved"), {}),
         "response_svg": ((jet,), {"duration_s": 5.0, "num": 51}),
+        "transfer_functions_svg": ((jet_c, ["r"], ["rudder"]), {}),
     }
     with Client(live.base) as client:
         for name, (args, kwargs) in calls.items():

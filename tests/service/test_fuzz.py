@@ -79,6 +79,8 @@ DOMAIN_RULES = (
     "the trim angle of attack in degrees, with inertia_axes 'body'",
     "are Category A phases",
     "'jacobian' belongs to the columnar form",
+    "): at least one",  # a control input or transfer function of a control with no derivatives
+    "absent for a step",  # a step input's width_s
     # A requirement set's rules must cover every class and category, and no Level may ask
     # more than a better one (drcore.standards): rules JSON Schema cannot state.
     "a rule for every class and category",
