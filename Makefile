@@ -17,7 +17,7 @@ $(RUN_VENV)/.installed: pyproject.toml constraints.txt
 $(TEST_VENV)/.installed: pyproject.toml constraints.txt generators.txt
 	$(PYTHON) -m venv $(TEST_VENV)
 	$(TEST_VENV)/bin/pip install -q --upgrade pip
-	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test,client,dask]'
+	$(TEST_VENV)/bin/pip install -q -c constraints.txt -e '.[service,test,client,dask,openmdao]'
 	$(TEST_VENV)/bin/pip install -q --no-deps --target $(TEST_VENV)/generators -r generators.txt
 	touch $@
 

@@ -3,13 +3,21 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.physics.atmosphere import ALTITUDE_RANGE_M, FT, SLUG_PER_FT3, density_many
+from drcore.physics.atmosphere import (
+    ALTITUDE_RANGE_M,
+    FT,
+    SLUG_PER_FT3,
+    density_gradient_many,
+    density_many,
+)
 
-__all__ = ["ALTITUDE_RANGE_M", "FT", "SLUG_PER_FT3", "density"]
+__all__ = ["ALTITUDE_RANGE_M", "FT", "SLUG_PER_FT3", "density", "density_gradient"]
 
 
 def density(altitude: ArrayLike, units: str = "si") -> NDArray[np.float64]:
@@ -33,6 +41,36 @@ def density(altitude: ArrayLike, units: str = "si") -> NDArray[np.float64]:
     >>> round(float(density(35000.0, "imperial")), 7)
     0.0007382
     """
+    return _each(altitude, units, density_many, 1.0)
+
+
+def density_gradient(altitude: ArrayLike, units: str = "si") -> NDArray[np.float64]:
+    """d rho / d h of the 1976 standard atmosphere at a geometric altitude h.
+
+    Parameters
+    ----------
+    altitude : array_like
+        Geometric altitude, m (``units="si"``) or ft (``units="imperial"``), within -5 km .. 86 km.
+    units : {"si", "imperial"}
+        Units of ``altitude``; the result is in kg/m^3 per m or slug/ft^3 per ft.
+
+    Returns
+    -------
+    ndarray
+        The gradient, same shape as ``altitude`` (negative: density falls with height).
+
+    Examples
+    --------
+    >>> from drcore.atmosphere import density_gradient
+    >>> round(float(density_gradient(0.0)), 8)
+    -0.0001176
+    """
+    return _each(altitude, units, density_gradient_many, FT)
+
+
+def _each(altitude: ArrayLike, units: str, many: Any, scale: float) -> NDArray[np.float64]:
+    """``many`` (a compiled loop over SI altitudes) of each altitude; in imperial units its SI
+    answer times ``scale`` over slug/ft^3's kg/m^3 (``scale``: m per ft of a gradient, else 1)."""
     given = np.asarray(altitude, dtype=np.float64)
     z = given * (FT if units == "imperial" else 1.0)
     lo, hi = ALTITUDE_RANGE_M
@@ -48,7 +86,7 @@ def density(altitude: ArrayLike, units: str = "si") -> NDArray[np.float64]:
         raise InputError("altitude", f"within the standard atmosphere's range {span}", got)
     flat = np.ascontiguousarray(z.ravel())
     rho = np.empty_like(flat)
-    density_many(flat, rho)
+    many(flat, rho)
     if units == "imperial":
-        rho /= SLUG_PER_FT3
+        rho *= scale / SLUG_PER_FT3
     return rho.reshape(given.shape)

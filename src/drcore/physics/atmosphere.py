@@ -13,6 +13,8 @@ __all__ = [
     "ALTITUDE_RANGE_M",
     "FT",
     "SLUG_PER_FT3",
+    "density_gradient_many",
+    "density_gradient_si",
     "density_many",
     "density_si",
     "speed_of_sound_si",
@@ -81,10 +83,29 @@ def density_si(z: float) -> float:
 
 
 @njit(cache=True, error_model="numpy")
+def density_gradient_si(z: float) -> float:
+    """d rho / d z (kg/m^3 per m) of :func:`density_si` at geometric altitude ``z`` (m): in each
+    layer d ln rho / dH = -(g0 / R + L) / T, and dH / dz = (r0 / (r0 + z))^2. At a layer's base
+    it is the upper layer's (the lapse rate jumps there; density does not)."""
+    k, h = _layer(z)
+    t = T_BASE[k] + LAPSE[k] * (h - H_BASE[k])
+    s = R_EARTH / (R_EARTH + z)
+    grad: float = -density_si(z) * (G0 / R_AIR + LAPSE[k]) / t * s * s
+    return grad
+
+
+@njit(cache=True, error_model="numpy")
 def density_many(z: np.ndarray, out: np.ndarray) -> None:
     """:func:`density_si` of each altitude of ``z`` into ``out``."""
     for i in range(z.shape[0]):
         out[i] = density_si(z[i])
+
+
+@njit(cache=True, error_model="numpy")
+def density_gradient_many(z: np.ndarray, out: np.ndarray) -> None:
+    """:func:`density_gradient_si` of each altitude of ``z`` into ``out``."""
+    for i in range(z.shape[0]):
+        out[i] = density_gradient_si(z[i])
 
 
 @njit(cache=True, error_model="numpy")
