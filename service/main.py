@@ -22,7 +22,7 @@ from service.errors import install_handlers
 from service.middleware import RequestMiddleware
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
-from service.routes import docs, dutch_roll, examples, health, metrics
+from service.routes import charts, docs, dutch_roll, examples, health, metrics
 from service.security import ApiKeyMiddleware, document_security
 
 __all__ = ["app", "create_app"]
@@ -107,7 +107,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             max_body_bytes=settings.max_body_bytes,
             body_timeout_s=settings.body_timeout_s,
             path_limits=dict.fromkeys(
-                dutch_roll.SINGLE_AIRCRAFT_PATHS, dutch_roll.SINGLE_AIRCRAFT_BYTES
+                (*dutch_roll.SINGLE_AIRCRAFT_PATHS, *charts.SINGLE_AIRCRAFT_PATHS),
+                dutch_roll.SINGLE_AIRCRAFT_BYTES,
             ),
         )
     )
@@ -147,7 +148,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.response_budget = budget
     app.state.ready = None  # not yet checked: /readyz checks on first call without a lifespan
     install_handlers(app)
-    for module in (dutch_roll, examples, health, metrics, docs):
+    for module in (dutch_roll, charts, examples, health, metrics, docs):
         app.include_router(module.router)
         post_paths.update(
             route.path

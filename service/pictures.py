@@ -7,18 +7,12 @@ from __future__ import annotations
 
 import math
 from typing import Any
-from xml.sax.saxutils import escape
 
+from drcore.charts import svg_open as _open
 from service.svg import _Scale, _segments, _text, nice_ticks
 
 __all__ = ["phasor_chart", "response_chart"]
 
-_HEAD = (
-    "<style>.grid{stroke:#e2e2e2;stroke-width:1}.axis{stroke:#000;stroke-width:1}"
-    ".frame{fill:none;stroke:#000;stroke-width:1}"
-    ".zero{stroke:#888;stroke-width:1;stroke-dasharray:2 3}.label{font-size:14px}"
-    ".title{font-size:16px;font-weight:bold}</style>"
-)
 _PHASOR_STATES = ("beta", "pbar", "rbar", "phi", "psi")
 _SYMBOL = {"beta": "β", "pbar": "p̄", "rbar": "r̄", "phi": "φ", "psi": "ψ", "xi": "ξ"}
 _COLOUR = {
@@ -32,21 +26,12 @@ _COLOUR = {
 }
 
 
-def _open(width: int, height: int, title: str) -> list[str]:
-    return [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-        f'viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif" '
-        'font-size="13">',
-        f"<title>{escape(title)}</title>",
-        _HEAD,
-        f'<rect x="0" y="0" width="{width}" height="{height}" fill="#fff"/>',
-    ]
-
-
-def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
+def phasor_chart(
+    shape: dict[str, Any], name: str | None = None, condition: str | None = None
+) -> str:
     """A phasor diagram of a mode shape: each state's eigenvector component as an arrow of its
-    magnitude at its phase, labelled with both (``shape`` as the mode-shape route answers)."""
+    magnitude at its phase, labelled with both (``shape`` as the mode-shape route answers), at
+    the flight ``condition`` stated (``drcore.charts.condition``)."""
     width, height = 760, 640
     cx, cy, radius = 330.0, 345.0, 250.0
     comps = shape["components"]
@@ -63,10 +48,13 @@ def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
     top = max((comps[s]["magnitude"] or 0.0) for s in _PHASOR_STATES) or 1.0
     ticks = [t for t in nice_ticks(0.0, top, 4) if t > 0.0] or [top]
     scale = radius / ticks[-1]
+    # The rings' values at 105 degrees, between two spokes and clear of their angle labels.
+    tick_angle = math.radians(105.0)
     for t in ticks:
         out.append(f'<circle cx="{cx}" cy="{cy}" r="{t * scale:.1f}" fill="none" class="grid"/>')
-        tx, ty = cx + t * scale * math.cos(2.0), cy - t * scale * math.sin(2.0)
-        out.append(_text(tx - 3, ty - 3, f"{t:g}", anchor="end", fill="#777", font_size="11"))
+        tx, ty = cx + t * scale * math.cos(tick_angle), cy - t * scale * math.sin(tick_angle)
+        out.append(_text(tx, ty + 4, f"{t:g}", fill="#777", font_size="11", stroke="#fff",
+                         stroke_width="3", paint_order="stroke", class_="ring-label"))  # fmt: skip
     for deg in range(0, 360, 30):
         a = math.radians(deg)
         x, y = cx + radius * math.cos(a), cy - radius * math.sin(a)
@@ -79,28 +67,68 @@ def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
     out.append(
         "<defs>"
         + "".join(
-            f'<marker id="head-{s}" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" '
-            f'markerHeight="7" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" '
+            f'<marker id="head-{s}" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="5" '
+            f'markerHeight="5" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" '
             f'fill="{_COLOUR[s]}"/></marker>'
             for s in _PHASOR_STATES
         )
         + "</defs>"
     )
     legend_y = 110
+    # What a label must keep clear of: the angle labels, the ring values, every arrow's tip.
+    placed: list[tuple[float, float]] = [
+        (cx + (radius + 16) * math.cos(math.radians(d)), cy - (radius + 16) * math.sin(
+            math.radians(d))) for d in range(0, 360, 30)
+    ]  # fmt: skip
+    placed += [(cx + t * scale * math.cos(tick_angle), cy - t * scale * math.sin(tick_angle))
+               for t in ticks]  # fmt: skip
+    tips = {
+        s: (cx + comps[s]["magnitude"] * scale * math.cos(math.radians(comps[s]["phase_deg"])),
+            cy - comps[s]["magnitude"] * scale * math.sin(math.radians(comps[s]["phase_deg"])))
+        for s in _PHASOR_STATES
+        if comps[s]["magnitude"] is not None and comps[s]["phase_deg"] is not None
+    }  # fmt: skip
+    placed += list(tips.values())
     for s in _PHASOR_STATES:
         mag, phase = comps[s]["magnitude"], comps[s]["phase_deg"]
         if mag is None or phase is None:
             continue
         a = math.radians(phase)
-        x, y = cx + mag * scale * math.cos(a), cy - mag * scale * math.sin(a)
-        if mag * scale > 1.0:
+        length = mag * scale
+        x, y = tips[s]
+        if length > 24.0:  # long enough for its head
             out.append(
                 f'<line x1="{cx}" y1="{cy}" x2="{x:.1f}" y2="{y:.1f}" stroke="{_COLOUR[s]}" '
                 f'stroke-width="2.5" marker-end="url(#head-{s})" data-state="{s}"/>'
             )
-        lx, ly = x + 12 * math.cos(a), y - 12 * math.sin(a) + 5
-        out.append(_text(lx, ly, _SYMBOL[s], fill=_COLOUR[s], font_size="16",
-                         font_weight="bold"))  # fmt: skip
+        else:  # a head would hide it: a line and a dot at its tip
+            out.append(
+                f'<line x1="{cx}" y1="{cy}" x2="{x:.1f}" y2="{y:.1f}" stroke="{_COLOUR[s]}" '
+                f'stroke-width="2.5" data-state="{s}"/>'
+                f'<circle cx="{x:.1f}" cy="{y:.1f}" r="2.5" fill="{_COLOUR[s]}"/>'
+            )
+        # The label beyond the tip (at least 36 px from the origin, where short arrows meet),
+        # else beside it, else further out: the first place clear of the others.
+        r0 = max(length + 14.0, 36.0)
+        ux, uy = math.cos(a), -math.sin(a)
+        spots = [(cx + r0 * ux, cy + r0 * uy)]
+        spots += [(x + 16.0 * side * uy + 10.0 * ux, y - 16.0 * side * ux + 10.0 * uy)
+                  for side in (1, -1)]  # fmt: skip
+        spots += [(cx + (r0 + 16.0 * k) * ux, cy + (r0 + 16.0 * k) * uy) for k in range(1, 12)]
+        others = [p for p in placed if p != (x, y)]
+        lx, ly = next(
+            (p for p in spots if all(math.hypot(p[0] - q[0], p[1] - q[1]) >= 18.0
+                                     for q in others)), spots[0])  # fmt: skip
+        placed.append((lx, ly))
+        if math.hypot(lx - x, ly - y) > 20.0:  # a leader from the tip to the moved label
+            out.append(
+                f'<line x1="{x:.1f}" y1="{y:.1f}" x2="{lx:.1f}" y2="{ly:.1f}" '
+                f'stroke="{_COLOUR[s]}" stroke-width="1" stroke-dasharray="2 2" '
+                'stroke-opacity="0.7"/>'
+            )
+        out.append(_text(lx, ly + 5, _SYMBOL[s], fill=_COLOUR[s], font_size="16",
+                         font_weight="bold", stroke="#fff", stroke_width="3",
+                         paint_order="stroke"))  # fmt: skip
         out.append(
             _text(615, legend_y, f"{_SYMBOL[s]}  {mag:.4f}  ∠ {phase:+.1f}°".replace("-", "−"),
                   anchor="start", fill=_COLOUR[s])
@@ -115,17 +143,22 @@ def phasor_chart(shape: dict[str, Any], name: str | None = None) -> str:
         _text(615, legend_y + 30, "component real > 0", anchor="start", fill="#555",
               font_size="11")
     )  # fmt: skip
+    shows = "the free Dutch-roll mode's shape" + (f" at {condition}" if condition else "")
+    out.append(_text(width / 2, height - 10, shows, class_="note", data_role="condition"))
     out.append("</svg>")
     return "\n".join(out) + "\n"
 
 
-def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
-    """The free response: beta, phi, psi (deg) above, p and r (deg/s) below, against time."""
+def response_chart(
+    resp: dict[str, Any], name: str | None = None, condition: str | None = None
+) -> str:
+    """The free response: beta, phi, psi (deg) above, p and r (deg/s) below, against time,
+    after the initial disturbance it states, at the flight ``condition`` stated."""
     width, height = 780, 660
     left, right = 90, 600
     panels = ((70, 300), (350, 580))
     ts = [float(t) for t in resp["t_s"]]
-    title = f"Free response after an initial disturbance ({resp['model']} model)"
+    title = f"Free response after {_disturbance(resp.get('initial') or {})} ({resp['model']} model)"
     out = _open(width, height, title)
     out.append(_text((left + right) / 2, 28, title, class_="title"))
     if name:
@@ -174,5 +207,19 @@ def response_chart(resp: dict[str, Any], name: str | None = None) -> str:
             legend_y += 24
         legend_y += 12
     out.append(_text((left + right) / 2, panels[1][1] + 48, "time (s)", class_="label"))
+    if condition:
+        out.append(_text((left + right) / 2, height - 8, f"at {condition}", class_="note",
+                         data_role="condition"))  # fmt: skip
     out.append("</svg>")
     return "\n".join(out) + "\n"
+
+
+_INITIAL = {"beta_deg": ("β", "°"), "p_deg_s": ("p", "°/s"), "r_deg_s": ("r", "°/s"),
+            "phi_deg": ("φ", "°")}  # fmt: skip
+
+
+def _disturbance(initial: dict[str, float]) -> str:
+    """The initial disturbance in words: its non-zero states (``β0 = 1°``)."""
+    given = [f"{_INITIAL[k][0]}0 = {v:g}{_INITIAL[k][1]}".replace("-", "−")
+             for k, v in initial.items() if v and k in _INITIAL]  # fmt: skip
+    return ", ".join(given) if given else "no disturbance (all states 0)"

@@ -7,14 +7,20 @@ drcore's, unchanged; this module only places them.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 from xml.sax.saxutils import escape
 
+from drcore.charts import FALLBACK_STYLE as _FALLBACK_STYLE
+from drcore.charts import METHOD_STYLE as _STYLE
+from drcore.charts import Scale as _Scale
+from drcore.charts import nice_ticks, svg_open, unit_label
+from drcore.charts import segments as _segments
+from drcore.charts import text as _text
+from drcore.charts import tick_label as _label
 from drcore.input_table import by_name
 
-__all__ = ["SVG_MEDIA_TYPE", "nice_ticks", "sweep_chart"]
+__all__ = ["SVG_MEDIA_TYPE", "SWEEP_Y", "nice_ticks", "sweep_chart"]
 
 SVG_MEDIA_TYPE = "image/svg+xml"
 
@@ -22,15 +28,6 @@ _WIDTH, _HEIGHT = 780, 660
 _LEFT, _RIGHT = 90, 600  # plot area, x
 _PANELS = ((70, 300), (350, 580))  # plot area, y: (top, bottom) of the Re and Im panels
 _LEGEND_X = 625
-
-# Exact solid black, the approximations in colour and dashed, as the paper tells them apart.
-_STYLE = {
-    "exact": ("#000000", ""),
-    "traditional": ("#1f5fbf", "8 5"),
-    "improved": ("#c8281e", "3 3"),
-    "full": ("#2a8a3a", "10 4 2 4"),
-}
-_FALLBACK_STYLE = ("#7a4fa0", "")
 
 
 def _unit(units: str, parameter: str) -> str:
@@ -40,84 +37,7 @@ def _unit(units: str, parameter: str) -> str:
         spec = by_name(parameter)
     except KeyError:
         return ""
-    return spec.unit(units == "imperial").replace("^2", "²").replace("^3", "³")
-
-
-def nice_ticks(lo: float, hi: float, target: int = 6) -> list[float]:
-    """Round tick values covering ``[lo, hi]``, about ``target`` of them (1, 2 or 5 times 10^k),
-    always at least two distinct finite ones: a range that is a point at double precision
-    (``hi - lo`` within 1e-9 of their size: a flat series) is widened around it, and a range
-    that cannot be divided into steps (not finite) gives its ends."""
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        return [0.0, 1.0]
-    if hi < lo:
-        lo, hi = hi, lo
-    size = max(abs(lo), abs(hi))
-    if not hi - lo > 1e-9 * size:
-        pad = size * 0.1 or 1.0
-        lo, hi = lo - pad, hi + pad
-    raw = (hi - lo) / max(target - 1, 1)
-    if not (math.isfinite(raw) and raw > 0.0 and math.isfinite(lo) and math.isfinite(hi)):
-        return [lo, hi] if lo < hi else [0.0, 1.0]
-    power = 10.0 ** math.floor(math.log10(raw))
-    step = next(m * power for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * power >= raw)
-    first = math.floor(lo / step + 1e-9)
-    last = math.ceil(hi / step - 1e-9)
-    # Snap to the step grid, so 0.30000000000000004 prints as 0.3 and zero as 0 (to the step's
-    # own decimals: a fixed number of them would round a small step's ticks all to zero).
-    digits = 3 - math.floor(math.log10(step))
-    ticks = [round(k * step, digits) + 0.0 for k in range(first, last + 1)]
-    if len(set(ticks)) < 2 or not all(map(math.isfinite, ticks)):
-        return [lo, hi]
-    return ticks
-
-
-def _label(value: float, ticks: Sequence[float]) -> str:
-    step = abs(ticks[1] - ticks[0]) if len(ticks) > 1 else abs(value) or 1.0
-    biggest = max(abs(t) for t in ticks)
-    if biggest >= 1e5 or step < 1e-4:
-        text = f"{value:.3g}"
-        return text.replace("e+0", "e").replace("e-0", "e-").replace("e+", "e")
-    decimals = max(0, -math.floor(math.log10(step) + 1e-9))
-    scaled = step * 10**decimals
-    if abs(scaled - round(scaled)) > 1e-6:  # steps of 2.5 need one digit more
-        decimals += 1
-    return f"{value:.{decimals}f}".replace("-", "−") if value else "0"
-
-
-class _Scale:
-    """Data ``lo .. hi`` onto ``start .. end``, in halves so that no difference overflows; a
-    range of no width maps every value to the middle."""
-
-    def __init__(self, lo: float, hi: float, start: float, end: float) -> None:
-        self.lo, self.hi, self.start, self.end = lo, hi, start, end
-        self.width = hi / 2 - lo / 2
-
-    def __call__(self, v: float) -> float:
-        if not self.width > 0.0:
-            return (self.start + self.end) / 2
-        return self.start + (v / 2 - self.lo / 2) / self.width * (self.end - self.start)
-
-
-def _segments(xs: Sequence[float], ys: Sequence[float | None]) -> list[list[tuple[float, float]]]:
-    """Runs of consecutive points with a value: a null breaks the line."""
-    runs: list[list[tuple[float, float]]] = []
-    run: list[tuple[float, float]] = []
-    for x, y in zip(xs, ys, strict=True):
-        if y is None:
-            if run:
-                runs.append(run)
-            run = []
-        else:
-            run.append((x, y))
-    if run:
-        runs.append(run)
-    return runs
-
-
-def _text(x: float, y: float, text: str, anchor: str = "middle", **extra: Any) -> str:
-    attrs = "".join(f' {k.replace("_", "-")}="{v}"' for k, v in extra.items())
-    return f'<text x="{x:.1f}" y="{y:.1f}" text-anchor="{anchor}"{attrs}>{escape(text)}</text>'
+    return unit_label(spec.unit(units == "imperial"))
 
 
 def _panel(
@@ -177,16 +97,42 @@ def _panel(
     out.append("</g>")
 
 
-def sweep_chart(result: dict[str, Any], units: str = "imperial") -> str:
+SWEEP_Y = (
+    "eigenvalue",
+    "eigenvalue_per_s",
+    "damping_ratio",
+    "natural_frequency_rad_s",
+    "damping_rate_per_s",
+)
+"""What the sweep chart can plot against the swept input: the dimensionless eigenvalue (the
+paper's figures; real part above, imaginary below), the eigenvalue in 1/s (the same panels),
+the damping ratio, the natural frequency (rad/s) or the damping rate (1/s)."""
+_Y_LABEL = {
+    "damping_ratio": "damping ratio ζ",
+    "natural_frequency_rad_s": "natural frequency ωn (rad/s)",
+    "damping_rate_per_s": "damping rate σ (1/s)",
+}
+
+
+def sweep_chart(
+    result: dict[str, Any],
+    units: str = "imperial",
+    y: str = "eigenvalue",
+    condition: str | None = None,
+) -> str:
     """The SVG document charting a ``drcore.sweep`` result.
 
     Parameters
     ----------
     result : dict
-        As ``drcore.sweep`` returns it: ``parameter``, ``values``, and per method an
-        ``eigenvalue`` series of ``{"re", "im"}`` or None.
+        As ``drcore.sweep`` returns it: ``parameter``, ``values``, and per method the series
+        :data:`SWEEP_Y` names (``eigenvalue`` a series of ``{"re", "im"}`` or None).
     units : str
         The aircraft's units, for the abscissa's label.
+    y : str
+        One of :data:`SWEEP_Y`.
+    condition : str, optional
+        The flight condition the other inputs hold (``drcore.charts.condition``), stated.
     """
     xs = [float(v) for v in result["values"]]
     parameter = str(result["parameter"])
@@ -196,62 +142,55 @@ def sweep_chart(result: dict[str, Any], units: str = "imperial") -> str:
     markers = len(xs) <= 25
 
     def part(key: str) -> dict[str, list[float | None]]:
-        return {
-            m: [None if z is None else float(z[key]) for z in s["eigenvalue"]]
-            for m, s in methods.items()
-        }
+        return {m: [None if z is None else float(z[key]) for z in s[y]] for m, s in methods.items()}
 
     name = result.get("name")
-    title = f"Dutch-roll eigenvalue against {parameter}"
+    quantity = {"eigenvalue": "eigenvalue", "eigenvalue_per_s": "eigenvalue (1/s)"}.get(
+        y, _Y_LABEL.get(y, y).split(" (")[0]
+    )
+    title = f"Dutch-roll {quantity} against {parameter}"
     unit = _unit(units, parameter)
     xlabel = f"{parameter} ({unit})" if unit else parameter
 
     out = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_WIDTH}" height="{_HEIGHT}" '
-        f'viewBox="0 0 {_WIDTH} {_HEIGHT}" font-family="Helvetica, Arial, sans-serif" '
-        'font-size="13">',
-        f"<title>{escape(title)}</title>",
-        "<style>.grid{stroke:#e2e2e2;stroke-width:1}.axis{stroke:#000;stroke-width:1}"
-        ".frame{fill:none;stroke:#000;stroke-width:1}"
-        ".zero{stroke:#888;stroke-width:1;stroke-dasharray:2 3}.label{font-size:14px}"
-        ".title{font-size:16px;font-weight:bold}</style>",
-        f'<rect x="0" y="0" width="{_WIDTH}" height="{_HEIGHT}" fill="#fff"/>',
+        *svg_open(_WIDTH, _HEIGHT, title),
         _text((_LEFT + _RIGHT) / 2, 28, title, class_="title"),
     ]
     if name:
         out.append(_text((_LEFT + _RIGHT) / 2, 48, str(name)))
     (top_re, bottom_re), (top_im, bottom_im) = _PANELS
-    _panel(out, top_re, bottom_re, xscale, xticks, part("re"), xs, "Re(λ)", False, markers)
-    _panel(out, top_im, bottom_im, xscale, xticks, part("im"), xs, "Im(λ)", True, markers)
+    if y in ("eigenvalue", "eigenvalue_per_s"):
+        per = " (1/s)" if y == "eigenvalue_per_s" else ""
+        _panel(out, top_re, bottom_re, xscale, xticks, part("re"), xs, f"Re(λ){per}", False,
+               markers)  # fmt: skip
+        _panel(out, top_im, bottom_im, xscale, xticks, part("im"), xs, f"Im(λ){per}", True,
+               markers)  # fmt: skip
+    else:
+        series = {m: [None if v is None else float(v) for v in s[y]] for m, s in methods.items()}
+        _panel(out, top_re, bottom_im, xscale, xticks, series, xs, _Y_LABEL[y], True, markers)
     out.append(_text((_LEFT + _RIGHT) / 2, bottom_im + 48, xlabel, class_="label"))
 
     out.append('<g class="legend">')
-    y = _PANELS[0][0] + 10
+    ly = _PANELS[0][0] + 10
     for method in methods:
         colour, dash = _STYLE.get(method, _FALLBACK_STYLE)
         dashing = f' stroke-dasharray="{dash}"' if dash else ""
         out.append(
-            f'<line x1="{_LEGEND_X}" y1="{y}" x2="{_LEGEND_X + 36}" y2="{y}" stroke="{colour}" '
+            f'<line x1="{_LEGEND_X}" y1="{ly}" x2="{_LEGEND_X + 36}" y2="{ly}" stroke="{colour}" '
             f'stroke-width="2"{dashing}/>'
         )
-        out.append(_text(_LEGEND_X + 44, y + 4, method, anchor="start"))
-        y += 24
+        out.append(_text(_LEGEND_X + 44, ly + 4, method, anchor="start"))
+        ly += 24
     out.append("</g>")
-    out.append(
-        _text(
-            _LEGEND_X,
-            y + 12,
-            "λ dimensionless: time in b/2V0",
-            anchor="start",
-            font_size="11",
-            fill="#555",
-        )
-    )
+    if y == "eigenvalue":
+        out.append(_text(_LEGEND_X, ly + 12, "λ dimensionless: time in b/2V0", anchor="start",
+                         class_="note"))  # fmt: skip
     lo, hi = min(xs), max(xs)
     if not hi - lo > 1e-9 * max(abs(lo), abs(hi)):  # as nice_ticks widens a flat range
         note = f"the {len(xs)} values of {parameter} are one point at this precision"
-        out.append(_text(_LEGEND_X, y + 30, note, anchor="start", font_size="11", fill="#555",
-                         class_="note"))  # fmt: skip
+        out.append(_text(_LEGEND_X, ly + 30, note, anchor="start", class_="note"))
+    shows = f"{parameter} varied, the rest as given" + (f"; {condition}" if condition else "")
+    out.append(_text((_LEFT + _RIGHT) / 2, _HEIGHT - 8, shows, class_="note",
+                     data_role="condition"))  # fmt: skip
     out.append("</svg>")
     return "\n".join(out) + "\n"

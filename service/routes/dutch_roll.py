@@ -22,6 +22,7 @@ from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
 
 import drcore
+import drcore.charts
 from drcore.report.encoded import encode
 from service import schemas
 from service.compute import evaluate_bounded
@@ -38,7 +39,7 @@ from service.openapi import PROBLEM_RESPONSES, request_body
 from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
 from service.routing import RequestRoute
-from service.svg import SVG_MEDIA_TYPE, sweep_chart
+from service.svg import SVG_MEDIA_TYPE, SWEEP_Y, sweep_chart
 
 __all__ = ["router"]
 
@@ -75,6 +76,12 @@ Format = Annotated[
     Literal["json", "svg"] | None,
     Query(description="svg: the picture, as with Accept: image/svg+xml; json: the numbers."),
 ]
+ChartY = Annotated[
+    Literal[SWEEP_Y],  # type: ignore[valid-type]
+    Query(description="The SVG chart's ordinate: eigenvalue (dimensionless, Re above, Im "
+          "below), eigenvalue_per_s (the same in 1/s), damping_ratio, natural_frequency_rad_s "
+          "or damping_rate_per_s."),
+]  # fmt: skip
 _SVG_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The numbers as JSON, or with `Accept: image/svg+xml` or `?format=svg` "
@@ -410,24 +417,24 @@ def _encode_group(fields: dict[str, Any], bad: list[int]) -> dict[str, Any]:
         },
     ),
 )
-async def sweep_dutch_roll(request: Request, format: Format = None) -> Response:
+async def sweep_dutch_roll(
+    request: Request, format: Format = None, y: ChartY = "eigenvalue"
+) -> Response:
     """Each method's Dutch-roll eigenvalue as one input of the aircraft varies over ``values``
     (a list, or ``{"start", "stop", "num"}``). With ``Accept: image/svg+xml`` or
-    ``?format=svg``: a chart of the eigenvalue's real and imaginary parts against the input, a
-    line per method."""
+    ``?format=svg``: a chart against the input, a line per method, of ``y``: the eigenvalue's
+    real and imaginary parts (dimensionless, or ``eigenvalue_per_s`` in 1/s), the damping
+    ratio, the natural frequency or the damping rate."""
     body = await request.body()
     limit = request.app.state.settings.max_sweep_points
     svg = _svg(request, format)
     request.state.input_shape = "sweep"
-    return await evaluate_bounded(request, _sweep, body, limit, svg)
+    return await evaluate_bounded(request, _sweep, body, limit, svg, y)
 
 
-def _sweep(body: bytes, limit: int, svg: bool) -> Response:
-    data = _parse(_SWEEP, body)
-    # The aircraft checked by drcore first (its cross-field rules are drcore's), so that a bad
-    # aircraft is a 422 whatever the number of points; the sweep takes it checked.
-    aircraft = drcore.Aircraft.from_dict(data["aircraft"])
-    values = data["values"]
+def sweep_values(values: Any, limit: int) -> Any:
+    """A sweep request's ``values`` (a list, or ``{"start", "stop", "num"}``) as drcore takes
+    them: at most ``limit`` points (else the 413), a range over its even steps."""
     n = values["num"] if isinstance(values, dict) else len(values)
     if n > limit:
         detail = f"A sweep takes at most {limit} points; got {n}."
@@ -443,6 +450,15 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
             errors = [{"loc": ["body", "values"], "msg": detail}]
             raise ProblemException(problem(422, "invalid-input", "Invalid input", detail, errors))
         values = np.linspace(start, stop, values["num"])
+    return values
+
+
+def _sweep(body: bytes, limit: int, svg: bool, y: str = "eigenvalue") -> Response:
+    data = _parse(_SWEEP, body)
+    # The aircraft checked by drcore first (its cross-field rules are drcore's), so that a bad
+    # aircraft is a 422 whatever the number of points; the sweep takes it checked.
+    aircraft = drcore.Aircraft.from_dict(data["aircraft"])
+    values = sweep_values(data["values"], limit)
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     fields = None if svg else data.get("fields")
     result = drcore.sweep(
@@ -450,7 +466,8 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         handling_qualities=data.get("handling_qualities"), fields=fields,
     )  # fmt: skip
     if svg:
-        return Response(sweep_chart(result, aircraft.units), media_type=SVG_MEDIA_TYPE)
+        chart = sweep_chart(result, aircraft.units, y, drcore.charts.condition(aircraft))
+        return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 
 
@@ -501,7 +518,8 @@ async def dutch_roll_mode_shape(request: Request, format: Format = None) -> Resp
     method = data.pop("method", "exact")
     shape = drcore.mode_shape(data, method)
     if _svg(request, format):
-        return Response(phasor_chart(shape, data.get("name")), media_type=SVG_MEDIA_TYPE)
+        chart = phasor_chart(shape, data.get("name"), drcore.charts.condition(data))
+        return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(shape)
 
 
@@ -525,7 +543,8 @@ async def dutch_roll_response(request: Request, format: Format = None) -> Respon
     options = {k: data.pop(k) for k in ("initial", "duration_s", "num", "model") if k in data}
     result = drcore.response(data, **options)
     if _svg(request, format):
-        return Response(response_chart(result, data.get("name")), media_type=SVG_MEDIA_TYPE)
+        chart = response_chart(result, data.get("name"), drcore.charts.condition(data))
+        return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 
 

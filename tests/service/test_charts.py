@@ -1,0 +1,281 @@
+"""The zeta-omega_n chart operations (SVG only) and the fixes to every chart: markers where
+drcore's zeta and omega_n put them, degenerate input drawn with a note or refused as a problem
+(never a 500), titles styled (no ``class-=``), each chart stating what it shows."""
+
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+from typing import Any
+
+import httpx
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import drcore
+import drcore.charts
+from drcore.physics.handling import dutch_roll_minima
+
+pytestmark = pytest.mark.anyio
+
+JET = drcore.examples()["jet-transport"]
+LIGHT = drcore.examples()["light-airplane"]
+HQ = {"class": "III", "category": "B"}
+NS = {"s": "http://www.w3.org/2000/svg"}
+SINGLE = "/v1/dutch-roll/zeta-omega/svg"
+BATCH = "/v1/dutch-roll/zeta-omega/batch/svg"
+SWEEP = "/v1/dutch-roll/zeta-omega/sweep/svg"
+
+
+def _axis(root: ET.Element, kind: str) -> tuple[float, float]:
+    """The chart's linear map pixel = a + b value, read from its tick labels' positions."""
+    ticks = root.findall(f".//s:text[@class='{kind}']", NS)
+    values = np.array([float(t.get("data-value", "nan")) for t in ticks])
+    where = np.array([float(t.get("x" if kind == "xtick" else "y", "nan")) for t in ticks])
+    if kind == "ytick":
+        where -= 4.0  # the labels sit 4 px below their grid line
+    b, a = np.polyfit(values, where, 1)
+    return float(a), float(b)
+
+
+def _markers(svg: str) -> list[dict[str, Any]]:
+    root = ET.fromstring(svg)
+    (ax, bx), (ay, by) = _axis(root, "xtick"), _axis(root, "ytick")
+    out = []
+    for el in root.iter():
+        if "marker" not in (el.get("class") or "").split():
+            continue
+        if el.tag.endswith("circle"):
+            px, py = float(el.get("cx", "nan")), float(el.get("cy", "nan"))
+        elif el.tag.endswith("rect"):
+            px = float(el.get("x", "nan")) + float(el.get("width", "nan")) / 2
+            py = float(el.get("y", "nan")) + float(el.get("height", "nan")) / 2
+        else:  # a polygon: its points' mean across (diamond) or its apex's x (triangle)
+            pts = np.array([[float(v) for v in p.split(",")]
+                            for p in el.get("points", "").split()])  # fmt: skip
+            px, py = float(pts[0, 0]), float(pts[[0, 2], 1].mean())
+        out.append({"method": el.get("data-method"), "omega_n": (px - ax) / bx,
+                    "zeta": (py - ay) / by, "level": el.get("data-level")})  # fmt: skip
+    return out
+
+
+async def test_one_aircraft_markers_are_drcores_values(client: httpx.AsyncClient) -> None:
+    response = await client.post(SINGLE, json={**JET, "handling_qualities": HQ})
+    assert response.status_code == 200, response.text
+    assert response.headers["content-type"].startswith("image/svg+xml")
+    rep = drcore.evaluate(JET, handling_qualities=HQ)
+    found = {m["method"]: m for m in _markers(response.text)}
+    assert set(found) == set(rep["methods"])
+    for method, res in rep["methods"].items():
+        # To the chart's rounding: coordinates are written to 0.01 px, a few 1e-5 of the axes.
+        assert_allclose(found[method]["omega_n"], res["natural_frequency_rad_s"], atol=2e-4)
+        assert_allclose(found[method]["zeta"], res["damping_ratio"], atol=5e-5)
+        level = rep["handling_qualities"]["dutch_roll"][method]["level"]
+        assert found[method]["level"] == str(level)
+    assert 'data-role="condition"' in response.text
+    assert "V0 = 778.5 ft/s" in response.text  # the flight condition it shows
+
+
+async def test_the_boundaries_are_table_vi(client: httpx.AsyncClient) -> None:
+    """Each Level's boundary polyline against dutch_roll_minima evaluated here, point by point:
+    the required zeta at each omega_n right of the Level's minimum omega_n."""
+    response = await client.post(SINGLE, json={**JET, "handling_qualities": HQ})
+    root = ET.fromstring(response.text)
+    (ax, bx), (ay, by) = _axis(root, "xtick"), _axis(root, "ytick")
+    lines = root.findall(".//s:polyline[@class='boundary']", NS)
+    assert sorted(el.get("data-level") for el in lines) == ["1", "2", "3"]
+    for el in lines:
+        k = int(el.get("data-level", "0")) - 1
+        pts = np.array([[float(v) for v in p.split(",")] for p in el.get("points", "").split()])
+        w, z = (pts[1:, 0] - ax) / bx, (pts[1:, 1] - ay) / by  # the first point: the top
+        want = [dutch_roll_minima(3, 1, 0, float(x), 0.0).zeta[k] for x in w]
+        assert_allclose(z, want, atol=5e-5)
+        assert_allclose(w[0], 0.4, atol=2e-4)  # Table VI's minimum omega_n, every Level
+
+
+async def test_a_batch_and_columns_draw_every_aircraft(client: httpx.AsyncClient) -> None:
+    hq = {"class": "I", "category": "A"}
+    rows = await client.post(BATCH, json={"aircraft": [JET, LIGHT], "handling_qualities": hq})
+    assert rows.status_code == 200, rows.text
+    reps = drcore.evaluate_batch([JET, LIGHT], handling_qualities=hq)
+    found = _markers(rows.text)
+    for method in ("exact", "traditional", "improved"):
+        got = sorted((m["omega_n"], m["zeta"]) for m in found if m["method"] == method)
+        want = sorted((r["methods"][method]["natural_frequency_rad_s"],
+                       r["methods"][method]["damping_ratio"]) for r in reps)  # fmt: skip
+        assert_allclose(got, want, atol=3e-4)
+    cols = {k: [a[k], b[k]] for a, b in [(JET, LIGHT)]
+            for k in JET if k not in ("name", "units", "derivatives")}  # fmt: skip
+    cols |= {k: [JET["derivatives"][k], LIGHT["derivatives"][k]] for k in JET["derivatives"]}
+    columns = await client.post(
+        BATCH, json={"columns": cols, "units": "imperial", "handling_qualities": hq}
+    )
+    assert columns.status_code == 200, columns.text
+    assert sorted((m["method"], round(m["zeta"], 3)) for m in _markers(columns.text)) == sorted(
+        (m["method"], round(m["zeta"], 3)) for m in found
+    )
+
+
+async def test_a_sweep_is_a_path(client: httpx.AsyncClient) -> None:
+    values = np.linspace(-0.05, -0.5, 12)
+    body = {"aircraft": JET, "parameter": "Cn_rbar", "values": values.tolist(),
+            "handling_qualities": HQ, "methods": ["exact"]}  # fmt: skip
+    response = await client.post(SWEEP, json=body)
+    assert response.status_code == 200, response.text
+    result = drcore.sweep(JET, "Cn_rbar", values, ["exact"])["methods"]["exact"]
+    found = _markers(response.text)
+    assert len(found) == len(values)
+    assert_allclose([m["zeta"] for m in found], result["damping_ratio"], atol=5e-5)
+    assert_allclose([m["omega_n"] for m in found], result["natural_frequency_rad_s"], atol=2e-4)
+    assert response.text.count('class="path"') == 1
+    assert "Cn_rbar −0.05 → −0.5" in response.text
+
+
+async def test_without_handling_qualities_no_boundaries(client: httpx.AsyncClient) -> None:
+    """A schema-valid request without handling_qualities is drawn, markers and no Levels, and
+    the chart says so."""
+    sweep = {"aircraft": JET, "parameter": "ixx", "values": [1e5, 2e5]}
+    for path, body in ((SINGLE, JET), (BATCH, {"aircraft": [JET]}), (SWEEP, sweep)):
+        response = await client.post(path, json=body)
+        assert response.status_code == 200, (path, response.text)
+        assert "no handling_qualities given: no Level boundaries" in response.text
+        assert 'class="boundary"' not in response.text
+        assert _markers(response.text), path
+
+
+DEGENERATE = [
+    (SINGLE, {**JET, "derivatives": {**JET["derivatives"], "Cn_beta": -0.5}}),  # no oscillation
+    (SINGLE, {**JET, "derivatives": {**JET["derivatives"], "Cl_pbar": 0.0}}),  # improved fails
+    (SINGLE, {**JET, "ixx": 1e300, "izz": 1e300}),
+    (SINGLE, {**JET, "density": 5e-324}),
+    (SWEEP, {"aircraft": JET, "parameter": "Cn_beta", "values": [-0.5, 0.0, 0.1, 0.2]}),
+    (SWEEP, {"aircraft": JET, "parameter": "Cl_pbar", "values": [-0.3, -0.29999999999999]}),
+    (BATCH, {"aircraft": [JET, {**JET, "derivatives": {**JET["derivatives"], "Cn_beta": -0.5}}]}),
+]
+
+
+@pytest.mark.parametrize(("path", "body"), DEGENERATE)
+async def test_degenerate_input_draws_a_chart_or_is_a_problem(
+    make_client: Any, path: str, body: dict[str, Any]
+) -> None:
+    async with make_client() as client:
+        response = await client.post(path, json={**body, "handling_qualities": HQ})
+    assert response.status_code in (200, 422), response.text
+    if response.status_code == 200:
+        ET.fromstring(response.text)  # well-formed
+        assert "nan" not in response.text.lower().replace("name", "")
+        assert "inf" not in re.sub(r"[a-z]inf|inf[a-z]", "", response.text.lower())
+    else:
+        assert response.headers["content-type"] == "application/problem+json"
+
+
+async def test_no_oscillation_is_a_note(client: httpx.AsyncClient) -> None:
+    ac = {**JET, "derivatives": {**JET["derivatives"], "Cn_beta": -0.5}}
+    response = await client.post(SINGLE, json={**ac, "handling_qualities": HQ})
+    assert response.status_code == 200
+    notes = " ".join(t.text or "" for t in ET.fromstring(response.text).iter()
+                     if t.get("class") == "note")  # fmt: skip
+    assert "exact: 1 point with no oscillatory Dutch roll (not drawn)" in notes
+    assert _markers(response.text) == []
+
+
+CHARTS = [
+    ("/v1/dutch-roll/sweep", {"aircraft": JET, "parameter": "ixx", "values": [1e5, 2e5]}),
+    ("/v1/dutch-roll/mode-shape", JET),
+    ("/v1/dutch-roll/response", JET),
+    (SINGLE, {**JET, "handling_qualities": HQ}),
+    (SWEEP, {"aircraft": JET, "parameter": "ixx", "values": [1e5, 2e5], "handling_qualities": HQ}),
+    (BATCH, {"aircraft": [JET, LIGHT], "handling_qualities": HQ}),
+]
+
+
+@pytest.mark.parametrize(("path", "body"), CHARTS)
+async def test_every_chart_has_a_styled_title_and_states_its_condition(
+    client: httpx.AsyncClient, path: str, body: dict[str, Any]
+) -> None:
+    response = await client.post(path, json=body, params={"format": "svg"} if "/svg" not in
+                                 path else None)  # fmt: skip
+    assert response.status_code == 200, response.text
+    svg = response.text
+    assert "class-=" not in svg
+    root = ET.fromstring(svg)
+    [title] = root.findall(".//s:text[@class='title']", NS)
+    assert ".title{" in svg and title.text
+    assert root.findall(".//s:text[@data-role='condition']", NS), path
+
+
+async def test_the_response_chart_names_its_disturbance(client: httpx.AsyncClient) -> None:
+    body = {**JET, "initial": {"beta_deg": 2.0, "p_deg_s": -1.0}}
+    response = await client.post("/v1/dutch-roll/response", json=body, params={"format": "svg"})
+    assert "Free response after β0 = 2°, p0 = −1°/s (exact model)" in response.text
+
+
+@pytest.mark.parametrize(
+    "y", ["eigenvalue", "eigenvalue_per_s", "damping_ratio", "natural_frequency_rad_s",
+          "damping_rate_per_s"],
+)  # fmt: skip
+async def test_the_sweep_chart_plots_y(client: httpx.AsyncClient, y: str) -> None:
+    values = [-0.1, -0.2, -0.3]
+    body = {"aircraft": JET, "parameter": "Cn_rbar", "values": values, "methods": ["exact"]}
+    response = await client.post("/v1/dutch-roll/sweep", json=body,
+                                 params={"format": "svg", "y": y})  # fmt: skip
+    assert response.status_code == 200, response.text
+    root = ET.fromstring(response.text)
+    panels = root.findall(".//s:g[@class='panel']", NS)
+    assert len(panels) == (2 if y.startswith("eigenvalue") else 1)
+    # The line's points against drcore's series, through the panel's own tick labels.
+    series = drcore.sweep(JET, "Cn_rbar", values, ["exact"])["methods"]["exact"][y]
+    want = [z["re"] for z in series] if y.startswith("eigenvalue") else series
+    panel = panels[0]
+    labels = [t for t in panel.findall("s:text", NS) if t.get("text-anchor") == "end"]
+    ticks = np.array([float((t.text or "").replace("−", "-")) for t in labels])
+    pix = np.array([float(t.get("y", "nan")) - 4.0 for t in labels])
+    b, a = np.polyfit(ticks, pix, 1)
+    [line] = panel.findall("s:polyline", NS)
+    got = [(float(p.split(",")[1]) - a) / b for p in line.get("points", "").split()]
+    span = abs(ticks[-1] - ticks[0])
+    assert_allclose(got, want, atol=1e-4 * span)
+    bad = await client.post("/v1/dutch-roll/sweep", json=body, params={"format": "svg",
+                                                                       "y": "period"})  # fmt: skip
+    assert bad.status_code == 422
+
+
+async def test_the_mode_shape_labels_clear_each_other(client: httpx.AsyncClient) -> None:
+    """The ring values sit at 105 degrees, apart from the 120-degree label; no two state labels
+    closer than 18 px, and none within 30 px of the origin (the jet's p, r arrows are short)."""
+    response = await client.post("/v1/dutch-roll/mode-shape", json=JET, params={"format": "svg"})
+    root = ET.fromstring(response.text)
+    symbols = [t for t in root.findall(".//s:text", NS) if t.get("font-size") == "16"]
+    pos = np.array([[float(t.get("x", "nan")), float(t.get("y", "nan")) - 5] for t in symbols])
+    assert len(pos) == 5
+    d = np.hypot(*(pos[:, None, :] - pos[None, :, :]).transpose(2, 0, 1))
+    assert d[np.triu_indices(len(pos), 1)].min() >= 18.0
+    assert (np.hypot(pos[:, 0] - 330.0, pos[:, 1] - 345.0) >= 30.0).all()
+    rings = root.findall(".//s:text[@class='ring-label']", NS)
+    [deg120] = [t for t in root.findall(".//s:text", NS) if t.text == "120°"]
+    for ring in rings:
+        gap = np.hypot(float(ring.get("x", "0")) - float(deg120.get("x", "0")),
+                       float(ring.get("y", "0")) - float(deg120.get("y", "0")))  # fmt: skip
+        assert gap > 40.0
+
+
+def test_the_library_chart_is_the_services() -> None:
+    svg = drcore.charts.zeta_omega({**JET, "handling_qualities": HQ})
+    assert svg.count('class="marker"') == 3
+    with pytest.raises(drcore.InputError, match=r"handling_qualities\.class"):
+        drcore.charts.zeta_omega(JET, {"class": "V", "category": "A"})
+
+
+async def test_the_chart_operations_answer_only_svg(client: httpx.AsyncClient) -> None:
+    document = (await client.get("/openapi.json")).json()
+    for path in (SINGLE, BATCH, SWEEP):
+        op = document["paths"][path]["post"]
+        assert list(op["responses"]["200"]["content"]) == ["image/svg+xml"], path
+        for name, example in op["requestBody"]["content"]["application/json"]["examples"].items():
+            response = await client.post(path, json=example["value"])
+            assert response.status_code == 200, (path, name, response.text)
+    sweep = document["paths"]["/v1/dutch-roll/sweep"]["post"]
+    [y] = [p for p in sweep["parameters"] if p["name"] == "y"]
+    assert y["schema"]["enum"] == ["eigenvalue", "eigenvalue_per_s", "damping_ratio",
+                                   "natural_frequency_rad_s", "damping_rate_per_s"]  # fmt: skip
