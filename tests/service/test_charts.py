@@ -279,3 +279,25 @@ async def test_the_chart_operations_answer_only_svg(client: httpx.AsyncClient) -
     [y] = [p for p in sweep["parameters"] if p["name"] == "y"]
     assert y["schema"]["enum"] == ["eigenvalue", "eigenvalue_per_s", "damping_ratio",
                                    "natural_frequency_rad_s", "damping_rate_per_s"]  # fmt: skip
+
+
+async def test_the_single_chart_body_is_bounded(client: httpx.AsyncClient) -> None:
+    response = await client.post(SINGLE, json={**JET, "name": "x" * 70_000})
+    assert response.status_code == 413
+    assert response.headers["content-type"] == "application/problem+json"
+
+
+def test_a_cloud_of_samples_is_drawn_under_the_markers() -> None:
+    """The Monte Carlo hook: (zeta, omega_n) samples per method, non-finite ones dropped."""
+    rng = np.random.default_rng(3)
+    z = 0.09 + 0.01 * rng.standard_normal(500)
+    w = 1.45 + 0.05 * rng.standard_normal(500)
+    z[:5] = np.nan
+    svg = drcore.charts.zeta_omega(JET, HQ, ["exact"], cloud={"exact": (z, w)})
+    root = ET.fromstring(svg)
+    [cloud] = root.findall(".//s:g[@class='cloud']", NS)
+    assert len(cloud.findall("s:circle", NS)) == 495
+    (ax, bx), (ay, by) = _axis(root, "xtick"), _axis(root, "ytick")
+    first = cloud.findall("s:circle", NS)[0]
+    assert_allclose((float(first.get("cx", "nan")) - ax) / bx, w[5], atol=5e-3)
+    assert_allclose((float(first.get("cy", "nan")) - ay) / by, z[5], atol=5e-4)

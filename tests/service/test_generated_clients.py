@@ -58,6 +58,7 @@ def python_client(tmp_path_factory: pytest.TempPathFactory) -> Any:
         "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
     }
     command = [sys.executable, "-m", "openapi_python_client", "generate", "--path", str(SPEC)]
+    command += ["--config", str(SPEC.parent / "python-client.yaml")]  # the SVG answers as bytes
     command += ["--meta", "none", "--output-path", str(where / "drcore_api")]
     proc = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
     output = proc.stdout + proc.stderr
