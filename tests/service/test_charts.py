@@ -14,50 +14,17 @@ import pytest
 from numpy.testing import assert_allclose
 
 import drcore
-import drcore.charts
 from drcore.physics.handling import dutch_roll_minima
+from tests.core.test_charts import NS, _axis, _markers
 
 pytestmark = pytest.mark.anyio
 
 JET = drcore.examples()["jet-transport"]
 LIGHT = drcore.examples()["light-airplane"]
 HQ = {"class": "III", "category": "B"}
-NS = {"s": "http://www.w3.org/2000/svg"}
 SINGLE = "/v1/dutch-roll/zeta-omega/svg"
 BATCH = "/v1/dutch-roll/zeta-omega/batch/svg"
 SWEEP = "/v1/dutch-roll/zeta-omega/sweep/svg"
-
-
-def _axis(root: ET.Element, kind: str) -> tuple[float, float]:
-    """The chart's linear map pixel = a + b value, read from its tick labels' positions."""
-    ticks = root.findall(f".//s:text[@class='{kind}']", NS)
-    values = np.array([float(t.get("data-value", "nan")) for t in ticks])
-    where = np.array([float(t.get("x" if kind == "xtick" else "y", "nan")) for t in ticks])
-    if kind == "ytick":
-        where -= 4.0  # the labels sit 4 px below their grid line
-    b, a = np.polyfit(values, where, 1)
-    return float(a), float(b)
-
-
-def _markers(svg: str) -> list[dict[str, Any]]:
-    root = ET.fromstring(svg)
-    (ax, bx), (ay, by) = _axis(root, "xtick"), _axis(root, "ytick")
-    out = []
-    for el in root.iter():
-        if "marker" not in (el.get("class") or "").split():
-            continue
-        if el.tag.endswith("circle"):
-            px, py = float(el.get("cx", "nan")), float(el.get("cy", "nan"))
-        elif el.tag.endswith("rect"):
-            px = float(el.get("x", "nan")) + float(el.get("width", "nan")) / 2
-            py = float(el.get("y", "nan")) + float(el.get("height", "nan")) / 2
-        else:  # a polygon: its points' mean across (diamond) or its apex's x (triangle)
-            pts = np.array([[float(v) for v in p.split(",")]
-                            for p in el.get("points", "").split()])  # fmt: skip
-            px, py = float(pts[0, 0]), float(pts[[0, 2], 1].mean())
-        out.append({"method": el.get("data-method"), "omega_n": (px - ax) / bx,
-                    "zeta": (py - ay) / by, "level": el.get("data-level")})  # fmt: skip
-    return out
 
 
 async def test_one_aircraft_markers_are_drcores_values(client: httpx.AsyncClient) -> None:
@@ -260,13 +227,6 @@ async def test_the_mode_shape_labels_clear_each_other(client: httpx.AsyncClient)
         assert gap > 40.0
 
 
-def test_the_library_chart_is_the_services() -> None:
-    svg = drcore.charts.zeta_omega({**JET, "handling_qualities": HQ})
-    assert svg.count('class="marker"') == 3
-    with pytest.raises(drcore.InputError, match=r"handling_qualities\.class"):
-        drcore.charts.zeta_omega(JET, {"class": "V", "category": "A"})
-
-
 async def test_the_chart_operations_answer_only_svg(client: httpx.AsyncClient) -> None:
     document = (await client.get("/openapi.json")).json()
     for path in (SINGLE, BATCH, SWEEP):
@@ -285,19 +245,3 @@ async def test_the_single_chart_body_is_bounded(client: httpx.AsyncClient) -> No
     response = await client.post(SINGLE, json={**JET, "name": "x" * 70_000})
     assert response.status_code == 413
     assert response.headers["content-type"] == "application/problem+json"
-
-
-def test_a_cloud_of_samples_is_drawn_under_the_markers() -> None:
-    """The Monte Carlo hook: (zeta, omega_n) samples per method, non-finite ones dropped."""
-    rng = np.random.default_rng(3)
-    z = 0.09 + 0.01 * rng.standard_normal(500)
-    w = 1.45 + 0.05 * rng.standard_normal(500)
-    z[:5] = np.nan
-    svg = drcore.charts.zeta_omega(JET, HQ, ["exact"], cloud={"exact": (z, w)})
-    root = ET.fromstring(svg)
-    [cloud] = root.findall(".//s:g[@class='cloud']", NS)
-    assert len(cloud.findall("s:circle", NS)) == 495
-    (ax, bx), (ay, by) = _axis(root, "xtick"), _axis(root, "ytick")
-    first = cloud.findall("s:circle", NS)[0]
-    assert_allclose((float(first.get("cx", "nan")) - ax) / bx, w[5], atol=5e-3)
-    assert_allclose((float(first.get("cy", "nan")) - ay) / by, z[5], atol=5e-4)
