@@ -466,7 +466,8 @@ def _sweep(body: bytes, limit: int, svg: bool, y: str = "eigenvalue") -> Respons
         handling_qualities=data.get("handling_qualities"), fields=fields,
     )  # fmt: skip
     if svg:
-        chart = sweep_chart(result, aircraft.units, y, drcore.charts.condition(aircraft))
+        shows = drcore.charts.condition(aircraft, [data["parameter"]])
+        chart = sweep_chart(result, aircraft.units, y, shows)
         return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 

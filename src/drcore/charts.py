@@ -196,31 +196,37 @@ def segments(xs: Sequence[float], ys: Sequence[float | None]) -> list[list[tuple
 
 
 def _number(v: float) -> str:
+    if 1e4 <= abs(v) < 1e9:  # an altitude, a weight: whole units, not 3.5e4
+        return f"{v:.0f}".replace("-", "−")
     return f"{v:.4g}".replace("e+0", "e").replace("e-0", "e-").replace("-", "−")
 
 
-def condition(aircraft: Aircraft | Mapping[str, Any]) -> str:
+def condition(aircraft: Aircraft | Mapping[str, Any], omit: Iterable[str] = ()) -> str:
     """The flight condition a chart shows: airspeed and density or altitude, in the
-    aircraft's units.
+    aircraft's units (but those ``omit`` names, a sweep's varied input and its pair).
 
     Examples
     --------
     >>> from drcore import examples
     >>> condition(examples()["jet-transport"])
     'V0 = 778.5 ft/s, ρ = 0.0007382 slug/ft³'
+    >>> condition(examples()["jet-transport"], omit=["airspeed"])
+    'ρ = 0.0007382 slug/ft³'
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
     imperial = ac.units == "imperial"
+    skip = set(omit)
+    if skip & {"density", "altitude"}:
+        skip |= {"density", "altitude"}
 
-    def part(name: str, value: float) -> str:
+    def part(name: str, value: float | None) -> str | None:
+        if value is None or name in skip:
+            return None
         spec = by_name(name)
-        return f"{spec.symbol.replace('rho', 'ρ')} = {_number(value)} " + unit_label(
-            spec.unit(imperial)
-        )
+        symbol = spec.symbol.replace("rho", "ρ")
+        return f"{symbol} = {_number(value)} {unit_label(spec.unit(imperial))}"
 
-    air = part("density", ac.density) if ac.density is not None else None
-    if air is None and ac.altitude is not None:
-        air = part("altitude", ac.altitude)
+    air = part("density", ac.density) or part("altitude", ac.altitude)
     return ", ".join(p for p in (part("airspeed", ac.airspeed), air) if p)
 
 
@@ -657,6 +663,6 @@ def zeta_omega_sweep(
     unit = unit_label(by_name(parameter).unit(ac.units == "imperial"))
     unit = f" {unit}" if unit else ""
     shows = (f"{parameter} {_number(xs[0])} → {_number(xs[-1])}{unit} in {len(xs)} points, the "
-             f"rest as given; {condition(ac)}")  # fmt: skip
+             f"rest as given; {condition(ac, [parameter])}")  # fmt: skip
     return draw_zeta_omega(points, hq, paths=True, subtitle=ac.name, shows=shows,
                            notes=[_BOUNDARY_NOTE] if hq is not None else [])  # fmt: skip

@@ -69,8 +69,8 @@ class DutchRollComp(om.ExplicitComponent):
     methods : sequence of str
         ``"exact"`` and/or ``"improved"`` (the methods with sensitivities; default exact).
     handling_qualities : mapping, optional
-        MIL-F-8785C ``{"class", "category", "flight_phase"}``: the outputs then include each
-        method's margins to ``level`` (:data:`MARGINS`).
+        MIL-F-8785C ``{"class", "category", "flight_phase"}`` (default an ``aircraft``'s own):
+        the outputs then include each method's margins to ``level`` (:data:`MARGINS`).
     level : int
         1, 2 or 3 (default 1): the Level the margins are measured to.
     units : {"si", "imperial"}, optional
@@ -148,7 +148,7 @@ class DutchRollComp(om.ExplicitComponent):
         self._methods = methods
         self._units = units
         self._gravity = opts["gravity"] if opts["gravity"] is not None else ac.get("gravity")
-        self._hq = opts["handling_qualities"]
+        self._hq = opts["handling_qualities"] or ac.get("handling_qualities")
         self._level = int(opts["level"])
         self._names = tuple(
             i.name for i in INPUTS
