@@ -20,13 +20,13 @@ from numpy.typing import ArrayLike
 
 from drcore.errors import InputError
 from drcore.input_table import by_name
-from drcore.inputs import Aircraft, _hq_codes
+from drcore.inputs import Aircraft, requirement_row
 from drcore.outputs import DEFAULT_METHODS
 from drcore.physics.handling import (
     CATEGORIES,
     CLASSES,
-    INCREMENT_FROM,
     PHASES,
+    RQ_INC_FROM,
     dutch_roll_minima,
 )
 
@@ -36,6 +36,7 @@ __all__ = [
     "Scale",
     "condition",
     "draw_zeta_omega",
+    "increment_from",
     "nice_ticks",
     "segments",
     "svg_open",
@@ -230,15 +231,15 @@ def condition(aircraft: Aircraft | Mapping[str, Any], omit: Iterable[str] = ()) 
     return ", ".join(p for p in (part("airspeed", ac.airspeed), air) if p)
 
 
-# The one reading of Table VI the chart makes: the requirement set's data structure, when it
-# comes, is read here.
+# The one reading of the requirement set the chart makes (drcore.standards' table, the row of
+# the class, category and phase).
 def table_vi(
     handling_qualities: Mapping[str, Any],
 ) -> tuple[str, Callable[[float], tuple[tuple[float, float, float], tuple[float, float, float]]]]:
-    """The requirement set's name for the chart and, at a natural frequency, the damping ratio
-    each Level needs and its minimum natural frequency (Levels 1-3), without the increment
-    that Table VI adds above omega_n^2 |phi/beta| = 20 (rad/s)^2 (it depends on the
-    aircraft's |phi/beta|, not on the chart's axes).
+    """The requirement set's Dutch-roll table for the chart: a name (the set's, class and
+    category) and, at a natural frequency, the damping ratio each Level needs and its minimum
+    natural frequency (Levels 1-3), without the increment a set adds above omega_n^2 |phi/beta|
+    = 20 (rad/s)^2 (it depends on the aircraft's |phi/beta|, not on the chart's axes).
 
     Examples
     --------
@@ -248,19 +249,28 @@ def table_vi(
     >>> [round(z, 4) for z in at(1.0)[0]], at(1.0)[1]
     ([0.15, 0.05, 0.0], (0.4, 0.4, 0.4))
     """
-    cls, cat, phase = _hq_codes(handling_qualities, None)
-    if cls < 0:
+    found = requirement_row(handling_qualities)
+    if found is None:
         raise InputError("handling_qualities", "MIL-F-8785C class and category (the chart's "
                          "boundaries)", "none")  # fmt: skip
-    name = f"MIL-F-8785C Table VI, Class {CLASSES[cls]}, Category {CATEGORIES[cat]}"
+    chosen, (cls, cat, phase), row = found
+    table = " Table VI" if chosen.name.startswith("MIL-F-8785C") else ""
+    name = f"{chosen.name}{table}, Class {CLASSES[cls]}, Category {CATEGORIES[cat]}"
     if phase:
         name += f" ({PHASES[phase]})"
 
     def at(omega_n: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        m = dutch_roll_minima(cls, cat, phase, omega_n, 0.0)
+        m = dutch_roll_minima(row, omega_n, 0.0)
         return m.zeta, m.omega_n
 
     return name, at
+
+
+def increment_from(handling_qualities: Mapping[str, Any] | None) -> float:
+    """The omega_n^2 |phi/beta| ((rad/s)^2) above which the set raises its minimum zeta
+    omega_n (MIL-F-8785C: 20)."""
+    found = requirement_row(handling_qualities)
+    return math.nan if found is None else float(found[2][RQ_INC_FROM])
 
 
 _W, _H = 800, 640
@@ -504,8 +514,8 @@ def _wrap(line: str, width: int) -> list[str]:
     return [*out, cur] if cur else out
 
 
-_BOUNDARY_NOTE = ("The boundaries omit Table VI's increment for ωn²|φ/β| > 20; each marker's "
-                  "Level is drcore's, with it.")  # fmt: skip
+_BOUNDARY_NOTE = ("The boundaries omit the increment of the minimum ζωn with ωn²|φ/β|; each "
+                  "marker's Level is drcore's, with it.")  # fmt: skip
 
 
 def _hq_of(
@@ -609,8 +619,9 @@ def zeta_omega(
             level = (dutch.get(m) or {}).get("level")
             points.setdefault(m, []).append(_point(res, level, label))
             x = (dutch.get(m) or {}).get("omega_n2_phi_beta")
-            if x is not None and x > INCREMENT_FROM:
-                notes.append(f"{label or m}: {m} has ωn²|φ/β| > 20, its own boundary higher")
+            if x is not None and x > increment_from(hq):
+                notes.append(f"{label or m}: {m} has ωn²|φ/β| > {increment_from(hq):g}, its own "
+                             "boundary higher")  # fmt: skip
     if single:
         subtitle = reports[0].get("name")
         shows = "the Dutch roll's free mode at " + condition(many[0])

@@ -21,10 +21,10 @@ from numpy.typing import NDArray
 from drcore.atmosphere import density_gradient
 from drcore.errors import InputError
 from drcore.input_table import INPUTS, by_name
-from drcore.inputs import add_failed_checks, normalize
+from drcore.inputs import add_failed_checks, normalize, requirement_row
 from drcore.kernel import solve
 from drcore.outputs import SENSITIVE, check_methods
-from drcore.physics.handling import INCREMENT, INCREMENT_FROM
+from drcore.physics.handling import RQ_INC, RQ_INC_FROM
 from drcore.physics.sensitivity import QUANTITIES
 
 __all__ = ["QUANTITY_UNITS", "DutchRollComp", "openmdao_unit"]
@@ -149,6 +149,8 @@ class DutchRollComp(om.ExplicitComponent):
         self._units = units
         self._gravity = opts["gravity"] if opts["gravity"] is not None else ac.get("gravity")
         self._hq = opts["handling_qualities"] or ac.get("handling_qualities")
+        found = requirement_row(self._hq)  # checked here, at setup
+        self._row = None if found is None else found[2]
         self._level = int(opts["level"])
         self._names = tuple(
             i.name for i in INPUTS
@@ -259,7 +261,8 @@ class DutchRollComp(om.ExplicitComponent):
         zw = out[f"{m}.hq.zeta_omega_n.min{lv}"]
         x = out[f"{m}.hq.omega_n2_phi_beta"]
         on_quotient = np.abs(req * wn - zw) <= _SAME * np.abs(zw)
-        inc = np.where(x > INCREMENT_FROM, INCREMENT[lv - 1], 0.0)
+        assert self._row is not None
+        inc = np.where(x > self._row[RQ_INC_FROM], self._row[RQ_INC + lv - 1], 0.0)
         # zeta_req = (zw0 - 20 I) / wn + I |phi/beta| wn, and |phi/beta| = x / wn^2
         slope = (2.0 * inc * x - zw) / (wn * wn)
         return np.where(on_quotient, slope, 0.0)

@@ -14,8 +14,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import drcore
-from drcore.physics.handling import dutch_roll_minima
-from tests.core.test_charts import NS, _axis, _markers
+from tests.core.test_charts import NS, TABLE_VI, _axis, _markers
 
 pytestmark = pytest.mark.anyio
 
@@ -45,8 +44,9 @@ async def test_one_aircraft_markers_are_drcores_values(client: httpx.AsyncClient
 
 
 async def test_the_boundaries_are_table_vi(client: httpx.AsyncClient) -> None:
-    """Each Level's boundary polyline against dutch_roll_minima evaluated here, point by point:
-    the required zeta at each omega_n right of the Level's minimum omega_n."""
+    """Each Level's boundary polyline against Table VI's values as the standard prints them,
+    point by point: the required zeta max(min zeta, min zeta omega_n / omega_n) at each
+    omega_n right of the Level's minimum omega_n."""
     response = await client.post(SINGLE, json={**JET, "handling_qualities": HQ})
     root = ET.fromstring(response.text)
     (ax, bx), (ay, by) = _axis(root, "xtick"), _axis(root, "ytick")
@@ -56,7 +56,8 @@ async def test_the_boundaries_are_table_vi(client: httpx.AsyncClient) -> None:
         k = int(el.get("data-level", "0")) - 1
         pts = np.array([[float(v) for v in p.split(",")] for p in el.get("points", "").split()])
         w, z = (pts[1:, 0] - ax) / bx, (pts[1:, 1] - ay) / by  # the first point: the top
-        want = [dutch_roll_minima(3, 1, 0, float(x), 0.0).zeta[k] for x in w]
+        zmin, zw, _ = TABLE_VI["III", "B"][k]
+        want = [min(max(zmin, zw / x), 0.7) for x in w]
         assert_allclose(z, want, atol=5e-5)
         assert_allclose(w[0], 0.4, atol=2e-4)  # Table VI's minimum omega_n, every Level
 
@@ -149,8 +150,11 @@ async def test_no_oscillation_is_a_note(client: httpx.AsyncClient) -> None:
 
 CHARTS = [
     ("/v1/dutch-roll/sweep", {"aircraft": JET, "parameter": "ixx", "values": [1e5, 2e5]}),
+    ("/v1/dutch-roll/sweep/svg", {"aircraft": JET, "parameter": "ixx", "values": [1e5, 2e5]}),
     ("/v1/dutch-roll/mode-shape", JET),
+    ("/v1/dutch-roll/mode-shape/svg", JET),
     ("/v1/dutch-roll/response", JET),
+    ("/v1/dutch-roll/response/svg", JET),
     (SINGLE, {**JET, "handling_qualities": HQ}),
     (SWEEP, {"aircraft": JET, "parameter": "ixx", "values": [1e5, 2e5], "handling_qualities": HQ}),
     (BATCH, {"aircraft": [JET, LIGHT], "handling_qualities": HQ}),
@@ -161,8 +165,8 @@ CHARTS = [
 async def test_every_chart_has_a_styled_title_and_states_its_condition(
     client: httpx.AsyncClient, path: str, body: dict[str, Any]
 ) -> None:
-    response = await client.post(path, json=body, params={"format": "svg"} if "/svg" not in
-                                 path else None)  # fmt: skip
+    params = None if path.endswith("/svg") else {"format": "svg"}
+    response = await client.post(path, json=body, params=params)
     assert response.status_code == 200, response.text
     svg = response.text
     assert "class-=" not in svg
@@ -185,8 +189,7 @@ async def test_the_response_chart_names_its_disturbance(client: httpx.AsyncClien
 async def test_the_sweep_chart_plots_y(client: httpx.AsyncClient, y: str) -> None:
     values = [-0.1, -0.2, -0.3]
     body = {"aircraft": JET, "parameter": "Cn_rbar", "values": values, "methods": ["exact"]}
-    response = await client.post("/v1/dutch-roll/sweep", json=body,
-                                 params={"format": "svg", "y": y})  # fmt: skip
+    response = await client.post("/v1/dutch-roll/sweep/svg", json=body, params={"y": y})
     assert response.status_code == 200, response.text
     root = ET.fromstring(response.text)
     panels = root.findall(".//s:g[@class='panel']", NS)
@@ -203,8 +206,7 @@ async def test_the_sweep_chart_plots_y(client: httpx.AsyncClient, y: str) -> Non
     got = [(float(p.split(",")[1]) - a) / b for p in line.get("points", "").split()]
     span = abs(ticks[-1] - ticks[0])
     assert_allclose(got, want, atol=1e-4 * span)
-    bad = await client.post("/v1/dutch-roll/sweep", json=body, params={"format": "svg",
-                                                                       "y": "period"})  # fmt: skip
+    bad = await client.post("/v1/dutch-roll/sweep/svg", json=body, params={"y": "period"})
     assert bad.status_code == 422
 
 
@@ -235,7 +237,7 @@ async def test_the_chart_operations_answer_only_svg(client: httpx.AsyncClient) -
         for name, example in op["requestBody"]["content"]["application/json"]["examples"].items():
             response = await client.post(path, json=example["value"])
             assert response.status_code == 200, (path, name, response.text)
-    sweep = document["paths"]["/v1/dutch-roll/sweep"]["post"]
+    sweep = document["paths"]["/v1/dutch-roll/sweep/svg"]["post"]
     [y] = [p for p in sweep["parameters"] if p["name"] == "y"]
     assert y["schema"]["enum"] == ["eigenvalue", "eigenvalue_per_s", "damping_ratio",
                                    "natural_frequency_rad_s", "damping_rate_per_s"]  # fmt: skip
