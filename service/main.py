@@ -8,6 +8,7 @@ from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
+from fastapi.encoders import jsonable_encoder as jsonable
 from fastapi.routing import APIRoute
 from fastapi.telemetry import TelemetryConfig
 from starlette.middleware import Middleware
@@ -67,6 +68,19 @@ _OVER_BOUND = problem_response(
 _NOT_JSON = problem_response("The body is not JSON (Content-Type application/json or +json).")
 
 
+def _rounded(value: Any) -> Any:
+    """``value`` with each float to 6 significant digits: an example reads as well, and the
+    committed document does not depend on the last bits the compiled kernel gives on one
+    processor."""
+    if isinstance(value, float):
+        return float(f"{value:.6g}")
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_rounded(v) for v in value]
+    return value
+
+
 def _document_operations(document: dict[str, Any]) -> None:
     """The responses that the service's operational layer adds to the routes' own."""
     paths = document["paths"]
@@ -75,6 +89,23 @@ def _document_operations(document: dict[str, Any]) -> None:
         paths[path]["post"]["responses"]["415"] = _NOT_JSON
     for path in _BOUNDED_ROUTES:
         paths[path]["post"]["responses"]["503"] = _OVER_BOUND
+    jet = drcore.examples()["jet-transport"]
+    examples = {
+        **dutch_roll.response_examples(),
+        "getExample": jet,
+        "listExamples": {
+            "examples": [{"id": k, "request": v} for k, v in drcore.examples().items()]
+        },
+        "healthz": {"status": "ok"},
+        "readyz": {"status": "ready"},
+    }
+    for item in paths.values():
+        for operation in item.values():
+            content = operation["responses"]["200"].get("content", {})
+            if operation.get("operationId") in examples and "application/json" in content:
+                content["application/json"]["example"] = _rounded(
+                    jsonable(examples[operation["operationId"]])
+                )
     document_security(document, _UNAUTHORIZED)
 
 

@@ -9,7 +9,6 @@ from drcore.report.types import CoupledMode as CoupledMode
 from drcore.report.types import DutchRollLevel as DutchRollLevel
 from drcore.report.types import EigenComponent as EigenComponent
 from drcore.report.types import ErrorVsExact as ErrorVsExact
-from drcore.report.types import HandlingQualities as HandlingQualities
 from drcore.report.types import HQRequirement as HQRequirement
 from drcore.report.types import InertiaAxes as InertiaAxes
 from drcore.report.types import ModeResult as ModeResult
@@ -30,10 +29,13 @@ from service.schemas.requests import Derivatives as Derivatives
 from service.schemas.requests import DutchRollRequest as DutchRollRequest
 from service.schemas.requests import FieldName as FieldName
 from service.schemas.requests import HandlingQualitiesRequest as HandlingQualitiesRequest
+from service.schemas.requests import InertiaAxesChoice as InertiaAxesChoice
 from service.schemas.requests import Method as Method
 from service.schemas.requests import ModeShapeRequest as ModeShapeRequest
+from service.schemas.requests import PictureFormat as PictureFormat
 from service.schemas.requests import ResponseInitial as ResponseInitial
 from service.schemas.requests import ResponseRequest as ResponseRequest
+from service.schemas.requests import SensitivityParameter as SensitivityParameter
 from service.schemas.requests import SensitivityRequest as SensitivityRequest
 from service.schemas.requests import SweepParameter as SweepParameter
 from service.schemas.requests import SweepRange as SweepRange
@@ -50,6 +52,7 @@ from service.schemas.responses import Example as Example
 from service.schemas.responses import ExampleList as ExampleList
 from service.schemas.responses import FreeResponse as FreeResponse
 from service.schemas.responses import FullColumns as FullColumns
+from service.schemas.responses import HandlingQualities as HandlingQualities
 from service.schemas.responses import Health as Health
 from service.schemas.responses import ImprovedColumns as ImprovedColumns
 from service.schemas.responses import MethodColumns as MethodColumns
@@ -109,6 +112,7 @@ __all__ = [
     "Health",
     "ImprovedColumns",
     "InertiaAxes",
+    "InertiaAxesChoice",
     "MethodColumns",
     "ModeResult",
     "ModeShape",
@@ -120,6 +124,7 @@ __all__ = [
     "PartialModeResult",
     "PartialReport",
     "Phasor",
+    "PictureFormat",
     "Problem",
     "ProblemError",
     "RatioColumns",
@@ -131,6 +136,7 @@ __all__ = [
     "RollLevel",
     "RollSpiralLevel",
     "RowError",
+    "SensitivityParameter",
     "SensitivityRequest",
     "SensitivityResult",
     "SingleMode",

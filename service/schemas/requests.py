@@ -26,6 +26,7 @@ import drcore
 import drcore.input_table
 import drcore.standards
 from drcore.input_table import ALL_METHODS, INPUTS, Input
+from drcore.physics import handling
 from drcore.physics.atmosphere import ALTITUDE_RANGE_M
 from drcore.physics.checks import GRAVITY
 from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
@@ -57,6 +58,23 @@ class Units(StrEnum):
 
     imperial = "imperial"
     si = "si"
+
+
+# The component InertiaAxes of the document (service.openapi names it: drcore's report type of
+# the same name, the inertias echoed, is StabilityAxisInertias there).
+class InertiaAxesChoice(StrEnum):
+    """The axes of ixx, izz and ixz: stability (the derivatives' axes, the default) or body
+    (rotated into the stability axes by alpha_deg)."""
+
+    stability = "stability"
+    body = "body"
+
+
+class PictureFormat(StrEnum):
+    """What a picture operation answers: svg, the picture; json, its numbers."""
+
+    json = "json"
+    svg = "svg"
 
 
 FieldName = StrEnum("FieldName", {n: n for n in field_names()})  # type: ignore[misc]
@@ -194,8 +212,21 @@ Derivatives.__doc__ = (
     + " (per radian of deflection) are optional: absent, no such control."
 )
 
-HQClass = Literal["I", "II-C", "II-L", "III", "IV"]
-HQCategory = Literal["A", "B", "C"]
+
+class LinearModel(StrEnum):
+    """The linear lateral model: Eq. 1 (exact) or the full model with I_xz and C_Y,pbar."""
+
+    exact = "exact"
+    full = "full"
+
+
+# One component each (a generator makes a type of each enum it meets), from drcore's codes.
+HQClass = StrEnum("HQClass", {c.replace("-", "_"): c for c in handling.CLASSES})  # type: ignore[misc]
+HQClass.__doc__ = "Airplane class (MIL-F-8785C): I, II-C, II-L, III, IV."
+HQCategory = StrEnum("HQCategory", {c: c for c in handling.CATEGORIES})  # type: ignore[misc]
+HQCategory.__doc__ = "Flight-phase category: A, B, C."
+FlightPhase = StrEnum("FlightPhase", {p: p for p in handling.PHASES[1:]})  # type: ignore[misc]
+FlightPhase.__doc__ = "Category A flight phase: CO or GA."
 Levels3 = Annotated[
     list[Annotated[float, Field(ge=0, allow_inf_nan=False)]],
     Field(min_length=3, max_length=3, description="Levels 1, 2, 3."),
@@ -208,7 +239,7 @@ def _rule(name: str, doc: str, quantities: dict[str, str], phases: bool = False)
     fields: dict[str, Any] = {"categories": _CATEGORY_LIST, "classes": _CLASS_LIST}
     if phases:
         fields["flight_phases"] = NotRequired[Annotated[
-            list[Literal["CO", "GA"]],
+            list[FlightPhase],
             Field(min_length=1, description="Only these Category A phases (a rule of Category "
                   "A alone); absent: any."),
         ]]  # fmt: skip
@@ -278,7 +309,7 @@ HandlingQualitiesRequest = with_config(_FORBID)(
             "category": Annotated[HQCategory, Field(description="Flight-phase category.")],
             "flight_phase": NotRequired[
                 Annotated[
-                    Literal["CO", "GA"],
+                    FlightPhase,
                     Field(description="Category A phase CO or GA (Class IV's zeta 0.4 row)."),
                 ]
             ],
@@ -298,7 +329,13 @@ HandlingQualitiesRequest = with_config(_FORBID)(
 )
 """Class, category, optional flight phase and the requirement set (MIL-F-8785C by default)."""
 
-SensitivityParameter = Literal[SENSITIVITY_PARAMETERS]  # type: ignore[valid-type]
+SensitivityParameter = StrEnum(  # type: ignore[misc]
+    "SensitivityParameter", {p: p for p in SENSITIVITY_PARAMETERS}
+)
+SensitivityParameter.__doc__ = (
+    "An input to differentiate with respect to: a derivative, an inertia, the flight condition "
+    "or the size (sensitivity's parameters, the columns' jacobian)."
+)
 SensitivityParameters = Annotated[
     list[SensitivityParameter],
     Field(min_length=1, description="Inputs to differentiate with respect to; default "
@@ -327,19 +364,37 @@ _AIRCRAFT_DOC = """One aircraft at one flight condition.
 Imperial units: ft, ft^2, lbf, slug, slug ft^2, ft/s, slug/ft^3; SI: m, m^2, N, kg, kg m^2,
 m/s, kg/m^3. Give exactly one of weight and mass, and exactly one of density and altitude.
 """
+_AIRCRAFT_INPUTS: dict[str, Any] = {
+    "name": NotRequired[
+        Annotated[
+            str | None,
+            Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
+        ]
+    ],
+    "units": Annotated[Units, Field(description="Unit system of every dimensional field.")],
+    **{i.name: _input(i) for i in INPUTS if not i.derivative},
+    "derivatives": Derivatives,
+    "inertia_axes": NotRequired[
+        Annotated[
+            InertiaAxesChoice | None,
+            Field(
+                description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them "
+                "into the stability axes of the derivatives."
+            ),
+        ]
+    ],
+    "alpha_deg": NotRequired[
+        Annotated[
+            FiniteNumber | None,
+            Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
+        ]
+    ],
+}
 Aircraft = with_config(_AIRCRAFT_CONFIG)(
     TypedDict(  # type: ignore[operator]
         "Aircraft",
         {
-            "name": NotRequired[
-                Annotated[
-                    str | None,
-                    Field(description="Echoed back in the report.", max_length=NAME_MAX_LENGTH),
-                ]
-            ],
-            "units": Annotated[Units, Field(description="Unit system of every dimensional field.")],
-            **{i.name: _input(i) for i in INPUTS if not i.derivative},
-            "derivatives": Derivatives,
+            **_AIRCRAFT_INPUTS,
             "handling_qualities": NotRequired[
                 Annotated[
                     HandlingQualitiesRequest | None,
@@ -348,25 +403,16 @@ Aircraft = with_config(_AIRCRAFT_CONFIG)(
                     ),
                 ]
             ],
-            "inertia_axes": NotRequired[
-                Annotated[
-                    Literal["stability", "body"] | None,
-                    Field(
-                        description="Axes of ixx, izz, ixz; 'body' with alpha_deg rotates them "
-                        "into the stability axes of the derivatives."
-                    ),
-                ]
-            ],
-            "alpha_deg": NotRequired[
-                Annotated[
-                    FiniteNumber | None,
-                    Field(ge=-90, le=90, description="Trim angle of attack (deg), with body axes."),
-                ]
-            ],
         },
     )
 )
 Aircraft.__doc__ = _AIRCRAFT_DOC
+_LevelFree = with_config(_AIRCRAFT_CONFIG)(
+    TypedDict("AircraftWithoutLevels", _AIRCRAFT_INPUTS)  # type: ignore[operator]
+)
+"""The aircraft of the operations that give no Levels (sensitivity, mode shape, response):
+``handling_qualities`` there would change nothing, so it is refused (an unknown field) rather
+than ignored."""
 
 
 @with_config(_AIRCRAFT_CONFIG)
@@ -590,7 +636,7 @@ class SweepRequest(TypedDict):
 
 
 @with_config(_AIRCRAFT_CONFIG)
-class SensitivityRequest(Aircraft):
+class SensitivityRequest(_LevelFree):
     """One aircraft, the inputs to differentiate with respect to, and the methods."""
 
     parameters: NotRequired[SensitivityParameters]
@@ -598,7 +644,7 @@ class SensitivityRequest(Aircraft):
 
 
 @with_config(_AIRCRAFT_CONFIG)
-class ModeShapeRequest(Aircraft):
+class ModeShapeRequest(_LevelFree):
     """One aircraft and the method whose Dutch-roll eigenvector to draw."""
 
     method: NotRequired[Annotated[Method, Field(description="Default exact.")]]
@@ -615,7 +661,7 @@ class ResponseInitial(TypedDict):
 
 
 @with_config(_AIRCRAFT_CONFIG)
-class ResponseRequest(Aircraft):
+class ResponseRequest(_LevelFree):
     """One aircraft, its initial disturbance and the record to compute."""
 
     initial: NotRequired[
@@ -633,7 +679,7 @@ class ResponseRequest(Aircraft):
     ]
     model: NotRequired[
         Annotated[
-            Literal["exact", "full"],
+            LinearModel,
             Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
         ]
     ]

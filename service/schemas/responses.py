@@ -12,6 +12,8 @@ from typing_extensions import TypedDict
 import drcore
 import drcore.input_table
 from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
+from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.report.table import (
     HQ_COLUMNS,
     METHOD_COLUMNS,
@@ -24,14 +26,15 @@ from drcore.report.table import (
 from drcore.report.types import (
     Complex,
     Components,
+    DutchRollLevel,
     EigenComponent,
     ErrorVsExact,
-    HandlingQualities,
     InertiaAxes,
     ModeResult,
     OtherModes,
     Ratios,
 )
+from drcore.report.types import HandlingQualities as _DrcoreHandlingQualities
 from service.schemas.requests import Aircraft
 
 # ---------------------------------------------------------------------------------------------
@@ -59,6 +62,28 @@ class ReportWarning(TypedDict):
     ]
 
 
+def _per_method(name: str, value: Any, doc: str, methods: Iterable[str] = drcore.METHODS) -> Any:
+    """An object with a property per method, each optional (the methods asked for are sent):
+    a generator makes a typed field of each, where a map of any key gives it an untyped one."""
+    shape = TypedDict(name, {m: NotRequired[value] for m in methods})  # type: ignore[misc]
+    shape.__doc__ = doc
+    return shape
+
+
+MethodResults = _per_method(
+    "MethodResults", ModeResult, "Each requested method's Dutch-roll mode result."
+)
+DutchRollLevels = _per_method(
+    "DutchRollLevels", DutchRollLevel, "Each requested method's Dutch-roll Level."
+)
+# drcore's HandlingQualities, with the Dutch roll's Levels by named method.
+HandlingQualities = TypedDict(  # type: ignore[misc]
+    "HandlingQualities",
+    {**_DrcoreHandlingQualities.__annotations__, "dutch_roll": DutchRollLevels},
+)
+HandlingQualities.__doc__ = _DrcoreHandlingQualities.__doc__
+
+
 class DutchRollReport(TypedDict):
     """The evaluation of one aircraft."""
 
@@ -67,7 +92,7 @@ class DutchRollReport(TypedDict):
     ratios: Ratios
     roll_damping_ratio: float
     time_scale_s: float
-    methods: dict[str, ModeResult]
+    methods: MethodResults
     other_modes: OtherModes
     warnings: list[ReportWarning]
     handling_qualities: HandlingQualities | None
@@ -124,6 +149,13 @@ class PartialModeResult(TypedDict, total=False):
     components: Components | None
 
 
+PartialMethodResults = _per_method(
+    "PartialMethodResults",
+    PartialModeResult,
+    "Each requested method's mode result, narrowed to the fields asked for.",
+)
+
+
 class PartialReport(TypedDict):
     """A report narrowed by the request's ``fields``: ``name``, ``units`` and ``methods``
     always, the other fields of :class:`DutchRollReport` when asked for."""
@@ -133,7 +165,7 @@ class PartialReport(TypedDict):
     ratios: NotRequired[Ratios]
     roll_damping_ratio: NotRequired[float]
     time_scale_s: NotRequired[float]
-    methods: dict[str, PartialModeResult]
+    methods: PartialMethodResults
     other_modes: NotRequired[OtherModes]
     warnings: NotRequired[list[ReportWarning]]
 
@@ -152,11 +184,19 @@ class ComplexColumn(TypedDict):
     im: list[float | None]
 
 
+LEVEL_COLUMNS = frozenset(
+    (*(c.name for c in HQ_COLUMNS), *(hq_level_column(m).name for m in drcore.METHODS))
+)
+"""The columns of MIL-F-8785C Levels: integers (1, 2, 3) or null, as in the reports."""
+
+
 def _column_type(c: Column, series: bool = False) -> Any:
     if c.kind == "complex":
         tp: Any = list[Complex | None] if series else ComplexColumn
     elif c.kind in ("bool", "warning", "flag"):
         tp = list[bool | None]
+    elif c.name in LEVEL_COLUMNS:
+        tp = list[int | None]
     else:
         tp = list[float | None]
     return NotRequired[Annotated[tp, Field(description=c.description)]]
@@ -282,18 +322,51 @@ class SweepWarning(ReportWarning):
     points: int
 
 
+SweepMethodSeries = _per_method(
+    "SweepMethodSeries", SweepSeries, "Each requested method's series over the swept input."
+)
+
+
+SweepLevels = TypedDict(  # type: ignore[misc]
+    "SweepLevels", {c.name: NotRequired[list[int | None]] for c in HQ_COLUMNS}
+)
+SweepLevels.__doc__ = (
+    "With `handling_qualities`: the exact solver's other modes' MIL-F-8785C Levels at each "
+    "point (1, 2, 3; null where Level 3 is not met or the mode does not exist), those that "
+    "`fields` asks for."
+)
+
+
 class SweepResult(TypedDict):
     """Each method's series over the swept input."""
 
     name: str | None
     parameter: str
     values: list[float]
-    methods: dict[str, SweepSeries]
+    methods: SweepMethodSeries
     other_modes: NotRequired[SweepOtherModes]
     ratios: NotRequired[SweepRatios]
     plausibility: NotRequired[SweepPlausibility]
     warnings: list[SweepWarning]
-    handling_qualities: NotRequired[dict[str, list[int | None]]]
+    handling_qualities: NotRequired[SweepLevels]
+
+
+SensitivityByInput = TypedDict(  # type: ignore[misc]
+    "SensitivityByInput",
+    {p: NotRequired[float | None] for p in SENSITIVITY_PARAMETERS},
+)
+SensitivityByInput.__doc__ = "A quantity's partial derivative by each input asked for."
+SensitivityQuantities = TypedDict(  # type: ignore[misc]
+    "SensitivityQuantities",
+    {q: SensitivityByInput for q in SENSITIVITY_QUANTITIES},
+)
+SensitivityQuantities.__doc__ = "Each Dutch-roll quantity's partial derivatives."
+SensitivityMethodResults = _per_method(
+    "SensitivityMethodResults",
+    SensitivityQuantities,
+    "Each requested method's partial derivatives.",
+    ("exact", "improved"),
+)
 
 
 class SensitivityResult(TypedDict):
@@ -303,7 +376,7 @@ class SensitivityResult(TypedDict):
     name: str | None
     units: str
     parameters: list[str]
-    methods: dict[str, dict[str, dict[str, float | None]]]
+    methods: SensitivityMethodResults
     ranking: list[str]
     warnings: list[ReportWarning]
 

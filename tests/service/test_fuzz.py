@@ -90,6 +90,7 @@ DOMAIN_RULES = (
     "given with target.level",
     "within gain_range",
     "Parameter 'gain_range.1' must be",
+    "'jacobian' adds columns to the exact and improved answers",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+import numpy as np
 import pytest
 
 from service.openapi import render_openapi
@@ -90,6 +91,73 @@ def _refs(node: Any) -> set[str]:
     return set()
 
 
+def _enums(node: Any, where: str = "") -> dict[tuple[Any, ...], list[str]]:
+    """Every enum in ``node``: its values, and where each appears."""
+    found: dict[tuple[Any, ...], list[str]] = {}
+
+    def walk(value: Any, at: str) -> None:
+        if isinstance(value, dict):
+            if "enum" in value:
+                found.setdefault(tuple(value["enum"]), []).append(at)
+            for key, item in value.items():
+                walk(item, f"{at}/{key}")
+        elif isinstance(value, list):
+            for i, item in enumerate(value):
+                walk(item, f"{at}/{i}")
+
+    walk(node, where)
+    return found
+
+
+async def test_each_enum_is_one_component(served: dict[str, Any]) -> None:
+    # A generator makes a type of each enum it meets: an enum written twice is two types.
+    enums = _enums(served)
+    assert {k: v for k, v in enums.items() if len(v) > 1} == {}
+    components = served["components"]["schemas"]
+    named = {
+        "InertiaAxes": ("stability", "body"),
+        "PictureFormat": ("json", "svg"),
+        "Method": ("exact", "traditional", "improved", "full"),
+    }
+    for name, values in named.items():
+        assert tuple(components[name]["enum"]) == values and components[name]["title"] == name
+        assert enums[values] == [f"/components/schemas/{name}"]
+    parameters = tuple(components["SensitivityParameter"]["enum"])
+    assert enums[parameters] == ["/components/schemas/SensitivityParameter"]  # both lists'
+    # The inertias echoed in a report are an object of their own name.
+    inertias = components["StabilityAxisInertias"]
+    assert set(inertias["properties"]) == {"ixx", "izz", "ixz"}
+
+
+async def test_answers_by_method_have_a_property_per_method(served: dict[str, Any]) -> None:
+    # Not a map of any key: a generated client gets a typed field per method.
+    import drcore
+
+    components = served["components"]["schemas"]
+    by_method = {
+        "MethodResults": drcore.METHODS,
+        "PartialMethodResults": drcore.METHODS,
+        "SweepMethodSeries": drcore.METHODS,
+        "DutchRollLevels": drcore.METHODS,
+        "SensitivityMethodResults": ("exact", "improved"),
+    }
+    for name, methods in by_method.items():
+        assert set(components[name]["properties"]) == set(methods), name
+        assert "additionalProperties" not in components[name]
+    refs = {
+        ("DutchRollReport", "methods"): "MethodResults",
+        ("PartialReport", "methods"): "PartialMethodResults",
+        ("SweepResult", "methods"): "SweepMethodSeries",
+        ("SensitivityResult", "methods"): "SensitivityMethodResults",
+        ("HandlingQualities", "dutch_roll"): "DutchRollLevels",
+        ("SensitivityQuantities", "damping_ratio"): "SensitivityByInput",
+    }
+    for (owner, field), target in refs.items():
+        assert components[owner]["properties"][field] == {
+            "$ref": f"#/components/schemas/{target}"
+        }, (owner, field)
+
+
 async def test_every_reference_resolves(served: dict[str, Any]) -> None:
     components = served["components"]["schemas"]
     for ref in _refs(served):
@@ -138,6 +206,75 @@ async def test_the_documentation_examples_are_valid_requests(
             assert response.status_code == 200, (path, name, response.text)
             want = "image/svg+xml" if path.endswith("/svg") else "application/json"
             assert response.headers["content-type"].startswith(want), (path, name)
+
+
+# Each operation's example answer, and the request it answers (the first example of its body).
+ANSWERED = {
+    ("post", "/v1/dutch-roll"): lambda jet, light: jet,
+    ("post", "/v1/dutch-roll/batch"): lambda jet, light: {"aircraft": [jet, light]},
+    ("post", "/v1/dutch-roll/sweep"): lambda jet, light: {
+        "aircraft": jet, "parameter": "ixx", "values": [115000.0, 230000.0]
+    },
+    ("post", "/v1/dutch-roll/sensitivity"): lambda jet, light: {
+        **jet, "parameters": ["Cn_beta", "ixx"]
+    },
+    ("post", "/v1/dutch-roll/mode-shape"): lambda jet, light: jet,
+    ("post", "/v1/dutch-roll/response"): lambda jet, light: {**jet, "num": 3, "duration_s": 10.0},
+    ("get", "/v1/examples"): None,
+    ("get", "/v1/examples/{id}"): None,
+    ("get", "/healthz"): None,
+    ("get", "/readyz"): None,
+}  # fmt: skip
+
+
+@pytest.mark.parametrize(("method", "path"), list(ANSWERED), ids=lambda x: str(x))
+async def test_every_answer_has_an_example_that_is_the_answer(
+    client: httpx.AsyncClient,
+    served: dict[str, Any],
+    jet: dict[str, Any],
+    light: dict[str, Any],
+    method: str,
+    path: str,
+) -> None:
+    import jsonschema
+    from referencing import Registry, Resource
+    from referencing.jsonschema import DRAFT202012
+
+    content = served["paths"][path][method]["responses"]["200"]["content"]["application/json"]
+    example = content["example"]
+    # The example is an answer the schema describes...
+    resource = Resource.from_contents(served, default_specification=DRAFT202012)
+    pointer = "/".join(
+        p.replace("~", "~0").replace("/", "~1")
+        for p in ("paths", path, method, "responses", "200", "content", "application/json")
+    )
+    schema = {"$ref": f"urn:drcore#/{pointer}/schema"}
+    registry = Registry().with_resource("urn:drcore", resource)
+    jsonschema.Draft202012Validator(schema, registry=registry).validate(example)
+    # ...and the service's answer to its request.
+    request = ANSWERED[method, path]
+    if request is not None:
+        response = await client.post(path, json=request(jet, light))
+    else:
+        response = await client.get(path.replace("{id}", "jet-transport"))
+    assert response.status_code == 200
+    _assert_close(response.json(), example)  # the example's numbers: 6 significant digits
+
+
+def _assert_close(got: Any, want: Any, where: str = "") -> None:
+    """The same JSON value, numbers within the example's rounding (6 significant digits)."""
+    if isinstance(want, dict):
+        assert isinstance(got, dict) and list(got) == list(want), where
+        for key in want:
+            _assert_close(got[key], want[key], f"{where}.{key}")
+    elif isinstance(want, list):
+        assert isinstance(got, list) and len(got) == len(want), where
+        for i, (g, w) in enumerate(zip(got, want, strict=True)):
+            _assert_close(g, w, f"{where}[{i}]")
+    elif isinstance(want, float) and not isinstance(got, bool):
+        np.testing.assert_allclose(got, want, rtol=5e-6, atol=0, err_msg=where)
+    else:
+        assert got == want, where
 
 
 async def test_docs_page(client: httpx.AsyncClient) -> None:
