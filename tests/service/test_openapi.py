@@ -28,6 +28,8 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/response/svg"): "dutchRollResponseSvg",
     ("post", "/v1/dutch-roll/yaw-damper"): "dutchRollYawDamper",
     ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",
+    ("post", "/v1/dutch-roll/yaw-damper/columns"): "dutchRollYawDamperColumns",
+    ("post", "/v1/dutch-roll/requirements"): "dutchRollRequirements",
     ("post", "/v1/dutch-roll/zeta-omega/svg"): "dutchRollZetaOmegaChart",
     ("post", "/v1/dutch-roll/zeta-omega/batch/svg"): "dutchRollZetaOmegaBatchChart",
     ("post", "/v1/dutch-roll/zeta-omega/sweep/svg"): "dutchRollZetaOmegaSweepChart",
