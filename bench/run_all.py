@@ -16,6 +16,7 @@ HERE = Path(__file__).resolve().parent
 SCRIPTS = [
     "core.py",
     "plausibility.py",
+    "uncertainty.py",
     "http.py",
     "load.py",
     "client.py",

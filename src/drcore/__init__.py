@@ -30,6 +30,7 @@ from drcore.evaluate import (
 from drcore.examples import examples
 from drcore.inputs import Aircraft
 from drcore.outputs import DEFAULT_METHODS, METHODS, WARNING_CODES
+from drcore.uncertainty import uncertainty
 from drcore.yaw_damper import yaw_damper, yaw_damper_columns
 
 __all__ = [
@@ -50,6 +51,7 @@ __all__ = [
     "response",
     "sensitivity",
     "sweep",
+    "uncertainty",
     "warmup",
     "yaw_damper",
     "yaw_damper_columns",

@@ -2,7 +2,8 @@
 
 The JSON is the HTTP request shape (AVL's derivative names and body-axis inertias included);
 ``--avl case.st`` takes the derivatives (and Sref, Bref, Alpha where the JSON lacks them) from
-AVL's stability-derivative output instead.
+AVL's stability-derivative output instead; ``--machupx derivatives.json`` takes them from
+MachUpX's derivatives (its stability-axis keys, :mod:`drcore.machupx`), and says so.
 """
 
 from __future__ import annotations
@@ -20,14 +21,27 @@ from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import evaluate, evaluate_batch, evaluate_batch_blocks
 from drcore.input_table import INPUTS
 from drcore.inputs import suggest
+from drcore.machupx import MACHUPX_KEYS, merge_machupx, read_machupx
 from drcore.outputs import DEFAULT_METHODS, METHODS
 from drcore.report.types import DutchRollReport
 
-__all__ = ["format_table", "main"]
+__all__ = ["format_table", "main", "sig4"]
 
 
-def _num(x: float | None, fmt: str = ".4g") -> str:
-    return "-" if x is None else format(x, fmt)
+def sig4(x: float) -> str:
+    """``x`` to 4 significant figures, shown as such: trailing zeros kept ("1.700", not "1.7";
+    "0.0001000"), no bare point ("1234", not "1234.").
+
+    Examples
+    --------
+    >>> [sig4(v) for v in (1.7, 1234.0, 0.0001, -2.5e-7, 0.0, 12345.0)]
+    ['1.700', '1234', '0.0001000', '-2.500e-07', '0.000', '1.234e+04']
+    """
+    return format(x, "#.4g").removesuffix(".")
+
+
+def _num(x: float | None) -> str:
+    return "-" if x is None else sig4(x)
 
 
 def _complex(z: Mapping[str, object] | None) -> str:
@@ -92,7 +106,8 @@ def format_table(report: DutchRollReport) -> str:
     col = max(24, *(len(c) for _, cells in rows for c in cells)) + 2
     lines = [
         report["name"] or "aircraft",
-        f"R_l,pbar = {report['roll_damping_ratio']:.4g}   b/2V0 = {report['time_scale_s']:.4g} s",
+        f"R_l,pbar = {sig4(report['roll_damping_ratio'])}   "
+        f"b/2V0 = {sig4(report['time_scale_s'])} s",
         "",
         " " * width + "".join(m.rjust(col) for m in methods),
     ]
@@ -105,7 +120,7 @@ def format_table(report: DutchRollReport) -> str:
                 lam = mode["eigenvalue_per_s"]["re"]
                 tc = mode.get("time_constant_s")
                 lines.append(
-                    f"{name}: {lam:.4g} 1/s" + (f", time constant {tc:.4g} s" if tc else "")
+                    f"{name}: {sig4(lam)} 1/s" + (f", time constant {sig4(tc)} s" if tc else "")
                 )
         rs = om.get("roll_spiral")
         if rs:
@@ -198,6 +213,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         "converted to per radian",
     )
     parser.add_argument(
+        "--machupx",
+        metavar="JSON_FILE",
+        help="MachUpX's derivatives (Scene.derivatives' file, or the JSON of "
+        "stability_derivatives and damping_derivatives): its stability-axis ones (Cy_s,b ... "
+        "Cn_s,rbar, from a run with stab_frame=True); the JSON then gives no derivatives",
+    )
+    parser.add_argument(
+        "--machupx-aircraft",
+        metavar="NAME",
+        help="the aircraft of the MachUpX file to read (default: its only one)",
+    )
+    parser.add_argument(
         "--methods",
         default=None,
         help=f"comma-separated, any of {', '.join(METHODS)}; wins over a 'methods' key in the "
@@ -210,6 +237,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         "tqdm: pip install tqdm)",
     )
     args = parser.parse_args(argv)
+    if args.avl is not None and args.machupx is not None:
+        parser.error("--avl and --machupx both give the derivatives: choose one")
+    if args.machupx_aircraft is not None and args.machupx is None:
+        parser.error("--machupx-aircraft names an aircraft of the --machupx file")
     try:
         if args.file == "-":
             text = sys.stdin.read()
@@ -222,6 +253,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             with open(args.avl, encoding="utf-8") as fh:
                 st = read_avl_st(fh.read(), _control_numbers(args.avl_controls))
             items = [merge_avl(a, st) if isinstance(a, dict) else a for a in items]
+        if args.machupx is not None:
+            with open(args.machupx, encoding="utf-8") as fh:
+                mx = read_machupx(fh.read(), args.machupx_aircraft)
+            items = [merge_machupx(a, mx) if isinstance(a, dict) else a for a in items]
+            keys = ", ".join(MACHUPX_KEYS.values())
+            print(f"drcore: from {args.machupx}, MachUpX's stability-axis derivatives: {keys}",
+                  file=sys.stderr)  # fmt: skip
         if args.methods is not None:
             methods = [m.strip() for m in args.methods.split(",") if m.strip()]
         chosen = DEFAULT_METHODS if methods is None else methods

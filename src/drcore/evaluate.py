@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from drcore.errors import InputError
 from drcore.input_table import INPUTS, SENSITIVITY_DEFAULT
 from drcore.inputs import RAW, Aircraft, Batch, add_failed_checks, in_stability_axes, normalize
-from drcore.kernel import Solution, free_response, solve
+from drcore.kernel import SERIAL_ROWS, Solution, free_response, solve
 from drcore.outputs import (
     AIRCRAFT_OUTPUTS,
     DEFAULT_METHODS,
@@ -773,12 +773,39 @@ def response(
 
 def warmup() -> None:
     """Compile, or load from numba's disk cache, every compiled function the entry points use:
-    one small evaluation of every method in each form, an aircraft for LAPACK among them.
+    one small evaluation of every method in each form, an aircraft for LAPACK among them, one
+    of enough aircraft for the parallel loop, and the yaw damper's passes.
 
     Examples
     --------
     >>> import drcore
     >>> drcore.warmup()
+    """
+    from drcore.examples import CONTROL_DERIVATIVES, examples
+    from drcore.yaw_damper import yaw_damper
+
+    warmup_small()
+    columns = _warmup_columns()
+    many = {**columns, "Cl_pbar": np.full(SERIAL_ROWS, columns["Cl_pbar"])}
+    evaluate_columns(many, "imperial", ["exact"], fields=["eigenvalue"])
+    # The yaw damper's passes (its own operation's): a target's scan and bisection, and a
+    # Level's checks.
+    light = examples()["light-airplane"]
+    rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
+    yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
+               locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
+
+
+def warmup_small() -> None:
+    """:func:`warmup` but the parallel loop and the yaw damper: what an aircraft, or a batch
+    or columns of fewer than :data:`drcore.kernel.SERIAL_ROWS`, runs. With an empty cache, the
+    greater part of the compile; a service is ready to answer once this is done, and compiles
+    the rest after (a yaw-damper request before then compiles its passes itself).
+
+    Examples
+    --------
+    >>> from drcore.evaluate import warmup_small
+    >>> warmup_small()
     """
     from drcore.examples import examples
     from drcore.outputs import METHODS
@@ -787,16 +814,17 @@ def warmup() -> None:
     # Almost no roll damping: a poor seed, so the exact roots come from LAPACK's rows.
     weak = {**light, "derivatives": {**light["derivatives"], "Cl_pbar": -1e-6}}
     evaluate_batch([light, weak], METHODS)
-    columns = {k: v for k, v in light.items() if k not in ("name", "units", "derivatives")}
-    columns |= light["derivatives"]
+    columns = _warmup_columns()
     evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)
-    # The yaw damper's passes: a target's scan and bisection, and a Level's checks.
-    from drcore.examples import CONTROL_DERIVATIVES
-    from drcore.yaw_damper import yaw_damper
 
-    rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
-    yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
-               locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
+
+def _warmup_columns() -> dict[str, Any]:
+    from drcore.examples import examples
+
+    light = examples()["light-airplane"]
+    columns: dict[str, Any] = {k: v for k, v in light.items() if k not in ("name", "units")}
+    derivatives: dict[str, Any] = columns.pop("derivatives")
+    return columns | derivatives
 
 
 def _series(group: dict[str, Any]) -> dict[str, list[Any]]:

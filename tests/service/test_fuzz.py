@@ -91,6 +91,21 @@ DOMAIN_RULES = (
     "within gain_range",
     "Parameter 'gain_range.1' must be",
     "'jacobian' adds columns to the exact and improved answers",
+    # The uncertainty request's distributions and correlation (drcore.uncertainty).
+    "greater than low",
+    "relative to a non-zero value",
+    "an input the aircraft gives",
+    "a pair of the uncertain inputs",
+    "a key 'a,b' naming two uncertain inputs",
+    "two different inputs",
+    "each pair once",
+    "matrix (the uncertain inputs in the order given)",
+    "matrix of numbers (the uncertain inputs in the order given)",
+    "a symmetric matrix",
+    "1 on the diagonal",
+    "a positive semi-definite matrix",
+    "whose inertias are in stability axes",
+    "bounds a float can hold",
 )
 """The phrases of the 422s a schema-valid request may get (drcore's domain rules)."""
 
@@ -121,8 +136,11 @@ def _schema(**overrides: Any) -> Any:
     return schema
 
 
-open_schema = _schema()
-keyed_schema = _schema(api_keys=[KEY])
+FUZZ_MAX_SAMPLES = 200
+"""The uncertainty operation's sample limit here: a schema-valid request may ask for up to the
+default limit's million samples (seconds each); above this it is a quick 413."""
+open_schema = _schema(max_samples=FUZZ_MAX_SAMPLES)
+keyed_schema = _schema(api_keys=[KEY], max_samples=FUZZ_MAX_SAMPLES)
 
 _SETTINGS = settings(
     max_examples=MAX_EXAMPLES,

@@ -25,6 +25,7 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/mode-shape"): "dutchRollModeShape",
     ("post", "/v1/dutch-roll/mode-shape/svg"): "dutchRollModeShapeSvg",
     ("post", "/v1/dutch-roll/response"): "dutchRollResponse",
+    ("post", "/v1/dutch-roll/uncertainty"): "dutchRollUncertainty",
     ("post", "/v1/dutch-roll/response/svg"): "dutchRollResponseSvg",
     ("post", "/v1/dutch-roll/yaw-damper"): "dutchRollYawDamper",
     ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",
