@@ -24,6 +24,7 @@ from service.middleware import RequestMiddleware
 from service.openapi import build_openapi, problem_response
 from service.responses import JSONResponse
 from service.routes import (
+    charts,
     controls,
     docs,
     dutch_roll,
@@ -169,6 +170,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                     *controls.SINGLE_AIRCRAFT_PATHS,
                     *yaw_damper.PATHS,
                     requirements.PATH,
+                    *charts.SINGLE_AIRCRAFT_PATHS,
                     uncertainty.PATH,
                 ),
                 dutch_roll.SINGLE_AIRCRAFT_BYTES,
@@ -220,6 +222,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         yaw_damper,
         requirements,
         uncertainty,
+        charts,
         examples,
         health,
         metrics,

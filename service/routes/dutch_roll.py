@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 import gc
 from collections.abc import Iterator, Sequence
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
@@ -22,6 +22,7 @@ from starlette.datastructures import State
 from starlette.responses import Response, StreamingResponse
 
 import drcore
+import drcore.charts
 from drcore.examples import CONTROL_DERIVATIVES
 from drcore.report.encoded import encode
 from service import schemas
@@ -40,7 +41,7 @@ from service.pictures import phasor_chart, response_chart
 from service.responses import JSONResponse, dumps
 from service.routing import RequestRoute
 from service.schemas.responses import LEVEL_COLUMNS
-from service.svg import SVG_MEDIA_TYPE, sweep_chart
+from service.svg import SVG_MEDIA_TYPE, SWEEP_Y, sweep_chart
 from service.unique_keys import refuse_duplicate_keys
 
 __all__ = ["router"]
@@ -79,6 +80,12 @@ _RESPONSE = TypeAdapter(schemas.ResponseRequest)
 # answers, for the clients that pinned it, but is left out of their documents: a 200 of one
 # content type is what a generated client can parse. Each picture has its own operation.
 Format = Annotated[schemas.PictureFormat | None, Query(include_in_schema=False)]
+_Y_DOC = (
+    "The chart's ordinate: eigenvalue (dimensionless, Re above, Im below), eigenvalue_per_s "
+    "(the same in 1/s), damping_ratio, natural_frequency_rad_s or damping_rate_per_s."
+)
+ChartY = Annotated[Literal[SWEEP_Y], Query(description=_Y_DOC)]  # type: ignore[valid-type]
+_HiddenY = Annotated[Literal[SWEEP_Y], Query(include_in_schema=False)]  # type: ignore[valid-type]
 _SVG_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The picture, an SVG document.",
@@ -442,11 +449,13 @@ _SWEEP_EXAMPLES = {
     responses=PROBLEM_RESPONSES,
     openapi_extra=request_body("SweepRequest", examples=_SWEEP_EXAMPLES),
 )
-async def sweep_dutch_roll(request: Request, format: Format = None) -> Response:
+async def sweep_dutch_roll(
+    request: Request, format: Format = None, y: _HiddenY = "eigenvalue"
+) -> Response:
     """Each method's Dutch-roll eigenvalue as one input of the aircraft varies over ``values``
     (a list, or ``{"start", "stop", "num"}``). Its chart is ``POST /v1/dutch-roll/sweep/svg``
     (also answered here for ``Accept: image/svg+xml`` or ``?format=svg``)."""
-    return await _sweep_route(request, _svg(request, format))
+    return await _sweep_route(request, _svg(request, format), y)
 
 
 @router.post(
@@ -457,25 +466,24 @@ async def sweep_dutch_roll(request: Request, format: Format = None) -> Response:
     responses=_SVG_RESPONSES,
     openapi_extra=request_body("SweepRequest", examples=_SWEEP_EXAMPLES),
 )
-async def sweep_dutch_roll_svg(request: Request) -> Response:
-    """The sweep's chart (the body of ``POST /v1/dutch-roll/sweep``): the eigenvalue's real and
-    imaginary parts against the input, a line per method, like the paper's Figs. 2-7."""
-    return await _sweep_route(request, True)
+async def sweep_dutch_roll_svg(request: Request, y: ChartY = "eigenvalue") -> Response:
+    """The sweep's chart (the body of ``POST /v1/dutch-roll/sweep``) against the input, a line
+    per method, of ``y``: the eigenvalue's real and imaginary parts like the paper's Figs. 2-7
+    (dimensionless, or ``eigenvalue_per_s`` in 1/s), the damping ratio, the natural frequency
+    or the damping rate."""
+    return await _sweep_route(request, True, y)
 
 
-async def _sweep_route(request: Request, svg: bool) -> Response:
+async def _sweep_route(request: Request, svg: bool, y: str) -> Response:
     body = await request.body()
     limit = request.app.state.settings.max_sweep_points
     request.state.input_shape = "sweep"
-    return await evaluate_bounded(request, _sweep, body, limit, svg)
+    return await evaluate_bounded(request, _sweep, body, limit, svg, y)
 
 
-def _sweep(body: bytes, limit: int, svg: bool) -> Response:
-    data = _parse(_SWEEP, body)
-    # The aircraft checked by drcore first (its cross-field rules are drcore's), so that a bad
-    # aircraft is a 422 whatever the number of points; the sweep takes it checked.
-    aircraft = drcore.Aircraft.from_dict(data["aircraft"])
-    values = data["values"]
+def sweep_values(values: Any, limit: int) -> Any:
+    """A sweep request's ``values`` (a list, or ``{"start", "stop", "num"}``) as drcore takes
+    them: at most ``limit`` points (else the 413), a range over its even steps."""
     n = values["num"] if isinstance(values, dict) else len(values)
     if n > limit:
         detail = f"A sweep takes at most {limit} points; got {n}."
@@ -491,6 +499,15 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
             errors = [{"loc": ["body", "values"], "msg": detail}]
             raise ProblemException(problem(422, "invalid-input", "Invalid input", detail, errors))
         values = np.linspace(start, stop, values["num"])
+    return values
+
+
+def _sweep(body: bytes, limit: int, svg: bool, y: str = "eigenvalue") -> Response:
+    data = _parse(_SWEEP, body)
+    # The aircraft checked by drcore first (its cross-field rules are drcore's), so that a bad
+    # aircraft is a 422 whatever the number of points; the sweep takes it checked.
+    aircraft = drcore.Aircraft.from_dict(data["aircraft"])
+    values = sweep_values(data["values"], limit)
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     fields = None if svg else data.get("fields")
     result = drcore.sweep(
@@ -498,7 +515,9 @@ def _sweep(body: bytes, limit: int, svg: bool) -> Response:
         handling_qualities=data.get("handling_qualities"), fields=fields,
     )  # fmt: skip
     if svg:
-        return Response(sweep_chart(result, aircraft.units), media_type=SVG_MEDIA_TYPE)
+        shows = drcore.charts.condition(aircraft, [data["parameter"]])
+        chart = sweep_chart(result, aircraft.units, y, shows)
+        return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 
 
@@ -587,7 +606,8 @@ def _mode_shape(body: bytes, svg: bool) -> Response:
     method = data.pop("method", "exact")
     shape = drcore.mode_shape(data, method)
     if svg:
-        return Response(phasor_chart(shape, data.get("name")), media_type=SVG_MEDIA_TYPE)
+        chart = phasor_chart(shape, data.get("name"), drcore.charts.condition(data))
+        return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(shape)
 
 
@@ -631,7 +651,8 @@ def _response(body: bytes, svg: bool) -> Response:
     options = {k: data.pop(k) for k in keys if k in data}
     result = drcore.response(data, **options)
     if svg:
-        return Response(response_chart(result, data.get("name")), media_type=SVG_MEDIA_TYPE)
+        chart = response_chart(result, data.get("name"), drcore.charts.condition(data))
+        return Response(chart, media_type=SVG_MEDIA_TYPE)
     return JSONResponse(result)
 
 

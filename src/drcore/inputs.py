@@ -265,6 +265,27 @@ def _hq_codes(value: Any, i: int | None, standards: _Standards) -> tuple[int, in
     )
 
 
+def requirement_row(
+    handling_qualities: Any,
+) -> tuple[RequirementSet, tuple[int, int, int], NDArray[np.float64]] | None:
+    """The requirement set ``handling_qualities`` names, its (class, category, phase) codes and
+    the row of its table the compiled Level functions read for them; None for None.
+
+    Examples
+    --------
+    >>> found = requirement_row({"class": "III", "category": "B"})
+    >>> found[0].name, found[1]
+    ('MIL-F-8785C', (3, 1, 0))
+    """
+    standards = _Standards()
+    cls, cat, phase, k = _hq_codes(handling_qualities, None, standards)
+    if cls < 0:
+        return None
+    chosen = standards.sets[k]
+    row = np.ascontiguousarray(chosen.table[handling.combination(cls, cat, phase)])
+    return chosen, (cls, cat, phase), row
+
+
 def _axes(value: Any, i: int | None) -> bool:
     """Whether ``inertia_axes`` says body axes."""
     if value is None or value == "stability":

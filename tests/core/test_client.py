@@ -726,6 +726,7 @@ def test_the_pictures_are_svg_text(live: LiveServer, jet: dict[str, Any]) -> Non
     """sweep_svg, mode_shape_svg, response_svg: the service's drawing of the library's
     answer, as text, on the real server and in process; request() on a negotiated picture
     gives its text too (it raised JSONDecodeError)."""
+    from drcore.charts import condition
     from service.pictures import bode_chart, phasor_chart, response_chart
     from service.svg import sweep_chart
 
@@ -733,9 +734,17 @@ def test_the_pictures_are_svg_text(live: LiveServer, jet: dict[str, Any]) -> Non
     jet_c = {**jet, "derivatives": jet["derivatives"] | CONTROL_DERIVATIVES["jet-transport"]}
     values = [-0.6, -0.4, -0.2]
     want = {
-        "sweep_svg": sweep_chart(drcore.sweep(jet, "Cl_pbar", values, ["exact"]), "imperial"),
-        "mode_shape_svg": phasor_chart(drcore.mode_shape(light, "improved"), light["name"]),
-        "response_svg": response_chart(drcore.response(jet, None, 5.0, 51), jet["name"]),
+        "sweep_svg": sweep_chart(
+            drcore.sweep(jet, "Cl_pbar", values, ["exact"]),
+            "imperial",
+            condition=condition(jet, ["Cl_pbar"]),
+        ),
+        "mode_shape_svg": phasor_chart(
+            drcore.mode_shape(light, "improved"), light["name"], condition(light)
+        ),
+        "response_svg": response_chart(
+            drcore.response(jet, None, 5.0, 51), jet["name"], condition(jet)
+        ),
         "transfer_functions_svg": bode_chart(
             drcore.transfer_functions(jet_c, ["r"], ["rudder"]), jet_c["name"]
         ),
@@ -752,7 +761,7 @@ def test_the_pictures_are_svg_text(live: LiveServer, jet: dict[str, Any]) -> Non
                 text = getattr(engine, name)(*args, **kwargs)
                 assert isinstance(text, str) and text == want[name], name
         negotiated = client.request("/v1/dutch-roll/mode-shape?format=svg", light)
-        assert negotiated == phasor_chart(drcore.mode_shape(light), light["name"])
+        assert negotiated == phasor_chart(drcore.mode_shape(light), light["name"], condition(light))
         with pytest.raises(ProblemError) as raised:
             client.mode_shape_svg({**jet, "span": -1.0})
         assert raised.value.status == 422

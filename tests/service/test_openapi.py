@@ -33,6 +33,9 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",
     ("post", "/v1/dutch-roll/yaw-damper/columns"): "dutchRollYawDamperColumns",
     ("post", "/v1/dutch-roll/requirements"): "dutchRollRequirements",
+    ("post", "/v1/dutch-roll/zeta-omega/svg"): "dutchRollZetaOmegaChart",
+    ("post", "/v1/dutch-roll/zeta-omega/batch/svg"): "dutchRollZetaOmegaBatchChart",
+    ("post", "/v1/dutch-roll/zeta-omega/sweep/svg"): "dutchRollZetaOmegaSweepChart",
     ("get", "/v1/examples"): "listExamples",
     ("get", "/v1/examples/{id}"): "getExample",
     ("get", "/healthz"): "healthz",
@@ -191,7 +194,8 @@ async def test_each_answer_has_one_content_type(served: dict[str, Any]) -> None:
             assert list(op["responses"]["200"]["content"]) == [media], at
             body = op["requestBody"]["content"]["application/json"]["schema"]
             assert body == {"$ref": f"#/components/schemas/{component}"}, at
-            assert "parameters" not in op, at  # the negotiation's ?format= is not advertised
+            # the negotiation's ?format= is not advertised (the sweep chart's ?y= is its own)
+            assert "format" not in {p["name"] for p in op.get("parameters", [])}, at
         svg = served["paths"][f"{path}/svg"]["post"]["responses"]["200"]["content"]
         assert svg["image/svg+xml"]["schema"] == {"type": "string"}
 
