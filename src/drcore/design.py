@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drcore.errors import InputError
+from drcore.evaluate import _check_parameters as check_parameters
 from drcore.input_table import RAW, SENSITIVITY, STABILITY, by_name
 from drcore.inputs import Aircraft, Batch, normalize
 from drcore.kernel import Solution, solve
@@ -390,19 +391,7 @@ def _grid(p: str, x0: float, imperial: bool) -> tuple[F64, float, float]:
 
 
 def _check_parameters(parameters: Iterable[str] | None) -> tuple[str, ...]:
-    if parameters is None:
-        return DEFAULT_PARAMETERS
-    if isinstance(parameters, str):
-        parameters = (parameters,)
-    out: list[str] = []
-    for p in parameters:
-        if not isinstance(p, str) or p not in PARAMETERS:
-            raise InputError("parameters", "a list of " + ", ".join(PARAMETERS), repr(p)[:60])
-        if p not in out:
-            out.append(p)
-    if not out:
-        raise InputError("parameters", "at least one input name", "an empty list")
-    return tuple(out)
+    return check_parameters(parameters, PARAMETERS, DEFAULT_PARAMETERS)
 
 
 def _distance(param: str, x: float, x0: float) -> float:

@@ -553,15 +553,21 @@ SENSITIVITY_PARAMETERS = PARAMETERS
 DEFAULT_SENSITIVITY_PARAMETERS = SENSITIVITY_DEFAULT
 
 
-def _check_parameters(parameters: Iterable[str] | None) -> tuple[str, ...]:
+def _check_parameters(
+    parameters: Iterable[str] | None,
+    valid: tuple[str, ...] = PARAMETERS,
+    default: tuple[str, ...] = DEFAULT_SENSITIVITY_PARAMETERS,
+) -> tuple[str, ...]:
+    """The input names asked for, each once, in order (``default`` when none): each one of
+    ``valid``."""
     if parameters is None:
-        return DEFAULT_SENSITIVITY_PARAMETERS
+        return default
     if isinstance(parameters, str):
         parameters = (parameters,)
     out: list[str] = []
     for p in parameters:
-        if not isinstance(p, str) or p not in PARAMETERS:
-            raise InputError("parameters", "a list of " + ", ".join(PARAMETERS), repr(p)[:60])
+        if not isinstance(p, str) or p not in valid:
+            raise InputError("parameters", "a list of " + ", ".join(valid), repr(p)[:60])
         if p not in out:
             out.append(p)
     if not out:
