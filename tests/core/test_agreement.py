@@ -131,7 +131,7 @@ def test_bad_axes_name_the_field(changes: dict[str, Any], param: str) -> None:
 
 
 def test_the_unreliable_warning_predicts_failures() -> None:
-    # README "When to trust the improved formula": >= 90% of failures caught, <= 10% false
+    # docs/guide.md "Can I trust the approximation here?": >= 90% of failures caught, <= 10% false
     # alarms, here on a fleet of its own seed.
     cols = random_columns(20000, seed=21)
     res = drcore.evaluate_columns(cols, "imperial", ["improved"])["improved"]

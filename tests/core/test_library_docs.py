@@ -1,0 +1,51 @@
+"""docs/library.md's and docs/guide.md's examples, executed: they run, and the figures they
+print are what drcore says (to the digits printed)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import drcore
+
+DOCS = Path(__file__).resolve().parents[2] / "docs"
+
+
+def _python_blocks(page: str) -> list[str]:
+    text = (DOCS / page).read_text(encoding="utf-8")
+    return re.findall(r"```python\n(.*?)```", text, flags=re.DOTALL)
+
+
+def test_the_in_process_example_runs_on_fewer_rows() -> None:
+    code = _python_blocks("library.md")[0]
+    assert "1_000_000" in code
+    scope: dict[str, Any] = {}
+    # A thousand rows instead of a million: the same calls, without a 1.5 GB test.
+    exec(compile(code.replace("1_000_000", "1_000"), "library.md", "exec"), scope)  # the page's
+    jet = drcore.examples()["jet-transport"]
+    assert scope["report"] == drcore.evaluate(jet)
+    assert scope["reports"][1] == drcore.evaluate({**jet, "ixx": 2.3e5})
+    zeta = scope["result"]["exact"]["damping_ratio"]
+    assert zeta.shape == (1_000,)
+    np.testing.assert_array_equal(scope["few"]["exact"]["damping_ratio"], zeta)
+    assert set(scope["few"]["exact"]) == {"damping_ratio", "natural_frequency_rad_s"}
+
+
+def test_the_guide_handling_qualities_example_prints_what_drcore_says() -> None:
+    [code] = [b for b in _python_blocks("guide.md") if "handling_qualities=" in b]
+    jet = drcore.examples()["jet-transport"]
+    got = eval(code.splitlines()[0], {"drcore": drcore, "jet": jet})  # the page's one call
+    assert (got["standard"], got["class"], got["category"]) == ("MIL-F-8785C", "III", "B")
+    exact = got["dutch_roll"]["exact"]
+    assert exact["level"] == 2
+    zeta = exact["requirements"][0]
+    assert zeta["quantity"] == "damping_ratio"
+    assert round(zeta["value"], 4) == 0.0863
+    assert [round(m, 4) for m in zeta["minimum"]] == [0.1035, 0.0345, 0.0]
+    assert round(exact["phi_beta"], 2) == 5.10
+    roll = got["roll"]
+    assert (roll["level"], round(roll["time_constant_s"], 4)) == (1, 0.0888)
+    assert roll["maximum_s"] == [1.4, 3.0, 10.0]
