@@ -3,6 +3,7 @@ print are what drcore says (to the digits printed)."""
 
 from __future__ import annotations
 
+import doctest
 import re
 from pathlib import Path
 from typing import Any
@@ -49,3 +50,9 @@ def test_the_guide_handling_qualities_example_prints_what_drcore_says() -> None:
     roll = got["roll"]
     assert (roll["level"], round(roll["time_constant_s"], 4)) == (1, 0.0888)
     assert roll["maximum_s"] == [1.4, 3.0, 10.0]
+
+
+def test_the_guide_worked_example_runs_as_a_doctest() -> None:
+    """docs/guide.md's SI and AVL example: every figure it prints is what drcore says."""
+    result = doctest.testfile(str(DOCS / "guide.md"), module_relative=False)
+    assert result.attempted >= 12 and result.failed == 0
