@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 import drcore
+from tests.service.live import LiveServer
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -56,3 +57,22 @@ def test_the_guide_worked_example_runs_as_a_doctest() -> None:
     """docs/guide.md's SI and AVL example: every figure it prints is what drcore says."""
     result = doctest.testfile(str(DOCS / "guide.md"), module_relative=False)
     assert result.attempted >= 12 and result.failed == 0
+
+
+def test_the_client_example_runs_against_a_live_server() -> None:
+    """library.md's drcore.client example against ``python -m service``: the same answers."""
+    code = _python_blocks("library.md")[1]
+    assert 'Client("http://127.0.0.1:8000")' in code and "50_000" in code
+    with LiveServer() as server:
+        scope: dict[str, Any] = {}
+        fewer = code.replace("http://127.0.0.1:8000", server.base).replace("50_000", "2_000")
+        exec(compile(fewer, "library.md", "exec"), scope)  # the page's, on fewer rows
+        try:
+            jet = drcore.examples()["jet-transport"]
+            assert scope["engine"].evaluate(jet) == drcore.evaluate(jet)
+            zeta = scope["result"]["exact"]["damping_ratio"]
+            assert zeta.shape == (2_000,)
+            assert scope["svg"].lstrip().startswith(("<svg", "<?xml"))
+        finally:
+            scope["engine"].close()
+            scope["remote"].close()
