@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
 import drcore
 from tests.service.live import LiveServer
@@ -76,3 +77,20 @@ def test_the_client_example_runs_against_a_live_server() -> None:
         finally:
             scope["engine"].close()
             scope["remote"].close()
+
+
+@pytest.mark.slow
+def test_the_dask_example_runs_on_a_local_cluster() -> None:
+    """library.md's dask example as a script (``__main__``), 20,000 rows for 20,000,000."""
+    code = _python_blocks("library.md")[2]
+    assert "20_000_000, chunks=1_000_000" in code and 'if __name__ == "__main__":' in code
+    fewer = code.replace("20_000_000, chunks=1_000_000", "20_000, chunks=5_000")
+    # No dashboard: its port may be another test's, and the warning that says so fails the run.
+    cluster = "LocalCluster(n_workers=2, threads_per_worker=1"
+    assert cluster in fewer
+    fewer = fewer.replace(cluster, cluster + ", dashboard_address=None")
+    fewer += "    client.close()\n    client.cluster.close()\n"
+    scope: dict[str, Any] = {"__name__": "__main__"}
+    exec(compile(fewer, "library.md", "exec"), scope)  # the page's, on fewer rows
+    assert 0.0 < scope["mean"] < 1.0
+    assert scope["worst"] >= 0.0
