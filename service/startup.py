@@ -37,12 +37,18 @@ class SelfCheck:
         self._then = then
         self._future: Future[bool] | None = None
         self._stopped = False
+        self._on_done: Callable[[bool], None] = lambda passed: None
 
     def start(self, on_done: Callable[[bool], None]) -> None:
-        """Start the check (once; a second call does nothing). ``on_done(passed)`` is called in
-        its thread when it finishes, unless :meth:`stop` was called first: the application's
-        readiness follows it."""
+        """Start the check (once). ``on_done(passed)`` is called in its thread when it finishes,
+        unless :meth:`stop` was called first: the application's readiness follows it. A later
+        start (the same application served again: a test client's lifespan per request) runs
+        no second check: ``on_done`` gets the answer at once if there is one, or when it comes."""
+        self._stopped = False
+        self._on_done = on_done
         if self._future is not None:
+            if self._future.done():
+                on_done(self._future.result())
             return
         future: Future[bool] = Future()
         self._future = future
@@ -53,7 +59,7 @@ class SelfCheck:
             except Exception:  # the check says False for its own failures; anything else too
                 passed = False
             if not self._stopped:
-                on_done(passed)
+                self._on_done(passed)
             future.set_result(passed)
             if passed and self._then is not None and not self._stopped:
                 # Should it fail, the first large batch compiles the loop itself.
