@@ -13,7 +13,7 @@ Examples
 (-0.00963, 0.11127)
 """
 
-from drcore.controls import transfer_functions
+from drcore.controls import transfer_functions, transfer_functions_columns
 from drcore.design import requirements
 from drcore.errors import DrcoreError, InputError
 from drcore.evaluate import (
@@ -53,6 +53,7 @@ __all__ = [
     "sensitivity",
     "sweep",
     "transfer_functions",
+    "transfer_functions_columns",
     "uncertainty",
     "warmup",
     "yaw_damper",

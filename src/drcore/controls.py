@@ -11,10 +11,10 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from drcore.errors import InputError
-from drcore.inputs import Aircraft, normalize
+from drcore.inputs import Aircraft, add_failed_checks, normalize
 from drcore.physics import transfer
 from drcore.physics.controls import has_control
 
@@ -27,6 +27,7 @@ __all__ = [
     "missing_control",
     "response_input",
     "transfer_functions",
+    "transfer_functions_columns",
 ]
 
 CONTROLS = ("aileron", "rudder")
@@ -259,3 +260,112 @@ def transfer_functions(
             "phase_deg": _floats(phase[t]),
         })  # fmt: skip
     return {"model": model, "frequencies_rad_s": w.tolist(), "functions": functions}
+
+
+def transfer_functions_columns(
+    columns: Mapping[str, ArrayLike | None],
+    units: str | Sequence[str] | NDArray[Any] = "imperial",
+    outputs: Iterable[str] | None = None,
+    inputs: Iterable[str] | None = None,
+    model: str = "exact",
+    errors: str = "raise",
+) -> dict[str, Any]:
+    """:func:`transfer_functions` for a fleet given as columns (:func:`drcore.evaluate_columns`'
+    form), in one call of the same compiled coefficient loop for all rows.
+
+    Parameters
+    ----------
+    columns : mapping
+        Field name to a number or a column (:func:`drcore.inputs.normalize`'s columns).
+    units : str or sequence of str
+        ``"imperial"`` or ``"si"``, for all rows or one per row.
+    outputs, inputs, model
+        As :func:`transfer_functions`'; ``inputs`` defaults to the controls that some row has.
+        A control that no row has is an :class:`~drcore.InputError` naming it; a row that
+        lacks a control asked for is NaN in that control's functions (not an error).
+    errors : str
+        ``"raise"``: the first bad row raises. ``"collect"``: a bad row is NaN throughout and
+        its :class:`~drcore.InputError` is under ``"errors"`` (row index to error).
+
+    Returns
+    -------
+    dict
+        ``model`` and ``functions``: per (output, input) pair ``output``, ``input``,
+        ``numerator`` (N, 4) and ``denominator`` (N, 5) (coefficients, highest power of s
+        first, the numerator with its leading exact zeros where its degree is lower: a row's
+        :func:`transfer_functions` numerator is its row without them), ``poles`` (N, 4) and
+        ``zeros`` (N, 3) (complex, by modulus, NaN past a row's degree), ``gain`` (N,); NaN
+        where a row has no such control or failed. No frequency response: ask
+        :func:`transfer_functions` for one design's.
+
+    Examples
+    --------
+    >>> import numpy as np, drcore
+    >>> from drcore.examples import CONTROL_DERIVATIVES
+    >>> jet = drcore.examples()["jet-transport"]
+    >>> cols = {k: v for k, v in jet.items() if k not in ("name", "units", "derivatives")}
+    >>> cols |= jet["derivatives"] | CONTROL_DERIVATIVES["jet-transport"]
+    >>> cols["Cn_dr"] = np.array([-0.1, -0.05])
+    >>> tf = drcore.transfer_functions_columns(cols, outputs=["r"], inputs=["rudder"])
+    >>> r = tf["functions"][0]
+    >>> r["numerator"].shape, r["denominator"].shape, np.round(r["gain"], 3).tolist()
+    ((2, 4), (2, 5), [-1.319, -0.66])
+    """
+    if errors not in ("raise", "collect"):
+        raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+    if model not in MODELS:
+        raise InputError("model", "'exact' or 'full'", repr(model)[:60])
+    outs = _names(outputs, TRANSFER_OUTPUTS, "outputs") or list(TRANSFER_OUTPUTS)
+    ins = _names(inputs, TRANSFER_INPUTS, "inputs")
+    # The kernel checks each row as it computes it (check=False): each row is checked once.
+    batch = normalize(columns, units, collect=True, check=False)
+    n = batch.n
+    codes = np.zeros(n, dtype=np.int64)
+    den = np.empty((n, 5))
+    num = np.empty((n, 4, 2, 4))
+    has = np.zeros((n, 2), dtype=np.bool_)
+    transfer.coefficient_rows(batch.raw, batch.given, batch.imperial, model == "full", codes,
+                              den, num, has)  # fmt: skip
+    add_failed_checks(batch, codes)
+    some = [bool(has[:, j].any()) for j in range(2)]
+    if ins is None:
+        ins = [c for c, h in zip(TRANSFER_INPUTS, some, strict=True) if h]
+        if not ins:
+            raise missing_control("aileron", "no row gives any control's derivatives")
+    for c in ins:
+        if not some[TRANSFER_INPUTS.index(c)]:
+            raise missing_control(c, f"inputs asks for the {c} and no row gives it")
+    if batch.errors and errors == "raise":
+        raise batch.errors[min(batch.errors)]
+    bad = np.array(sorted(batch.errors), dtype=np.int64)
+    den[bad] = np.nan
+    num[bad] = np.nan
+    for j in range(2):
+        num[~has[:, j], :, j, :] = np.nan
+    pairs = [(TRANSFER_OUTPUTS.index(o), TRANSFER_INPUTS.index(c)) for o in outs for c in ins]
+    k = len(pairs)
+    # (pair, row, coefficient): all pairs' numerators in one stacked roots call per shape.
+    nums = np.ascontiguousarray(np.stack([num[:, i, j] for i, j in pairs]).reshape(k * n, 4))
+    poles, _ = transfer.roots(den)
+    zeros, _ = transfer.roots(nums)
+    nonzero = nums != 0.0
+    lead = np.take_along_axis(nums, np.argmax(nonzero, axis=1)[:, None], axis=1)[:, 0]
+    gains = np.where(nonzero.any(axis=1), lead, 0.0).reshape(k, n)
+    nums3 = nums.reshape(k, n, 4)
+    zeros3 = zeros.reshape(k, n, 3)
+    functions = [
+        {
+            "output": TRANSFER_OUTPUTS[i],
+            "input": TRANSFER_INPUTS[j],
+            "numerator": nums3[t],
+            "denominator": den,
+            "poles": poles,
+            "zeros": zeros3[t],
+            "gain": gains[t],
+        }
+        for t, (i, j) in enumerate(pairs)
+    ]
+    out: dict[str, Any] = {"model": model, "functions": functions}
+    if errors == "collect":
+        out["errors"] = dict(sorted(batch.errors.items()))
+    return out
