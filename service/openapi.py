@@ -39,6 +39,7 @@ _COMPONENTS: dict[str, Any] = {
     "ResponseRequest": schemas.ResponseRequest,
     "UncertaintyRequest": schemas.UncertaintyRequest,
     "TransferFunctionsRequest": schemas.TransferFunctionsRequest,
+    "TransferFunctionsColumnsRequest": schemas.TransferFunctionsColumnsRequest,
     "YawDamperRequest": schemas.YawDamperRequest,
     "YawDamperColumnsRequest": schemas.YawDamperColumnsRequest,
     "RequirementsRequest": schemas.RequirementsRequest,

@@ -3,13 +3,15 @@
 The transfer functions of the lateral model from the aileron and the rudder to beta, p, r and
 phi (``drcore.transfer_functions``), as JSON, and their Bode plot as an SVG operation of its
 own. The body is read by the schema and handed to drcore as the plain dict it yields, as the
-other operations on one aircraft are.
+other operations on one aircraft are. At ``/columns``, a fleet's
+(``drcore.transfer_functions_columns``), bounded as the columnar batch (``max_batch_items``).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 from fastapi import APIRouter, Request
 from pydantic import TypeAdapter, ValidationError
 from starlette.responses import Response
@@ -17,10 +19,14 @@ from starlette.responses import Response
 import drcore
 from drcore.examples import CONTROL_DERIVATIVES
 from service import schemas
-from service.errors import ProblemException, validation_problem
+from service.compute import evaluate_bounded
+from service.errors import ProblemException, too_large_problem, validation_problem
+from service.metrics import observe_batch
 from service.openapi import PROBLEM_RESPONSES, request_body
 from service.pictures import bode_chart
-from service.responses import JSONResponse
+from service.responses import JSONResponse, dumps
+from service.routes.dutch_roll import _as_columns, _row_error
+from service.routes.dutch_roll import _parse as _parse_with
 from service.routing import RequestRoute
 from service.svg import SVG_MEDIA_TYPE
 
@@ -115,3 +121,69 @@ async def dutch_roll_transfer_functions_svg(request: Request) -> Response:
     data = _parse(await request.body())
     name = data.get("name")
     return SVGResponse(bode_chart(_transfer_functions(data), name))
+
+
+_COLUMNS = TypeAdapter(schemas.TransferFunctionsColumnsRequest)
+INLINE_BYTES = 1024
+"""A fleet's body this small (two rows at most) is answered on the event loop, as one
+aircraft's transfer functions are; a larger one in the compute pool."""
+_FLEET = _as_columns([
+    _JET_CONTROLS,
+    {**_JET_CONTROLS, "derivatives": {**_JET_CONTROLS["derivatives"], "Cn_dr": -0.05}},
+])  # fmt: skip
+_COLUMNS_EXAMPLES = {
+    "yaw-rate-rudder": (
+        "Yaw rate over rudder of the paper's jet and of the jet with half its rudder power",
+        {"columns": _FLEET, "units": "imperial", "outputs": ["r"], "inputs": ["rudder"]},
+    ),
+}
+
+
+@router.post(
+    "/transfer-functions/columns",
+    operation_id="dutchRollTransferFunctionsColumns",
+    summary="A fleet's transfer functions from aileron and rudder, in columns",
+    response_model=schemas.TransferFunctionsColumnsResult,
+    response_class=JSONResponse,
+    responses=PROBLEM_RESPONSES,
+    openapi_extra=request_body("TransferFunctionsColumnsRequest", _COLUMNS_EXAMPLES),
+)
+async def dutch_roll_transfer_functions_columns(request: Request) -> Response:
+    """``/transfer-functions`` for a fleet given as the columnar batch's ``columns`` and
+    ``units``, in one call of the same compiled coefficient loop: per output and input, each
+    row's ``numerator`` (s^3 .. s^0) and ``denominator`` (s^4 .. s^0), ``poles`` and ``zeros``
+    (``{"re", "im"}``, one row per aircraft) and ``gain``. A row without a control asked for
+    is null in its functions; a control that no row has is a 422 naming it. A row that cannot
+    be evaluated is null throughout and listed in ``row_errors``; the other rows are answered.
+    No frequency response: ask ``/transfer-functions`` for one design's."""
+    body = await request.body()
+    request.state.input_shape = "columns"
+    limit = request.app.state.settings.max_batch_items
+    return await evaluate_bounded(request, _fleet, body, limit, inline=len(body) <= INLINE_BYTES)
+
+
+def _rows(z: Any) -> dict[str, Any]:
+    return {"re": np.ascontiguousarray(z.real), "im": np.ascontiguousarray(z.imag)}
+
+
+def _fleet(body: bytes, limit: int) -> Response:
+    data = _parse_with(_COLUMNS, body)
+    columns = data.pop("columns")
+    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
+    n = lengths[0] if lengths else 1
+    if n > limit:
+        detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
+        raise ProblemException(too_large_problem(["body", "columns"], detail))
+    observe_batch("columns", n)
+    result = drcore.transfer_functions_columns(columns, data.pop("units"), errors="collect",
+                                               **data)  # fmt: skip
+    errors: dict[int, drcore.InputError] = result.pop("errors")
+    # The serializer writes a float array's NaN as null.
+    functions = [
+        {**f, "poles": _rows(f["poles"]), "zeros": _rows(f["zeros"])} for f in result["functions"]
+    ]
+    return JSONResponse(dumps({
+        "model": result["model"],
+        "functions": functions,
+        "row_errors": [_row_error(i, exc) for i, exc in errors.items()],
+    }))  # fmt: skip

@@ -47,6 +47,9 @@ from service.schemas.requests import SensitivityRequest as SensitivityRequest
 from service.schemas.requests import SweepParameter as SweepParameter
 from service.schemas.requests import SweepRange as SweepRange
 from service.schemas.requests import SweepRequest as SweepRequest
+from service.schemas.requests import (
+    TransferFunctionsColumnsRequest as TransferFunctionsColumnsRequest,
+)
 from service.schemas.requests import TransferFunctionsRequest as TransferFunctionsRequest
 from service.schemas.requests import Units as Units
 from service.schemas.requests import batch_readers as batch_readers
@@ -54,6 +57,7 @@ from service.schemas.responses import BatchItemError as BatchItemError
 from service.schemas.responses import BatchResponse as BatchResponse
 from service.schemas.responses import ColumnsResponse as ColumnsResponse
 from service.schemas.responses import ComplexColumn as ComplexColumn
+from service.schemas.responses import ComplexRows as ComplexRows
 from service.schemas.responses import DutchRollReport as DutchRollReport
 from service.schemas.responses import ExactColumns as ExactColumns
 from service.schemas.responses import Example as Example
@@ -84,7 +88,11 @@ from service.schemas.responses import SweepSeries as SweepSeries
 from service.schemas.responses import SweepWarning as SweepWarning
 from service.schemas.responses import TraditionalColumns as TraditionalColumns
 from service.schemas.responses import TransferFunction as TransferFunction
+from service.schemas.responses import TransferFunctionColumns as TransferFunctionColumns
 from service.schemas.responses import TransferFunctions as TransferFunctions
+from service.schemas.responses import (
+    TransferFunctionsColumnsResult as TransferFunctionsColumnsResult,
+)
 from service.schemas.uncertainty import Distribution as Distribution
 from service.schemas.uncertainty import FirstOrder as FirstOrder
 from service.schemas.uncertainty import LevelIntervals as LevelIntervals
@@ -120,6 +128,7 @@ __all__ = [
     "ColumnsResponse",
     "Complex",
     "ComplexColumn",
+    "ComplexRows",
     "Components",
     "CoupledMode",
     "Derivatives",
@@ -189,7 +198,10 @@ __all__ = [
     "SweepWarning",
     "TraditionalColumns",
     "TransferFunction",
+    "TransferFunctionColumns",
     "TransferFunctions",
+    "TransferFunctionsColumnsRequest",
+    "TransferFunctionsColumnsResult",
     "TransferFunctionsRequest",
     "UncertainInput",
     "UncertaintyMethod",

@@ -783,3 +783,36 @@ class TransferFunctionsRequest(Aircraft):
                   "* 100."),
         ]
     ]  # fmt: skip
+
+
+@with_config(_FORBID)
+class TransferFunctionsColumnsRequest(TypedDict):
+    """A fleet as the columnar batch's ``columns`` (with the control derivatives' columns;
+    null where a row has no such control) and ``units``, and the transfer functions to give
+    for every row."""
+
+    columns: Columns
+    units: Annotated[Units, Field(description="Units of the columns.")]
+    outputs: NotRequired[
+        Annotated[
+            list[TransferOutput],
+            Field(min_length=1, max_length=4, json_schema_extra={"uniqueItems": True},
+                  description="Outputs, each once, any of beta (rad), p, r (rad/s), phi (rad); "
+                  "default all four."),
+        ]
+    ]  # fmt: skip
+    inputs: NotRequired[
+        Annotated[
+            list[Control],
+            Field(min_length=1, max_length=2, json_schema_extra={"uniqueItems": True},
+                  description="Inputs (rad), each once, any of aileron, rudder; default the "
+                  "controls some row has derivatives of. A control no row has is a 422; a "
+                  "row without it is null in its functions."),
+        ]
+    ]  # fmt: skip
+    model: NotRequired[
+        Annotated[
+            LinearModel,
+            Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
+        ]
+    ]

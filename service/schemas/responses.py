@@ -470,3 +470,45 @@ class TransferFunctions(TypedDict):
     model: LinearModel
     frequencies_rad_s: list[float]
     functions: list[TransferFunction]
+
+
+class ComplexRows(TypedDict):
+    """Rows of complex numbers as two real arrays, one row per aircraft."""
+
+    re: list[list[float | None]]
+    im: list[list[float | None]]
+
+
+class TransferFunctionColumns(TypedDict):
+    """One output over one input for every row: G(s), s in 1/s, in rad or rad/s per rad of
+    deflection; null where a row has no such control or could not be evaluated."""
+
+    output: TransferOutput
+    input: Control
+    numerator: Annotated[
+        list[list[float | None]],
+        Field(description="Per row the coefficients of s^3 .. s^0 (leading zeros kept where "
+              "the degree is lower)."),
+    ]  # fmt: skip
+    denominator: Annotated[
+        list[list[float | None]], Field(description="Per row the coefficients of s^4 .. s^0.")
+    ]
+    poles: Annotated[ComplexRows, Field(description="Per row the 4 poles (1/s), by modulus.")]
+    zeros: Annotated[
+        ComplexRows,
+        Field(description="Per row 3 entries (1/s): the zeros by modulus, null past the "
+              "numerator's degree."),
+    ]  # fmt: skip
+    gain: Annotated[
+        list[float | None],
+        Field(description="Per row the numerator's leading coefficient (tf2zpk's k)."),
+    ]
+
+
+class TransferFunctionsColumnsResult(TypedDict):
+    """A fleet's transfer functions, each as arrays with one entry per row; and the rows that
+    could not be evaluated (null throughout), each with its error."""
+
+    model: LinearModel
+    functions: list[TransferFunctionColumns]
+    row_errors: list[RowError]

@@ -48,13 +48,14 @@ def _number(value: Any) -> bool:
     )
 
 
-def missing_control(control: str, why: str) -> InputError:
+def missing_control(control: str, why: str, prefix: str = "derivatives.") -> InputError:
     """The error for a control the aircraft has none of the derivatives of, named by its yawing
-    moment derivative (``derivatives.Cn_dr``) or rolling moment's for the aileron."""
+    moment derivative (``derivatives.Cn_dr``) or rolling moment's for the aileron; ``prefix``
+    ``""`` for columns, whose derivatives are at the top level."""
     d = _SUFFIX[control]
     main = f"Cl_{d}" if control == "aileron" else f"Cn_{d}"
     return InputError(
-        f"derivatives.{main}",
+        f"{prefix}{main}",
         f"the {control}'s derivatives (CY_{d}, Cl_{d}, Cn_{d}): at least one",
         f"none of them ({why})",
     )
@@ -331,10 +332,10 @@ def transfer_functions_columns(
     if ins is None:
         ins = [c for c, h in zip(TRANSFER_INPUTS, some, strict=True) if h]
         if not ins:
-            raise missing_control("aileron", "no row gives any control's derivatives")
+            raise missing_control("aileron", "no row gives any control's derivatives", "")
     for c in ins:
         if not some[TRANSFER_INPUTS.index(c)]:
-            raise missing_control(c, f"inputs asks for the {c} and no row gives it")
+            raise missing_control(c, f"inputs asks for the {c} and no row gives it", "")
     if batch.errors and errors == "raise":
         raise batch.errors[min(batch.errors)]
     bad = np.array(sorted(batch.errors), dtype=np.int64)
@@ -348,6 +349,8 @@ def transfer_functions_columns(
     nums = np.ascontiguousarray(np.stack([num[:, i, j] for i, j in pairs]).reshape(k * n, 4))
     poles, _ = transfer.roots(den)
     zeros, _ = transfer.roots(nums)
+    for z in (poles, zeros):  # a root that does not exist: NaN in both parts
+        z[np.isnan(z)] = complex(np.nan, np.nan)
     nonzero = nums != 0.0
     lead = np.take_along_axis(nums, np.argmax(nonzero, axis=1)[:, None], axis=1)[:, 0]
     gains = np.where(nonzero.any(axis=1), lead, 0.0).reshape(k, n)

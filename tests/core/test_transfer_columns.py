@@ -51,7 +51,8 @@ def test_each_row_is_the_single_aircraft_s_answer(model: str) -> None:
             assert_allclose(f["gain"][t], g["gain"], rtol=1e-15, atol=0)
             assert_allclose(f["poles"][t], as_complex(g["poles"]), rtol=1e-15, atol=0)
             zeros = f["zeros"][t]
-            assert np.isnan(zeros[len(g["zeros"]) :]).all()
+            past = zeros[len(g["zeros"]) :]
+            assert np.isnan(past.real).all() and np.isnan(past.imag).all()
             assert_allclose(zeros[: len(g["zeros"])], as_complex(g["zeros"]), rtol=1e-15, atol=0)
 
 
@@ -87,6 +88,7 @@ def test_a_bad_row_is_nan_throughout_and_its_error_collected() -> None:
     for f, g in zip(got["functions"], one["functions"], strict=True):
         for key in ("numerator", "denominator", "poles", "zeros", "gain"):
             assert np.isnan(f[key][1]).all(), key
+        assert np.isnan(f["poles"][1].imag).all() and np.isnan(f["zeros"][1].imag).all()
         assert_allclose(f["denominator"][[0, 2]], [g["denominator"]] * 2, rtol=1e-15)
         assert_allclose(f["gain"][[0, 2]], [g["gain"]] * 2, rtol=1e-15)
 
@@ -116,7 +118,7 @@ def test_a_control_no_row_has_is_named() -> None:
         cols[k] = [None, None]
     with pytest.raises(drcore.InputError) as exc:
         drcore.transfer_functions_columns(cols, inputs=["rudder"])
-    assert exc.value.param == "derivatives.Cn_dr"
+    assert exc.value.param == "Cn_dr"
     got = drcore.transfer_functions_columns(cols)  # the default: the controls some row has
     assert {f["input"] for f in got["functions"]} == {"aileron"}
     for k in ("CY_da", "Cl_da", "Cn_da"):

@@ -28,6 +28,7 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/uncertainty"): "dutchRollUncertainty",
     ("post", "/v1/dutch-roll/transfer-functions"): "dutchRollTransferFunctions",
     ("post", "/v1/dutch-roll/transfer-functions/svg"): "dutchRollTransferFunctionsSvg",
+    ("post", "/v1/dutch-roll/transfer-functions/columns"): "dutchRollTransferFunctionsColumns",
     ("post", "/v1/dutch-roll/response/svg"): "dutchRollResponseSvg",
     ("post", "/v1/dutch-roll/yaw-damper"): "dutchRollYawDamper",
     ("post", "/v1/dutch-roll/yaw-damper/svg"): "dutchRollYawDamperChart",

@@ -244,3 +244,123 @@ def test_any_scale_of_the_inputs_answers_or_is_refused(field: str, scale: float,
             )
     else:
         assert 400 <= response.status_code < 500, response.text[:300]
+
+
+# A fleet's transfer functions: POST /v1/dutch-roll/transfer-functions/columns.
+
+COLUMNS = f"{TF}/columns"
+
+
+def jet_fleet(n: int) -> dict[str, Any]:
+    """The jet with its control derivatives over ``n`` rows, its rudder power varied."""
+    jet = with_controls()
+    cols: dict[str, Any] = {k: [v] * n for k, v in jet.items()
+                            if k not in ("name", "units", "derivatives")}  # fmt: skip
+    cols |= {k: [v] * n for k, v in jet["derivatives"].items()}
+    cols["Cn_dr"] = [jet["derivatives"]["Cn_dr"] * (1.0 + 0.25 * i) for i in range(n)]
+    return cols
+
+
+def row_of(cols: dict[str, Any], i: int) -> dict[str, Any]:
+    derivs = {k: v[i] for k, v in cols.items() if k.startswith("C") and v[i] is not None}
+    top = {k: v[i] for k, v in cols.items() if not k.startswith("C")}
+    return {"units": "imperial", **top, "derivatives": derivs}
+
+
+async def test_a_fleet_s_transfer_functions_are_each_row_s(client: httpx.AsyncClient) -> None:
+    n = 4
+    cols = jet_fleet(n)
+    for k in ("CY_dr", "Cl_dr", "Cn_dr"):
+        cols[k][2] = None  # row 2 has no rudder
+    cols["span"][3] = -1.0  # row 3 cannot be evaluated
+    body = {"columns": cols, "units": "imperial", "model": "full", "outputs": ["r", "beta"]}
+    response = await client.post(COLUMNS, json=body)
+    assert response.status_code == 200, response.text
+    answer = response.json()
+    assert "NaN" not in response.text
+    assert_finite(answer)
+    assert answer["model"] == "full"
+    assert answer["row_errors"] == [
+        {"row": 3, "loc": ["body", "columns", "span", 3], "msg": answer["row_errors"][0]["msg"]}
+    ]
+    assert "span" in answer["row_errors"][0]["msg"]
+    functions = answer["functions"]
+    assert [(f["output"], f["input"]) for f in functions] == [
+        ("r", "aileron"), ("r", "rudder"), ("beta", "aileron"), ("beta", "rudder"),
+    ]  # fmt: skip
+    for i in range(3):
+        one = drcore.transfer_functions(row_of(cols, i), ["r", "beta"], model="full",
+                                        frequencies_rad_s=[1.0])["functions"]  # fmt: skip
+        mine = [f for f in functions if i != 2 or f["input"] == "aileron"]
+        assert len(mine) == len(one)
+        for f, g in zip(mine, one, strict=True):
+            assert f["denominator"][i] == g["denominator"]
+            num = f["numerator"][i]
+            assert num[4 - len(g["numerator"]) :] == g["numerator"]
+            assert f["gain"][i] == g["gain"]
+            assert [{"re": f["poles"]["re"][i][k], "im": f["poles"]["im"][i][k]}
+                    for k in range(4)] == g["poles"]  # fmt: skip
+            zeros = [{"re": f["zeros"]["re"][i][k], "im": f["zeros"]["im"][i][k]}
+                     for k in range(3)]  # fmt: skip
+            assert zeros[: len(g["zeros"])] == g["zeros"]
+            assert all(z == {"re": None, "im": None} for z in zeros[len(g["zeros"]) :])
+    for f in functions:
+        assert f["numerator"][3] == [None] * 4 and f["denominator"][3] == [None] * 5
+        assert f["gain"][3] is None and f["poles"]["re"][3] == f["poles"]["im"][3] == [None] * 4
+        if f["input"] == "rudder":  # the row without a rudder: null in its functions only
+            assert f["numerator"][2] == [None] * 4 and f["gain"][2] is None
+            assert f["zeros"]["re"][2] == f["zeros"]["im"][2] == [None] * 3
+
+
+async def test_a_control_no_row_has_is_a_422_naming_it(client: httpx.AsyncClient) -> None:
+    cols = jet_fleet(2)
+    for k in ("CY_dr", "Cl_dr", "Cn_dr"):
+        cols[k] = [None, None]
+    body = {"columns": cols, "units": "imperial", "inputs": ["rudder"]}
+    problem = assert_problem(await client.post(COLUMNS, json=body), 422)
+    assert locs(problem) == [["body", "columns", "Cn_dr"]]
+    assert "the rudder's derivatives (CY_dr, Cl_dr, Cn_dr): at least one" in problem["detail"]
+    answer = await client.post(COLUMNS, json={**body, "inputs": ["aileron"]})
+    assert answer.status_code == 200, answer.text
+
+
+@pytest.mark.parametrize(
+    ("extra", "loc"),
+    [
+        ({"outputs": ["psi"]}, ["body", "outputs", 0]),
+        ({"outputs": ["r", "r"]}, ["body", "outputs"]),
+        ({"inputs": []}, ["body", "inputs"]),
+        ({"model": "improved"}, ["body", "model"]),
+        ({"units": "cgs"}, ["body", "units"]),
+        ({"frequencies_rad_s": [1.0]}, ["body", "frequencies_rad_s"]),
+        ({"columns": {"span": [1.0, "x"]}}, ["body", "columns", "span", 1]),
+    ],
+)
+async def test_a_bad_fleet_request_is_a_422_naming_the_field(
+    client: httpx.AsyncClient, extra: dict[str, Any], loc: list[Any]
+) -> None:
+    body = {"columns": jet_fleet(2), "units": "imperial", **extra}
+    problem = assert_problem(await client.post(COLUMNS, json=body), 422)
+    assert loc in locs(problem), problem
+
+
+async def test_a_fleet_over_the_batch_limit_is_a_413(make_client: Any) -> None:
+    async with make_client(max_batch_items=3) as c:
+        response = await c.post(COLUMNS, json={"columns": jet_fleet(4), "units": "imperial"})
+    assert_problem(response, 413)
+
+
+async def test_the_fleet_operation_is_in_the_contract(client: httpx.AsyncClient) -> None:
+    doc = (await client.get("/openapi.json")).json()
+    op = doc["paths"][COLUMNS]["post"]
+    assert op["operationId"] == "dutchRollTransferFunctionsColumns"
+    media = op["requestBody"]["content"]["application/json"]
+    assert media["schema"]["$ref"].endswith("/TransferFunctionsColumnsRequest")
+    for name, example in media["examples"].items():
+        response = await client.post(COLUMNS, json=example["value"])
+        assert response.status_code == 200, (name, response.text)
+        assert response.json()["row_errors"] == []
+    request = doc["components"]["schemas"]["TransferFunctionsColumnsRequest"]["properties"]
+    for key, enum in (("outputs", "TransferOutput"), ("inputs", "Control")):
+        assert request[key]["items"]["$ref"].endswith(f"/{enum}")
+    assert request["model"]["$ref"].endswith("/LinearModel")
