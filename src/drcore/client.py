@@ -105,6 +105,9 @@ DEFAULT_COOLDOWN_S = 30.0
 _PREFIX = "/v1/dutch-roll"
 _BATCH = f"{_PREFIX}/batch"
 _YAW_DAMPER_COLUMNS = f"{_PREFIX}/yaw-damper/columns"
+_TRANSFER_COLUMNS = f"{_PREFIX}/transfer-functions/columns"
+_CONTROL_COLUMNS = {"aileron": ("CY_da", "Cl_da", "Cn_da"), "rudder": ("CY_dr", "Cl_dr", "Cn_dr")}
+"""A control's derivatives: a row has the control when it gives any of them (not None)."""
 _EXAMPLES = "/v1/examples"
 _SVG = "image/svg+xml"
 _UNCERTAINTY = f"{_PREFIX}/uncertainty"
@@ -416,6 +419,14 @@ def _sent(x: NDArray[np.float64] | float, rows: NDArray[np.intp]) -> Any:
     if isinstance(x, float):
         return x
     return [None if v != v else v for v in x[rows].tolist()]
+
+
+def _complex_rows(value: Mapping[str, Any]) -> NDArray[np.complex128]:
+    """Rows of complex numbers from their parts (NaN where null)."""
+    re, im = np.array(value["re"], dtype=np.float64), np.array(value["im"], dtype=np.float64)
+    out = np.empty(re.shape, dtype=np.complex128)
+    out.real, out.imag = re, im
+    return out
 
 
 def _decode_fleet(name: str, value: Any) -> Any:
@@ -949,6 +960,97 @@ class _Base:
 
         return _Plan(requests, finish, check, [len(p) for p in places])
 
+    def _plan_transfer_functions_columns(
+        self, columns: Mapping[str, ArrayLike | None], units: str | Sequence[str] | NDArray[Any],
+        outputs: Iterable[str] | None, inputs: Iterable[str] | None, model: str, errors: str,
+    ) -> _Plan[dict[str, Any]]:  # fmt: skip
+        if errors not in ("raise", "collect"):
+            raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+        collect = errors == "collect"
+        arrays, n = _column_arrays(columns)
+        if isinstance(units, str):
+            groups = [(units, np.arange(n))]
+        else:
+            per_row = np.asarray(units).astype(str).ravel()
+            if per_row.shape[0] != n:
+                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
+            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        has = {
+            c: np.array([any(k in arrays and arrays[k][i] is not None for k in names)
+                         for i in range(n)], dtype=bool)
+            for c, names in _CONTROL_COLUMNS.items()
+        }  # fmt: skip
+        outs = None if outputs is None else list(outputs)
+        asked = None if inputs is None else list(inputs)
+        # The controls the whole fleet is answered for, when they are sure; otherwise each
+        # request is sent as asked, for the server to refuse as the library would.
+        fleet = [c for c in _CONTROL_COLUMNS if has[c].any()] if asked is None else asked
+        known = bool(fleet) and all(c in has and has[c].any() for c in fleet)
+        options = _given(outputs=outs, model=model)
+        step = self.max_batch_items
+        requests: list[tuple[str, bytes | None]] = []
+        places: list[NDArray[np.intp]] = []  # the rows of each request
+        for unit, rows in groups:
+            for start in range(0, max(len(rows), 1), step):
+                part = rows[start : start + step]
+                sent = asked
+                if known:
+                    # A request whose rows lack a control the fleet has leaves it out (its
+                    # rows are NaN in it, as the library's), or asks for the other control
+                    # only for the rows' denominators and errors.
+                    sent = [c for c in fleet if has[c][part].any()]
+                    sent = sent or [c for c in _CONTROL_COLUMNS if has[c][part].any()]
+                    if not sent:  # no control in these rows: nothing the server can answer
+                        continue
+                places.append(part)
+                body: dict[str, Any] = {
+                    "columns": {c: a[part] for c, a in arrays.items()},
+                    "units": unit,
+                    **options,
+                    **({} if sent is None else {"inputs": sent}),
+                }
+                requests.append((_TRANSFER_COLUMNS, _dumps(body)))
+
+        def check(i: int, answer: Any) -> None:
+            if answer.get("row_errors") and not collect:
+                e = answer["row_errors"][0]
+                raise _row_problem(e, int(places[i][e["row"]]))
+
+        def finish(answers: list[Any]) -> dict[str, Any]:
+            problems = {
+                int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
+                for a, at in zip(answers, places, strict=True)
+                for e in a.get("row_errors", ())
+            }
+            if problems and not collect:
+                raise problems[min(problems)]
+            pairs = [(o, c) for o in (outs or ("beta", "p", "r", "phi")) for c in fleet]
+            den = np.full((n, 5), np.nan)
+            poles = np.full((n, 4), complex(np.nan, np.nan))
+            num = {p: np.full((n, 4), np.nan) for p in pairs}
+            zeros = {p: np.full((n, 3), complex(np.nan, np.nan)) for p in pairs}
+            gain = {p: np.full(n, np.nan) for p in pairs}
+            for a, at in zip(answers, places, strict=True):
+                for f in a["functions"]:
+                    den[at] = np.array(f["denominator"], dtype=np.float64)
+                    poles[at] = _complex_rows(f["poles"])
+                    pair = (f["output"], f["input"])
+                    if pair in num:
+                        num[pair][at] = np.array(f["numerator"], dtype=np.float64)
+                        zeros[pair][at] = _complex_rows(f["zeros"])
+                        gain[pair][at] = np.array(f["gain"], dtype=np.float64)
+            functions = [
+                {"output": p[0], "input": p[1], "numerator": num[p], "denominator": den,
+                 "poles": poles, "zeros": zeros[p], "gain": gain[p]}
+                for p in pairs
+            ]  # fmt: skip
+            out: dict[str, Any] = {"model": model, "functions": functions}
+            if collect:
+                out["errors"] = dict(sorted(problems.items()))
+            return out
+
+        return _Plan(requests, finish, check, [len(p) for p in places])
+
 
 class Client(_Base):
     """drcore over HTTP, synchronously: the library's entry points, same arguments, same answers.
@@ -1416,6 +1518,31 @@ class Client(_Base):
         result: str = self._run(plan)
         return result
 
+    def transfer_functions_columns(
+        self,
+        columns: Mapping[str, ArrayLike | None],
+        units: str | Sequence[str] | NDArray[Any] = "imperial",
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        errors: str = "raise",
+        *,
+        progress: bool = False,
+    ) -> dict[str, Any]:
+        """:func:`drcore.transfer_functions_columns` over HTTP (``POST
+        /v1/dutch-roll/transfer-functions/columns``, in requests of at most
+        ``max_batch_items`` rows): the same arrays, NaN where null; a bad row raises, or with
+        ``errors="collect"`` is a :class:`ProblemError` under ``"errors"``. A request whose
+        rows have no control at all is not sent: its rows are NaN (and their other errors
+        unreported)."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_transfer_functions_columns(columns, units, outputs, inputs, model,
+                                                         errors)  # fmt: skip
+
+        result: dict[str, Any] = self._run(plan, progress)
+        return result
+
 
 class AsyncClient(_Base):
     """drcore over HTTP for asyncio: :class:`Client`'s methods as coroutines; a batch's
@@ -1845,4 +1972,24 @@ class AsyncClient(_Base):
                                                  frequencies_rad_s, svg=True)  # fmt: skip
 
         result: str = await self._run(plan)
+        return result
+
+    async def transfer_functions_columns(
+        self,
+        columns: Mapping[str, ArrayLike | None],
+        units: str | Sequence[str] | NDArray[Any] = "imperial",
+        outputs: Iterable[str] | None = None,
+        inputs: Iterable[str] | None = None,
+        model: str = "exact",
+        errors: str = "raise",
+        *,
+        progress: bool = False,
+    ) -> dict[str, Any]:
+        """:meth:`Client.transfer_functions_columns`, awaited; the requests concurrently."""
+
+        def plan() -> _Plan[dict[str, Any]]:
+            return self._plan_transfer_functions_columns(columns, units, outputs, inputs, model,
+                                                         errors)  # fmt: skip
+
+        result: dict[str, Any] = await self._run(plan, progress)
         return result

@@ -438,6 +438,9 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
     units = np.where(np.arange(12) % 4 == 1, "si", "imperial")
     broken = fleet | {"span": np.where(np.arange(12) == 7, -1.0, fleet["span"]),
                       "Cn_dr": np.where(np.arange(12) == 3, 0.0, fleet["Cn_dr"])}  # fmt: skip
+    no_rudder: dict[str, Any] = broken | {
+        k: [*fleet[k][:4].tolist(), *[None] * 8] for k in ("CY_dr", "Cl_dr", "Cn_dr")
+    }
     return {
         "evaluate": [
             ((jet,), {}),
@@ -489,6 +492,13 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
         "transfer_functions": [
             ((jet_c,), {}),
             ((jet_c, ["r", "phi"], ["rudder"], "full", np.array([0.1, 1.0, 10.0])), {}),
+        ],
+        "transfer_functions_columns": [
+            ((fleet,), {}),
+            ((fleet, units, ["r", "beta"], None, "full"), {}),
+            ((broken, "imperial"), {"errors": "collect"}),
+            # Rows 4 .. 11 without a rudder: whole requests of them (of 4 rows) lack it.
+            ((no_rudder, "imperial", None, ["rudder", "aileron"]), {"errors": "collect"}),
         ],
         "examples": [((), {})],
         "uncertainty": [
