@@ -305,6 +305,9 @@ DutchRollRequirements = with_config(_FORBID)(TypedDict("DutchRollRequirements", 
         "The first rule listing an aircraft's category, class (and phase) is its rule."))],
     "increment": NotRequired[DutchRollIncrement],
     "zeta_cap": NotRequired[Annotated[list[ZetaCap], Field(max_length=5)]],
+    "omega_n_excused": NotRequired[Annotated[_CLASS_LIST, Field(description=(
+        "Classes excused the minimum omega_n at every Level (MIL-F-8785C: Class III may be "
+        "excused; the named sets do not take the excuse)."))]],
 }))  # fmt: skip
 RollSpiralRequirement = with_config(_FORBID)(TypedDict("RollSpiralRequirement", {
     "min_zeta_omega_n": Annotated[Levels3, Field(

@@ -11,7 +11,9 @@ MIL-STD-1797A reading, is given inline in the same shape):
   (rad/s) of Levels 1, 2, 3; the first rule that matches an aircraft's class, category and
   phase is its rule. The minimum zeta omega_n rises by ``per_level[L]`` times (omega_n^2
   |phi/beta| - ``above``) where that is positive. A ``zeta_cap`` entry caps the damping ratio
-  required of the classes it lists;
+  required of the classes it lists; ``omega_n_excused`` lists the classes excused the minimum
+  omega_n at every Level (MIL-F-8785C: "Class III may be excused"; neither named set takes
+  the excuse, a caller's set can);
 - ``roll``: rules with ``max_time_constant_s`` (Levels 1-3);
 - ``spiral``: rules with ``min_time_to_double_s`` (Levels 1-3);
 - ``roll_spiral``: ``{"min_zeta_omega_n": [L1, L2, L3]}``.
@@ -251,12 +253,16 @@ def _build(data: Any, prefix: str, index: int | None) -> RequirementSet:
     if not (isinstance(name, str) and 0 < len(name) <= 200):
         raise r.error("name", "a string of 1 to 200 characters", name)
     table = np.full((hq.COMBINATIONS, hq.RQ_WIDTH), np.nan)
-    dr = r.mapping(data["dutch_roll"], "dutch_roll", ("rules",), ("increment", "zeta_cap"))
+    dr = r.mapping(data["dutch_roll"], "dutch_roll", ("rules",),
+                   ("increment", "zeta_cap", "omega_n_excused"))  # fmt: skip
     # zeta omega_n alone may rise at a worse Level (MIL-F-8785C's CO and GA row: Level 1 asks
     # zeta 0.4 and no zeta omega_n, Level 2 zeta omega_n 0.05).
     rules = r.rules(dr["rules"], "dutch_roll.rules", ("zeta", "zeta_omega_n", "omega_n"),
                     ("down", "any", "down"), phases=True)  # fmt: skip
     _fill(table, rules, "dutch_roll.rules", r, (hq.RQ_ZETA, hq.RQ_ZETA_OMEGA_N, hq.RQ_OMEGA_N))
+    excused = []
+    if "omega_n_excused" in dr:
+        excused = r.names(dr["omega_n_excused"], "dutch_roll.omega_n_excused", hq.CLASSES)
     above, per_level = math.inf, (0.0, 0.0, 0.0)
     if "increment" in dr:
         inc = r.mapping(dr["increment"], "dutch_roll.increment", ("above", "per_level"))
@@ -278,6 +284,8 @@ def _build(data: Any, prefix: str, index: int | None) -> RequirementSet:
         table[row, hq.RQ_INC_FROM] = above
         table[row, hq.RQ_INC : hq.RQ_INC + 3] = per_level
         table[row, hq.RQ_CAP] = caps[combo[0]]
+        if hq.CLASSES[combo[0]] in excused:
+            table[row, hq.RQ_OMEGA_N : hq.RQ_OMEGA_N + 3] = 0.0
     rules = r.rules(data["roll"], "roll", ("max_time_constant_s",), ("up",), phases=False)
     _fill(table, rules, "roll", r, (hq.RQ_ROLL,))
     rules = r.rules(data["spiral"], "spiral", ("min_time_to_double_s",), ("down",), phases=False)

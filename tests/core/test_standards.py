@@ -162,3 +162,32 @@ def test_a_bad_set_in_a_batch_names_its_aircraft_and_the_others_are_answered() -
     assert isinstance(reps[1], drcore.InputError) and reps[1].index == 1
     assert reps[1].param == "handling_qualities.requirements"
     assert not isinstance(reps[0], Exception)
+
+
+def _excused(classes: list[str]) -> dict[str, Any]:
+    own = copy.deepcopy(NAMED["MIL-F-8785C"]) | {"name": "Class III excused"}
+    own["dutch_roll"]["omega_n_excused"] = classes
+    return own
+
+
+@pytest.mark.parametrize(("cls", "level"), [("III", 2), ("II-L", None)])
+def test_class_iii_may_be_excused_the_omega_n_minimum(cls: str, level: int | None) -> None:
+    # C_n,beta and C_l,beta at 5%: omega_n 0.35 rad/s, under every Level's 0.4; zeta 0.40.
+    jet = _jet(Cn_beta=0.05 * 0.129, Cl_beta=0.05 * -0.177)
+    hq_b = {"class": cls, "category": "B"}
+    exact = drcore.evaluate(jet, handling_qualities=hq_b)["methods"]["exact"]
+    zeta, wn = exact["damping_ratio"], exact["natural_frequency_rad_s"]
+    assert wn < 0.4
+    # Table VI, Category B, by hand: Level 1 needs zeta >= max(0.08, 0.15 / omega_n) (fails
+    # here), Level 2 zeta >= max(0.02, 0.05 / omega_n); omega_n >= 0.4 unless excused.
+    assert zeta < 0.15 / wn and zeta >= max(0.02, 0.05 / wn)
+    default = drcore.evaluate(jet, handling_qualities=hq_b)["handling_qualities"]
+    excused = drcore.evaluate(jet, handling_qualities={**hq_b, "requirements": _excused(["III"])})
+    assert default["dutch_roll"]["exact"]["level"] is None
+    assert excused["handling_qualities"]["dutch_roll"]["exact"]["level"] == level
+    assert excused["handling_qualities"]["standard"] == "Class III excused"
+
+
+def test_an_excused_class_must_be_a_class() -> None:
+    with pytest.raises(drcore.InputError, match=r"omega_n_excused\[0\].*one of 'I'"):
+        drcore.evaluate(_jet(), handling_qualities=_with(_excused(["V"])))

@@ -72,3 +72,18 @@ async def test_a_level_stricter_than_the_better_one_is_a_422_at_it(
     problem = assert_problem(await client.post("/v1/dutch-roll", json=_jet(own)), 422)
     loc = ["body", "handling_qualities", "requirements", "roll", 0, "max_time_constant_s"]
     assert locs(problem) == [loc]
+
+
+async def test_a_set_may_excuse_class_iii_the_omega_n_minimum(client: httpx.AsyncClient) -> None:
+    own = copy.deepcopy(NAMED["MIL-F-8785C"]) | {"name": "Class III excused"}
+    own["dutch_roll"]["omega_n_excused"] = ["III"]
+    jet = _jet(own)
+    jet["handling_qualities"]["category"] = "B"
+    jet["derivatives"] |= {"Cn_beta": 0.05 * 0.129, "Cl_beta": 0.05 * -0.177}  # omega_n 0.35
+    response = await client.post("/v1/dutch-roll", json=jet)
+    assert response.status_code == 200, response.text
+    assert response.json() == drcore.evaluate(jet)
+    assert response.json()["handling_qualities"]["dutch_roll"]["exact"]["level"] == 2
+    own["dutch_roll"]["omega_n_excused"] = []
+    problem = assert_problem(await client.post("/v1/dutch-roll", json=_jet(own)), 422)
+    assert any(loc[-2:] == ["dutch_roll", "omega_n_excused"] for loc in locs(problem))
