@@ -191,13 +191,14 @@ def rows_batch(n: int = 10_000) -> dict[str, Any]:
 
     rows = http_bench.fleet_rows(n)
     body = json.dumps({"aircraft": rows}).encode()
-    data = dutch_roll._parse(dutch_roll._BATCH, body)
+    _, read = schemas.batch_readers(n)  # the envelope and every aircraft, read in one pass
+    data = dutch_roll._parse(read, body)
     items = data["aircraft"]
     batch = normalize(items)
     m = drcore.DEFAULT_METHODS
     t = per_call(
         {
-            "schema": lambda: dutch_roll._parse(dutch_roll._BATCH, body),
+            "schema": lambda: dutch_roll._parse(read, body),
             "inputs": lambda: normalize(items),
             "kernel": lambda: kernel.solve(batch.raw, batch.given, batch.imperial, m),
         },
