@@ -20,12 +20,11 @@ import drcore
 from drcore.examples import CONTROL_DERIVATIVES
 from service import schemas
 from service.compute import evaluate_bounded
-from service.errors import ProblemException, too_large_problem, validation_problem
-from service.metrics import observe_batch
+from service.errors import ProblemException, validation_problem
 from service.openapi import PROBLEM_RESPONSES, request_body
 from service.pictures import bode_chart
 from service.responses import JSONResponse, dumps
-from service.routes.dutch_roll import _as_columns, _row_error
+from service.routes.dutch_roll import _as_columns, _row_error, fleet_size
 from service.routes.dutch_roll import _parse as _parse_with
 from service.routing import RequestRoute
 from service.svg import SVG_MEDIA_TYPE
@@ -169,12 +168,7 @@ def _rows(z: Any) -> dict[str, Any]:
 def _fleet(body: bytes, limit: int) -> Response:
     data = _parse_with(_COLUMNS, body)
     columns = data.pop("columns")
-    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
-    n = lengths[0] if lengths else 1
-    if n > limit:
-        detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
-        raise ProblemException(too_large_problem(["body", "columns"], detail))
-    observe_batch("columns", n)
+    fleet_size(columns, limit)
     result = drcore.transfer_functions_columns(columns, data.pop("units"), errors="collect",
                                                **data)  # fmt: skip
     errors: dict[int, drcore.InputError] = result.pop("errors")

@@ -44,7 +44,7 @@ from service.schemas.responses import LEVEL_COLUMNS
 from service.svg import SVG_MEDIA_TYPE, SWEEP_Y, sweep_chart
 from service.unique_keys import refuse_duplicate_keys
 
-__all__ = ["router"]
+__all__ = ["fleet_size", "router"]
 
 router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"], route_class=RequestRoute)
 
@@ -364,13 +364,8 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
     """The columnar form: drcore's columns, encoded as JSON columns; a row drcore refuses gets
     nulls and an entry in ``row_errors``, and the other rows are answered."""
     columns = data["columns"]
-    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
-    n = lengths[0] if lengths else 1
-    if n > limit:
-        detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
-        raise ProblemException(too_large_problem(["body", "columns"], detail))
+    fleet_size(columns, limit)
     state.input_shape = "columns"
-    observe_batch("columns", n)
     # The contract's columns hold numbers only: no null for a value not given. Plain arrays,
     # NaN where a quantity does not exist, which the serializer writes as null (masked arrays
     # cost some 10 us each to make and read, more than a small batch's whole evaluation).
@@ -388,6 +383,20 @@ def _columns(data: dict[str, Any], limit: int, state: State, methods: Any) -> Re
         "row_errors": [_row_error(i, exc) for i, exc in errors.items()],
     }
     return JSONResponse(dumps(answer))
+
+
+def fleet_size(columns: dict[str, Any], limit: int) -> int:
+    """The rows of a fleet's ``columns`` (the schema has checked that its lists agree; a number
+    is every row's, so numbers alone are one row), recorded in the batch-size metric; more than
+    ``limit`` is the 413 naming ``columns``. Every operation that takes a fleet in columns
+    bounds it here, as the columnar batch."""
+    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
+    n = lengths[0] if lengths else 1
+    if n > limit:
+        detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
+        raise ProblemException(too_large_problem(["body", "columns"], detail))
+    observe_batch("columns", n)
+    return n
 
 
 def _row_error(row: int, exc: drcore.InputError) -> dict[str, Any]:

@@ -17,12 +17,10 @@ from drcore.examples import CONTROL_DERIVATIVES
 from drcore.physics.yaw_damper import Z_NAMES
 from service import schemas
 from service.compute import evaluate_bounded
-from service.errors import ProblemException, too_large_problem
 from service.locus import locus_chart
-from service.metrics import observe_batch
 from service.openapi import PROBLEM_RESPONSES, request_body
 from service.responses import JSONResponse, dumps
-from service.routes.dutch_roll import _as_columns, _parse, _row_error
+from service.routes.dutch_roll import _as_columns, _parse, _row_error, fleet_size
 from service.routing import RequestRoute
 from service.svg import SVG_MEDIA_TYPE
 
@@ -154,12 +152,7 @@ async def dutch_roll_yaw_damper_columns(request: Request) -> Response:
 def _fleet(body: bytes, limit: int) -> Response:
     data = _parse(_COLUMNS_REQUEST, body)
     columns = data.pop("columns")
-    lengths = [len(v) for v in columns.values() if isinstance(v, list)]
-    n = lengths[0] if lengths else 1
-    if n > limit:
-        detail = f"A batch takes at most {limit} aircraft; the columns have {n}."
-        raise ProblemException(too_large_problem(["body", "columns"], detail))
-    observe_batch("columns", n)
+    fleet_size(columns, limit)
     washout = data.pop("washout_s", None)
     if isinstance(washout, list):  # null: no washout for that row, as the library's NaN
         washout = [math.nan if w is None else w for w in washout]

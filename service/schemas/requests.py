@@ -748,32 +748,35 @@ class ResponseRequest(_LevelFree):
 TRANSFER_FREQUENCIES_MAX = MAX_FREQUENCIES
 
 
+TransferOutputs = Annotated[
+    list[TransferOutput],
+    Field(min_length=1, max_length=4, json_schema_extra={"uniqueItems": True},
+          description="Outputs, each once, any of beta (rad), p, r (rad/s), phi (rad); "
+          "default all four."),
+]  # fmt: skip
+"""The transfer functions' outputs, as one aircraft's request and a fleet's ask them."""
+TransferModel = Annotated[
+    LinearModel,
+    Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
+]
+
+
+TransferInputs = Annotated[
+    list[Control], Field(min_length=1, max_length=2, json_schema_extra={"uniqueItems": True})
+]
+"""The transfer functions' inputs; each request states what they default to."""
+_INPUTS = "Inputs (rad), each once, any of aileron, rudder; default the controls "
+
+
 @with_config(_AIRCRAFT_CONFIG)
 class TransferFunctionsRequest(Aircraft):
     """One aircraft with the derivatives of a control, and the transfer functions to give."""
 
-    outputs: NotRequired[
-        Annotated[
-            list[TransferOutput],
-            Field(min_length=1, max_length=4, json_schema_extra={"uniqueItems": True},
-                  description="Outputs, each once, any of beta (rad), p, r (rad/s), phi (rad); "
-                  "default all four."),
-        ]
-    ]  # fmt: skip
+    outputs: NotRequired[TransferOutputs]
     inputs: NotRequired[
-        Annotated[
-            list[Control],
-            Field(min_length=1, max_length=2, json_schema_extra={"uniqueItems": True},
-                  description="Inputs (rad), each once, any of aileron, rudder; default the "
-                  "controls the aircraft has derivatives of."),
-        ]
-    ]  # fmt: skip
-    model: NotRequired[
-        Annotated[
-            LinearModel,
-            Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
-        ]
+        Annotated[TransferInputs, Field(description=_INPUTS + "the aircraft has derivatives of.")]
     ]
+    model: NotRequired[TransferModel]
     frequencies_rad_s: NotRequired[
         Annotated[
             list[Annotated[PositiveNumber, Field(le=1e12)]],
@@ -793,26 +796,12 @@ class TransferFunctionsColumnsRequest(TypedDict):
 
     columns: Columns
     units: Annotated[Units, Field(description="Units of the columns.")]
-    outputs: NotRequired[
-        Annotated[
-            list[TransferOutput],
-            Field(min_length=1, max_length=4, json_schema_extra={"uniqueItems": True},
-                  description="Outputs, each once, any of beta (rad), p, r (rad/s), phi (rad); "
-                  "default all four."),
-        ]
-    ]  # fmt: skip
+    outputs: NotRequired[TransferOutputs]
     inputs: NotRequired[
         Annotated[
-            list[Control],
-            Field(min_length=1, max_length=2, json_schema_extra={"uniqueItems": True},
-                  description="Inputs (rad), each once, any of aileron, rudder; default the "
-                  "controls some row has derivatives of. A control no row has is a 422; a "
-                  "row without it is null in its functions."),
+            TransferInputs,
+            Field(description=_INPUTS + "some row has derivatives of. A control no row has is a "
+                  "422; a row without it is null in its functions."),
         ]
     ]  # fmt: skip
-    model: NotRequired[
-        Annotated[
-            LinearModel,
-            Field(description="Eq. 1 (exact, default) or the full model with I_xz, C_Y,pbar."),
-        ]
-    ]
+    model: NotRequired[TransferModel]
