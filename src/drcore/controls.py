@@ -189,7 +189,9 @@ def transfer_functions(
         ``model``, ``frequencies_rad_s`` and ``functions``: per (output, input) pair
         ``output``, ``input``, ``numerator`` and ``denominator`` (coefficients, highest power
         of s first, s in 1/s, the numerator without leading zeros; outputs in rad or rad/s
-        per rad), ``poles`` and ``zeros`` (``{"re", "im"}`` in 1/s, by modulus), ``gain``
+        per rad), ``poles`` and ``zeros`` (``{"re", "im"}`` in 1/s, by modulus, a tie of
+        moduli to 1e-6 by real part, a conjugate pair the upper first:
+        :func:`drcore.physics.transfer.ordered`), ``gain``
         (scipy.signal.tf2zpk's k), ``magnitude_db`` and ``phase_deg`` (unwrapped) at the
         frequencies; null where a value does not exist.
 
@@ -295,7 +297,8 @@ def transfer_functions_columns(
         ``numerator`` (N, 4) and ``denominator`` (N, 5) (coefficients, highest power of s
         first, the numerator with its leading exact zeros where its degree is lower: a row's
         :func:`transfer_functions` numerator is its row without them), ``poles`` (N, 4) and
-        ``zeros`` (N, 3) (complex, by modulus, NaN past a row's degree), ``gain`` (N,); NaN
+        ``zeros`` (N, 3) (complex, in :func:`transfer_functions`' order, NaN past a row's
+        degree), ``gain`` (N,); NaN
         where a row has no such control or failed. No frequency response: ask
         :func:`transfer_functions` for one design's.
 

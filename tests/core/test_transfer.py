@@ -289,3 +289,81 @@ def test_the_documentation_s_examples_run() -> None:
     doc = Path(__file__).resolve().parents[2] / "docs" / "controls.md"
     result = doctest.testfile(str(doc), module_relative=False, optionflags=doctest.ELLIPSIS)
     assert result.failed == 0 and result.attempted >= 8
+
+
+# --- the order of the roots: a stated convention that a few ulps do not reverse ---------------
+
+ON_ONE_CIRCLE = {
+    # The stated order written out: by modulus; moduli that agree by real part, the more
+    # negative first; a conjugate pair the upper first.
+    "minus a and a": [-0.5, 0.5],
+    "a pair and a real root of one modulus": [-1.0, -0.6 + 0.8j, -0.6 - 0.8j],
+    "a real root between a pair and its mirror": [-0.3 + 0.4j, -0.3 - 0.4j, 0.5],
+    "four on the unit circle": [-1.0, 1j, -1j, 1.0],
+    "a tie behind a smaller root": [-0.01, -2.0, 1.5 + 1.3228756555322954j,
+                                    1.5 - 1.3228756555322954j],
+    "the jet's poles (no tie)": [-0.0079, -0.125 + 1.4437j, -0.125 - 1.4437j, -11.255],
+}  # fmt: skip
+
+
+def _ulps(x: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """``x`` moved by ``k`` units in its last place (0 stays 0: LAPACK's real roots are real)."""
+    return x + k * np.spacing(x) * (x != 0.0)
+
+
+def _perturbed(roots: np.ndarray, rng: np.random.Generator, rows: int) -> np.ndarray:
+    """``rows`` copies of ``roots``, each part moved by up to 4 ulps (what another machine's
+    LAPACK gives for a simple root), conjugates kept conjugate, each row shuffled."""
+    re = _ulps(np.tile(roots.real, (rows, 1)), rng.integers(-4, 5, (rows, roots.size)))
+    im = _ulps(np.tile(roots.imag, (rows, 1)), rng.integers(-4, 5, (rows, roots.size)))
+    z = re + 1j * im
+    for j, r in enumerate(roots):  # a lower root is its upper's conjugate, as LAPACK gives it
+        upper = np.flatnonzero(np.isclose(roots, np.conj(r)) & (roots.imag > 0))
+        if r.imag < 0 and upper.size:
+            z[:, j] = np.conj(z[:, upper[0]])
+    return rng.permuted(z, axis=1)
+
+
+@pytest.mark.parametrize("case", list(ON_ONE_CIRCLE))
+def test_roots_come_in_the_stated_order_however_their_last_bits_fall(case: str) -> None:
+    want = np.array(ON_ONE_CIRCLE[case], dtype=np.complex128)
+    rng = np.random.default_rng(22)
+    z = _perturbed(want, rng, 400)
+    got = transfer.ordered(z)
+    # Each sorted root is the root written at its place, to the perturbation (4 ulps).
+    assert_allclose(got, np.broadcast_to(want, got.shape), rtol=1e-14, atol=0)
+    # The rows are the perturbed roots themselves, reordered: nothing lost or made.
+    assert_allclose(np.sort_complex(got), np.sort_complex(z), rtol=0, atol=0)
+
+
+def test_a_plain_sort_by_modulus_would_reverse_them() -> None:
+    """What the convention mends: by the exact modulus, -a and a come in the order of their
+    last bits."""
+    z = _perturbed(np.array([-0.5, 0.5], dtype=np.complex128), np.random.default_rng(1), 400)
+    plain = np.take_along_axis(z, np.argsort(np.abs(z), axis=1, kind="stable"), axis=1)
+    firsts = set(np.sign(plain[:, 0].real).tolist())
+    assert firsts == {-1.0, 1.0}
+    assert set(np.sign(transfer.ordered(z)[:, 0].real).tolist()) == {-1.0}
+
+
+@pytest.mark.parametrize("case", list(ON_ONE_CIRCLE))
+def test_the_roots_of_a_polynomial_perturbed_in_its_last_bits(case: str) -> None:
+    """The polynomial's coefficients moved by a few ulps (a coefficient computed on another
+    CPU), its roots by numpy's companion matrix: the same order, the roots to 1e-9."""
+    want = np.array(ON_ONE_CIRCLE[case], dtype=np.complex128)
+    poly = np.real(np.poly(want))
+    rng = np.random.default_rng(5)
+    k = rng.integers(-4, 5, (200, poly.size))
+    k[:, 0] = 0
+    polys = np.zeros((200, 5))
+    polys[:, 5 - poly.size :] = _ulps(np.tile(poly, (200, 1)), k)
+    got, count = transfer.roots(polys)
+    assert (count == want.size).all()
+    assert_allclose(got[:, : want.size], np.broadcast_to(want, (200, want.size)), rtol=1e-9,
+                    atol=1e-12)  # fmt: skip
+
+
+def test_roots_not_finite_come_last() -> None:
+    z = np.array([[np.nan + 0j, 2.0, complex(np.nan, np.nan), -1.0]])
+    got = transfer.ordered(z)[0]
+    assert got[:2].tolist() == [-1.0, 2.0] and np.isnan(got[2:]).all()

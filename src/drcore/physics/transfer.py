@@ -34,11 +34,13 @@ __all__ = [
     "DEFAULT_POINTS",
     "INPUTS",
     "OUTPUTS",
+    "ROOT_RTOL",
     "WIDEN",
     "coefficient_rows",
     "coefficients",
     "default_frequencies",
     "frequency_rows",
+    "ordered",
     "roots",
     "trimmed",
 ]
@@ -160,9 +162,9 @@ def roots(polys: NDArray[np.float64]) -> tuple[NDArray[np.complex128], NDArray[n
     leading exact zeros allowed), as :func:`numpy.roots` finds them: trailing exact zeros are
     roots at 0, the rest the eigenvalues of the companion matrix of what lies between; one
     stacked :func:`numpy.linalg.eigvals` call for all polynomials of the same shape. Returns
-    the roots (k, n), each row's first ``count[t]`` (its degree) by modulus, the upper of a
-    conjugate pair first (the order of a Bode plot's break frequencies), then NaN; NaN too for
-    a polynomial that is not finite or whose matrix LAPACK fails on."""
+    the roots (k, n), each row's first ``count[t]`` (its degree) in :func:`ordered`'s order (by
+    modulus, near-ties by real part, a conjugate pair's upper first), then NaN; NaN too for a
+    polynomial that is not finite or whose matrix LAPACK fails on."""
     k, width = polys.shape
     n = width - 1
     out = np.full((k, n), np.nan + 0j)
@@ -193,9 +195,61 @@ def roots(polys: NDArray[np.float64]) -> tuple[NDArray[np.complex128], NDArray[n
             w[~finite] = np.nan
             out[rows, :degree] = w
         out[rows, degree : n - first] = 0.0
-    key = np.where(np.isfinite(out), np.abs(out), np.inf)
-    order = np.lexsort((-np.nan_to_num(out.imag), key), axis=1)
-    return np.take_along_axis(out, order, axis=1), count
+    return ordered(out), count
+
+
+ROOT_RTOL = 1e-6
+"""Two roots whose moduli (or, then, real parts) differ by less than this fraction of the
+larger modulus are tied in :func:`ordered`'s order. Far above the spread between machines'
+LAPACK roots (a few ulps for a simple root; some 1e-8 of its size for a double root, which
+rounding splits by sqrt(eps)) and far below a difference that distinguishes two modes."""
+
+
+def _before(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.bool_]:
+    """Whether root ``a`` comes before root ``b`` (elementwise): the smaller modulus, then the
+    smaller real part, then the larger imaginary part, each of the first two a tie when within
+    :data:`ROOT_RTOL` of the larger modulus; a root that is not finite after one that is."""
+    with np.errstate(invalid="ignore"):
+        ma = np.where(np.isfinite(a), np.abs(a), np.inf)
+        mb = np.where(np.isfinite(b), np.abs(b), np.inf)
+        finite = np.isfinite(ma) & np.isfinite(mb)
+        tol = ROOT_RTOL * np.where(finite, np.maximum(ma, mb), 0.0)
+        dm = np.where(finite, ma - mb, 0.0)
+        dr = np.where(finite, a.real - b.real, 0.0)
+        upper = a.imag > b.imag
+        by_real = np.where(dr < -tol, True, np.where(dr > tol, False, upper))
+        by_modulus = np.where(dm < -tol, True, np.where(dm > tol, False, by_real))
+        return np.where(finite, by_modulus, ma < mb)
+
+
+def ordered(z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Each row of roots ``z`` (k, n) in the stated order: by modulus, smallest first; roots
+    whose moduli agree to :data:`ROOT_RTOL` of the larger (``-a`` and ``a``, a pair and a real
+    root on one circle) by real part, the more negative first; and those whose real parts agree
+    too (a conjugate pair) the upper first (the order of a Bode plot's break frequencies); NaN
+    last. A plain sort by modulus would decide two such roots by their last bits, which
+    another machine's LAPACK gives otherwise; the tolerance makes a decision turn only on a
+    difference that a few ulps cannot reverse (roots equal to ``ROOT_RTOL`` of their size, a
+    double root, may come in either order: they are the same root to that tolerance). An
+    odd-even transposition sort of n rounds, each a vectorized compare-and-swap of
+    neighbours, over all rows at once.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ordered(np.array([[2.0 + 0j, -2.0 + 1e-15j, -1.0 - 1.0j, -1.0 + 1.0j]]))[0].tolist()
+    [(-1+1j), (-1-1j), (-2+1e-15j), (2+0j)]
+    """
+    out = np.array(z, dtype=np.complex128, copy=True)
+    n = out.shape[1]
+    for sweep in range(n):
+        for i in range(sweep % 2, n - 1, 2):
+            swap = _before(out[:, i + 1], out[:, i])
+            if swap.any():
+                left = out[swap, i].copy()
+                out[swap, i] = out[swap, i + 1]
+                out[swap, i + 1] = left
+    return out
 
 
 @njit(cache=True, error_model="numpy")
