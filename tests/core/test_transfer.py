@@ -367,3 +367,18 @@ def test_roots_not_finite_come_last() -> None:
     z = np.array([[np.nan + 0j, 2.0, complex(np.nan, np.nan), -1.0]])
     got = transfer.ordered(z)[0]
     assert got[:2].tolist() == [-1.0, 2.0] and np.isnan(got[2:]).all()
+
+
+def test_the_sort_by_modulus_first_is_the_full_order() -> None:
+    """ordered sorts by modulus and sends only the rows with a tie other than a conjugate pair
+    to the transposition sort: on a fleet's roots (pairs, NaN past the degree) and on the tied
+    rows, the same rows as the transposition sort of every row gives."""
+    from .test_transfer_columns import fleet_columns  # here: that module imports this one
+
+    got = drcore.transfer_functions_columns(fleet_columns(300, seed=9), errors="collect")
+    roots = [got["functions"][0]["poles"], *(f["zeros"] for f in got["functions"])]
+    rng = np.random.default_rng(3)
+    tied = [_perturbed(np.array(v, dtype=np.complex128), rng, 50)
+            for v in ON_ONE_CIRCLE.values() if len(v) == 4]  # fmt: skip
+    for z in [*roots, *tied]:
+        assert np.array_equal(transfer.ordered(z), transfer._transposition_sort(z), equal_nan=True)

@@ -230,9 +230,11 @@ def ordered(z: NDArray[np.complex128]) -> NDArray[np.complex128]:
     last. A plain sort by modulus would decide two such roots by their last bits, which
     another machine's LAPACK gives otherwise; the tolerance makes a decision turn only on a
     difference that a few ulps cannot reverse (roots equal to ``ROOT_RTOL`` of their size, a
-    double root, may come in either order: they are the same root to that tolerance). An
-    odd-even transposition sort of n rounds, each a vectorized compare-and-swap of
-    neighbours, over all rows at once.
+    double root, may come in either order: they are the same root to that tolerance). The
+    rows are sorted by modulus (a conjugate pair, of one modulus exactly, the upper first);
+    a row where two neighbours other than a conjugate pair are tied (rare: a structure, such as
+    -a and a) is then put in order by an odd-even transposition sort of n rounds, each a
+    vectorized compare-and-swap of neighbours by the order above, over those rows at once.
 
     Examples
     --------
@@ -240,7 +242,24 @@ def ordered(z: NDArray[np.complex128]) -> NDArray[np.complex128]:
     >>> ordered(np.array([[2.0 + 0j, -2.0 + 1e-15j, -1.0 - 1.0j, -1.0 + 1.0j]]))[0].tolist()
     [(-1+1j), (-1-1j), (-2+1e-15j), (2+0j)]
     """
-    out = np.array(z, dtype=np.complex128, copy=True)
+    z = np.asarray(z, dtype=np.complex128)
+    key = np.where(np.isfinite(z), np.abs(z), np.inf)
+    by_modulus = np.lexsort((-np.nan_to_num(z.imag), key), axis=1)
+    out = np.take_along_axis(z, by_modulus, axis=1)
+    key = np.take_along_axis(key, by_modulus, axis=1)
+    with np.errstate(invalid="ignore"):
+        near = ((key[:, 1:] - key[:, :-1]) <= ROOT_RTOL * key[:, 1:]) & np.isfinite(key[:, 1:])
+    pair = out[:, 1:] == np.conj(out[:, :-1])
+    rows = np.flatnonzero((near & ~pair).any(axis=1))
+    if rows.size:
+        out[rows] = _transposition_sort(out[rows])
+    return out
+
+
+def _transposition_sort(z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Each row of ``z`` in :func:`ordered`'s order, by :func:`_before`: n rounds of
+    compare-and-swap of neighbours, the even pairs then the odd ones."""
+    out = z.copy()
     n = out.shape[1]
     for sweep in range(n):
         for i in range(sweep % 2, n - 1, 2):
