@@ -3,13 +3,16 @@ uvicorn.
 
 Defaults come from the settings (``DRCORE_HOST``, ``DRCORE_PORT``, ``DRCORE_WORKERS``,
 ``DRCORE_LOG_LEVEL``), which default to 127.0.0.1:8000 with one worker; the timeouts too
-(``DRCORE_HEADER_TIMEOUT_S``, ``DRCORE_BODY_TIMEOUT_S``, ``DRCORE_WRITE_TIMEOUT_S``,
-``DRCORE_KEEP_ALIVE_TIMEOUT_S``, ``DRCORE_SHUTDOWN_TIMEOUT_S``).
+(``DRCORE_KEEP_ALIVE_TIMEOUT_S``, ``DRCORE_SHUTDOWN_TIMEOUT_S``; the body's and the write's are
+the application's).
 
-The server runs uvicorn's h11 protocol with the connection bounds of :mod:`service.protocol`, logs
-one JSON line per request (stdout) and JSON for everything else (stderr), sends no ``Server``
-header, and on SIGTERM stops listening, lets the requests in flight finish (up to the shutdown
-timeout) and exits 0. With ``--workers`` above 1 it binds the socket itself and runs that many
+The server is uvicorn's ``uvicorn[standard]`` stack, set with its documented ``Config`` options
+only: the httptools protocol (llhttp) on uvloop, no WebSocket protocol. It logs one JSON line per
+request (stdout) and JSON for everything else (stderr), sends no ``Server`` header, and on SIGTERM
+stops listening, lets the requests in flight finish (up to the shutdown timeout) and exits 0.
+What uvicorn has no option for (a time limit on a request head, a bound on its size, an answer
+to a client that shut down its sending side) is the proxy's of ``deploy/``
+(``docs/operations.md``). With ``--workers`` above 1 it binds the socket itself and runs that many
 ``uvicorn.Server`` processes on it (:class:`Supervisor`, which restarts a worker that dies), gives
 them a temporary ``PROMETHEUS_MULTIPROC_DIR`` (unless one is set) so that ``/metrics`` sums them
 all, and removes it on exit. Only uvicorn's public ``Config`` and ``Server`` are used.
@@ -18,12 +21,13 @@ all, and removes it on exit. Only uvicorn's public ``Config`` and ``Server`` are
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import shutil
 import signal
 import sys
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import uvicorn
 
@@ -31,9 +35,33 @@ from service.config import Settings
 from service.logs import log_config
 from service.supervisor import EXIT_STARTUP_FAILED, Supervisor, exit_quietly
 
-PROTOCOL = "service.protocol:GuardedH11Protocol"
-HEAD_LIMIT_BYTES = 16 * 1024
-"""The largest request head read (h11's default, stated): a larger one is a 400."""
+HTTP = "httptools"
+"""uvicorn's HTTP/1.1 parser (llhttp, through httptools; ``uvicorn[standard]``): it refuses a
+chunk size past 64 bits, an ambiguous framing and a malformed line at once, with a 400."""
+LOOP = "uvloop"
+"""The event loop of ``uvicorn[standard]``."""
+RETIRED = {
+    "DRCORE_HEADER_TIMEOUT_S": "a request head's time limit is the proxy's "
+    "(client_header_timeout in deploy/nginx.conf)",
+}
+"""Settings that acted once and no longer do, with where their bound went: named at start, as
+the settings ignore a variable they do not know."""
+
+
+def retired_settings(environ: Mapping[str, str]) -> list[str]:
+    """A warning for each retired setting ``environ`` still sets.
+
+    Examples
+    --------
+    >>> retired_settings({"DRCORE_HEADER_TIMEOUT_S": "10", "DRCORE_PORT": "8000"})
+    ['DRCORE_HEADER_TIMEOUT_S is set but no longer acts: a request head's time limit is the \
+proxy's (client_header_timeout in deploy/nginx.conf)']
+    """
+    return [
+        f"{name} is set but no longer acts: {why}"
+        for name, why in RETIRED.items()
+        if name in environ
+    ]
 
 
 def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Namespace:
@@ -100,13 +128,16 @@ def main(argv: Sequence[str] | None = None) -> None:
         log_level=args.log_level,
         log_config=log_config(args.log_level, settings.access_log),
         access_log=False,  # service.access replaces uvicorn's
-        http=PROTOCOL,
-        h11_max_incomplete_event_size=HEAD_LIMIT_BYTES,
+        http=HTTP,
+        loop=LOOP,
+        ws="none",  # no WebSocket route: an Upgrade is served as plain HTTP
         timeout_keep_alive=settings.keep_alive_timeout_s,  # type: ignore[arg-type]
         timeout_graceful_shutdown=settings.shutdown_timeout_s,
         server_header=False,
         lifespan="on",
     )
+    for warning in retired_settings(os.environ):
+        logging.getLogger("service").warning(warning, extra={"event": "retired_setting"})
     try:
         serve(config, drain_s=settings.shutdown_timeout_s + 10.0)
     finally:

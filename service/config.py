@@ -52,12 +52,11 @@ class Settings(BaseSettings):
     request_timeout_s: float = Field(30.0, gt=0)
     max_concurrent_evaluations: int = Field(4, ge=1, le=64)
 
-    # Client timeouts: a connection's first request head (request line and headers) must arrive
-    # within ``header_timeout_s`` of its opening, and a client that reads nothing of a response
-    # for ``write_timeout_s`` is dropped (the server's protocol, ``service.protocol``); the body
-    # must arrive within ``body_timeout_s`` of the head (the application); an idle keep-alive
-    # connection is closed after ``keep_alive_timeout_s`` (uvicorn).
-    header_timeout_s: float = Field(10.0, gt=0)
+    # Client timeouts: a request's body must arrive within ``body_timeout_s`` of its head, and
+    # an answer that its client has not taken a piece of for ``write_timeout_s`` is given up
+    # (the application, ``service.middleware``); an idle keep-alive connection is closed after
+    # ``keep_alive_timeout_s`` (uvicorn). A request head's time and size are the proxy's
+    # (deploy/nginx.conf): uvicorn has no setting for them.
     body_timeout_s: float = Field(60.0, gt=0)
     write_timeout_s: float = Field(60.0, gt=0)
     keep_alive_timeout_s: float = Field(5.0, gt=0)

@@ -162,6 +162,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             budget=budget,
             max_body_bytes=settings.max_body_bytes,
             body_timeout_s=settings.body_timeout_s,
+            write_timeout_s=settings.write_timeout_s,
             startup=startup,
             startup_wait_s=settings.request_timeout_s,
             path_limits=dict.fromkeys(

@@ -29,7 +29,6 @@ from service.budget import (
     busy_problem,
     expected_answer,
 )
-from service.connection import CONNECTION
 from service.errors import internal_problem, problem, too_large_problem
 from service.responses import ProblemResponse
 from service.startup import RETRY_AFTER_S, SelfCheck
@@ -50,6 +49,10 @@ class _BodyTimedOut(Exception):
     pass
 
 
+class _WriteStalled(Exception):
+    pass
+
+
 def _is_json(content_type: bytes) -> bool:
     """``application/json`` or any ``application/...+json``, with or without parameters."""
     media = content_type.partition(b";")[0].strip().lower()
@@ -58,17 +61,24 @@ def _is_json(content_type: bytes) -> bool:
     )
 
 
-def _framing(version: str, length: bool, encoding: bool) -> tuple[int, str] | None:
+def _framing(version: str, length: bool, encoding: bytes | None) -> tuple[int, str] | None:
     """The refusal (status, detail) of a request that RFC 9112 says a server must not process
-    as framed, or None: an HTTP version other than 1.0 and 1.1 (the parser takes any
-    ``HTTP/d.d``); both ``Content-Length`` and ``Transfer-Encoding`` (section 6.3, how a
-    request is smuggled past a proxy); ``Transfer-Encoding`` in HTTP/1.0 (section 6.1)."""
+    as framed, or None: an HTTP version other than 1.0 and 1.1 (the parser takes 0.9 and 2.0);
+    both ``Content-Length`` and ``Transfer-Encoding`` (section 6.3, how a request is smuggled
+    past a proxy); ``Transfer-Encoding`` in HTTP/1.0 (section 6.1); a transfer coding other
+    than ``chunked`` alone (section 6.1: the parser frames ``gzip, chunked`` as chunked and
+    hands on a body still coded, which nothing here decodes)."""
     if version not in _VERSIONS:
         return 505, f"HTTP/{version[:10]} is not supported; send HTTP/1.1 (or 1.0)."
-    if encoding and length:
+    if encoding is None:
+        return None
+    if length:
         return 400, "A request may not have both Content-Length and Transfer-Encoding."
-    if encoding and version == "1.0":
+    if version == "1.0":
         return 400, "An HTTP/1.0 request may not have a Transfer-Encoding."
+    if encoding.strip(b" \t").lower() != b"chunked":
+        got = encoding.decode("latin-1")[:100]
+        return 400, f"Transfer-Encoding must be chunked alone; got {got}."
     return None
 
 
@@ -82,7 +92,8 @@ class RequestMiddleware:
     """Every request, in this order:
 
     1. **framing**: another HTTP version is a 505 problem, ``Content-Length`` with
-       ``Transfer-Encoding`` or ``Transfer-Encoding`` in HTTP/1.0 a 400 problem, each with
+       ``Transfer-Encoding``, ``Transfer-Encoding`` in HTTP/1.0 or other than ``chunked`` a 400
+       problem (the server's parser refuses most of these first, with its own 400), each with
        ``Connection: close`` and the body unread (nothing after it on the connection is read);
     2. **size**: a declared ``Content-Length`` over ``max_body_bytes`` (or the smaller limit of
        its path in ``path_limits``: an operation on one aircraft) is a 413 before any of
@@ -104,13 +115,15 @@ class RequestMiddleware:
        in, where only the answers held count: no body waits on another;
     6. **time**: a body not all arrived within ``body_timeout_s`` of the head is a 408 problem
        (``Connection: close``); a client that shut down its sending side with the body
-       incomplete is dropped (:mod:`service.connection`);
+       incomplete is gone (the server closes the connection at its end of stream);
     7. **HEAD** is served as ``GET`` without a body;
     8. **backpressure**: a response body over :data:`CHUNK_BYTES` is handed to the server a
        piece at a time, each once the client has taken the earlier ones (uvicorn waits for its
        buffer to drain before a write while it is over the high-water mark), so a client that
        does not read holds a piece or two, and a streamed answer's next block is not made
-       until the client has taken this one;
+       until the client has taken this one; a piece (or a streamed block) the client has not
+       taken within ``write_timeout_s`` ends the answer there: its budget is given back and the
+       server closes the connection (uvicorn has no write timeout of its own);
     9. **the last line**: an exception no handler took is a bare 500 problem, logged with its
        traceback; the client sees nothing of what failed (after the response has started, the
        server drops the connection).
@@ -123,6 +136,7 @@ class RequestMiddleware:
         budget: ResponseBudget,
         max_body_bytes: int,
         body_timeout_s: float = 60.0,
+        write_timeout_s: float = 60.0,
         path_limits: Mapping[str, int] | None = None,
         startup: SelfCheck | None = None,
         startup_wait_s: float = 30.0,
@@ -134,6 +148,7 @@ class RequestMiddleware:
         self.budget = budget
         self.max_body_bytes = max_body_bytes
         self.body_timeout_s = body_timeout_s
+        self.write_timeout_s = write_timeout_s
         # Each path's limit, never above the body limit of every request.
         self.path_limits = {p: min(n, max_body_bytes) for p, n in (path_limits or {}).items()}
 
@@ -143,13 +158,14 @@ class RequestMiddleware:
             await self.app(scope, receive, send)
             return
         length: int | None = None
-        encoding = False
+        encoding: bytes | None = None
         content_type = b""
         for name, value in scope["headers"]:
             if name == b"content-length":
                 length = int(value) if value.isdigit() else _UNBOUNDED
             elif name == b"transfer-encoding":
-                encoding = True
+                # Two fields are one list (RFC 9110 section 5.3): "chunked, chunked" is refused.
+                encoding = value if encoding is None else encoding + b", " + value
             elif name == b"content-type":
                 content_type = value
         refusal = _framing(scope["http_version"], length is not None, encoding)
@@ -192,11 +208,13 @@ class RequestMiddleware:
             )
             return
         head = method == "HEAD"
+        inner_scope = scope
         if head:
             state["drcore.method"] = "HEAD"
-            scope["method"] = "GET"
+            # A copy: the server reads its own scope's method to know that the answer to a
+            # HEAD has no body (it would wait for the GET's Content-Length of bytes otherwise).
+            inner_scope = {**scope, "method": "GET"}
 
-        connection = CONNECTION.get()
         deadline = asyncio.get_running_loop().time() + self.body_timeout_s
         received = 0
         arriving = 0  # this request's charge in ``budget.arriving``
@@ -207,8 +225,6 @@ class RequestMiddleware:
             nonlocal received, arriving, complete
             if complete:  # what remains to hear is the client leaving
                 return await receive()
-            if connection is not None:
-                connection.awaiting_body(True)
             try:
                 async with asyncio.timeout_at(deadline):
                     message = await receive()
@@ -226,12 +242,9 @@ class RequestMiddleware:
                     arriving += more
             else:
                 complete = True
-            if complete:
-                if arriving:  # the evaluation is charged on admission, in its place
-                    budget.arrive(-arriving)
-                    arriving = 0
-                if connection is not None:
-                    connection.awaiting_body(False)
+            if complete and arriving:  # the evaluation is charged on admission, in its place
+                budget.arrive(-arriving)
+                arriving = 0
             return message
 
         async def inner_send(message: Message) -> None:
@@ -249,17 +262,20 @@ class RequestMiddleware:
                 message = {**message, "body": b""}
                 body = b""
             size = len(body)
-            if size <= CHUNK_BYTES:
-                await send(message)
-                return
             more = message.get("more_body", False)
+            if size <= CHUNK_BYTES:
+                if more:  # a streamed block: its client may have stopped reading
+                    await timed_send(message)
+                else:  # a whole small answer, handed over without waiting
+                    await send(message)
+                return
             held = size
             budget.take(held)
             try:
                 for start in range(0, size, CHUNK_BYTES):
                     piece = body[start : start + CHUNK_BYTES]
                     last = start + CHUNK_BYTES >= size
-                    await send(
+                    await timed_send(
                         {"type": "http.response.body", "body": piece, "more_body": more or not last}
                     )
                     budget.give(len(piece))
@@ -267,8 +283,17 @@ class RequestMiddleware:
             finally:
                 budget.give(held)
 
+        async def timed_send(message: Message) -> None:
+            # uvicorn's send waits while its buffer is over the high-water mark, as long as the
+            # client reads nothing: bounded here.
+            try:
+                async with asyncio.timeout(self.write_timeout_s):
+                    await send(message)
+            except TimeoutError:
+                raise _WriteStalled from None
+
         try:
-            await self.app(scope, inner_receive, inner_send)
+            await self.app(inner_scope, inner_receive, inner_send)
         except _BodyTooLarge:
             if started:
                 raise
@@ -277,6 +302,13 @@ class RequestMiddleware:
             if started:
                 raise
             await self._timed_out(scope, receive, send)
+        except _WriteStalled:
+            # The answer cannot be finished: returning without it, the server closes the
+            # connection (and the access line says "complete": false).
+            logger.warning(
+                "Gave up on a client that read nothing of its answer in time",
+                extra={"event": "write_timeout", "client": peer(scope.get("client"))},
+            )
         except ClientDisconnect:
             # The client left (or timed out) while its body was being read: nobody to answer.
             logger.debug("Client disconnected on %s %s", method, scope.get("path"))
@@ -292,10 +324,10 @@ class RequestMiddleware:
             )
             await _answer(scope, receive, send, 500, internal_problem())
         finally:
+            if head and "route" in inner_scope:  # the access line's route template
+                scope["route"] = inner_scope["route"]
             if arriving:
                 budget.arrive(-arriving)
-            if connection is not None and not complete:
-                connection.awaiting_body(False)  # the rest is not read: the connection closes
             budget.give(state.pop(RESERVED, 0))
 
     async def _too_large(self, scope: Scope, receive: Receive, send: Send, limit: int) -> None:

@@ -100,12 +100,30 @@ def _directive(conf: str, name: str) -> str:
     return line.removeprefix(name).strip().rstrip(";")
 
 
-def test_the_proxy_bounds_slow_clients_as_the_service_does() -> None:
-    # The service times only a connection's first head (docs/operations.md): the proxy bounds
-    # every head, with the service's own figures.
+# What the service leaves to the proxy (docs/operations.md, "Slow clients"): uvicorn has no
+# setting for a request head's time or size, and closes a connection at its client's end of
+# stream before it answers.
+PROXY_ONLY = {
+    "client_header_timeout": "10s",
+    "large_client_header_buffers": "4 16k",
+    "proxy_ignore_client_abort": "on",
+}
+
+
+def test_the_proxy_states_the_bounds_the_service_leaves_to_it() -> None:
+    conf = (DEPLOY / "nginx.conf").read_text(encoding="utf-8")
+    assert {name: _directive(conf, name) for name in PROXY_ONLY} == PROXY_ONLY
+    # Request bodies are read whole before they are sent on (a half-close in the middle of a
+    # body is refused by the proxy): nothing turns that off.
+    directives = [line.split()[0] for line in conf.splitlines() if line.strip()]
+    assert "proxy_request_buffering" not in directives
+    docs = (ROOT / "docs" / "operations.md").read_text(encoding="utf-8")
+    for name, value in PROXY_ONLY.items():
+        assert f"`{name} {value}`" in docs, name
+
+
+def test_the_proxy_bounds_bodies_and_readers_as_the_service_does() -> None:
     conf = (DEPLOY / "nginx.conf").read_text(encoding="utf-8")
     s = Settings()
-    assert _directive(conf, "client_header_timeout") == f"{s.header_timeout_s:g}s"
     assert _directive(conf, "client_body_timeout") == f"{s.body_timeout_s:g}s"
     assert _directive(conf, "send_timeout") == f"{s.write_timeout_s:g}s"
-    assert _directive(conf, "large_client_header_buffers").endswith("16k")

@@ -6,7 +6,7 @@ import pytest
 from fastapi import FastAPI
 from pydantic import ValidationError
 
-from service.__main__ import parse_args
+from service.__main__ import parse_args, retired_settings
 from service.config import Settings
 
 from .conftest import ClientFactory
@@ -24,7 +24,7 @@ ENV = (
     "ACCESS_LOG",
     "REQUEST_TIMEOUT_S",
     "MAX_CONCURRENT_EVALUATIONS",
-    "HEADER_TIMEOUT_S",
+    "HEADER_TIMEOUT_S",  # retired: the proxy's (test_retired_settings_are_named_at_start)
     "BODY_TIMEOUT_S",
     "WRITE_TIMEOUT_S",
     "KEEP_ALIVE_TIMEOUT_S",
@@ -48,7 +48,7 @@ def test_defaults() -> None:
     assert s.log_level == "info"
     assert s.access_log is True
     assert (s.request_timeout_s, s.max_concurrent_evaluations) == (30.0, 4)
-    assert (s.header_timeout_s, s.body_timeout_s, s.write_timeout_s) == (10.0, 60.0, 60.0)
+    assert (s.body_timeout_s, s.write_timeout_s) == (60.0, 60.0)
     assert (s.keep_alive_timeout_s, s.shutdown_timeout_s) == (5.0, 30)
 
 
@@ -56,12 +56,12 @@ def test_operational_environment(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("DRCORE_ACCESS_LOG", "false")
     monkeypatch.setenv("DRCORE_REQUEST_TIMEOUT_S", "2.5")
     monkeypatch.setenv("DRCORE_MAX_CONCURRENT_EVALUATIONS", "2")
-    monkeypatch.setenv("DRCORE_HEADER_TIMEOUT_S", "3")
+    monkeypatch.setenv("DRCORE_WRITE_TIMEOUT_S", "3")
     monkeypatch.setenv("DRCORE_KEEP_ALIVE_TIMEOUT_S", "0.5")
     s = Settings()
     assert s.access_log is False
     assert (s.request_timeout_s, s.max_concurrent_evaluations) == (2.5, 2)
-    assert (s.header_timeout_s, s.keep_alive_timeout_s) == (3.0, 0.5)
+    assert (s.write_timeout_s, s.keep_alive_timeout_s) == (3.0, 0.5)
 
 
 def test_environment(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -90,7 +90,7 @@ def test_environment(monkeypatch: pytest.MonkeyPatch) -> None:
         ("LOG_LEVEL", "loud"),
         ("REQUEST_TIMEOUT_S", "0"),
         ("MAX_CONCURRENT_EVALUATIONS", "0"),
-        ("HEADER_TIMEOUT_S", "-1"),
+        ("WRITE_TIMEOUT_S", "-1"),
         ("BODY_TIMEOUT_S", "soon"),
     ],
 )
@@ -142,3 +142,12 @@ async def test_cors_only_when_configured(make_client: ClientFactory) -> None:
             body = response.json()
             assert body["status"] == 400 and "Disallowed CORS" in body["detail"]
             assert int(response.headers["content-length"]) == len(response.content)
+
+
+def test_retired_settings_are_named_at_start() -> None:
+    # The settings ignore an unknown DRCORE_ variable: one that acted once is named instead.
+    (warning,) = retired_settings({"DRCORE_HEADER_TIMEOUT_S": "1", "DRCORE_WRITE_TIMEOUT_S": "1"})
+    assert warning.startswith("DRCORE_HEADER_TIMEOUT_S is set but no longer acts")
+    assert "client_header_timeout" in warning
+    assert retired_settings({"DRCORE_WRITE_TIMEOUT_S": "1"}) == []
+    assert not hasattr(Settings(), "header_timeout_s")

@@ -1,6 +1,8 @@
 """Limits and client timeouts against the real server (``python -m service``, raw sockets):
-a gigabyte body refused while it streams, without the server's memory growing; idle, slowloris,
-slow-body and non-reading clients disconnected by the server's own timeouts."""
+a gigabyte body refused while it streams, without the server's memory growing; idle keep-alive
+and slow-body clients disconnected by the server's own timeouts; a client that reads nothing
+given up at the write timeout. (A request head's time and size are the proxy's:
+``tests/deploy/test_manifests.py``.)"""
 
 from __future__ import annotations
 
@@ -11,6 +13,7 @@ import socket
 import time
 from collections.abc import Iterator
 
+import httpx
 import pytest
 
 import drcore
@@ -24,7 +27,6 @@ JET = json.dumps(drcore.examples()["jet-transport"]).encode()
 
 ENV = {
     "DRCORE_MAX_BODY_BYTES": str(LIMIT),
-    "DRCORE_HEADER_TIMEOUT_S": "1",
     "DRCORE_BODY_TIMEOUT_S": "1",
     "DRCORE_WRITE_TIMEOUT_S": "1",
     "DRCORE_KEEP_ALIVE_TIMEOUT_S": "1",
@@ -83,39 +85,6 @@ def test_a_gigabyte_body_is_refused_while_it_streams(server: LiveServer, chunked
     assert after - before < 32 * 1024, (before, after)  # KiB: nothing like the body was held
 
 
-def test_an_idle_connection_is_closed(server: LiveServer) -> None:
-    with server.connect() as sock:
-        t0 = time.monotonic()
-        closed, received = closed_within(sock, 5)
-    assert closed and 0.8 < time.monotonic() - t0 < 4
-    assert received.startswith(b"HTTP/1.1 408 ")
-    assert b"application/problem+json" in received
-
-
-def test_a_slowloris_client_is_closed(server: LiveServer) -> None:
-    head = b"GET /healthz HTTP/1.1\r\nHost: t\r\n" + b"X-Padding: slowly\r\n" * 100
-    with server.connect() as sock:
-        sock.settimeout(0.2)
-        t0 = time.monotonic()
-        received = b""
-        for byte in head:  # a byte every 50 ms: the head would take 95 s
-            try:
-                sock.sendall(bytes([byte]))
-                received += sock.recv(65536)
-                break  # the server answered (or closed: recv gave b"")
-            except TimeoutError:
-                continue
-            except (BrokenPipeError, ConnectionResetError):
-                break
-            finally:
-                time.sleep(0.05)
-        elapsed = time.monotonic() - t0
-        closed, rest = closed_within(sock, 3)
-    assert elapsed < 4, elapsed
-    assert closed
-    assert (received + rest).startswith(b"HTTP/1.1 408 ")
-
-
 def test_a_slow_body_is_closed(server: LiveServer) -> None:
     head = (
         "POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
@@ -148,22 +117,36 @@ def test_an_idle_keep_alive_connection_is_closed_and_a_lively_one_is_not(
     assert 0.3 < time.monotonic() - t0 < 3
 
 
-def test_a_client_that_does_not_read_is_dropped(server: LiveServer) -> None:
-    body = json.dumps({"aircraft": [json.loads(JET)] * 150}).encode()
+def test_a_client_that_does_not_read_is_given_up_at_the_write_timeout(server: LiveServer) -> None:
+    body = json.dumps({"aircraft": [json.loads(JET)] * 150}).encode()  # a 1.7 MB answer
     head = (
         "POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
-        f"Content-Length: {len(body)}\r\n\r\n"
+        "X-Request-ID: non-reader-{}\r\nContent-Length: {}\r\n\r\n"
     )
     with socket.socket() as sock:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
         sock.connect(("127.0.0.1", server.port))
-        # Ask for the same large answer many times over, pipelined, and read none of it.
-        for _ in range(20):
-            sock.sendall(head.encode() + body)
-        time.sleep(3)
-        closed, _ = closed_within(sock, 5)
-    assert closed
-    assert "write_timeout" in server.log()
+        # Ask for the same large answer many times over, pipelined (the socket buffers take
+        # a few), and read none of it.
+        for k in range(20):
+            sock.sendall(head.format(k, len(body)).encode() + body)
+        deadline = time.monotonic() + 8
+        while "write_timeout" not in server.log():
+            assert time.monotonic() < deadline, "no write timeout"
+            time.sleep(0.1)
+        waited = 8 - (deadline - time.monotonic())
+        # Its answer's budget is given back: another client's batch is answered at once.
+        t0 = time.monotonic()
+        status = httpx.post(
+            f"{server.base}/v1/dutch-roll/batch",
+            content=body,
+            headers={"content-type": "application/json"},
+            timeout=10,
+        ).status_code
+        elapsed = time.monotonic() - t0
+    assert 0.8 < waited < 5, waited
+    assert status == 200 and elapsed < 3, (status, elapsed)
+    assert "Traceback" not in server.log()
 
 
 @pytest.mark.parametrize(
@@ -171,17 +154,16 @@ def test_a_client_that_does_not_read_is_dropped(server: LiveServer) -> None:
     [
         b"NOT HTTP AT ALL\r\n\r\n",
         b"GET /healthz HTTP/1.1\r\nHost: t\r\nBad Header\r\n\r\n",
-        # Over h11's 16 KiB for a head still incomplete (sent in pieces, as a client would).
-        b"GET /healthz HTTP/1.1\r\nHost: t\r\nX-Big: " + b"x" * 70_000 + b"\r\n\r\n",
+        b"GET /healthz HTTP/1.1\nHost: t\n\n",  # bare line feeds
+        b"GET /healthz HTTP/1.1\r\nHost: t\r\nX-A: a\r\n folded\r\n\r\n",
     ],
-    ids=["garbage", "bad-header", "huge-header"],
+    ids=["garbage", "bad-header", "bare-lf", "obs-fold"],
 )
 def test_a_malformed_request_gets_a_400_and_the_connection_closes(
     server: LiveServer, request_bytes: bytes
 ) -> None:
-    # uvicorn's own answer (text, not a problem document: the request never reached the
-    # application, and the protocol subclass does not replace uvicorn's answer;
-    # docs/operations.md).
+    # uvicorn's own answer to what llhttp refuses (text, not a problem document: the request
+    # never reached the application; docs/operations.md).
     with server.connect() as sock:
         with contextlib.suppress(BrokenPipeError, ConnectionResetError):
             for start in range(0, len(request_bytes), 4096):

@@ -3,15 +3,16 @@ name starting with ``_`` from fastapi, starlette, uvicorn, pydantic or prometheu
 uses uvicorn's worker supervisor, its startup-failure constant, or prometheus_client's value
 class. Checked on the sources' syntax trees, so a string or a comment does not count.
 
-uvicorn's ``http=`` hook is used (``service.protocol`` subclasses ``H11Protocol``) only through
-:class:`asyncio.Protocol`'s documented callbacks: the subclass overrides nothing else, calls
-uvicorn's own, and reads or sets no attribute of uvicorn's (checked below).
+Nor does anything there import one of uvicorn's protocol modules (``uvicorn.protocols...``,
+which uvicorn does not document: the server is chosen by ``Config(http=..., loop=...)``) or
+name one in a string (``http="uvicorn.protocols.http.h11_impl:H11Protocol"`` or a subclass of
+it), issue 20: ``service/protocol.py`` subclassed ``H11Protocol`` and drove attributes of it.
 """
 
 from __future__ import annotations
 
 import ast
-import asyncio
+import re
 from pathlib import Path
 
 import pytest
@@ -19,6 +20,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = ("fastapi", "starlette", "uvicorn", "pydantic", "pydantic_core", "prometheus_client")
 FORBIDDEN_NAMES = frozenset(("ValueClass", "Multiprocess", "STARTUP_FAILURE"))
+# uvicorn's protocol implementations, by module or in a string that names one.
+PROTOCOL_MODULES = re.compile(r"uvicorn\.protocols|h11_impl|httptools_impl")
 
 # Files whose owner removes their internals in another branch: each entry is skipped until that
 # branch is merged, when this set is to be emptied.
@@ -40,6 +43,11 @@ def _private(name: str) -> bool:
     return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
 
+def _internal_module(module: str) -> bool:
+    private = any(_private(part) for part in module.split("."))
+    return private or PROTOCOL_MODULES.search(module) is not None
+
+
 def violations(source: str) -> list[str]:
     """What in ``source`` reaches into a dependency's internals."""
     tree = ast.parse(source)
@@ -49,14 +57,17 @@ def violations(source: str) -> list[str]:
         if isinstance(node, ast.Import):
             for alias in node.names:
                 if _is_dependency(alias.name):
-                    if any(_private(part) for part in alias.name.split(".")):
+                    if _internal_module(alias.name):
                         found.append(f"line {node.lineno}: import {alias.name}")
                     aliases.add((alias.asname or alias.name).split(".")[0])
         elif isinstance(node, ast.ImportFrom) and _is_dependency(node.module):
             assert node.module is not None
-            if any(_private(part) for part in node.module.split(".")):
+            if _internal_module(node.module):
                 found.append(f"line {node.lineno}: from {node.module}")
             for alias in node.names:
+                if PROTOCOL_MODULES.search(f"{node.module}.{alias.name}"):
+                    found.append(f"line {node.lineno}: from {node.module} import {alias.name}")
+                    continue
                 if _private(alias.name) or alias.name in FORBIDDEN_NAMES:
                     found.append(f"line {node.lineno}: from {node.module} import {alias.name}")
                 aliases.add(alias.asname or alias.name)
@@ -66,10 +77,17 @@ def violations(source: str) -> list[str]:
             while isinstance(base, ast.Attribute):
                 base = base.value
             from_dependency = isinstance(base, ast.Name) and base.id in aliases
-            if from_dependency and (_private(node.attr) or node.attr in FORBIDDEN_NAMES):
+            internal = _private(node.attr) or node.attr in FORBIDDEN_NAMES
+            if from_dependency and (internal or PROTOCOL_MODULES.search(ast.unparse(node))):
                 found.append(f"line {node.lineno}: .{node.attr}")
         elif isinstance(node, ast.Name) and node.id in FORBIDDEN_NAMES:
             found.append(f"line {node.lineno}: {node.id}")
+        elif (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and PROTOCOL_MODULES.search(node.value)
+        ):
+            found.append(f"line {node.lineno}: {node.value!r}")
     return found
 
 
@@ -89,6 +107,14 @@ def test_no_internals_of_dependencies(path: Path) -> None:
         "import h11\nfrom uvicorn.protocols.http import h11_impl\nh11_impl._x",
         "from starlette._utils import collapse_excgroups",
         "import pydantic\npydantic._internal",
+        # The old subclass of service/protocol.py, and the ways around an import check.
+        "from uvicorn.protocols.http.h11_impl import H11Protocol\nclass P(H11Protocol): pass",
+        "import uvicorn.protocols.http.httptools_impl",
+        "from uvicorn.protocols.http import h11_impl",
+        "from uvicorn.protocols import utils",
+        "import uvicorn\nuvicorn.protocols.http",
+        'uvicorn.Config(app, http="uvicorn.protocols.http.h11_impl:H11Protocol")',
+        'HTTP = "service.protocol:GuardedH11Protocol"\nPROTOCOL = "h11_impl"',
     ],
 )
 def test_the_scan_finds_internals(source: str) -> None:
@@ -97,56 +123,24 @@ def test_the_scan_finds_internals(source: str) -> None:
 
 def test_the_scan_allows_public_names_and_own_privates() -> None:
     source = (
-        "from uvicorn.protocols.http.h11_impl import H11Protocol\n"
         "import uvicorn\nuvicorn.Server\n"
-        "class P(H11Protocol):\n"
+        'uvicorn.Config("service.main:app", http="httptools", loop="uvloop", ws="none")\n'
+        "class P:\n"
         "    def f(self):\n"
         "        return self.conn, self._limits, self.__class__\n"
     )
     assert violations(source) == []
 
 
-# The callbacks asyncio documents for a streaming protocol: the only methods a subclass of a
-# server's protocol may override, and nothing of the instance but its own state is touched.
-PROTOCOL_CALLBACKS = frozenset(
-    name
-    for base in (asyncio.BaseProtocol, asyncio.Protocol)
-    for name in vars(base)
-    if not name.startswith("_")
-)
-
-
-def protocol_overreach(source: str, own: frozenset[str] = frozenset({"drcore_guard"})) -> list[str]:
-    """What a subclass of a uvicorn protocol in ``source`` does beyond asyncio's callbacks."""
-    found = []
-    for cls in (n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.ClassDef)):
-        if not any(isinstance(b, ast.Name) and b.id.endswith("Protocol") for b in cls.bases):
-            continue
-        for node in cls.body:
-            if isinstance(node, ast.FunctionDef) and node.name not in PROTOCOL_CALLBACKS:
-                found.append(f"line {node.lineno}: overrides {node.name}")
-        for node in ast.walk(cls):
-            if (
-                isinstance(node, ast.Attribute)
-                and isinstance(node.value, ast.Name)
-                and node.value.id == "self"
-                and node.attr not in own
-            ):
-                found.append(f"line {node.lineno}: self.{node.attr}")
-    return found
-
-
-def test_the_protocol_subclass_uses_only_asyncios_callbacks() -> None:
-    assert protocol_overreach((ROOT / "service" / "protocol.py").read_text()) == []
-
-
-@pytest.mark.parametrize(
-    "source",
-    [
-        "class P(H11Protocol):\n    def send_400_response(self, msg):\n        pass\n",
-        "class P(H11Protocol):\n    def data_received(self, d):\n        self.cycle = None\n",
-        "class P(H11Protocol):\n    def eof_received(self):\n        return self.flow\n",
-    ],
-)
-def test_the_protocol_check_finds_overreach(source: str) -> None:
-    assert protocol_overreach(source)
+def test_no_module_of_the_service_is_a_server_protocol() -> None:
+    # The server's protocol is uvicorn's own, chosen by name: no module of ours takes its place.
+    assert not (ROOT / "service" / "protocol.py").exists()
+    for path in SOURCES:
+        tree = ast.parse(path.read_text())
+        bases = [
+            base.id if isinstance(base, ast.Name) else getattr(base, "attr", "")
+            for cls in ast.walk(tree)
+            if isinstance(cls, ast.ClassDef)
+            for base in cls.bases
+        ]
+        assert not [b for b in bases if b.endswith("Protocol") and b != "Protocol"], path

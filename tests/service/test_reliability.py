@@ -1,6 +1,12 @@
 """The adversarial probe's scenarios against the real server (loopback, counts and times capped):
 clients that post large batches and never read, a shutdown that cuts requests short, and the
-strict HTTP edge over raw sockets. Each scenario prints its figures (``pytest -s``)."""
+strict HTTP edge over raw sockets. Each scenario prints its figures (``pytest -s``).
+
+The server is uvicorn's httptools protocol (llhttp): a request it cannot parse is refused by
+uvicorn with a plain-text 400 and a close before the application sees it; the refusals the
+application makes (what llhttp takes but RFC 9112 does not) are problem documents. What uvicorn
+has no setting for (a head's time limit and size, an answer to a half-closed client) is the
+proxy's, tested on ``deploy/nginx.conf`` in ``tests/deploy/test_manifests.py``."""
 
 from __future__ import annotations
 
@@ -153,8 +159,7 @@ def test_an_answer_cut_off_at_the_shutdown_timeout_is_logged_incomplete() -> Non
 
 @pytest.fixture(scope="module")
 def edge() -> Iterator[LiveServer]:
-    env = {"DRCORE_HEADER_TIMEOUT_S": "1", "DRCORE_LOG_LEVEL": "info"}
-    with LiveServer(env=env) as live:
+    with LiveServer(env={"DRCORE_LOG_LEVEL": "info"}) as live:
         yield live
 
 
@@ -184,18 +189,37 @@ def test_content_length_with_transfer_encoding_is_refused_and_nothing_after_is_r
         b"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
         b"Content-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n" + smuggled
     )
-    status, headers, body, rest = _exchange(edge, raw)
-    assert status == 400
-    _assert_protocol_problem(headers, body, 400)
-    assert b"Content-Length and Transfer-Encoding" in body
+    status, headers, _, rest = _exchange(edge, raw)
+    assert status == 400  # llhttp's refusal, answered by uvicorn (text/plain) and closed
+    assert headers["connection"].lower() == "close"
     assert rest == b""  # the smuggled request got no answer
 
 
-@pytest.mark.parametrize("version", [b"HTTP/2.0", b"HTTP/1.2", b"HTTP/3.0", b"HTTP/0.9"])
-def test_other_http_versions_get_505(edge: LiveServer, version: bytes) -> None:
-    status, headers, body, _ = _exchange(edge, b"GET /healthz " + version + b"\r\nHost: t\r\n\r\n")
-    assert status == 505
-    _assert_protocol_problem(headers, body, 505)
+# llhttp takes 0.9, 1.0, 1.1 and 2.0 (the application's 505 then) and refuses the others (400).
+@pytest.mark.parametrize(
+    ("version", "status"),
+    [(b"HTTP/2.0", 505), (b"HTTP/0.9", 505), (b"HTTP/1.2", 400), (b"HTTP/3.0", 400)],
+)
+def test_other_http_versions_are_refused(edge: LiveServer, version: bytes, status: int) -> None:
+    raw = b"GET /healthz " + version + b"\r\nHost: t\r\n\r\n"
+    got, headers, body, _ = _exchange(edge, raw)
+    assert got == status
+    if status == 505:
+        _assert_protocol_problem(headers, body, 505)
+    else:
+        assert headers["connection"].lower() == "close"
+
+
+def test_a_transfer_coding_other_than_chunked_is_refused(edge: LiveServer) -> None:
+    # llhttp frames "gzip, chunked" as chunked and would hand on a body still gzip-coded.
+    raw = (
+        b"POST /v1/dutch-roll HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+        b"Transfer-Encoding: gzip, chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n"
+    )
+    status, headers, body, _ = _exchange(edge, raw)
+    assert status == 400
+    _assert_protocol_problem(headers, body, 400)
+    assert b"Transfer-Encoding must be chunked alone; got gzip, chunked" in body
 
 
 def test_a_negative_chunk_size_gets_400(edge: LiveServer) -> None:
@@ -204,7 +228,7 @@ def test_a_negative_chunk_size_gets_400(edge: LiveServer) -> None:
         b"Transfer-Encoding: chunked\r\n\r\n-5\r\n{}\r\n0\r\n\r\n"
     )
     status, headers, _, _ = _exchange(edge, raw)
-    assert status == 400  # h11's refusal, answered by uvicorn (text/plain) and closed
+    assert status == 400  # llhttp's refusal, answered by uvicorn (text/plain) and closed
     assert headers["connection"].lower() == "close"
 
 
@@ -220,25 +244,26 @@ def _read_raw(sock: socket.socket) -> bytes:
 def test_a_chunk_size_past_64_bits_gets_400_at_once(
     edge: LiveServer, size: bytes, keep_alive: bool
 ) -> None:
-    # h11 takes up to 20 hex digits and would wait for the chunk to the body timeout (60 s).
-    before = b"GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n" if keep_alive else b""
-    raw = before + (
+    # llhttp refuses a size that overflows its 64-bit count (h11 took 20 hex digits and waited
+    # for the chunk to the body timeout, 60 s).
+    raw = (
         b"POST /v1/dutch-roll/batch HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
         b"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n" + size + b"\r\nabc"
     )
     with edge.connect() as sock:
+        if keep_alive:  # a request answered first on the same connection
+            sock.sendall(b"GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n")
+            assert read_response(sock)[0] == 200
         t0 = time.monotonic()
         sock.sendall(raw)
         received = _read_raw(sock)
         elapsed = time.monotonic() - t0
     print(f"chunk size {size.decode()}: answered in {elapsed * 1000:.1f} ms")
     answers = received.split(b"HTTP/1.1 ")[1:]
-    if keep_alive:  # the request before it is answered first, whole
-        assert answers[0].startswith(b"200 ") and b'"status":"ok"' in answers[0].replace(b" ", b"")
-    assert len(answers) == 1 + keep_alive
-    assert answers[-1].startswith(b"400 ") and b"connection: close" in answers[-1].lower()
+    assert len(answers) == 1
+    assert answers[0].startswith(b"400 ") and b"connection: close" in answers[0].lower()
     assert elapsed < 2.0  # not the body timeout
-    assert "chunk_too_large" in edge.log() and "Traceback" not in edge.log()
+    assert "Traceback" not in edge.log()
 
 
 def test_a_chunk_size_of_64_bits_is_read(edge: LiveServer) -> None:
@@ -265,15 +290,6 @@ def test_http_1_0_with_transfer_encoding_is_refused(edge: LiveServer) -> None:
     assert b"HTTP/1.0 request may not have a Transfer-Encoding" in body
 
 
-def test_the_head_timeouts_408_carries_a_request_id_and_a_date(edge: LiveServer) -> None:
-    with edge.connect() as sock:  # sends nothing: the head timeout (1 s)
-        status, headers, body = read_response(sock)
-    assert status == 408
-    _assert_protocol_problem(headers, body, 408)
-    logged = {a["request_id"]: a["status"] for a in _access(edge)}
-    assert logged.get(headers["x-request-id"]) == 408
-
-
 def test_head_over_tcp_has_the_get_length_and_no_body(edge: LiveServer) -> None:
     with edge.connect() as sock:
         sock.sendall(
@@ -293,48 +309,6 @@ def test_head_over_tcp_has_the_get_length_and_no_body(edge: LiveServer) -> None:
     )
     assert length > 100
     assert after.startswith(b"HTTP/1.1 200 ")  # no body between the two answers
-
-
-def _half_closed(server: LiveServer, path: str, body: bytes, rid: str) -> tuple[int, bytes]:
-    """POST ``body`` to ``path``, shut down the sending side, read the whole answer."""
-    head = (
-        f"POST {path} HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
-        f"X-Request-ID: {rid}\r\nContent-Length: {len(body)}\r\n\r\n"
-    ).encode()
-    with server.connect(timeout=30) as sock:
-        sock.sendall(head + body)
-        sock.shutdown(socket.SHUT_WR)
-        status, _, answer = read_response(sock)
-    return status, answer
-
-
-SWEEP = json.dumps(
-    {"aircraft": JET, "parameter": "Cn_beta", "values": {"start": 0.05, "stop": 0.3, "num": 200}}
-).encode()
-
-
-@pytest.mark.parametrize(
-    ("path", "body"),
-    [
-        ("/v1/dutch-roll/batch", json.dumps({"aircraft": [JET] * 60}).encode()),
-        ("/v1/dutch-roll/sweep", SWEEP),
-        ("/v1/dutch-roll", json.dumps(JET).encode()),
-    ],
-    ids=["batch-over-16KB", "sweep", "single"],
-)
-def test_a_half_closed_client_gets_its_whole_answer(
-    edge: LiveServer, path: str, body: bytes
-) -> None:
-    rid = f"half-{path.rsplit('/', 1)[-1]}"
-    status, answer = _half_closed(edge, path, body, rid)
-    assert status == 200
-    json.loads(answer)  # the whole answer, parsed
-    deadline = time.monotonic() + 5
-    while not (lines := [a for a in _access(edge) if a["request_id"] == rid]):
-        assert time.monotonic() < deadline, "no access line"
-        time.sleep(0.05)
-    (line,) = lines
-    assert line["status"] == 200 and "complete" not in line
 
 
 @pytest.mark.parametrize("chunked", [False, True], ids=["content-length", "chunked"])
@@ -383,3 +357,26 @@ def test_a_client_that_half_closes_in_the_middle_of_its_body_is_dropped(edge: Li
         assert time.monotonic() < deadline, "no access line"
         time.sleep(0.05)
     assert lines[0]["status"] == 499
+
+
+@pytest.mark.parametrize(
+    ("size", "refused"),
+    [(b"ffffffffffffffff", False), (b"10000000000000000", True), (b"f" * 20, True)],
+    ids=["2**64-1", "2**64", "2**80-1"],
+)
+def test_the_servers_parser_refuses_a_chunk_size_past_64_bits(size: bytes, refused: bool) -> None:
+    # What the 400 above rests on, in httptools' own API: a parser that took such a size would
+    # wait for its chunk.
+    import httptools
+
+    class Sink:
+        def on_body(self, body: bytes) -> None:
+            pass
+
+    parser = httptools.HttpRequestParser(Sink())
+    raw = b"POST / HTTP/1.1\r\nHost: t\r\nTransfer-Encoding: chunked\r\n\r\n" + size + b"\r\nabc"
+    if refused:
+        with pytest.raises(httptools.HttpParserError):
+            parser.feed_data(raw)
+    else:
+        parser.feed_data(raw)
