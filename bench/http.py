@@ -5,10 +5,14 @@ and stops them. Timed on raw keep-alive sockets (an HTTP client library adds its
 hides the server's). Prints one JSON line per target:
 
 - batch:    10,000 aircraft in one POST /v1/dutch-roll/batch (default methods, full reports),
-            aircraft/s against the afternoon baseline (bench/baseline_app.py). Target >= 1.2.
+            aircraft/s against the afternoon baseline (bench/baseline_app.py) as it was measured:
+            uvicorn's pure-Python stack (``--http h11 --loop asyncio``). Target >= 1.2. Also
+            against the same baseline app on the server stack ``python -m service`` runs
+            (httptools and uvloop), so that the stack's share of the ratio shows.
 - columns:  the same 10,000 as columns, aircraft/s against the rows form. Target >= 3.
 - single:   p50 latency of POST /v1/dutch-roll (the jet) against a bare FastAPI echo of the
-            same body under the same uvicorn settings. Target <= 1.3.
+            same body on the same server stack (``--http``/``--loop`` of ``python -m service``).
+            Target <= 1.3.
 - small:    p50 of a batch of 10 aircraft (rows, and columns) against the single request's p50,
             as an optimiser's finite differences send them. Target <= 1.5.
 - startup:  ``python -m service`` from exec to ``/readyz`` 200 (the compiled kernel cached)
@@ -46,6 +50,8 @@ from core import random_fleet  # noqa: E402
 import drcore  # noqa: E402
 
 UVICORN_OPTIONS = ["--log-level", "warning", "--no-access-log"]
+# The afternoon baseline's stack: uvicorn's defaults when it was measured (no uvicorn[standard]).
+AFTERNOON_STACK = ["--http", "h11", "--loop", "asyncio"]
 
 
 def free_port() -> int:
@@ -194,16 +200,19 @@ def ours(port: int, workers: int = 1) -> list[str]:
             "--workers", str(workers), "--log-level", "warning"]  # fmt: skip
 
 
+def our_stack() -> list[str]:
+    """uvicorn's options for the server stack ``python -m service`` runs."""
+    from service.__main__ import HTTP, LOOP
+
+    return ["--http", HTTP, "--loop", LOOP]
+
+
 def baseline(port: int, same_as_ours: bool = False) -> list[str]:
-    """The baseline app under uvicorn's defaults, or (for the echo) under the HTTP protocol
-    ``python -m service`` runs, so that the two servers differ only in their endpoint."""
+    """The baseline app on the afternoon baseline's stack, or on the one ``python -m service``
+    runs (the echo: so that the two servers differ only in their endpoint)."""
     cmd = [sys.executable, "-m", "uvicorn", "bench.baseline_app:app", "--host", "127.0.0.1",
            "--port", str(port), *UVICORN_OPTIONS]  # fmt: skip
-    if same_as_ours:
-        from service.__main__ import PROTOCOL
-
-        cmd += ["--http", PROTOCOL]
-    return cmd
+    return cmd + (our_stack() if same_as_ours else AFTERNOON_STACK)
 
 
 def fleet_rows(n: int, seed: int = 0) -> list[dict[str, Any]]:
@@ -234,26 +243,40 @@ def _timed(client: Client, path: str, body: bytes) -> float:
 def bench_batch(rounds: int, n: int = 10_000) -> list[dict[str, Any]]:
     rows = json.dumps({"aircraft": fleet_rows(n)}).encode()
     cols = json.dumps(fleet_columns(n)).encode()
-    p_ours, p_base = free_port(), free_port()
-    t_ours, t_base, t_cols = [], [], []
-    with server(ours(p_ours), p_ours) as proc, server(baseline(p_base), p_base, "/docs"):
-        a, b = Client(p_ours), Client(p_base)
-        _timed(a, "/v1/dutch-roll/batch", rows)  # warm both
-        _timed(b, "/v1/dutch-roll/batch", rows)
+    p_ours, p_base, p_std = free_port(), free_port(), free_port()
+    t_ours: list[float] = []
+    t_base: list[float] = []
+    t_std: list[float] = []
+    t_cols: list[float] = []
+    with (
+        server(ours(p_ours), p_ours) as proc,
+        server(baseline(p_base), p_base, "/docs"),
+        server(baseline(p_std, same_as_ours=True), p_std, "/docs"),
+    ):
+        a, b, c = Client(p_ours), Client(p_base), Client(p_std)
+        for client in (a, b, c):  # warm all three
+            _timed(client, "/v1/dutch-roll/batch", rows)
         for _ in range(rounds):
             t_ours.append(_timed(a, "/v1/dutch-roll/batch", rows))
             t_base.append(_timed(b, "/v1/dutch-roll/batch", rows))
+            t_std.append(_timed(c, "/v1/dutch-roll/batch", rows))
             t_cols.append(_timed(a, "/v1/dutch-roll/batch", cols))
         peak = memory_mb(proc.pid, "VmHWM")
-        a.close()
-        b.close()
+        for client in (a, b, c):
+            client.close()
     ours_rate = n / statistics.median(t_ours)
     base_rate = n / statistics.median(t_base)
+    std_rate = n / statistics.median(t_std)
     cols_rate = n / statistics.median(t_cols)
+    stack = " ".join(our_stack())
     return [
         {"benchmark": "http.batch rows vs afternoon baseline", "aircraft": n,
          "ours_aircraft_per_s": round(ours_rate), "baseline_aircraft_per_s": round(base_rate),
-         "ratio": round(ours_rate / base_rate, 2), "target": ">= 1.2", "rounds": rounds},
+         "ratio": round(ours_rate / base_rate, 2), "target": ">= 1.2", "rounds": rounds,
+         "baseline_stack": " ".join(AFTERNOON_STACK), "ours_stack": stack},
+        {"benchmark": "http.batch rows vs the baseline app on our stack", "aircraft": n,
+         "ours_aircraft_per_s": round(ours_rate), "baseline_aircraft_per_s": round(std_rate),
+         "ratio": round(ours_rate / std_rate, 2), "rounds": rounds, "baseline_stack": stack},
         {"benchmark": "http.batch columns vs rows", "aircraft": n,
          "columns_aircraft_per_s": round(cols_rate), "rows_aircraft_per_s": round(ours_rate),
          "ratio": round(cols_rate / ours_rate, 2), "target": ">= 3"},
@@ -322,7 +345,7 @@ def _start_time(cmd: list[str], ready: str) -> float:
 def bench_startup(rounds: int = 5) -> dict[str, Any]:
     ours_cmd = ours(0)
     ours_cmd[ours_cmd.index("0")] = "PORT"
-    base_cmd = baseline(0)
+    base_cmd = baseline(0, same_as_ours=True)
     base_cmd[base_cmd.index("0")] = "PORT"
     _start_time(ours_cmd, "/readyz")  # the kernel compiled into numba's cache, if it was not
     t_ours, t_base = [], []
@@ -352,7 +375,8 @@ def bench_single(requests: int = 2000) -> dict[str, Any]:
     p50_ours, p50_echo = statistics.median(lat_ours), statistics.median(lat_echo)
     return {"benchmark": "http.single p50 vs bare FastAPI echo", "requests": requests,
             "ours_p50_ms": round(p50_ours * 1e3, 3), "echo_p50_ms": round(p50_echo * 1e3, 3),
-            "ratio": round(p50_ours / p50_echo, 2), "target": "<= 1.3"}  # fmt: skip
+            "ratio": round(p50_ours / p50_echo, 2), "target": "<= 1.3",
+            "stack": " ".join(our_stack())}  # fmt: skip
 
 
 def _load(port: int, body: bytes, n: int, clients: int, seconds: float) -> float:
