@@ -33,6 +33,7 @@ from drcore.physics.checks import GRAVITY
 from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
 from drcore.report.table import (
     field_names,
+    jacobian_names,
 )
 from service.config import NAME_MAX_LENGTH
 from service.schemas.rules import batch_rules
@@ -125,6 +126,33 @@ Fields = Annotated[
         description="Only these fields of the answer: report fields (damping_ratio, eigenvalue, "
         "eigenvector, warnings...), column names (eigenvector_beta, warn_divergent...) or "
         "groups (other_modes, ratios; roll, spiral, roll_spiral). Default all.",
+        examples=[["damping_ratio", "natural_frequency_rad_s", "eigenvalue"]],
+    ),
+]
+
+JacobianColumn = StrEnum("JacobianColumn", {n: n for n in jacobian_names()})  # type: ignore[misc]
+JacobianColumn.__doc__ = (
+    "A column the columnar batch's jacobian adds to the exact and improved answers: "
+    "d_<quantity>_d_<input> (SPEC section 9), given when 'jacobian' lists the input."
+)
+_BATCH_NAMES = TypeAdapter(Literal[(*field_names(), *jacobian_names())])
+
+
+def _batch_field(value: Any, handler: Any) -> Any:
+    # One list of names for the error (the nearest name of either kind), not a union's two.
+    return _BATCH_NAMES.validate_python(value)
+
+
+BatchFields = Annotated[
+    list[Annotated[FieldName | JacobianColumn, WrapValidator(_batch_field)]],
+    Field(
+        min_length=1,
+        max_length=2 * (len(field_names()) + len(jacobian_names())),
+        description="Only these fields of the answer: report fields (damping_ratio, eigenvalue, "
+        "eigenvector, warnings...), column names (eigenvector_beta, warn_divergent...) or "
+        "groups (other_modes, ratios; roll, spiral, roll_spiral); in the columnar form with "
+        "'jacobian', its d_<quantity>_d_<input> columns too (naming none of them keeps them "
+        "all). Default all.",
         examples=[["damping_ratio", "natural_frequency_rad_s", "eigenvalue"]],
     ),
 ]
@@ -567,7 +595,7 @@ class BatchRequest(TypedDict):
                   "exact and improved answers (SPEC section 9)."),
         ]
     ]  # fmt: skip
-    fields: NotRequired[Fields]
+    fields: NotRequired[BatchFields]
 
 
 @with_config(_FORBID)
@@ -580,7 +608,7 @@ class _BatchEnvelope(TypedDict):
     methods: NotRequired[Methods]
     handling_qualities: NotRequired[HandlingQualitiesRequest]
     jacobian: NotRequired[SensitivityParameters]
-    fields: NotRequired[Fields]
+    fields: NotRequired[BatchFields]
 
 
 @functools.cache

@@ -16,6 +16,7 @@ from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
 from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.report.table import (
     HQ_COLUMNS,
+    JACOBIAN_COLUMNS,
     METHOD_COLUMNS,
     OTHER_MODE_COLUMNS,
     PLAUSIBILITY_COLUMNS,
@@ -214,10 +215,15 @@ _METHOD_DOC = (
     "data (a `warn_<code>` column per warning code). Null where the quantity does not exist, "
     "and in every column of a row listed in `row_errors`."
 )
+_JACOBIAN_DOC = (
+    " With `jacobian`, also d_<quantity>_d_<input> for the damping rate, the damped and "
+    "natural frequencies and the damping ratio by each input it lists (SPEC section 9), "
+    "those `fields` names when it names any."
+)
 ExactColumns = _group_type(
     "ExactColumns",
-    (*METHOD_COLUMNS["exact"], hq_level_column("exact")),
-    _METHOD_DOC.format(method="exact"),
+    (*METHOD_COLUMNS["exact"], hq_level_column("exact"), *JACOBIAN_COLUMNS["exact"]),
+    _METHOD_DOC.format(method="exact") + _JACOBIAN_DOC,
 )
 TraditionalColumns = _group_type(
     "TraditionalColumns",
@@ -226,8 +232,8 @@ TraditionalColumns = _group_type(
 )
 ImprovedColumns = _group_type(
     "ImprovedColumns",
-    (*METHOD_COLUMNS["improved"], hq_level_column("improved")),
-    _METHOD_DOC.format(method="improved"),
+    (*METHOD_COLUMNS["improved"], hq_level_column("improved"), *JACOBIAN_COLUMNS["improved"]),
+    _METHOD_DOC.format(method="improved") + _JACOBIAN_DOC,
 )
 FullColumns = _group_type(
     "FullColumns",

@@ -9,9 +9,12 @@ from typing import Any
 from pydantic import ValidationError
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
+from drcore.report.table import jacobian_names
+
 __all__ = ["batch_rules", "custom_error"]
 
 _SENSITIVE = frozenset(("exact", "improved"))  # the methods with a jacobian
+_JACOBIAN = frozenset(jacobian_names())
 
 
 def custom_error(
@@ -48,6 +51,14 @@ def batch_rules(data: Any) -> Any:
     elif "units" in data:
         message = "'units' belongs to the columnar form; each aircraft gives its own units."
         problems.append(custom_error(("units",), "units_per_aircraft", message, data["units"]))
+    if "columns" not in data:
+        for i, name in enumerate(data.get("fields", ())):
+            if name in _JACOBIAN:
+                message = (
+                    f"{name!r} is a column of the columnar form's 'jacobian'; the reports have "
+                    "no such field (their sensitivities: /v1/dutch-roll/sensitivity)."
+                )
+                problems.append(custom_error(("fields", i), "jacobian_columns_only", message, name))
     if problems:
         raise ValidationError.from_exception_data("BatchRequest", problems)
     return data

@@ -24,7 +24,6 @@ from drcore.outputs import (
     WARNING_CODES,
     check_methods,
     default_outputs,
-    jacobian_columns,
 )
 from drcore.physics.plausibility import CODES as PLAUSIBILITY_CODES
 from drcore.physics.sensitivity import PARAMETERS
@@ -286,13 +285,15 @@ def evaluate_columns(
         Inputs (:data:`SENSITIVITY_PARAMETERS`): the exact and improved columns then also have
         ``d_<quantity>_d_<input>`` for the damping rate, damped and natural frequency and
         damping ratio (SPEC section 9), so that an optimiser gets values and gradients of
-        many points in one call.
+        many points in one call. ``fields`` naming some of them keeps only those; naming none,
+        all of them.
     fields : iterable of str, optional
         Only these columns (default all): report fields (``"damping_ratio"``,
         ``"eigenvalue"``, ``"eigenvector"``, ``"warnings"``), column names
         (``"eigenvector_beta"``, ``"warn_divergent"``, ``"roll_time_constant_s"``) or groups
         (``"other_modes"``, ``"ratios"``, or within them ``"roll"``, ``"spiral"``,
-        ``"roll_spiral"``). Only what they need is computed and kept.
+        ``"roll_spiral"``), and with ``jacobian`` its ``d_<quantity>_d_<input>`` columns.
+        Only what they need is computed and kept.
     errors : {"raise", "collect"}
         ``"raise"``: the first bad row raises :class:`InputError`. ``"collect"``: a bad row is
         masked in every column (False in the boolean ones) and its error kept under the
@@ -347,32 +348,16 @@ def evaluate_columns(
     chosen = check_methods(methods)
     if errors not in ("raise", "collect"):
         raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
-    lay = _columns.layout(chosen, fields, handling_qualities is not None)
+    params = () if jacobian is None else _check_parameters(jacobian, name="jacobian")
+    lay = _columns.layout(chosen, fields, handling_qualities is not None, params)
     # Each row's values are checked by the kernel as it solves it, once (not here too).
     batch = normalize(columns, units, nulls=nulls, collect=True,
                       handling_qualities=handling_qualities, check=False)  # fmt: skip
-    wanted = _columns.outputs(lay)
-    params: tuple[str, ...] = ()
-    if jacobian is not None:
-        params = _check_parameters(jacobian)
-        wanted += jacobian_outputs(tuple(m for m in chosen if m in SENSITIVE), params)
-    sol = _solve(batch, chosen, wanted)
+    sol = _solve(batch, chosen, _columns.outputs(lay))
     add_failed_checks(batch, sol.status)
     if batch.errors and errors == "raise":
         raise batch.errors[min(batch.errors)]
-    # The sensitivities are not among lay's columns: read before columns() consumes the
-    # buffers (its masking zeroes every gap), NaN where none exists or the row is bad.
-    bad = sol.status != 0
-    jac = {
-        (m, q, p): np.where(bad, np.nan, sol.column(f"{m}.d.{q}.{p}"))
-        for m in chosen if m in SENSITIVE for q in SENSITIVITY_QUANTITIES for p in params
-    }  # fmt: skip
     answer: dict[str, Any] = _columns.columns(sol, lay, masked, complex_parts and not masked)
-    for (m, q, p), col in jac.items():
-        if masked:  # zeros under the mask, as every masked column
-            gap = ~np.isfinite(col)
-            col = np.ma.MaskedArray(np.where(gap, 0.0, col), mask=gap)
-        answer[m][jacobian_columns(q, p)] = col
     if errors == "collect":
         answer["errors"] = dict(sorted(batch.errors.items()))
     return answer
@@ -557,9 +542,10 @@ def _check_parameters(
     parameters: Iterable[str] | None,
     valid: tuple[str, ...] = PARAMETERS,
     default: tuple[str, ...] = DEFAULT_SENSITIVITY_PARAMETERS,
+    name: str = "parameters",
 ) -> tuple[str, ...]:
     """The input names asked for, each once, in order (``default`` when none): each one of
-    ``valid``."""
+    ``valid``; an error names the argument ``name``."""
     if parameters is None:
         return default
     if isinstance(parameters, str):
@@ -567,11 +553,11 @@ def _check_parameters(
     out: list[str] = []
     for p in parameters:
         if not isinstance(p, str) or p not in valid:
-            raise InputError("parameters", "a list of " + ", ".join(valid), repr(p)[:60])
+            raise InputError(name, "a list of " + ", ".join(valid), repr(p)[:60])
         if p not in out:
             out.append(p)
     if not out:
-        raise InputError("parameters", "at least one input name", "an empty list")
+        raise InputError(name, "at least one input name", "an empty list")
     return tuple(out)
 
 

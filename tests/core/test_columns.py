@@ -11,6 +11,7 @@ import pytest
 import drcore
 from drcore import InputError
 from drcore.kernel import OUTPUTS
+from drcore.physics.sensitivity import QUANTITIES
 from drcore.report import columns as report_columns
 from drcore.report.table import METHOD_COLUMNS, OTHER_MODE_COLUMNS, RATIO_COLUMNS
 
@@ -169,13 +170,16 @@ def test_each_column_alone_is_the_column_of_the_whole_answer(
     cols = degenerate_columns(300, seed=0, ixz=ixz)
     whole = drcore.evaluate_columns(cols, "imperial", methods, **options)
     assert all(whole[m]["warn_eigenvector_unavailable"].any() for m in methods)
-    # (a jacobian column cannot be named in ``fields``: it comes with every call, and is
-    # compared in each)
-    names = {n: None for group in whole.values() for n in group if not n.startswith("d_")}
+    # (a fields list naming no jacobian column keeps every one: they are compared in each)
+    names = {n: None for group in whole.values() for n in group}
     assert len(names) > 40
     for name in names:
         alone = drcore.evaluate_columns(cols, "imperial", methods, fields=[name], **options)
         assert any(name in group for group in alone.values()), name
+        if name.startswith("d_"):
+            assert {k: list(g) for k, g in alone.items()} == {
+                m: [name] if m in ("exact", "improved") else [] for m in methods
+            }
         for group, columns in alone.items():
             for key, got in columns.items():
                 want = whole[group][key]
@@ -183,3 +187,66 @@ def test_each_column_alone_is_the_column_of_the_whole_answer(
                 np.testing.assert_array_equal(
                     np.ma.getdata(got), np.ma.getdata(want), err_msg=f"{group}.{key} of {name}"
                 )
+
+
+def _example_columns(*rows: dict[str, Any]) -> dict[str, list[Any]]:
+    flat = [
+        {k: v for k, v in r.items() if k not in ("name", "units", "derivatives")} | r["derivatives"]
+        for r in rows
+    ]
+    return {k: [f[k] for f in flat] for k in flat[0]}
+
+
+FD_PARAMETERS = ["Cn_beta", "Cl_pbar", "ixx", "airspeed", "span"]
+
+
+@pytest.mark.parametrize("example", ["jet-transport", "light-airplane"])
+@pytest.mark.parametrize("parameter", FD_PARAMETERS)
+def test_a_jacobian_column_named_alone_is_the_derivative(example: str, parameter: str) -> None:
+    """Each d_<quantity>_d_<input> named alone in ``fields`` is the column of the whole answer
+    (one computation) and the derivative of the answer's own values: a central difference of
+    three rows (x (1 -+ h), x), h = 1e-6, agrees to 2e-6 relative (the difference's error is
+    O(h^2), its rounding some 1e-16 / 1e-6 of the quantity), or to 1e-9 of quantity / input
+    where the quantity does not depend on the input (improved's omega_d on I_xx)."""
+    row = drcore.examples()[example]
+    cols = _example_columns(row, row, row)
+    h = 1e-6
+    x = row["derivatives"].get(parameter, row.get(parameter))
+    cols[parameter] = [x * (1 - h), x * (1 + h), x]
+    methods = ["exact", "improved"]
+    whole = drcore.evaluate_columns(cols, "imperial", methods, jacobian=[parameter, "izz"])
+    for q in QUANTITIES:
+        name = f"d_{q}_d_{parameter}"
+        alone = drcore.evaluate_columns(
+            cols, "imperial", methods, jacobian=[parameter, "izz"], fields=[name]
+        )
+        assert {m: list(g) for m, g in alone.items()} == {m: [name] for m in methods}
+        for m in methods:
+            np.testing.assert_array_equal(alone[m][name], whole[m][name])
+            values = np.ma.getdata(whole[m][q])
+            difference = (values[1] - values[0]) / (2 * h * x)
+            # (a quantity that does not depend on the input: both zero to rounding)
+            small = 1e-9 * abs(values[2] / x)
+            np.testing.assert_allclose(
+                alone[m][name][2], difference, rtol=2e-6, atol=small, err_msg=f"{m}.{name}"
+            )
+
+
+def test_a_jacobian_column_is_refused_where_none_is_given() -> None:
+    cols = _columns(2)
+    name = "d_damping_ratio_d_ixx"
+    for jacobian in (None, ["izz"]):
+        with pytest.raises(InputError, match="column of an input 'jacobian' lists") as info:
+            drcore.evaluate_columns(cols, "imperial", fields=[name], jacobian=jacobian)
+        assert info.value.param == "fields" and name in str(info.value)
+    jet = drcore.examples()["jet-transport"]
+    with pytest.raises(InputError, match="column of an input 'jacobian' lists"):
+        drcore.evaluate_batch([jet], fields=[name])
+    with pytest.raises(InputError, match="column of an input 'jacobian' lists"):
+        drcore.sweep(jet, "ixx", [1.0e5], fields=[name])
+    with pytest.raises(InputError, match="did you mean 'd_damping_ratio_d_ixx'"):
+        drcore.evaluate_columns(
+            cols, "imperial", fields=["d_damping_ratio_d_ixxx"], jacobian=["ixx"]
+        )
+    with pytest.raises(InputError, match="Parameter 'jacobian'"):
+        drcore.evaluate_columns(cols, "imperial", jacobian=["chord"])

@@ -9,6 +9,7 @@ import httpx
 import pytest
 
 import drcore
+from drcore.physics.sensitivity import QUANTITIES
 from drcore.report.encoded import encode
 
 from .conftest import ClientFactory
@@ -364,3 +365,84 @@ async def test_a_scalar_column_broadcasts(client: httpx.AsyncClient, jet: dict[s
     )
     assert response.status_code == 200, response.text
     assert len(response.json()["columns"]["exact"]["damping_ratio"]) == 2
+
+
+_JACOBIAN = ["Cn_beta", "ixx", "airspeed"]
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "d_damping_ratio_d_ixx",
+        "d_damping_rate_per_s_d_Cn_beta",
+        "d_natural_frequency_rad_s_d_airspeed",
+    ],
+)
+async def test_fields_narrow_the_jacobian_to_one_column(
+    client: httpx.AsyncClient, jet: dict[str, Any], light: dict[str, Any], name: str
+) -> None:
+    """A d_<quantity>_d_<input> column named in ``fields`` is the one column of each method
+    that has one, its values those of the unnarrowed answer (bit for bit: one computation),
+    and those equal the sensitivity operation's (an independent route through drcore's
+    per-aircraft sensitivity)."""
+    body = {"columns": columns_of([jet, light]), "units": "imperial", "jacobian": _JACOBIAN}
+    whole = await batch(client, body)
+    narrow = await batch(client, {**body, "fields": [name]})
+    assert set(narrow) == {"columns", "row_errors"}
+    assert set(narrow["columns"]) == set(whole["columns"]) == {"exact", "traditional", "improved"}
+    assert narrow["columns"]["traditional"] == {}
+    quantity, _, parameter = name[2:].rpartition("_d_")
+    for method in ("exact", "improved"):
+        assert narrow["columns"][method] == {name: whole["columns"][method][name]}
+        for i, aircraft in enumerate((jet, light)):
+            sens = await client.post(
+                "/v1/dutch-roll/sensitivity", json={**aircraft, "parameters": [parameter]}
+            )
+            want = sens.json()["methods"][method][quantity][parameter]
+            assert narrow["columns"][method][name][i] == pytest.approx(want, rel=1e-12, abs=0)
+
+
+async def test_fields_naming_no_jacobian_column_keep_them_all(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    # The narrowing of the other columns leaves the jacobian whole, as before d_ names were
+    # accepted in fields (drcore.Client reads a jacobian so).
+    body = {"columns": columns_of([jet]), "units": "imperial", "jacobian": ["ixx"]}
+    got = await batch(client, {**body, "fields": ["damping_ratio", "d_damping_ratio_d_ixx"]})
+    assert list(got["columns"]["exact"]) == ["damping_ratio", "d_damping_ratio_d_ixx"]
+    got = await batch(client, {**body, "fields": ["damping_ratio"]})
+    assert list(got["columns"]["exact"]) == ["damping_ratio", *(f"d_{q}_d_ixx" for q in QUANTITIES)]
+
+
+@pytest.mark.parametrize(
+    ("fields", "jacobian", "loc", "said"),
+    [
+        (["d_damping_ratio_d_chord"], ["ixx"], ["body", "fields", 0], "d_damping_ratio_d_chord"),
+        (["damping_ratio", "d_zeta_d_ixx"], ["ixx"], ["body", "fields", 1], "d_zeta_d_ixx"),
+        (["d_damping_ratio_d_span"], ["ixx"], ["body", "fields"], "'jacobian' lists ixx"),
+        (["d_damping_ratio_d_ixx"], None, ["body", "fields"], "'jacobian' is not given"),
+    ],
+)
+async def test_an_unknown_or_unasked_jacobian_column_is_refused(
+    client: httpx.AsyncClient,
+    jet: dict[str, Any],
+    fields: list[str],
+    jacobian: list[str] | None,
+    loc: list[Any],
+    said: str,
+) -> None:
+    body: dict[str, Any] = {"columns": columns_of([jet]), "units": "imperial", "fields": fields}
+    if jacobian is not None:
+        body["jacobian"] = jacobian
+    problem = assert_problem(await client.post("/v1/dutch-roll/batch", json=body), 422)
+    assert locs(problem) == [loc]
+    assert said in problem["errors"][0]["msg"], problem
+
+
+async def test_a_jacobian_column_in_the_rows_form_is_refused(
+    client: httpx.AsyncClient, jet: dict[str, Any]
+) -> None:
+    body = {"aircraft": [jet], "fields": ["damping_ratio", "d_damping_ratio_d_ixx"]}
+    problem = assert_problem(await client.post("/v1/dutch-roll/batch", json=body), 422)
+    assert locs(problem) == [["body", "fields", 1]]
+    assert "'d_damping_ratio_d_ixx' is a column of the columnar form" in problem["errors"][0]["msg"]

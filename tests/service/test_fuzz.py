@@ -96,6 +96,9 @@ DOMAIN_RULES = (
     "within gain_range",
     "Parameter 'gain_range.1' must be",
     "'jacobian' adds columns to the exact and improved answers",
+    # A d_<quantity>_d_<input> in fields: only in the columnar form, with its input in jacobian.
+    "is a column of the columnar form's 'jacobian'",
+    "column of an input 'jacobian' lists",
     # The uncertainty request's distributions and correlation (drcore.uncertainty).
     "greater than low",
     "relative to a non-zero value",

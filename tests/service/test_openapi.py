@@ -10,6 +10,7 @@ import httpx
 import numpy as np
 import pytest
 
+import drcore
 from service.openapi import render_openapi
 
 pytestmark = pytest.mark.anyio
@@ -162,6 +163,47 @@ async def test_answers_by_method_have_a_property_per_method(served: dict[str, An
         assert components[owner]["properties"][field] == {
             "$ref": f"#/components/schemas/{target}"
         }, (owner, field)
+
+
+async def test_the_columns_state_every_jacobian_column_the_service_answers(
+    client: httpx.AsyncClient, served: dict[str, Any], jet: dict[str, Any], light: dict[str, Any]
+) -> None:
+    """Every d_<quantity>_d_<input> column: each quantity of drcore's sensitivities by each
+    input of the spec's SensitivityParameter enum is a property of the exact and improved
+    columns (and of no other method's), a name ``fields`` takes, and answered by the service
+    when ``jacobian`` lists every input."""
+    from drcore.physics.sensitivity import QUANTITIES
+
+    components = served["components"]["schemas"]
+    parameters = components["SensitivityParameter"]["enum"]
+    want = [f"d_{q}_d_{p}" for q in QUANTITIES for p in parameters]
+    assert len(want) == 4 * 18
+    assert components["JacobianColumn"]["enum"] == want
+    items = components["BatchRequest"]["properties"]["fields"]["items"]
+    assert items == {"anyOf": [{"$ref": f"#/components/schemas/{n}"}
+                               for n in ("FieldName", "JacobianColumn")]}  # fmt: skip
+    cols = {k: [v, w] for k, v in jet.items() for w in [light.get(k)]
+            if k not in ("name", "units", "derivatives")}  # fmt: skip
+    cols.update({k: [v, light["derivatives"][k]] for k, v in jet["derivatives"].items()})
+    body = {"columns": cols, "units": "imperial", "methods": list(drcore.METHODS)}
+    answer = await client.post("/v1/dutch-roll/batch", json={**body, "jacobian": parameters})
+    assert answer.status_code == 200, answer.text
+    got = answer.json()["columns"]
+    for method in drcore.METHODS:
+        properties = components[f"{method.capitalize()}Columns"]["properties"]
+        stated = [k for k in properties if k.startswith("d_")]
+        answered = [k for k in got[method] if k.startswith("d_")]
+        if method in ("exact", "improved"):
+            assert answered == want, method
+            assert sorted(stated) == sorted(want), method
+            for name in want:
+                assert properties[name]["type"] == "array", name
+                assert properties[name]["items"] == {
+                    "anyOf": [{"type": "number"}, {"type": "null"}]
+                }
+                assert all(isinstance(x, float) for x in got[method][name]), name
+        else:
+            assert answered == stated == [], method
 
 
 async def test_every_reference_resolves(served: dict[str, Any]) -> None:

@@ -24,14 +24,17 @@ from numpy.typing import NDArray
 from drcore.errors import InputError
 from drcore.kernel import Solution
 from drcore.outputs import METHODS, WARNING_CODES, Plan
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 from drcore.report.table import (
     COLUMN_GROUPS,
     HQ_COLUMNS,
     HQ_GROUP,
+    JACOBIAN_COLUMNS,
     Column,
     field_names,
     group_columns,
     hq_level_column,
+    jacobian_names,
 )
 
 __all__ = ["Layout", "by_identity", "columns", "layout", "narrow", "outputs"]
@@ -48,13 +51,21 @@ _BITS: NDArray[np.signedinteger[Any]] = np.arange(len(WARNING_CODES), dtype=_WOR
 (int16, while it holds the words, keeps the shifted copies small: 18 MB for a million rows)."""
 
 
-def _check_fields(fields: Iterable[str] | str) -> frozenset[str]:
+def _check_fields(fields: Iterable[str] | str, jacobian: tuple[str, ...]) -> frozenset[str]:
     if isinstance(fields, str):
         raise InputError("fields", "a list of field names", repr(fields)[:60])
     chosen = list(fields)
+    named = {c.name for c in _jacobian(jacobian)}
     for name in chosen:
-        if name not in _FIELD_NAMES:
-            close = difflib.get_close_matches(str(name), sorted(_FIELD_NAMES), n=1)
+        if name in _JACOBIAN_NAMES and name not in named:
+            listed = f"lists {', '.join(jacobian)}" if jacobian else "is not given"
+            expected = (
+                "a d_<quantity>_d_<input> column of an input 'jacobian' lists, in the columnar "
+                f"form ('jacobian' {listed})"
+            )
+            raise InputError("fields", expected, repr(name)[:60])
+        if name not in _FIELD_NAMES and name not in named:
+            close = difflib.get_close_matches(str(name), sorted(_FIELD_NAMES | named), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             got = repr(name)[:60] + hint
             raise InputError("fields", "a list of report fields, column names or groups", got)
@@ -64,28 +75,41 @@ def _check_fields(fields: Iterable[str] | str) -> frozenset[str]:
 
 
 def layout(
-    methods: Sequence[str], fields: Iterable[str] | str | None = None, with_hq: bool = False
+    methods: Sequence[str],
+    fields: Iterable[str] | str | None = None,
+    with_hq: bool = False,
+    jacobian: Sequence[str] = (),
 ) -> Layout:
     """The groups and columns of the answer for ``methods`` and ``fields`` (None: all).
 
     A column is kept when ``fields`` names it, its report field or its group. The errors against
     exact are columns only when exact is among the methods; ``other_modes`` only with exact or
     full. ``with_hq``: each method's ``hq_level`` and the ``handling_qualities`` group too.
+    ``jacobian`` (checked input names): exact's and improved's ``d_<quantity>_d_<input>`` for
+    each, last; ``fields`` narrows them to those it names, and keeps them all when it names
+    none of them (the columns they come with are then narrowed alone).
 
     The layout of a request shape is made once and shared: read it, do not change it.
     """
-    chosen = None if fields is None else _check_fields(fields)
-    return _layout(tuple(methods), chosen, with_hq)
+    params = tuple(jacobian)
+    chosen = None if fields is None else _check_fields(fields, params)
+    return _layout(tuple(methods), chosen, with_hq, params)
 
 
 @functools.lru_cache(maxsize=256)
-def _layout(methods: tuple[str, ...], chosen: frozenset[str] | None, with_hq: bool) -> Layout:
+def _layout(
+    methods: tuple[str, ...],
+    chosen: frozenset[str] | None,
+    with_hq: bool,
+    jacobian: tuple[str, ...],
+) -> Layout:
     # One layout object per request shape, shared (callers read it): the kernel's plan and
     # outputs() are then found by its identity.
     out: Layout = {}
     groups = [*methods, *(g for g in COLUMN_GROUPS if g != "other_modes" or _other(methods))]
     if with_hq:
         groups.append(HQ_GROUP)
+    some = None if chosen is None or chosen.isdisjoint(_JACOBIAN_NAMES) else chosen
     for g in groups:
         cols = []
         members = HQ_COLUMNS if g == HQ_GROUP else group_columns(g)
@@ -96,9 +120,25 @@ def _layout(methods: tuple[str, ...], chosen: frozenset[str] | None, with_hq: bo
                 continue
             if chosen is None or not chosen.isdisjoint((c.name, c.field, g)):
                 cols.append(c)
+        if g in JACOBIAN_COLUMNS:
+            cols += [c for c in _jacobian(jacobian, g) if some is None or c.name in some]
         if g in METHODS or cols:
             out[g] = tuple(cols)
     return out
+
+
+_JACOBIAN_NAMES = frozenset(jacobian_names())
+
+
+def _jacobian(parameters: tuple[str, ...], method: str = "exact") -> tuple[Column, ...]:
+    """``method``'s columns of d quantity / d input for the inputs ``parameters``: by quantity,
+    then by input in the order given."""
+    return tuple(_BY_DERIVATIVE[method, q, p] for q in SENSITIVITY_QUANTITIES for p in parameters)
+
+
+_BY_DERIVATIVE = {
+    (m, *c.output.split(".")[2:]): c for m, cols in JACOBIAN_COLUMNS.items() for c in cols
+}
 
 
 def _other(methods: Sequence[str]) -> bool:

@@ -17,15 +17,18 @@ from dataclasses import dataclass
 from typing import Any
 
 from drcore.input_table import COMBINATIONS, INPUTS, PER_DEGREE, RAW, by_name
-from drcore.outputs import APPROXIMATIONS, METHODS, WARNING_CODES
+from drcore.outputs import APPROXIMATIONS, METHODS, SENSITIVE, WARNING_CODES, jacobian_columns
 from drcore.physics import improved, plausibility, traditional
 from drcore.physics.modes import STATES
+from drcore.physics.sensitivity import PARAMETERS as SENSITIVITY_PARAMETERS
+from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
 
 __all__ = [
     "COLUMN_GROUPS",
     "EIGEN_PARTS",
     "HQ_OTHER_MODES",
     "HQ_REQUIREMENTS",
+    "JACOBIAN_COLUMNS",
     "METHOD_COLUMNS",
     "MODE_FIELDS",
     "OTHER_MODE_COLUMNS",
@@ -40,6 +43,7 @@ __all__ = [
     "Field",
     "field_names",
     "group_columns",
+    "jacobian_names",
     "mode_fields",
     "plausibility_warnings",
     "warning_message",
@@ -496,3 +500,33 @@ def field_names() -> tuple[str, ...]:
     for c in (*HQ_COLUMNS, hq_level_column(METHODS[0])):
         names[c.field] = names[c.name] = None
     return tuple(names)
+
+
+def _jacobian_column(method: str, quantity: str, parameter: str) -> Column:
+    field = next(f for f in MODE_FIELDS if f.key == quantity)
+    spec = by_name(parameter)
+    per = spec.units[0] if spec.units[0] == spec.units[1] else " or ".join(spec.units)
+    per = f"({per})" if " or " in per else per
+    unit = f"{field.unit or '1'} per {per}" if per else field.unit
+    name = jacobian_columns(quantity, parameter)
+    symbol = field.meaning.split(" = ")[0]  # sigma, omega_d, omega_n, zeta
+    meaning = (f"With `jacobian` listing {parameter}: d {symbol} / d {spec.symbol}, the "
+               "method's partial derivative (SPEC section 9).")  # fmt: skip
+    return Column(name, "float", unit, meaning, f"{method}.d.{quantity}.{parameter}", name)
+
+
+JACOBIAN_COLUMNS: dict[str, tuple[Column, ...]] = {
+    m: tuple(
+        _jacobian_column(m, q, p) for q in SENSITIVITY_QUANTITIES for p in SENSITIVITY_PARAMETERS
+    )
+    for m in SENSITIVE
+}
+"""The columns the columnar answer's ``jacobian`` adds to each method that has sensitivities
+(exact, improved): ``d_<quantity>_d_<input>`` for each quantity and each input it lists, in
+this order; ``fields`` selects one by its name (its field is its name)."""
+
+
+def jacobian_names() -> tuple[str, ...]:
+    """Every ``d_<quantity>_d_<input>`` column name, which ``fields`` also accepts in the
+    columnar form when ``jacobian`` lists the input."""
+    return tuple(c.name for c in JACOBIAN_COLUMNS[SENSITIVE[0]])
