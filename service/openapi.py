@@ -112,9 +112,69 @@ def build_openapi(app: FastAPI) -> dict[str, Any]:
             _add(components, key, sub)
         _add(components, name, schema)
     document["components"]["schemas"] = dict(sorted(components.items()))
+    _aircraft_bodies(document)
     _rename(document, _RENAMES)
     app.openapi_schema = document
     return document
+
+
+_HQ = "handling_qualities"
+_AIRCRAFT_BODY = (
+    "The request; or an Aircraft alone, as GET /v1/examples/{id} answers it (every option at "
+    "its default), so that a generated client posts the example's model as it is."
+)
+
+
+def _aircraft_bodies(document: dict[str, Any]) -> None:
+    """Each body that an Aircraft alone is (every option at its default) stated as ``anyOf``
+    the request and ``Aircraft``, so that a generated client takes the example's ``Aircraft``
+    where it takes the request: generators make a class of each component, nominal in Python,
+    and openapi-python-client merges an ``allOf`` into a class of its own rather than one
+    deriving from Aircraft (so ``allOf`` would not do). The bodies are found from the schemas,
+    not listed: see :func:`_as_aircraft`."""
+    components = document["components"]["schemas"]
+    for item in document["paths"].values():
+        for operation in item.values():
+            content = operation.get("requestBody", {}).get("content", {}).get("application/json")
+            if content is None or "$ref" not in content["schema"]:
+                continue
+            name = content["schema"]["$ref"].rpartition("/")[2]
+            extra = _as_aircraft(components, name)
+            if extra is not None:
+                content["schema"] = {
+                    "anyOf": [{"$ref": _REF.format(model=name)},
+                              {"$ref": _REF.format(model="Aircraft")}],
+                    **extra,
+                }  # fmt: skip
+                operation["requestBody"]["description"] = _AIRCRAFT_BODY
+
+
+def _as_aircraft(components: dict[str, Any], name: str) -> dict[str, Any] | None:
+    """What an Aircraft must also be to be a body of the request ``name`` (``{}``: nothing),
+    or None where no Aircraft is one: the request has the Aircraft's rules and properties (but
+    for ``handling_qualities``) and requires nothing more than it does; an Aircraft's
+    ``handling_qualities`` then is refused where the request has none (``not`` required), and
+    required and not null where the request requires it."""
+    aircraft, request = components["Aircraft"], components[name]
+    if name == "Aircraft" or request.get("type") != "object":
+        return None
+    if request.get("additionalProperties") is not False or request.get("allOf") != aircraft.get(
+        "allOf"
+    ):
+        return None
+    mine, theirs = aircraft["properties"], request["properties"]
+    if any(theirs.get(k) != v for k, v in mine.items() if k != _HQ):
+        return None
+    if not set(request.get("required", ())) <= {*aircraft["required"], _HQ}:
+        return None
+    if _HQ not in theirs:
+        return {"not": {"required": [_HQ]}}
+    if theirs[_HQ] == mine[_HQ]:
+        return {}
+    given = {k: v for k, v in theirs[_HQ].items() if k != "description"}
+    if _HQ in request.get("required", ()) and mine[_HQ].get("anyOf") == [given, {"type": "null"}]:
+        return {"required": [_HQ], "not": {"properties": {_HQ: {"type": "null"}}}}
+    return None
 
 
 # Components whose Python type cannot carry the name: the echoed inertias are drcore's

@@ -173,6 +173,9 @@ def _every_operation() -> dict[str, Any]:
         "metrics": True,
         "examples": list(drcore.examples()),
         "single_exact_damping_ratio": exact["damping_ratio"],
+        "example_as_is_exact_damping_ratio": drcore.evaluate(jet)["methods"]["exact"][
+            "damping_ratio"
+        ],
         "rows": 2,
         "columns_exact_damping_ratio": [exact["damping_ratio"]] * 2,
         "sweep_exact_frequency": sweep["natural_frequency_rad_s"],

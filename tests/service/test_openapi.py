@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import drcore
+from drcore.examples import CONTROL_DERIVATIVES
 from service.openapi import render_openapi
 
 pytestmark = pytest.mark.anyio
@@ -78,7 +79,7 @@ async def test_request_bodies_are_described(served: dict[str, Any], jet: dict[st
     }
     for path, component in bodies.items():
         content = served["paths"][path]["post"]["requestBody"]["content"]["application/json"]
-        assert content["schema"] == {"$ref": f"#/components/schemas/{component}"}
+        assert _body_component(content["schema"]) == component
         assert component in components
         assert content["examples"]
     single = served["paths"]["/v1/dutch-roll"]["post"]["requestBody"]["content"]
@@ -87,6 +88,75 @@ async def test_request_bodies_are_described(served: dict[str, Any], jet: dict[st
     required = components["Aircraft"]["required"]
     assert {"units", "wing_area", "span", "ixx", "izz", "airspeed", "derivatives"} <= set(required)
     assert components["Aircraft"]["additionalProperties"] is False
+
+
+def _body_component(schema: dict[str, Any]) -> str:
+    """The request component of a body's schema: its ``$ref``, or the first of its ``anyOf``
+    where an Aircraft alone is a body too."""
+    ref = schema["$ref"] if "$ref" in schema else schema["anyOf"][0]["$ref"]
+    return str(ref).rpartition("/")[2]
+
+
+_LEVELS = {"class": "IV", "category": "A"}
+# Each operation of one aircraft: (body component, whether an Aircraft alone is a body: with
+# Levels (handling_qualities), without them); None: never (the operation needs an option).
+AIRCRAFT_BODIES = {
+    "/v1/dutch-roll": ("DutchRollRequest", True, True),
+    "/v1/dutch-roll/zeta-omega/svg": ("DutchRollRequest", True, True),
+    "/v1/dutch-roll/sensitivity": ("SensitivityRequest", False, True),
+    "/v1/dutch-roll/mode-shape": ("ModeShapeRequest", False, True),
+    "/v1/dutch-roll/mode-shape/svg": ("ModeShapeRequest", False, True),
+    "/v1/dutch-roll/response": ("ResponseRequest", False, True),
+    "/v1/dutch-roll/response/svg": ("ResponseRequest", False, True),
+    "/v1/dutch-roll/transfer-functions": ("TransferFunctionsRequest", True, True),
+    "/v1/dutch-roll/transfer-functions/svg": ("TransferFunctionsRequest", True, True),
+    "/v1/dutch-roll/requirements": ("RequirementsRequest", True, False),
+    "/v1/dutch-roll/yaw-damper": ("YawDamperRequest", None, None),  # gain or target
+    "/v1/dutch-roll/yaw-damper/svg": ("YawDamperRequest", None, None),
+    "/v1/dutch-roll/uncertainty": ("UncertaintyRequest", None, None),  # the uncertain inputs
+}
+
+
+@pytest.mark.parametrize("path", list(AIRCRAFT_BODIES))
+async def test_an_example_aircraft_is_a_body_wherever_it_is_a_valid_request(
+    client: httpx.AsyncClient, served: dict[str, Any], path: str
+) -> None:
+    """Where an Aircraft alone (what GET /v1/examples/{id} answers) is a valid request, the
+    body is ``anyOf`` the request and ``Aircraft`` (a generated client then takes the
+    example's model as it is), and the schema's verdict on the example, with and without
+    Levels, is the service's: 200 where it is valid, 422 where not."""
+    import jsonschema
+    from referencing import Registry, Resource
+    from referencing.jsonschema import DRAFT202012
+
+    component, with_levels, without = AIRCRAFT_BODIES[path]
+    body = served["paths"][path]["post"]["requestBody"]
+    schema = body["content"]["application/json"]["schema"]
+    assert _body_component(schema) == component
+    aircraft = {"$ref": "#/components/schemas/Aircraft"}
+    assert (schema.get("anyOf", [None])[1:] == [aircraft]) is bool(with_levels or without)
+    if without is None:
+        assert schema == {"$ref": f"#/components/schemas/{component}"}
+    else:
+        assert "GET /v1/examples/{id}" in body["description"]
+    example = (await client.get("/v1/examples/light-airplane")).json()
+    if path.startswith("/v1/dutch-roll/transfer-functions"):  # they need a control
+        example["derivatives"] |= CONTROL_DERIVATIVES["light-airplane"]
+    registry = Registry().with_resource(
+        "urn:drcore", Resource.from_contents(served, default_specification=DRAFT202012)
+    )
+    pointer = "/".join(
+        p.replace("~", "~0").replace("/", "~1")
+        for p in ("paths", path, "post", "requestBody", "content", "application/json")
+    )
+    validator = jsonschema.Draft202012Validator(
+        {"$ref": f"urn:drcore#/{pointer}/schema"}, registry=registry
+    )
+    for aircraft_, valid in ((example, without), ({**example, "handling_qualities": _LEVELS},
+                             with_levels)):  # fmt: skip
+        assert validator.is_valid(aircraft_) is bool(valid), (path, valid)
+        response = await client.post(path, json=aircraft_)
+        assert response.status_code == (200 if valid else 422), (path, response.text)
 
 
 def _refs(node: Any) -> set[str]:
@@ -236,7 +306,7 @@ async def test_each_answer_has_one_content_type(served: dict[str, Any]) -> None:
             op = served["paths"][at]["post"]
             assert list(op["responses"]["200"]["content"]) == [media], at
             body = op["requestBody"]["content"]["application/json"]["schema"]
-            assert body == {"$ref": f"#/components/schemas/{component}"}, at
+            assert _body_component(body) == component, at
             # the negotiation's ?format= is not advertised (the sweep chart's ?y= is its own)
             assert "format" not in {p["name"] for p in op.get("parameters", [])}, at
         svg = served["paths"][f"{path}/svg"]["post"]["responses"]["200"]["content"]

@@ -138,8 +138,12 @@ async def test_the_operations_are_in_the_contract(client: httpx.AsyncClient) -> 
     svg = doc["paths"][SVG]["post"]
     assert set(svg["responses"]["200"]["content"]) == {"image/svg+xml"}
     for op in (tf, svg):
-        ref = op["requestBody"]["content"]["application/json"]["schema"]["$ref"]
-        assert ref.endswith("/TransferFunctionsRequest")
+        # the request, or an Aircraft alone (tests/service/test_openapi.py)
+        schema = op["requestBody"]["content"]["application/json"]["schema"]
+        assert [r["$ref"].rpartition("/")[2] for r in schema["anyOf"]] == [
+            "TransferFunctionsRequest",
+            "Aircraft",
+        ]
         for name, example in op["requestBody"]["content"]["application/json"]["examples"].items():
             path = SVG if op is svg else TF
             response = await client.post(path, json=example["value"])

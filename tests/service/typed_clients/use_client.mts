@@ -30,6 +30,10 @@ async function main(base: string): Promise<Record<string, unknown>> {
   });
   out.single_exact_damping_ratio = single.data?.methods.exact?.damping_ratio;
 
+  // The example posted as it is (every option at its default).
+  const asIs = await client.POST("/v1/dutch-roll", { body: jet });
+  out.example_as_is_exact_damping_ratio = asIs.data?.methods.exact?.damping_ratio;
+
   const rows = await client.POST("/v1/dutch-roll/batch", {
     body: { aircraft: [jet, jet], methods: ["exact"] },
   });

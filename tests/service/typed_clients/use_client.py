@@ -34,7 +34,6 @@ from drcore_api.models import (
     ModeShapeRequest,
     Readiness,
     ResponseRequest,
-    SensitivityRequest,
     SensitivityResult,
     SweepRequest,
     SweepResult,
@@ -70,6 +69,14 @@ def main(base: str) -> dict[str, object]:
         assert not isinstance(exact, Unset)
         out["single_exact_damping_ratio"] = exact.damping_ratio
 
+        # The example's Aircraft posted as it is (every option at its default): the body of
+        # each operation an Aircraft alone is a request of is the request or an Aircraft.
+        as_is = evaluate_dutch_roll.sync(client=client, body=jet)
+        assert isinstance(as_is, DutchRollReport)
+        as_is_exact = as_is.methods.exact
+        assert not isinstance(as_is_exact, Unset)
+        out["example_as_is_exact_damping_ratio"] = as_is_exact.damping_ratio
+
         rows = evaluate_dutch_roll_batch.sync(
             client=client, body=BatchRequest(aircraft=[jet, jet], methods=[Method.EXACT])
         )
@@ -98,9 +105,7 @@ def main(base: str) -> dict[str, object]:
         assert not isinstance(series, Unset)
         out["sweep_exact_frequency"] = series.natural_frequency_rad_s
 
-        sens = dutch_roll_sensitivity.sync(
-            client=client, body=SensitivityRequest.from_dict(jet.to_dict())
-        )
+        sens = dutch_roll_sensitivity.sync(client=client, body=jet)
         assert isinstance(sens, SensitivityResult)
         out["sensitivity_parameters"] = sens.parameters
         by_input = sens.methods.exact
@@ -108,8 +113,10 @@ def main(base: str) -> dict[str, object]:
         out["sensitivity_exact_damping_ratio_ixx"] = by_input.damping_ratio.ixx
 
         shape = dutch_roll_mode_shape.sync(
-            client=client, body=ModeShapeRequest.from_dict(jet.to_dict())
+            client=client, body=ModeShapeRequest.from_dict({**jet.to_dict(), "method": "exact"})
         )
+        assert isinstance(shape, ModeShape)
+        shape = dutch_roll_mode_shape.sync(client=client, body=jet)
         assert isinstance(shape, ModeShape)
         out["mode_shape_method"] = shape.method
 
