@@ -342,6 +342,8 @@ def evaluate_columns(
 
         if handling_qualities is not None:
             raise InputError("handling_qualities", "not given with dask columns", "it")
+        if jacobian is not None:  # refused, not ignored
+            raise InputError("jacobian", "not given with dask columns", "it")
         if errors != "raise":
             raise InputError("errors", "'raise' for dask columns", repr(errors)[:60])
         return dask.evaluate_columns(columns, units, methods, nulls=nulls, fields=fields)

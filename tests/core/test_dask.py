@@ -146,3 +146,6 @@ def test_fields_narrow_the_dask_columns_too() -> None:
     assert_computes_to_the_library(computed, want)
     with pytest.raises(drcore.InputError, match="'errors'"):
         drcore.evaluate_columns(lazy, "imperial", errors="collect")
+    # the jacobian is not computed by chunk: refused rather than left out
+    with pytest.raises(drcore.InputError, match="'jacobian' must be not given with dask"):
+        drcore.evaluate_columns(lazy, "imperial", jacobian=["ixx"])

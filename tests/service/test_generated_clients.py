@@ -178,6 +178,9 @@ def _every_operation() -> dict[str, Any]:
         ],
         "rows": 2,
         "columns_exact_damping_ratio": [exact["damping_ratio"]] * 2,
+        "columns_exact_d_damping_ratio_d_ixx": drcore.evaluate_columns(
+            _columns([jet, jet]), jacobian=["ixx"], fields=["d_damping_ratio_d_ixx"]
+        )["exact"]["d_damping_ratio_d_ixx"].tolist(),
         "sweep_exact_frequency": sweep["natural_frequency_rad_s"],
         "sensitivity_parameters": drcore.sensitivity(jet)["parameters"],
         "sensitivity_exact_damping_ratio_ixx": drcore.sensitivity(jet)["methods"]["exact"][

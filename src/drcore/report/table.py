@@ -528,5 +528,12 @@ this order; ``fields`` selects one by its name (its field is its name)."""
 
 def jacobian_names() -> tuple[str, ...]:
     """Every ``d_<quantity>_d_<input>`` column name, which ``fields`` also accepts in the
-    columnar form when ``jacobian`` lists the input."""
+    columnar form when ``jacobian`` lists the input.
+
+    Examples
+    --------
+    >>> names = jacobian_names()
+    >>> len(names), names[0], "d_damping_ratio_d_Cn_rbar" in names
+    (72, 'd_damping_rate_per_s_d_CY_beta', True)
+    """
     return tuple(c.name for c in JACOBIAN_COLUMNS[SENSITIVE[0]])

@@ -45,6 +45,14 @@ async function main(base: string): Promise<Record<string, unknown>> {
   out.columns_exact_damping_ratio =
     cols.data !== undefined && "columns" in cols.data ? cols.data.columns.exact?.damping_ratio : null;
 
+  const grads = await client.POST("/v1/dutch-roll/batch", {
+    body: { columns, units: "imperial", jacobian: ["ixx"], fields: ["d_damping_ratio_d_ixx"] },
+  });
+  out.columns_exact_d_damping_ratio_d_ixx =
+    grads.data !== undefined && "columns" in grads.data
+      ? grads.data.columns.exact?.d_damping_ratio_d_ixx
+      : null;
+
   const sweep = await client.POST("/v1/dutch-roll/sweep", {
     body: { aircraft: jet, parameter: "ixx", values: [115000.0, 230000.0] },
   });

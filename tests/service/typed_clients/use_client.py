@@ -94,6 +94,15 @@ def main(base: str) -> dict[str, object]:
         assert not isinstance(exact_columns, Unset)
         out["columns_exact_damping_ratio"] = exact_columns.damping_ratio
 
+        # A jacobian column alone: a typed property of the method's columns.
+        body = {"columns": columns, "units": units, "jacobian": ["ixx"],
+                "fields": ["d_damping_ratio_d_ixx"]}  # fmt: skip
+        grads = evaluate_dutch_roll_batch.sync(client=client, body=BatchRequest.from_dict(body))
+        assert isinstance(grads, ColumnsResponse)
+        exact_grads = grads.columns.exact
+        assert not isinstance(exact_grads, Unset)
+        out["columns_exact_d_damping_ratio_d_ixx"] = exact_grads.d_damping_ratio_d_ixx
+
         sweep = sweep_dutch_roll.sync(
             client=client,
             body=SweepRequest.from_dict(
