@@ -462,6 +462,10 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
                 {"jacobian": ["Cn_beta", "ixx"], "handling_qualities": HQ},
             ),
             (
+                (cols, "imperial", ["exact", "improved"]),
+                {"jacobian": ["Cn_beta", "ixx"], "fields": ["d_damping_ratio_d_ixx", "R_Ds"]},
+            ),
+            (
                 (cols, np.where(np.arange(9) % 2 == 0, "imperial", "si"), "exact"),
                 {"masked": False, "fields": ["eigenvalue", "damping_ratio", "oscillatory"]},
             ),
