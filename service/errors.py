@@ -219,9 +219,10 @@ def _listed(raw: Sequence[Any], prefix: Loc) -> dict[str, Any]:
 
 
 _FLEET_OPTIONS = frozenset(("gain", "target", "washout_s", "gain_range", "model", "locus_points",
-                            "outputs", "inputs"))  # fmt: skip
-"""The options of the yaw damper's and the transfer functions' columns beside the columns (no
-column has these names)."""
+                            "outputs", "inputs", "uncertain", "correlation", "samples", "seed",
+                            "modes"))  # fmt: skip
+"""The options of the yaw damper's, the transfer functions' and the uncertainty's columns beside
+the columns (no column has these names)."""
 
 
 def input_error_loc(exc: InputError, shape: InputShape = "aircraft") -> list[str | int]:

@@ -76,6 +76,8 @@ _BOUNDED_ROUTES = (
     "/v1/dutch-roll/sweep",
     "/v1/dutch-roll/sweep/svg",
     requirements.PATH,
+    uncertainty.PATH,
+    uncertainty.COLUMNS_PATH,
 )
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(

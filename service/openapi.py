@@ -38,6 +38,7 @@ _COMPONENTS: dict[str, Any] = {
     "ModeShapeRequest": schemas.ModeShapeRequest,
     "ResponseRequest": schemas.ResponseRequest,
     "UncertaintyRequest": schemas.UncertaintyRequest,
+    "UncertaintyColumnsRequest": schemas.UncertaintyColumnsRequest,
     "TransferFunctionsRequest": schemas.TransferFunctionsRequest,
     "TransferFunctionsColumnsRequest": schemas.TransferFunctionsColumnsRequest,
     "YawDamperRequest": schemas.YawDamperRequest,

@@ -94,13 +94,23 @@ from service.schemas.responses import (
     TransferFunctionsColumnsResult as TransferFunctionsColumnsResult,
 )
 from service.schemas.uncertainty import Distribution as Distribution
+from service.schemas.uncertainty import DistributionKind as DistributionKind
 from service.schemas.uncertainty import FirstOrder as FirstOrder
+from service.schemas.uncertainty import FirstOrderColumns as FirstOrderColumns
 from service.schemas.uncertainty import LevelIntervals as LevelIntervals
+from service.schemas.uncertainty import LevelIntervalsColumns as LevelIntervalsColumns
 from service.schemas.uncertainty import LevelProbabilities as LevelProbabilities
+from service.schemas.uncertainty import LevelProbabilitiesColumns as LevelProbabilitiesColumns
 from service.schemas.uncertainty import ModeUncertainty as ModeUncertainty
+from service.schemas.uncertainty import ModeUncertaintyColumns as ModeUncertaintyColumns
 from service.schemas.uncertainty import QuantityStatistics as QuantityStatistics
+from service.schemas.uncertainty import QuantityStatisticsColumns as QuantityStatisticsColumns
 from service.schemas.uncertainty import UncertainInput as UncertainInput
+from service.schemas.uncertainty import UncertaintyColumnsRequest as UncertaintyColumnsRequest
+from service.schemas.uncertainty import UncertaintyColumnsResult as UncertaintyColumnsResult
 from service.schemas.uncertainty import UncertaintyMethod as UncertaintyMethod
+from service.schemas.uncertainty import UncertaintyMethodColumns as UncertaintyMethodColumns
+from service.schemas.uncertainty import UncertaintyMode as UncertaintyMode
 from service.schemas.uncertainty import UncertaintyRequest as UncertaintyRequest
 from service.schemas.uncertainty import UncertaintyResult as UncertaintyResult
 from service.schemas.uncertainty import UncertaintyWarning as UncertaintyWarning
@@ -133,6 +143,7 @@ __all__ = [
     "CoupledMode",
     "Derivatives",
     "Distribution",
+    "DistributionKind",
     "DutchRollLevel",
     "DutchRollReport",
     "DutchRollRequest",
@@ -142,6 +153,7 @@ __all__ = [
     "Example",
     "ExampleList",
     "FirstOrder",
+    "FirstOrderColumns",
     "FreeResponse",
     "FullColumns",
     "HQRequirement",
@@ -152,13 +164,16 @@ __all__ = [
     "InertiaAxes",
     "InertiaAxesChoice",
     "LevelIntervals",
+    "LevelIntervalsColumns",
     "LevelProbabilities",
+    "LevelProbabilitiesColumns",
     "MethodBoundaries",
     "MethodColumns",
     "ModeResult",
     "ModeShape",
     "ModeShapeRequest",
     "ModeUncertainty",
+    "ModeUncertaintyColumns",
     "NeutralModes",
     "OtherMode",
     "OtherModeColumns",
@@ -170,6 +185,7 @@ __all__ = [
     "Problem",
     "ProblemError",
     "QuantityStatistics",
+    "QuantityStatisticsColumns",
     "RatioColumns",
     "Ratios",
     "Readiness",
@@ -204,7 +220,11 @@ __all__ = [
     "TransferFunctionsColumnsResult",
     "TransferFunctionsRequest",
     "UncertainInput",
+    "UncertaintyColumnsRequest",
+    "UncertaintyColumnsResult",
     "UncertaintyMethod",
+    "UncertaintyMethodColumns",
+    "UncertaintyMode",
     "UncertaintyRequest",
     "UncertaintyResult",
     "UncertaintyWarning",

@@ -75,6 +75,7 @@ from drcore.evaluate import _check_parameters, _check_sensitive
 from drcore.inputs import Aircraft
 from drcore.outputs import DEFAULT_METHODS, SENSITIVE, WARNING_CODES, jacobian_columns
 from drcore.physics.sensitivity import QUANTITIES as SENSITIVITY_QUANTITIES
+from drcore.uncertainty import invalid_samples_warnings
 from drcore.yaw_damper import DEFAULT_GAIN_RANGE, GAIN_MAX
 
 try:
@@ -91,6 +92,7 @@ except ImportError:  # pragma: no cover - installed without the client extra
 __all__ = [
     "DEFAULT_COOLDOWN_S",
     "DEFAULT_MAX_BATCH_ITEMS",
+    "DEFAULT_MAX_SAMPLES",
     "AsyncClient",
     "Client",
     "ProblemError",
@@ -99,6 +101,9 @@ __all__ = [
 
 DEFAULT_MAX_BATCH_ITEMS = 10_000
 """The server's default item limit per batch (``DRCORE_MAX_BATCH_ITEMS``)."""
+DEFAULT_MAX_SAMPLES = 1_000_000
+"""The server's default Monte Carlo samples per request (``DRCORE_MAX_SAMPLES``): a fleet's
+uncertainty is sent in requests of at most this many designs times samples."""
 DEFAULT_COOLDOWN_S = 30.0
 """Seconds a base URL that refused a connection is passed over (while another is not)."""
 
@@ -111,7 +116,10 @@ _CONTROL_COLUMNS = {"aileron": ("CY_da", "Cl_da", "Cn_da"), "rudder": ("CY_dr", 
 _EXAMPLES = "/v1/examples"
 _SVG = "image/svg+xml"
 _UNCERTAINTY = f"{_PREFIX}/uncertainty"
+_UNCERTAINTY_COLUMNS = f"{_PREFIX}/uncertainty/columns"
 _LIMIT = re.compile(r"at most (\d+) aircraft")
+_SAMPLES_LIMIT = re.compile(r"at most (\d+) samples in all")
+_AT_INDEX = re.compile(r" at index (\d+) instead\.")
 _RETRIED_STATUS = frozenset((502, 503, 504))
 _RETRIED = (httpx.NetworkError, httpx.TimeoutException, httpx.RemoteProtocolError)
 _REFUSED = (httpx.ConnectError, httpx.ConnectTimeout)
@@ -249,6 +257,25 @@ def _relocated(problem: Mapping[str, Any], at: int, local: int, whole: int) -> d
     out = {**problem, "errors": errors}
     if isinstance(out.get("detail"), str):
         out["detail"] = out["detail"].replace(said, says)
+    return out
+
+
+def _of_row(problem: Mapping[str, Any], row: int) -> dict[str, Any]:
+    """A one-row request's problem of a column (``loc`` ``["body", "columns", name]``) as the
+    whole fleet's row ``row``'s: the row appended to the loc, "at index" to the messages."""
+    says = f" at index {row} instead."
+    errors = []
+    for e in problem.get("errors") or []:
+        e = dict(e)
+        loc = list(e.get("loc") or [])
+        if loc[:2] == ["body", "columns"] and len(loc) == 3:
+            e["loc"] = [*loc, row]
+        if isinstance(e.get("msg"), str) and e["msg"].endswith(" instead."):
+            e["msg"] = e["msg"].removesuffix(" instead.") + says
+        errors.append(e)
+    out = {**problem, "errors": errors}
+    if isinstance(out.get("detail"), str) and out["detail"].endswith(" instead."):
+        out["detail"] = out["detail"].removesuffix(" instead.") + says
     return out
 
 
@@ -442,6 +469,63 @@ def _decode_fleet(name: str, value: Any) -> Any:
     return np.array(value, dtype=np.float64)
 
 
+def _per_design(key: str, value: Any) -> Any:
+    """A fleet's uncertainty answer as the library's: each figure's list of one entry per
+    design a numpy array (NaN where null; the counts, ``samples``, int64; the intervals'
+    pairs (designs, 2)); the names, the set names and None as they are."""
+    if isinstance(value, Mapping):
+        return {k: _per_design(k, v) for k, v in value.items()}
+    if not isinstance(value, list) or any(isinstance(v, str) for v in value):
+        return value
+    if key in ("samples", "invalid_samples"):
+        return np.array(value, dtype=np.int64)
+    if value and isinstance(value[0], list):
+        return np.array([[np.nan if x is None else x for x in v] for v in value], np.float64)
+    return np.array([np.nan if x is None else x for x in value], dtype=np.float64)
+
+
+def _scatter_designs(parts: list[Any], places: list[NDArray[np.intp]], n: int) -> Any:
+    """The requests' per-design figures (``parts``, of the rows ``places``) as one answer's,
+    in the fleet's row order."""
+    first = parts[0]
+    if isinstance(first, dict):
+        return {k: _scatter_designs([p[k] for p in parts], places, n) for k in first}
+    if isinstance(first, np.ndarray):
+        out = np.empty((n, *first.shape[1:]), dtype=first.dtype)
+        for part, at in zip(parts, places, strict=True):
+            out[at] = part
+        return out
+    if isinstance(first, list):  # the requirement sets' names
+        names: list[Any] = [None] * n
+        for part, at in zip(parts, places, strict=True):
+            for j, r in enumerate(at.tolist()):
+                names[r] = part[j]
+        return names
+    return first  # the same in every request: a distribution's name, a None
+
+
+_FLEET_WIDE = ("samples", "seed", "correlation", "interval", "quantiles")
+"""The keys of a fleet's uncertainty answer that are not per design."""
+
+
+def _join_uncertainty(
+    answers: list[Any], places: list[NDArray[np.intp]], n: int, samples: int
+) -> dict[str, Any]:
+    """The answers of a fleet's uncertainty requests as :func:`drcore.uncertainty`'s with
+    ``units``: the same keys in order, each per-design figure an array over the whole fleet."""
+    out: dict[str, Any] = {}
+    for key, value in answers[0].items():
+        if key in _FLEET_WIDE:
+            out[key] = value
+        elif key == "warnings":
+            out[key] = []
+        else:
+            parts = [_per_design(key, a[key]) for a in answers]
+            out[key] = _scatter_designs(parts, places, n)
+    out["warnings"] = invalid_samples_warnings(out["invalid_samples"], samples, False)
+    return out
+
+
 # --- plans: what a call sends, and how its answers become the library's result ------------------
 
 
@@ -458,6 +542,13 @@ class _Plan(Generic[T]):
     sizes: list[int] = field(default_factory=list)
     """The aircraft of each request, for a progress bar (one each when empty)."""
     accept: str = "application/json"
+    relocate: Callable[[int, ProblemError], ProblemError] | None = None
+    """A request's problem (and its position) as the whole call's: a bad row of a split
+    fleet named at its place in the whole fleet."""
+
+
+def _located(plan: _Plan[Any], i: int, exc: ProblemError) -> ProblemError:
+    return exc if plan.relocate is None else plan.relocate(i, exc)
 
 
 def _checked(plan: _Plan[Any], i: int, answer: Any) -> Any:
@@ -517,6 +608,9 @@ class _Base:
         self.backoff = float(backoff)
         self.max_backoff = float(max_backoff)
         self.max_batch_items = int(max_batch_items)
+        self.max_samples = DEFAULT_MAX_SAMPLES
+        """Designs times samples per uncertainty request: lowered by a 413 naming the
+        server's smaller ``DRCORE_MAX_SAMPLES``."""
         self.concurrency = max(1, int(concurrency))
         self.cooldown = float(cooldown)
         self._timeout = timeout
@@ -569,7 +663,12 @@ class _Base:
         return _loads(response.content) if _is_json(response) else response.text
 
     def _shrink(self, exc: ProblemError) -> bool:
-        """Lower the item limit to a 413's (``at most N aircraft``); whether it did."""
+        """Lower the item limit to a 413's (``at most N aircraft``), or the samples' (``at
+        most N samples in all``); whether it did."""
+        samples = _SAMPLES_LIMIT.search(exc.detail) if exc.status == 413 else None
+        if samples is not None and 0 < int(samples.group(1)) < self.max_samples:
+            self.max_samples = int(samples.group(1))
+            return True
         found = _LIMIT.search(exc.detail) if exc.status == 413 else None
         if found is None or not 0 < int(found.group(1)) < self.max_batch_items:
             return False
@@ -620,9 +719,10 @@ class _Base:
         modes: Iterable[str] | str | None,
         units: str | Sequence[str] | NDArray[Any] | None,
     ) -> _Plan[Any]:
-        if units is not None:  # the service's operation takes one aircraft
-            raise InputError("units", "None over HTTP (columns of designs: drcore.uncertainty "
-                             "in process)", repr(units)[:60])  # fmt: skip
+        if units is not None:
+            return self._plan_uncertainty_columns(aircraft, handling_qualities, uncertain,
+                                                  samples, seed, correlation, methods, modes,
+                                                  units)  # fmt: skip
         body = {**_aircraft(aircraft), "uncertain": dict(uncertain), "samples": samples,
                 "methods": _methods(methods)}  # fmt: skip
         if handling_qualities is not None:
@@ -631,6 +731,69 @@ class _Base:
             if value is not None:
                 body[key] = [value] if key == "modes" and isinstance(value, str) else value
         return self._plan_single(_UNCERTAINTY, body)
+
+    def _plan_uncertainty_columns(
+        self,
+        aircraft: Any,
+        handling_qualities: Mapping[str, Any] | None,
+        uncertain: Mapping[str, Mapping[str, float]],
+        samples: int,
+        seed: int | None,
+        correlation: Sequence[Sequence[float]] | Mapping[str, float] | None,
+        methods: Iterable[str] | str,
+        modes: Iterable[str] | str | None,
+        units: str | Sequence[str] | NDArray[Any],
+    ) -> _Plan[dict[str, Any]]:
+        if not isinstance(aircraft, Mapping):
+            raise InputError("aircraft", "columns (a mapping) with units", type(aircraft).__name__)
+        arrays, n = _column_arrays(aircraft)
+        if isinstance(units, str):
+            groups = [(units, np.arange(n))]
+        else:
+            per_row = np.asarray(units).astype(str).ravel()
+            if per_row.shape[0] != n:
+                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
+            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        if seed is None:  # one for every request: the designs share their normal scores
+            seed = int(np.random.default_rng().integers(2**53))
+        options = {"uncertain": dict(uncertain), "samples": samples, "seed": seed,
+                   "methods": _methods(methods)}  # fmt: skip
+        options |= _given(handling_qualities=handling_qualities, correlation=correlation,
+                          modes=[modes] if isinstance(modes, str) else modes)  # fmt: skip
+        # Designs per request: the item limit, and the samples' (designs times samples).
+        per = samples if isinstance(samples, int) and samples > 0 else 1
+        step = max(1, min(self.max_batch_items, self.max_samples // per))
+        requests: list[tuple[str, bytes | None]] = []
+        places: list[NDArray[np.intp]] = []
+        for unit, rows in groups:
+            for start in range(0, max(len(rows), 1), step):
+                part = rows[start : start + step]
+                places.append(part)
+                body = {"columns": {c: a[part] for c, a in arrays.items()}, "units": unit,
+                        **options}  # fmt: skip
+                requests.append((_UNCERTAINTY_COLUMNS, _dumps(body)))
+
+        def relocate(i: int, exc: ProblemError) -> ProblemError:
+            """A bad design of request ``i`` named at its row of the whole fleet."""
+            at = places[i]
+            found = _AT_INDEX.search(exc.detail)
+            if exc.status != 422 or n == 1:
+                return exc
+            if found is None and len(at) == 1:
+                # A request of one design: drcore names no row, the design is the request's.
+                return ProblemError(_of_row(exc.problem, int(at[0])), int(at[0]))
+            if found is None or not int(found.group(1)) < len(at):
+                return exc
+            local = int(found.group(1))
+            whole = int(at[local])
+            errors = exc.problem.get("errors") or [{}]
+            pos = len(errors[0].get("loc") or [0]) - 1
+            return ProblemError(_relocated(exc.problem, pos, local, whole), whole)
+
+        def finish(answers: list[Any]) -> dict[str, Any]:
+            return _join_uncertainty(answers, places, n, samples)
+
+        return _Plan(requests, finish, sizes=[len(p) for p in places], relocate=relocate)
 
     def _plan_sweep(
         self,
@@ -1162,7 +1325,14 @@ class Client(_Base):
                 i: int, plan: _Plan[T] = plan, bar: _Progress | None = bar, first: int = first
             ) -> Any:
                 path, body = plan.requests[i]
-                answer = _checked(plan, i, self._send(path, body, first + i, plan.accept))
+                try:
+                    sent = self._send(path, body, first + i, plan.accept)
+                except ProblemError as exc:
+                    located = _located(plan, i, exc)
+                    if located is exc:
+                        raise
+                    raise located from exc
+                answer = _checked(plan, i, sent)
                 if bar is not None:
                     bar.done(i)
                 return answer
@@ -1472,9 +1642,12 @@ class Client(_Base):
         modes: Iterable[str] | str | None = None,
         units: str | Sequence[str] | NDArray[Any] | None = None,
     ) -> dict[str, Any]:
-        """:func:`drcore.uncertainty` over HTTP, for one aircraft (``units``, columns of
-        designs, is refused: the service's operation takes one; at most the server's
-        ``DRCORE_MAX_SAMPLES`` samples)."""
+        """:func:`drcore.uncertainty` over HTTP: one aircraft (``POST
+        /v1/dutch-roll/uncertainty``, at most the server's ``DRCORE_MAX_SAMPLES`` samples),
+        or with ``units`` columns of designs (``/uncertainty/columns``, in requests of at most
+        ``max_batch_items`` designs and ``max_samples`` designs times samples, every request
+        with the same seed, drawn here when None): the same arrays, NaN where null; a bad
+        design raises a :class:`ProblemError` naming its row in the whole fleet."""
 
         def plan() -> _Plan[dict[str, Any]]:
             return self._plan_uncertainty(aircraft, handling_qualities, uncertain, samples, seed,
@@ -1635,7 +1808,13 @@ class AsyncClient(_Base):
             ) -> Any:
                 path, body = plan.requests[i]
                 async with gate:
-                    answer = await self._send(path, body, first + i, plan.accept)
+                    try:
+                        answer = await self._send(path, body, first + i, plan.accept)
+                    except ProblemError as exc:
+                        located = _located(plan, i, exc)
+                        if located is exc:
+                            raise
+                        raise located from exc
                     _checked(plan, i, answer)
                 if bar is not None:
                     bar.done(i)

@@ -58,6 +58,7 @@ __all__ = [
     "CHUNK",
     "MODES",
     "QUANTILES",
+    "invalid_samples_warnings",
     "levels_of_samples",
     "uncertainty",
     "wilson",
@@ -179,8 +180,10 @@ def _inputs(batch: Batch, uncertain: Any) -> list[_Input]:
             if not x > 0:
                 raise InputError(f"{param}.{key}", "a finite number > 0", repr(x))
             if key != "sd" and not np.all(value != 0.0):
+                zero = int(np.flatnonzero(value == 0.0)[0])
                 raise InputError(f"{param}.{key}", "relative to a non-zero value (give an "
-                                 "absolute one)", "an input whose value is 0")  # fmt: skip
+                                 "absolute one)", "an input whose value is 0",
+                                 index=zero if batch.n > 1 else None)  # fmt: skip
             spread = np.full(batch.n, x) if key == "sd" else x * np.abs(value)
             if kind == "normal":
                 a, b = value, spread
@@ -564,6 +567,12 @@ def _run(
         mode.moments = _Moments(designs, k)
     outputs = [o for mode in gathered.values() for o in (mode.level, *(q for _, q in
                mode.quantities))]  # fmt: skip
+    # The kernel writes the other modes' quantities from the exact solver only when exact is
+    # among its methods (from the full one when full alone is; with neither, not at all: the
+    # columns would be whatever the buffer held), and their Levels always from exact.
+    solved = methods
+    if any(m != "dutch_roll" for m in modes) and "exact" not in methods:
+        solved = (*methods, "exact")
     invalid = np.zeros(designs, dtype=np.int64)
     factor = _factor(corr)
     streams = np.random.SeedSequence(seed).spawn(-(-n // CHUNK))
@@ -604,7 +613,7 @@ def _run(
                 hq = None if batch.hq is None else np.repeat(batch.hq[d0:d1], m, axis=0)
                 filled = (d0, d1, m)
             _fill(raw, scores, low[d0:d1], scale[d0:d1], cols)
-            sol = solve(raw.reshape(g * m, -1), given.reshape(g * m, -1), imperial, methods,
+            sol = solve(raw.reshape(g * m, -1), given.reshape(g * m, -1), imperial, solved,
                         outputs, hq, batch.standards)  # fmt: skip
             _gather(sol, gathered, raw, cols, d0, g, m, start, invalid)
     return gathered, invalid
@@ -784,17 +793,32 @@ def _answer(
             answer["methods"][key.partition(".")[0]]["dutch_roll"] = summary(key, mode)
         else:
             answer[key] = summary(key, mode)
-    warnings = []
-    if invalid.any():
-        worst = int(invalid.max())
-        warnings.append({
-            "code": "invalid_samples",
-            "message": f"{worst} of {n} samples{'' if single else ' of a design'} failed the "
-            "input checks (an input drawn outside its domain, such as a negative inertia) and "
-            "are left out of every figure: the distributions are in effect truncated.",
-        })  # fmt: skip
-    answer["warnings"] = warnings
+    answer["warnings"] = invalid_samples_warnings(invalid, n, single)
     return answer
+
+
+def invalid_samples_warnings(
+    invalid: NDArray[np.int64], n: int, single: bool
+) -> list[dict[str, str]]:
+    """The answer's warnings: ``invalid_samples`` when a design had any (``invalid``, per
+    design, of ``n`` samples each), naming the worst design's count. The client joins a
+    fleet's answers from several requests with it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> [w["code"] for w in invalid_samples_warnings(np.array([0, 3]), 100, False)]
+    ['invalid_samples']
+    """
+    if not invalid.any():
+        return []
+    worst = int(invalid.max())
+    return [{
+        "code": "invalid_samples",
+        "message": f"{worst} of {n} samples{'' if single else ' of a design'} failed the "
+        "input checks (an input drawn outside its domain, such as a negative inertia) and "
+        "are left out of every figure: the distributions are in effect truncated.",
+    }]  # fmt: skip
 
 
 def levels_of_samples(

@@ -520,6 +520,20 @@ def _calls() -> dict[str, list[tuple[tuple[Any, ...], dict[str, Any]]]]:
                     "modes": ["dutch_roll", "roll"],
                 },
             ),
+            # A fleet of designs (POST .../uncertainty/columns), split in requests; one with a
+            # unit per row (requests of one unit each, their designs scattered back).
+            (
+                (cols, HQ, {"Cn_rbar": {"sd_rel": 0.3}, "ixx": {"sd_rel": 0.5}}, 300, 4),
+                {"units": "imperial"},
+            ),
+            (
+                (cols, HQ_III_B, {"Cn_beta": {"half_width_rel": 0.2}}, 200, 9),
+                {
+                    "units": np.where(np.arange(9) % 2 == 0, "imperial", "si"),
+                    "methods": ["improved"],
+                    "correlation": {},
+                },
+            ),
         ],
         "yaw_damper": [
             ((jet_c,), {"gain": 0.05}),

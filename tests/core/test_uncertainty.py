@@ -330,6 +330,34 @@ def test_the_other_modes_are_the_exact_solvers(jet: dict[str, Any]) -> None:
     assert set(u) >= {"roll", "spiral", "roll_spiral"}
 
 
+@pytest.mark.parametrize("methods", [["improved"], ["traditional"], ["full"], ["exact"]])
+def test_the_other_modes_quantities_are_the_exact_solvers_whatever_the_methods(
+    jet: dict[str, Any], methods: list[str]
+) -> None:
+    """Each design's roll time constant and spiral root statistics are those of
+    evaluate_columns' exact solver at the same samples, redrawn here from the seed's stream
+    (chunk 0's), whichever Dutch-roll methods are asked for: the kernel writes the other modes
+    only when it runs exact (with improved alone they were whatever the buffer held: zeros
+    from a fresh page for a fleet's 20,000 rows)."""
+    n, seed, sd_rel = 5000, 11, 0.3
+    cl_p = jet["derivatives"]["Cl_pbar"] * np.array([0.5, 1.0, 1.5, 2.0])
+    fleet = _columns(jet) | {"Cl_pbar": cl_p}
+    u = drcore.uncertainty(fleet, HQ, {"Cl_pbar": {"sd_rel": sd_rel}}, samples=n, seed=seed,
+                           methods=methods, units="imperial")  # fmt: skip
+    score = np.random.default_rng(np.random.SeedSequence(seed).spawn(1)[0]).standard_normal(n)
+    for d, value in enumerate(cl_p.tolist()):
+        cols = _columns(jet) | {"Cl_pbar": value + sd_rel * abs(value) * score}
+        other = drcore.evaluate_columns(cols, "imperial", ["exact"], masked=False)["other_modes"]
+        tau, spiral = other["roll_time_constant_s"], other["spiral_eigenvalue_per_s"].real
+        got = u["roll"]["time_constant_s"]
+        assert got["samples"][d] == n
+        assert_allclose([got["quantiles"][f"{q:g}"][d] for q in mc.QUANTILES],
+                        np.quantile(tau, mc.QUANTILES), rtol=1e-12)  # fmt: skip
+        assert_allclose([got["mean"][d], got["sd"][d]], [tau.mean(), tau.std(ddof=1)],
+                        rtol=1e-12)  # fmt: skip
+        assert_allclose(u["spiral"]["eigenvalue_per_s"]["mean"][d], spiral.mean(), rtol=1e-12)
+
+
 def test_levels_of_samples_counts_the_kernels_levels(jet: dict[str, Any]) -> None:
     cols = _columns(jet)
     cols["Cn_rbar"] = np.random.default_rng(0).uniform(-0.4, -0.1, 5000)

@@ -26,6 +26,7 @@ OPERATIONS = {
     ("post", "/v1/dutch-roll/mode-shape/svg"): "dutchRollModeShapeSvg",
     ("post", "/v1/dutch-roll/response"): "dutchRollResponse",
     ("post", "/v1/dutch-roll/uncertainty"): "dutchRollUncertainty",
+    ("post", "/v1/dutch-roll/uncertainty/columns"): "dutchRollUncertaintyColumns",
     ("post", "/v1/dutch-roll/transfer-functions"): "dutchRollTransferFunctions",
     ("post", "/v1/dutch-roll/transfer-functions/svg"): "dutchRollTransferFunctionsSvg",
     ("post", "/v1/dutch-roll/transfer-functions/columns"): "dutchRollTransferFunctionsColumns",
