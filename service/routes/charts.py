@@ -28,6 +28,7 @@ from service.routes.dutch_roll import (
     _as_columns,
     _parse,
     _too_many,
+    _valid_items,
     sweep_values,
 )
 from service.routing import RequestRoute
@@ -69,7 +70,11 @@ _ONLY_SVG: dict[int | str, dict[str, Any]] = {
 async def zeta_omega_chart(request: Request) -> Response:
     """The Dutch roll's damping ratio against its natural frequency, each method a marker, on
     the Level 1, 2 and 3 regions of MIL-F-8785C Table VI for ``handling_qualities`` (without
-    them, no regions: the chart says so), at the aircraft's flight condition."""
+    them, no regions: the chart says so), at the aircraft's flight condition. The regions are
+    the table's without the increment; where omega_n^2 |phi/beta| exceeds 20 (rad/s)^2 the
+    method's own raised minima are drawn dashed in its colour (a whole boundary for a Level
+    the increment decides, a tick at its omega_n for each raised Level), and a note states
+    them."""
     data = _parse(_REQUEST, await request.body())
     methods = data.pop("methods", schemas.DEFAULT_METHODS)
     return SVGResponse(drcore.charts.zeta_omega(data, methods=methods))
@@ -96,7 +101,11 @@ async def zeta_omega_chart(request: Request) -> Response:
 async def zeta_omega_batch_chart(request: Request) -> Response:
     """The batch request's aircraft (``aircraft`` or ``columns`` with ``units``) on one
     zeta-omega_n chart, a marker per aircraft and method, on the Level regions of
-    ``handling_qualities``. Every aircraft must be valid: the first that is not is the 422."""
+    ``handling_qualities`` (an aircraft whose omega_n^2 |phi/beta| raises its minimum zeta
+    omega_n with its own raised minima, dashed). An aircraft that is not valid is left out,
+    as the batch answers it with an error in its place: the chart lists it and why, and
+    ``<g class="left-out" data-rows="...">`` gives the places; when none is valid, the first
+    one's 422."""
     body = await request.body()
     limit = request.app.state.settings.max_batch_items
     request.state.input_shape = "batch"
@@ -105,20 +114,39 @@ async def zeta_omega_batch_chart(request: Request) -> Response:
 
 
 def _batch(body: bytes, limit: int, request: Request) -> Response:
-    _, read = schemas.batch_readers(limit)
+    envelope, read = schemas.batch_readers(limit)
     try:
         data = read.validate_json(body)
+        excluded: dict[int, str] = {}
     except ValidationError as exc:
         _too_many(exc, limit)
-        data = _parse(read, body)
+        # As the batch reads it: the envelope's problems fail the request; an aircraft the
+        # schema refuses is left out of the chart, which lists it, as drcore's refusals are.
+        data = _parse(envelope, body)
+        if "aircraft" not in data:
+            data = _parse(read, body)  # columns: their reading's problem is the request's
+        valid, _, problems = _valid_items(data["aircraft"])
+        if not valid:
+            data = _parse(read, body)  # nothing to draw: the aircraft's problems
+        excluded = {i: _reason(p["error"]) for i, p in problems.items()}
+        data["aircraft"] = valid
     methods = data.get("methods", schemas.DEFAULT_METHODS)
     hq = data.get("handling_qualities")
     if "columns" in data:
         request.state.input_shape = "columns"
-        return SVGResponse(drcore.charts.zeta_omega(data["columns"], hq, methods,
-                                                    units=data["units"]))  # fmt: skip
-    observe_batch("rows", len(data["aircraft"]))
-    return SVGResponse(drcore.charts.zeta_omega(data["aircraft"], hq, methods))
+        chart = drcore.charts.zeta_omega(data["columns"], hq, methods, units=data["units"],
+                                         errors="collect")  # fmt: skip
+        return SVGResponse(chart)
+    observe_batch("rows", len(data["aircraft"]) + len(excluded))
+    return SVGResponse(drcore.charts.zeta_omega(data["aircraft"], hq, methods, errors="collect",
+                                                excluded=excluded))  # fmt: skip
+
+
+def _reason(problem: dict[str, Any]) -> str:
+    """Why the schema refused an aircraft, for the chart: its first error, at its field."""
+    first = (problem.get("errors") or [{}])[0]
+    field = ".".join(str(part) for part in first.get("loc", [])[3:])
+    return f"{field or 'the aircraft'}: {first.get('msg', problem.get('detail', ''))}"
 
 
 @router.post(

@@ -19,6 +19,7 @@ from pydantic import TypeAdapter
 from starlette.responses import Response
 
 import drcore
+from drcore.inputs import normalize
 from service import schemas
 from service.compute import evaluate_bounded
 from service.errors import ProblemException, too_large_problem
@@ -156,15 +157,18 @@ def _fleet(body: bytes, limits: tuple[int, int]) -> Response:
         detail = f"A batch takes at most {max_designs} aircraft; the columns have {n}."
         raise ProblemException(too_large_problem(["body", "columns"], detail))
     samples = data.pop("samples", DEFAULT_SAMPLES)
+    hq = data.pop("handling_qualities")
+    # The designs checked by drcore first (their cross-field rules are drcore's), so that a
+    # bad design is a 422 naming its row whatever the samples, as one aircraft's is.
+    normalize(columns, data["units"], handling_qualities=hq)
     if n * samples > max_samples:
         detail = (f"An uncertainty request takes at most {max_samples} samples in all (designs "
                   f"times samples); got {n} x {samples} = {n * samples}.")  # fmt: skip
         raise ProblemException(too_large_problem(["body", "samples"], detail))
     observe_batch("columns", n)
     options = {k: data.pop(k) for k in _OPTIONS if k in data}
-    result = drcore.uncertainty(columns, data.pop("handling_qualities"),
-                                options.pop("uncertain"), samples, units=data.pop("units"),
-                                **options)  # fmt: skip
+    result = drcore.uncertainty(columns, hq, options.pop("uncertain"), samples,
+                                units=data.pop("units"), **options)  # fmt: skip
     return JSONResponse(dumps(_contiguous(result)))
 
 

@@ -14,6 +14,7 @@ from enum import StrEnum
 from typing import Annotated, Any, Literal, NotRequired, Required
 
 from pydantic import (
+    AfterValidator,
     BeforeValidator,
     ConfigDict,
     Field,
@@ -21,6 +22,7 @@ from pydantic import (
     WithJsonSchema,
     with_config,
 )
+from pydantic_core import PydanticCustomError
 from typing_extensions import TypedDict
 
 import drcore
@@ -100,6 +102,23 @@ class Distribution(TypedDict):
     half_width_rel: NotRequired[PositiveNumber]
 
 
+def _one_of_the_forms(value: dict[str, Any]) -> dict[str, Any]:
+    # The oneOf JSON Schema states, held here too: a distribution of no form (or of two) is
+    # the schema's 422, before any limit on the samples is looked at.
+    if frozenset(value) not in _FORM_SETS:
+        got = ", ".join(map(repr, value)) or "none"
+        raise PydanticCustomError(
+            "distribution_form",
+            "exactly one of {'sd'}, {'sd_rel'}, {'low', 'high'} or {'half_width_rel'}, whole; "
+            "got the fields {got}",
+            {"got": got},
+        )
+    return value
+
+
+_FORM_SETS = frozenset(frozenset(form) for form in _FORMS)
+OneDistribution = Annotated[Distribution, AfterValidator(_one_of_the_forms)]
+
 Samples = Annotated[
     int,
     Field(strict=True, ge=1, description="Samples N (default 100000; at most the server's "
@@ -123,7 +142,7 @@ _HandlingQualities = Required[
               "the Levels whose probabilities are sampled.")]
 ]  # fmt: skip
 _Uncertain = Annotated[
-    dict[UncertainInput, Distribution],
+    dict[UncertainInput, OneDistribution],
     Field(min_length=1, description="Input name to its distribution: {'sd': x}, "
           "{'sd_rel': x}, {'low': a, 'high': b} or {'half_width_rel': h}."),
 ]  # fmt: skip

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 from xml.sax.saxutils import escape
 
@@ -233,13 +234,17 @@ def condition(aircraft: Aircraft | Mapping[str, Any], omit: Iterable[str] = ()) 
 
 # The one reading of the requirement set the chart makes (drcore.standards' table, the row of
 # the class, category and phase).
-def table_vi(
-    handling_qualities: Mapping[str, Any],
-) -> tuple[str, Callable[[float], tuple[tuple[float, float, float], tuple[float, float, float]]]]:
+Minima = tuple[tuple[float, float, float], tuple[float, float, float]]
+"""Per Level 1-3, the damping ratio needed and the minimum natural frequency."""
+
+
+def table_vi(handling_qualities: Mapping[str, Any]) -> tuple[str, Callable[..., Minima]]:
     """The requirement set's Dutch-roll table for the chart: a name (the set's, class and
-    category) and, at a natural frequency, the damping ratio each Level needs and its minimum
-    natural frequency (Levels 1-3), without the increment a set adds above omega_n^2 |phi/beta|
-    = 20 (rad/s)^2 (it depends on the aircraft's |phi/beta|, not on the chart's axes).
+    category) and ``at(omega_n, phi_beta=0.0)``: at a natural frequency, the damping ratio each
+    Level needs and its minimum natural frequency (Levels 1-3). With ``phi_beta`` 0 (the shaded
+    boundaries) without the increment a set adds above omega_n^2 |phi/beta| = 20 (rad/s)^2;
+    with an aircraft's |phi/beta|, its own raised boundary, as its Level is judged
+    (:func:`drcore.physics.handling.dutch_roll_minima`, the kernel's function).
 
     Examples
     --------
@@ -248,6 +253,8 @@ def table_vi(
     'MIL-F-8785C Table VI, Class III, Category B'
     >>> [round(z, 4) for z in at(1.0)[0]], at(1.0)[1]
     ([0.15, 0.05, 0.0], (0.4, 0.4, 0.4))
+    >>> [round(z, 4) for z in at(1.0, 30.0)[0]]  # 1^2 * 30 = 10 over 20: +0.14, +0.09, +0.05
+    [0.29, 0.14, 0.05]
     """
     found = requirement_row(handling_qualities)
     if found is None:
@@ -259,8 +266,8 @@ def table_vi(
     if phase:
         name += f" ({PHASES[phase]})"
 
-    def at(omega_n: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        m = dutch_roll_minima(row, omega_n, 0.0)
+    def at(omega_n: float, phi_beta: float = 0.0) -> Minima:
+        m = dutch_roll_minima(row, omega_n, phi_beta)
         return m.zeta, m.omega_n
 
     return name, at
@@ -281,7 +288,41 @@ _REGION = ("#cfe8c8", "#fbeeb8", "#f9d7bd")
 _MARKER = {"exact": "ring", "traditional": "square", "improved": "diamond", "full": "triangle"}
 Points = dict[str, list[dict[str, Any]]]
 """Per method, one dict per point: ``zeta``, ``omega_n`` (None where it does not exist),
-``level``, ``label``."""
+``level``, ``label`` and optionally ``phi_beta`` (the Dutch roll's |phi/beta|, for the
+increment)."""
+_MAX_RAISED_CURVES = 8
+"""At most this many points get their own raised boundary drawn whole (more: their raised
+minima as ticks at their omega_n only), so that a fleet's chart stays readable."""
+_MAX_NOTES = 6
+
+
+@dataclass(frozen=True, slots=True)
+class _Raised:
+    """A point whose omega_n^2 |phi/beta| passes the set's threshold: its raised minimum zeta
+    per Level at its omega_n, the table's without the increment, and the Levels (0-based) it
+    meets without the increment but not with it (those the increment decides)."""
+
+    method: str
+    index: int
+    point: dict[str, Any]
+    x: float
+    minima: tuple[float, float, float]
+    base: tuple[float, float, float]
+    decided: tuple[int, ...]
+
+
+def _raised(drawn: Points, at: Callable[..., Minima], inc: float) -> list[_Raised]:
+    out = []
+    for m, ps in drawn.items():
+        for i, p in enumerate(ps):
+            pb, z, w = p.get("phi_beta"), p["zeta"], p["omega_n"]
+            if pb is None or not math.isfinite(pb) or not w * w * pb > inc:
+                continue
+            (minima, w_min), base = at(w, pb), at(w)[0]
+            decided = tuple(k for k in range(3)
+                            if w >= w_min[k] and base[k] <= z < minima[k])  # fmt: skip
+            out.append(_Raised(m, i, p, w * w * pb, minima, base, decided))
+    return out
 
 
 def _marker(shape: str, x: float, y: float, colour: str, attrs: str, r: float = 5.0) -> str:
@@ -313,6 +354,7 @@ def draw_zeta_omega(
     subtitle: str | None = None,
     shows: str = "",
     notes: Iterable[str] = (),
+    left_out: Sequence[int] = (),
 ) -> str:
     """The zeta-omega_n chart of given points, as SVG text.
 
@@ -333,6 +375,9 @@ def draw_zeta_omega(
         The chart's title, a second line (the aircraft's name) and the condition it shows.
     notes : iterable of str
         Lines printed under the legend.
+    left_out : sequence of int
+        The places of aircraft not drawn (not valid), for a reader of the SVG:
+        ``<g class="left-out" data-rows="1 3">``.
 
     Examples
     --------
@@ -362,6 +407,8 @@ def draw_zeta_omega(
                         max([0.4, min(1.0, 1.2 * top_req), *(1.1 * z for z in zs)]))  # fmt: skip
     x = Scale(xticks[0], xticks[-1], _LEFT, _RIGHT)
     y = Scale(yticks[0], yticks[-1], _BOTTOM, _TOP)
+    inc = increment_from(handling_qualities) if at is not None else math.nan
+    raised = _raised(drawn, at, inc) if at is not None else []
 
     out = svg_open(_W, _H, title)
     out.append(text((_LEFT + _RIGHT) / 2, 26, title, class_="title"))
@@ -430,6 +477,8 @@ def draw_zeta_omega(
         out.extend(f'<circle cx="{x(b):.1f}" cy="{y(a):.1f}" r="1.6"/>'
                    for a, b in zip(z.tolist(), w.tolist(), strict=True))  # fmt: skip
         out.append("</g>")
+    if at is not None:
+        out += _draw_raised(raised, at, inc, paths, x, y, grid)
     for m, ps in drawn.items():
         colour, dash = METHOD_STYLE.get(m, FALLBACK_STYLE)
         if paths and len(ps) > 1:
@@ -481,6 +530,7 @@ def draw_zeta_omega(
         *(f"{m}: {n} point{'s' if n > 1 else ''} with no oscillatory Dutch roll (not drawn)"
           for m, n in missing.items() if n),
         *notes,
+        *(_raised_notes(raised, inc, paths) if at is not None else []),
     ]  # fmt: skip
     ly += 8
     for line in lines:
@@ -488,8 +538,112 @@ def draw_zeta_omega(
             out.append(text(_LEGEND_X, ly, part, anchor="start", class_="note"))
             ly += 14
         ly += 4
+    if left_out:
+        out.append(f'<g class="left-out" data-rows="{" ".join(map(str, left_out))}"/>')
     out.append("</svg>")
     return "\n".join(out) + "\n"
+
+
+def _draw_raised(
+    raised: list[_Raised], at: Callable[..., Minima], inc: float, paths: bool, x: Scale,
+    y: Scale, grid: Any,
+) -> list[str]:  # fmt: skip
+    """Each raised point's own minima, dashed or as ticks in its method's colour: whole curves
+    (its |phi/beta| held, omega_n along the axis) for the Levels the increment decides, and at
+    its omega_n a tick at each Level's raised minimum zeta; along a sweep's path, at each point
+    a tick at the raised minimum of the Levels the increment decides somewhere on the path
+    (none where it decides none), joined where the points are consecutive."""
+    out: list[str] = []
+    labelled: list[tuple[float, float]] = []  # one label where two methods' would overlap
+    curves = not paths and len(raised) <= _MAX_RAISED_CURVES
+    wanted = {r.method: sorted({k for q in raised if q.method == r.method for k in q.decided})
+              for r in raised}  # fmt: skip
+    for r in raised:
+        colour = METHOD_STYLE.get(r.method, FALLBACK_STYLE)[0]
+        w, pb = r.point["omega_n"], r.point["phi_beta"]
+        who = escape(r.point.get("label") or r.method)
+        common = (f'data-method="{escape(r.method)}" data-for="{who}" '
+                  f'data-omega-n2-phi-beta="{r.x!r}"')  # fmt: skip
+        for k in r.decided if curves else ():
+            # From where the increment starts (omega_n^2 |phi/beta| = the threshold) on.
+            w0 = max(at(1.0)[1][k], math.sqrt(max(inc, 0.0) / pb))
+            ws = [w0, *(float(g) for g in grid if g > w0)]
+            pts = " ".join(f"{x(a):.2f},{y(at(a, pb)[0][k]):.2f}" for a in ws)
+            out.append(f'<polyline points="{pts}" fill="none" stroke="{colour}" '
+                       f'stroke-width="1.4" stroke-dasharray="6 3" class="raised-boundary" '
+                       f'data-level="{k + 1}" {common}/>')  # fmt: skip
+        levels = wanted[r.method] if paths else range(3)
+        half = 7 if paths else 11
+        for k in levels:
+            if not r.minima[k] > r.base[k]:
+                continue
+            xk, yk = x(w), y(r.minima[k])
+            tip = (f"{r.point.get('label') or r.method}, {r.method}: ωn²|φ/β| = {r.x:.4g} > "
+                   f"{inc:g}, Level {k + 1} needs ζ ≥ {r.minima[k]:.4g} at ωn {w:.4g} "
+                   f"({r.base[k]:.4g} without the increment)")  # fmt: skip
+            along = ' data-along="path"' if paths else ""
+            out.append(f'<line x1="{xk - half:.2f}" y1="{yk:.2f}" x2="{xk + half:.2f}" '
+                       f'y2="{yk:.2f}" stroke="{colour}" stroke-width="2" '
+                       f'class="raised-minimum" data-level="{k + 1}" '
+                       f'data-zeta-min="{r.minima[k]!r}" data-omega-n="{w!r}" {common}{along}>'
+                       f"<title>{escape(tip)}</title></line>")  # fmt: skip
+            if k in r.decided and all(abs(xk - a) > 40 or abs(yk - b) > 12
+                                      for a, b in labelled):  # fmt: skip
+                labelled.append((xk, yk))
+                out.append(text(xk + half + 3, yk + 4, f"L{k + 1} ≥ {r.minima[k]:.3g}",
+                                anchor="start", class_="note", fill=colour))  # fmt: skip
+    for m in dict.fromkeys(r.method for r in raised) if paths else ():
+        colour = METHOD_STYLE.get(m, FALLBACK_STYLE)[0]
+        runs: list[list[_Raised]] = []
+        for r in (r for r in raised if r.method == m):  # consecutive raised points of the path
+            if runs and runs[-1][-1].index == r.index - 1:
+                runs[-1].append(r)
+            else:
+                runs.append([r])
+        for k in wanted[m]:
+            for run in (run for run in runs if len(run) > 1):
+                pts = " ".join(f"{x(r.point['omega_n']):.2f},{y(r.minima[k]):.2f}"
+                               for r in run)  # fmt: skip
+                out.append(f'<polyline points="{pts}" fill="none" stroke="{colour}" '
+                           f'stroke-width="1.4" stroke-dasharray="6 3" '
+                           f'class="raised-boundary" data-level="{k + 1}" '
+                           f'data-method="{escape(m)}" data-along="path"/>')  # fmt: skip
+    return out
+
+
+def _raised_notes(raised: list[_Raised], inc: float, paths: bool) -> list[str]:
+    """What the chart says of the increment: that the shading omits it, and where it decides
+    a Level (or, on a path, where it applies)."""
+    lines = [f"Shaded: the minima without the increment of ζωn for ωn²|φ/β| > {inc:g}; "
+             "each marker's Level is drcore's, with it."]  # fmt: skip
+    if not raised:
+        return lines
+    if paths:
+        methods = list(dict.fromkeys(r.method for r in raised))
+        if any(r.decided for r in raised):
+            lines.append("Ticks and dashes in a method's colour: the raised minimum ζ of a "
+                         "Level the increment decides, at each point.")  # fmt: skip
+        for m in methods:
+            mine = [r for r in raised if r.method == m]
+            n, decides = len(mine), sorted({k + 1 for r in mine for k in r.decided})
+            what = ("Level " + ", ".join(map(str, decides)) + " raised there" if decides
+                    else "it decides no Level there")  # fmt: skip
+            lines.append(f"{m}: ωn²|φ/β| > {inc:g} at {n} point{'s' if n > 1 else ''} of the "
+                         f"path; {what}")  # fmt: skip
+        return lines
+    lines.append("Dashed and ticks in a method's colour: that Dutch roll's own raised minima.")
+    decided = [r for r in raised if r.decided]
+    for r in decided[:_MAX_NOTES]:
+        needs = "; ".join(f"L{k + 1} min ζ {r.minima[k]:.3g} (not {r.base[k]:.3g})"
+                          for k in r.decided)  # fmt: skip
+        level = "none" if r.point.get("level") is None else r.point["level"]
+        lines.append(f"{r.point.get('label') or r.method}, {r.method}: ωn²|φ/β| {r.x:.3g}, "
+                     f"{needs}: Level {level}")  # fmt: skip
+    if len(decided) > _MAX_NOTES:
+        lines.append(f"and {len(decided) - _MAX_NOTES} more whose Level the increment sets")
+    if len(raised) > _MAX_RAISED_CURVES:
+        lines.append(f"{len(raised)} points above the threshold: their raised minima as ticks")
+    return lines
 
 
 def _runs(ps: list[dict[str, Any]]) -> list[list[dict[str, Any]]]:
@@ -514,10 +668,6 @@ def _wrap(line: str, width: int) -> list[str]:
     return [*out, cur] if cur else out
 
 
-_BOUNDARY_NOTE = ("The boundaries omit the increment of the minimum ζωn with ωn²|φ/β|; each "
-                  "marker's Level is drcore's, with it.")  # fmt: skip
-
-
 def _hq_of(
     handling_qualities: Mapping[str, Any] | None, first: Aircraft | Mapping[str, Any] | None
 ) -> Mapping[str, Any] | None:
@@ -533,7 +683,7 @@ def _hq_of(
 
 def _point(res: Mapping[str, Any], level: Any, label: str | None) -> dict[str, Any]:
     return {"zeta": res.get("damping_ratio"), "omega_n": res.get("natural_frequency_rad_s"),
-            "level": level, "label": label}  # fmt: skip
+            "level": level, "label": label, "phi_beta": res.get("phi_beta_ratio")}  # fmt: skip
 
 
 def zeta_omega(
@@ -543,9 +693,13 @@ def zeta_omega(
     *,
     units: str | None = None,
     cloud: Mapping[str, tuple[ArrayLike, ArrayLike]] | None = None,
+    errors: str = "raise",
+    excluded: Mapping[int, str] | None = None,
 ) -> str:
     """The zeta-omega_n chart of one aircraft or of a batch: each method's Dutch roll a marker
-    on the Level regions of MIL-F-8785C Table VI.
+    on the Level regions of MIL-F-8785C Table VI, and for an aircraft whose omega_n^2
+    |phi/beta| passes the set's threshold its own raised minima (dashed, in the method's
+    colour), so that the chart shows why drcore gives the Level it gives.
 
     Parameters
     ----------
@@ -560,6 +714,14 @@ def zeta_omega(
         Given: ``aircraft`` is columns.
     cloud : mapping, optional
         Per method, (zeta, omega_n) samples drawn as a cloud (:func:`draw_zeta_omega`).
+    errors : {"raise", "collect"}
+        ``"raise"``: the first invalid aircraft raises. ``"collect"``: the valid ones are
+        drawn and the chart lists the ones left out, with why (as a batch answers row
+        errors); when none is valid the first's error raises (nothing to draw).
+    excluded : mapping, optional
+        Of a batch (rows), the aircraft the caller already left out, by their place in its
+        whole batch, with why (a service's schema refusing them): ``aircraft`` is the rest,
+        in order, and the chart labels and lists every aircraft by its place in the whole.
 
     Returns
     -------
@@ -578,58 +740,105 @@ def zeta_omega(
     >>> svg = zeta_omega(examples()["jet-transport"], {"class": "III", "category": "B"})
     >>> svg.count('class="marker"')
     3
+    >>> bad = {**examples()["jet-transport"], "span": -1.0}
+    >>> svg = zeta_omega([examples()["jet-transport"], bad], {"class": "III", "category": "B"},
+    ...                  errors="collect")
+    >>> 'data-rows="1"' in svg
+    True
     """
     from drcore.evaluate import evaluate_batch, evaluate_columns
 
-    notes: list[str] = []
+    if errors not in ("raise", "collect"):
+        raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
+    left_out: dict[int, InputError] = {}
+    if units is not None and excluded:
+        raise InputError("excluded", "None with columns (their rows are drcore's to check)",
+                         repr(excluded)[:60])  # fmt: skip
     if units is not None:
         if not isinstance(aircraft, Mapping):
             raise InputError("aircraft", "columns (a mapping of field to values)",
                              type(aircraft).__name__)  # fmt: skip
         hq = _hq_of(handling_qualities, None)
-        notes += [_BOUNDARY_NOTE] if hq is not None else []
-        wanted = ["damping_ratio", "natural_frequency_rad_s", *(["hq_level"] if hq else [])]
+        wanted = ["damping_ratio", "natural_frequency_rad_s", "phi_beta_ratio",
+                  *(["hq_level"] if hq else [])]  # fmt: skip
         cols = evaluate_columns(aircraft, units, methods, masked=False, handling_qualities=hq,
-                                fields=wanted)  # fmt: skip
+                                fields=wanted, errors=errors)  # fmt: skip
+        left_out = dict(cols.pop("errors", {}))
         points: Points = {}
         for m, group in cols.items():
-            if m in ("handling_qualities", "other_modes", "ratios", "errors"):
+            if m in ("handling_qualities", "other_modes", "ratios", "plausibility"):
                 continue
             z, w = group["damping_ratio"].tolist(), group["natural_frequency_rad_s"].tolist()
+            pb = group["phi_beta_ratio"].tolist()
             lv = group["hq_level"].tolist() if "hq_level" in group else [math.nan] * len(z)
-            points[m] = [{"zeta": _finite(a), "omega_n": _finite(b),
-                          "level": None if not math.isfinite(c) else int(c), "label": f"row {i}"}
-                         for i, (a, b, c) in enumerate(zip(z, w, lv, strict=True))]  # fmt: skip
-        n = len(next(iter(points.values()))) if points else 0
+            points[m] = [{"zeta": _finite(a), "omega_n": _finite(b), "phi_beta": _finite(c),
+                          "level": None if not math.isfinite(d) else int(d), "label": f"row {i}"}
+                         for i, (a, b, c, d) in enumerate(zip(z, w, pb, lv, strict=True))
+                         if i not in left_out]  # fmt: skip
+        n = len(next(iter(cols.values()))["damping_ratio"]) if cols else 0
+        _all_left_out(left_out, n)
+        notes = _left_out_notes({i: _why(e) for i, e in left_out.items()}, "row")
         return draw_zeta_omega(points, hq, cloud=cloud, subtitle=f"{n} aircraft (columns)",
                                shows="each aircraft at its own flight condition; the Dutch "
-                               "roll's free mode", notes=notes)  # fmt: skip
+                               "roll's free mode", notes=notes,
+                               left_out=sorted(left_out))  # fmt: skip
     single = isinstance(aircraft, Aircraft | Mapping)
     many: list[Any] = [aircraft] if single else list(aircraft)  # type: ignore[arg-type]
     if not many:
         raise InputError("aircraft", "at least one aircraft", "an empty list")
     hq = _hq_of(handling_qualities, many[0])
-    notes += [_BOUNDARY_NOTE] if hq is not None else []
-    reports = evaluate_batch(many, methods, handling_qualities=hq)
+    reasons = dict(excluded or {})
+    places = [p for p in range(len(many) + len(reasons)) if p not in reasons]
+    if len(places) != len(many):
+        raise InputError("excluded", "places in a batch of the aircraft given and those left "
+                         "out", f"places {sorted(reasons)[:5]}")  # fmt: skip
+    reports = evaluate_batch(many, methods, handling_qualities=hq, errors=errors)
+    left_out = {places[i]: InputError(rep.param, rep.expected, rep.got, index=places[i])
+                for i, rep in enumerate(reports) if isinstance(rep, InputError)}  # fmt: skip
+    _all_left_out(left_out, len(many))
+    reasons |= {i: _why(e) for i, e in left_out.items()}
     points = {}
     for i, rep in enumerate(reports):
+        if isinstance(rep, InputError):
+            continue
         dutch = (rep.get("handling_qualities") or {}).get("dutch_roll", {})
-        label = rep.get("name") or (None if single else f"aircraft {i}")
+        label = rep.get("name") or (None if single and not reasons else f"aircraft {places[i]}")
         for m, res in rep["methods"].items():
             level = (dutch.get(m) or {}).get("level")
             points.setdefault(m, []).append(_point(res, level, label))
-            x = (dutch.get(m) or {}).get("omega_n2_phi_beta")
-            if x is not None and x > increment_from(hq):
-                notes.append(f"{label or m}: {m} has ωn²|φ/β| > {increment_from(hq):g}, its own "
-                             "boundary higher")  # fmt: skip
-    if single:
+    if single and not reasons:
         subtitle = reports[0].get("name")
         shows = "the Dutch roll's free mode at " + condition(many[0])
     else:
-        subtitle = f"{len(many)} aircraft"
+        subtitle = f"{len(many) + len(excluded or {})} aircraft"
         shows = "each aircraft at its own flight condition; the Dutch roll's free mode"
     return draw_zeta_omega(points, hq, cloud=cloud, subtitle=subtitle, shows=shows,
-                           notes=notes)  # fmt: skip
+                           notes=_left_out_notes(reasons, "aircraft"),
+                           left_out=sorted(reasons))  # fmt: skip
+
+
+def _all_left_out(left_out: Mapping[int, InputError], n: int) -> None:
+    """Nothing to draw: every aircraft invalid raises the first one's error."""
+    if n and len(left_out) == n:
+        raise left_out[min(left_out)]
+
+
+def _why(e: InputError) -> str:
+    return f"{e.param} must be {e.expected}; got {e.got}"
+
+
+def _left_out_notes(reasons: Mapping[int, str], noun: str) -> list[str]:
+    if not reasons:
+        return []
+    rows = sorted(reasons)
+    plural = "s" if len(rows) > 1 and noun != "aircraft" else ""
+    lines = [f"Left out, not valid aircraft: {noun}{plural} "
+             + ", ".join(map(str, rows[:12])) + (" ..." if len(rows) > 12 else "")]  # fmt: skip
+    for i in rows[:3]:
+        lines.append(f"{noun} {i}: {reasons[i]}")
+    if len(rows) > 3:
+        lines.append(f"and {len(rows) - 3} more (the batch operation names each)")
+    return lines
 
 
 def _finite(v: Any) -> float | None:
@@ -661,19 +870,20 @@ def zeta_omega_sweep(
     ac = aircraft if isinstance(aircraft, Aircraft) else Aircraft.from_dict(aircraft)
     hq = _hq_of(handling_qualities, ac)
     result = sweep(ac, parameter, values, methods, handling_qualities=hq,
-                   fields=["damping_ratio", "natural_frequency_rad_s",
+                   fields=["damping_ratio", "natural_frequency_rad_s", "phi_beta_ratio",
                            *(["hq_level"] if hq is not None else [])])  # fmt: skip
     xs = result["values"]
     points: Points = {}
     for m, s in result["methods"].items():
         points[m] = [
-            {"zeta": z, "omega_n": w, "level": lv, "label": f"{parameter} = {_number(v)}"}
-            for v, z, w, lv in zip(xs, s["damping_ratio"], s["natural_frequency_rad_s"],
-                                   s.get("handling_level", [None] * len(xs)), strict=True)
+            {"zeta": z, "omega_n": w, "level": lv, "label": f"{parameter} = {_number(v)}",
+             "phi_beta": pb}
+            for v, z, w, lv, pb in zip(xs, s["damping_ratio"], s["natural_frequency_rad_s"],
+                                       s.get("handling_level", [None] * len(xs)),
+                                       s.get("phi_beta_ratio", [None] * len(xs)), strict=True)
         ]  # fmt: skip
     unit = unit_label(by_name(parameter).unit(ac.units == "imperial"))
     unit = f" {unit}" if unit else ""
     shows = (f"{parameter} {_number(xs[0])} → {_number(xs[-1])}{unit} in {len(xs)} points, the "
              f"rest as given; {condition(ac, [parameter])}")  # fmt: skip
-    return draw_zeta_omega(points, hq, paths=True, subtitle=ac.name, shows=shows,
-                           notes=[_BOUNDARY_NOTE] if hq is not None else [])  # fmt: skip
+    return draw_zeta_omega(points, hq, paths=True, subtitle=ac.name, shows=shows)

@@ -14,7 +14,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import drcore
-from tests.core.test_charts import NS, TABLE_VI, _axis, _markers
+from tests.core.test_charts import NS, RAISED, TABLE_VI, _axis, _markers
 
 pytestmark = pytest.mark.anyio
 
@@ -247,3 +247,64 @@ async def test_the_single_chart_body_is_bounded(client: httpx.AsyncClient) -> No
     response = await client.post(SINGLE, json={**JET, "name": "x" * 70_000})
     assert response.status_code == 413
     assert response.headers["content-type"] == "application/problem+json"
+
+
+async def test_the_increment_is_drawn_where_it_sets_the_level(client: httpx.AsyncClient) -> None:
+    """The aircraft whose Level the increment sets (tests/core/test_charts.py's RAISED) over
+    HTTP: its marker at the report's Level, its own raised Level 1 boundary above it."""
+    response = await client.post(SINGLE, json={**RAISED, "handling_qualities": HQ,
+                                               "methods": ["exact", "improved"]})  # fmt: skip
+    assert response.status_code == 200, response.text
+    report = drcore.evaluate(RAISED, ["exact", "improved"], handling_qualities=HQ)
+    root = ET.fromstring(response.text)
+    for m in ("exact", "improved"):
+        level = report["handling_qualities"]["dutch_roll"][m]["level"]
+        [marker] = [p for p in _markers(response.text) if p["method"] == m]
+        assert marker["level"] == str(level) == "2"
+        curves = root.findall(f".//s:polyline[@class='raised-boundary'][@data-method='{m}']", NS)
+        assert [c.get("data-level") for c in curves] == ["1"]
+        [tick] = root.findall(f".//s:line[@class='raised-minimum'][@data-method='{m}']"
+                              "[@data-level='1']", NS)  # fmt: skip
+        minimum = report["handling_qualities"]["dutch_roll"][m]["requirements"][0]["minimum"][0]
+        assert_allclose(float(tick.get("data-zeta-min", "nan")), minimum, rtol=1e-14)
+        assert marker["zeta"] < minimum
+
+
+async def test_a_batch_chart_leaves_an_invalid_aircraft_out_and_says_so(
+    client: httpx.AsyncClient,
+) -> None:
+    """As the batch answers an invalid aircraft with an error in its place, its chart draws
+    the others and lists it; only when none is valid is it a 422 (nothing to draw)."""
+    bad = {**JET, "span": -1.0}
+    rows = await client.post(BATCH, json={"aircraft": [JET, bad, LIGHT], "handling_qualities": HQ,
+                                          "methods": ["exact"]})  # fmt: skip
+    assert rows.status_code == 200, rows.text
+    root = ET.fromstring(rows.text)
+    assert len(_markers(rows.text)) == 2
+    assert root.findall(".//s:g[@class='left-out']", NS)[0].get("data-rows") == "1"
+    notes = " ".join(t.text or "" for t in root.iter() if t.get("class") == "note")
+    assert "aircraft 1: span: Input should be greater than 0; got -1.0" in notes  # the schema's
+    # drcore's refusal (I_xz beyond sqrt(I_xx I_zz)) is left out as the schema's is.
+    ixz = {**JET, "ixz": 2 * (JET["ixx"] * JET["izz"]) ** 0.5}
+    unnamed = {k: v for k, v in JET.items() if k != "name"}
+    body = {"aircraft": [bad, unnamed, ixz], "handling_qualities": HQ, "methods": ["exact"]}
+    mixed = await client.post(BATCH, json=body)
+    assert mixed.status_code == 200, mixed.text
+    assert 'data-rows="0 2"' in mixed.text and len(_markers(mixed.text)) == 1
+    assert ">3 aircraft<" in mixed.text and "aircraft 0, 2" in mixed.text
+    assert "<title>aircraft 1: ζ" in mixed.text  # labelled by its place in the whole batch
+    batch = await client.post("/v1/dutch-roll/batch", json={"aircraft": [JET, bad, LIGHT]})
+    assert [("error" in r) for r in batch.json()["results"]] == [False, True, False]
+
+    cols = {k: [JET[k], JET[k], LIGHT[k]] for k in ("wing_area", "weight", "ixx", "izz",
+                                                    "airspeed", "density")}  # fmt: skip
+    cols["span"] = [JET["span"], -1.0, LIGHT["span"]]
+    cols |= {k: [JET["derivatives"][k]] * 2 + [LIGHT["derivatives"][k]]
+             for k in JET["derivatives"]}  # fmt: skip
+    columns = await client.post(BATCH, json={"columns": cols, "units": "imperial",
+                                             "handling_qualities": HQ})  # fmt: skip
+    assert columns.status_code == 200, columns.text
+    assert 'data-rows="1"' in columns.text and len(_markers(columns.text)) == 6
+    every = await client.post(BATCH, json={"aircraft": [bad, bad], "handling_qualities": HQ})
+    assert every.status_code == 422
+    assert every.json()["errors"][0]["loc"] == ["body", "aircraft", 0, "span"]

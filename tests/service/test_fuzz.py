@@ -84,7 +84,8 @@ DOMAIN_RULES = (
     # A requirement set's rules must cover every class and category, and no Level may ask
     # more than a better one (drcore.standards): rules JSON Schema cannot state.
     # A column's rows: the columns state finite numbers only (each row's value is drcore's to
-    # check; the batch answers a bad row as a row error, a chart of the columns as its 422).
+    # check; the batch answers a bad row as a row error, its chart leaves it out, and a 422 only
+    # when every row is bad).
     "must be a finite number > 0",
     "a rule for every class and category",
     "at a worse Level",
