@@ -633,12 +633,13 @@ def _raised_notes(raised: list[_Raised], inc: float, paths: bool) -> list[str]:
         return lines
     lines.append("Dashed and ticks in a method's colour: that Dutch roll's own raised minima.")
     decided = [r for r in raised if r.decided]
+    one = len({r.point.get("label") for r in raised}) == 1  # one aircraft: its methods alone
     for r in decided[:_MAX_NOTES]:
         needs = "; ".join(f"L{k + 1} min ζ {r.minima[k]:.3g} (not {r.base[k]:.3g})"
                           for k in r.decided)  # fmt: skip
         level = "none" if r.point.get("level") is None else r.point["level"]
-        lines.append(f"{r.point.get('label') or r.method}, {r.method}: ωn²|φ/β| {r.x:.3g}, "
-                     f"{needs}: Level {level}")  # fmt: skip
+        who = r.method if one else f"{r.point.get('label') or r.method}, {r.method}"
+        lines.append(f"{who}: ωn²|φ/β| {r.x:.3g}, {needs}: Level {level}")
     if len(decided) > _MAX_NOTES:
         lines.append(f"and {len(decided) - _MAX_NOTES} more whose Level the increment sets")
     if len(raised) > _MAX_RAISED_CURVES:
