@@ -117,6 +117,7 @@ def _document_operations(document: dict[str, Any]) -> None:
     jet = drcore.examples()["jet-transport"]
     examples = {
         **dutch_roll.response_examples(),
+        **uncertainty.response_examples(),
         "getExample": jet,
         "listExamples": {
             "examples": [{"id": k, "request": v} for k, v in drcore.examples().items()]

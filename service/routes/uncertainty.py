@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+import orjson
 from fastapi import APIRouter, Request
 from pydantic import TypeAdapter
 from starlette.responses import Response
@@ -29,7 +30,7 @@ from service.responses import JSONResponse, dumps
 from service.routes.dutch_roll import _as_columns, _parse
 from service.routing import RequestRoute
 
-__all__ = ["COLUMNS_PATH", "DEFAULT_SAMPLES", "PATH", "router"]
+__all__ = ["COLUMNS_PATH", "DEFAULT_SAMPLES", "PATH", "response_examples", "router"]
 
 router = APIRouter(prefix="/v1/dutch-roll", tags=["dutch-roll"], route_class=RequestRoute)
 
@@ -53,7 +54,7 @@ _EXAMPLE = {
         "Cl_pbar": {"low": -0.5, "high": -0.3},
     },
     "correlation": {"Cn_beta,Cn_rbar": 0.5},
-    "samples": 100_000,
+    "samples": 10_000,
     "seed": 0,
 }
 
@@ -110,10 +111,32 @@ _COLUMNS_EXAMPLE = {
     "units": "imperial",
     "handling_qualities": {"class": "III", "category": "B"},
     "uncertain": {"Cn_beta": {"sd_rel": 0.3}, "Cn_rbar": {"sd_rel": 0.3}},
-    "samples": 100_000,
+    "samples": 10_000,
     "seed": 0,
     "methods": ["exact"],
 }
+
+
+_OPTIONS_OF_EXAMPLE = ("handling_qualities", "uncertain", "samples", "correlation", "seed")
+
+
+def response_examples() -> dict[str, Any]:
+    """The answers to the operations' request examples, by operation id (made when the OpenAPI
+    document is built: they need the compiled kernel)."""
+    single = {k: v for k, v in _EXAMPLE.items() if k not in _OPTIONS_OF_EXAMPLE}
+    fleet = {k: np.array(v) for k, v in _FLEET.items()}
+    options = {k: _COLUMNS_EXAMPLE[k] for k in ("samples", "seed", "methods")}
+    return {
+        "dutchRollUncertainty": drcore.uncertainty(
+            single, _EXAMPLE["handling_qualities"], _EXAMPLE["uncertain"], _EXAMPLE["samples"],
+            _EXAMPLE["seed"], correlation=_EXAMPLE["correlation"],
+        ),
+        # As the route answers it: arrays as lists, NaN as null.
+        "dutchRollUncertaintyColumns": orjson.loads(dumps(_contiguous(drcore.uncertainty(
+            fleet, _COLUMNS_EXAMPLE["handling_qualities"], _COLUMNS_EXAMPLE["uncertain"],
+            units="imperial", **options,
+        )))),
+    }  # fmt: skip
 
 
 @router.post(
