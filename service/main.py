@@ -76,6 +76,8 @@ _BOUNDED_ROUTES = (
     "/v1/dutch-roll/sweep",
     "/v1/dutch-roll/sweep/svg",
     requirements.PATH,
+    uncertainty.PATH,
+    uncertainty.COLUMNS_PATH,
 )
 _TIMED_OUT_BODY = problem_response("The request body did not arrive within the body timeout.")
 _OVER_BOUND = problem_response(
@@ -115,6 +117,7 @@ def _document_operations(document: dict[str, Any]) -> None:
     jet = drcore.examples()["jet-transport"]
     examples = {
         **dutch_roll.response_examples(),
+        **uncertainty.response_examples(),
         "getExample": jet,
         "listExamples": {
             "examples": [{"id": k, "request": v} for k, v in drcore.examples().items()]
