@@ -425,6 +425,19 @@ def _column_arrays(columns: Mapping[str, ArrayLike | None]) -> tuple[dict[str, A
     return {k: a if a.ndim >= 1 else np.full(n, a.item()) for k, a in arrays.items()}, n
 
 
+def _unit_groups(
+    units: str | Sequence[str] | NDArray[Any], n: int
+) -> list[tuple[str, NDArray[np.intp] | None]]:
+    """The rows of each unit system: ``[(units, None)]`` (every row) for one system, else
+    each system's row indices."""
+    if isinstance(units, str):
+        return [(units, None)]
+    per_row = np.asarray(units).astype(str).ravel()
+    if per_row.shape[0] != n:
+        raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
+    return [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+
+
 def _per_row(name: str, value: Any, n: int) -> NDArray[np.float64] | float | None:
     """A gain or washout: one number (sent as it is), or a column of ``n`` (as floats)."""
     if value is None:
@@ -747,13 +760,7 @@ class _Base:
         if not isinstance(aircraft, Mapping):
             raise InputError("aircraft", "columns (a mapping) with units", type(aircraft).__name__)
         arrays, n = _column_arrays(aircraft)
-        if isinstance(units, str):
-            groups = [(units, np.arange(n))]
-        else:
-            per_row = np.asarray(units).astype(str).ravel()
-            if per_row.shape[0] != n:
-                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
-            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        groups = [(u, np.arange(n) if rows is None else rows) for u, rows in _unit_groups(units, n)]
         if seed is None:  # one for every request: the designs share their normal scores
             seed = int(np.random.default_rng().integers(2**53))
         options = {"uncertain": dict(uncertain), "samples": samples, "seed": seed,
@@ -976,13 +983,7 @@ class _Base:
         options: Mapping[str, Any],
     ) -> _Plan[dict[str, Any]]:
         arrays, n = _column_arrays(columns)
-        if isinstance(units, str):
-            groups: list[tuple[str, NDArray[np.intp] | None]] = [(units, None)]
-        else:
-            per_row = np.asarray(units).astype(str).ravel()
-            if per_row.shape[0] != n:
-                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
-            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        groups = _unit_groups(units, n)
         chosen = _methods(methods)
         options = dict(options)
         errors = options.pop("errors", "raise")
@@ -1055,13 +1056,7 @@ class _Base:
             raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
         collect = errors == "collect"
         arrays, n = _column_arrays(columns)
-        if isinstance(units, str):
-            groups = [(units, np.arange(n))]
-        else:
-            per_row = np.asarray(units).astype(str).ravel()
-            if per_row.shape[0] != n:
-                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
-            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        groups = [(u, np.arange(n) if rows is None else rows) for u, rows in _unit_groups(units, n)]
         k, tau = _per_row("gain", gain, n), _per_row("washout_s", washout_s, n)
         if isinstance(k, np.ndarray) and gain_range is None and n:
             # The library widens the default range to the fleet's largest gain: every
@@ -1131,13 +1126,7 @@ class _Base:
             raise InputError("errors", "'raise' or 'collect'", repr(errors)[:60])
         collect = errors == "collect"
         arrays, n = _column_arrays(columns)
-        if isinstance(units, str):
-            groups = [(units, np.arange(n))]
-        else:
-            per_row = np.asarray(units).astype(str).ravel()
-            if per_row.shape[0] != n:
-                raise InputError("units", f"one per row ({n})", f"{per_row.shape[0]} units")
-            groups = [(str(u), np.flatnonzero(per_row == u)) for u in np.unique(per_row)]
+        groups = [(u, np.arange(n) if rows is None else rows) for u, rows in _unit_groups(units, n)]
         has = {
             c: np.array([any(k in arrays and arrays[k][i] is not None for k in names)
                          for i in range(n)], dtype=bool)
