@@ -136,6 +136,8 @@ JacobianColumn.__doc__ = (
     "d_<quantity>_d_<input> (SPEC section 9), given when 'jacobian' lists the input."
 )
 _BATCH_NAMES = TypeAdapter(Literal[(*field_names(), *jacobian_names())])
+BATCH_FIELDS_MAX = 2 * (len(field_names()) + len(jacobian_names()))
+"""The most names the batch's ``fields`` takes: every field and jacobian column name, twice."""
 
 
 def _batch_field(value: Any, handler: Any) -> Any:
@@ -147,7 +149,7 @@ BatchFields = Annotated[
     list[Annotated[FieldName | JacobianColumn, WrapValidator(_batch_field)]],
     Field(
         min_length=1,
-        max_length=2 * (len(field_names()) + len(jacobian_names())),
+        max_length=BATCH_FIELDS_MAX,
         description="Only these fields of the answer: report fields (damping_ratio, eigenvalue, "
         "eigenvector, warnings...), column names (eigenvector_beta, warn_divergent...) or "
         "groups (other_modes, ratios; roll, spiral, roll_spiral); in the columnar form with "

@@ -422,13 +422,13 @@ async def test_sixty_thousand_unknown_field_names_are_one_error(
     length before its names are read."""
     import orjson
 
-    from service.schemas.requests import FIELDS_MAX
+    from service.schemas.requests import BATCH_FIELDS_MAX
 
     body = orjson.dumps({"aircraft": [jet], "fields": [f"nope_{i}" for i in range(60_000)]})
     response, took = await _post_timed(client, "/v1/dutch-roll/batch", body)
     problem = assert_problem(response, 422)
     assert len(problem["errors"]) == 1 and problem["errors"][0]["loc"] == ["body", "fields"]
-    assert f"at most {FIELDS_MAX} items" in problem["errors"][0]["msg"]
+    assert f"at most {BATCH_FIELDS_MAX} items" in problem["errors"][0]["msg"]
     assert took < 2.0, took
 
 
