@@ -337,6 +337,26 @@ def _row_problem(error: Mapping[str, Any], row: int) -> ProblemError:
     return ProblemError(_relocated(problem, at, int(error["row"]), row), row)
 
 
+def _raise_row_error(answer: Mapping[str, Any], rows: Sequence[int] | NDArray[Any]) -> None:
+    """Raise the first row error of a columnar answer (its rows ``rows`` of the whole batch),
+    if it has one."""
+    if answer.get("row_errors"):
+        e = answer["row_errors"][0]
+        raise _row_problem(e, int(rows[e["row"]]))
+
+
+def _row_problems(
+    answers: Sequence[Mapping[str, Any]], places: Sequence[Sequence[int] | NDArray[Any]]
+) -> dict[int, ProblemError]:
+    """Every row error of the answers, by its row of the whole batch (``places``: each
+    answer's rows)."""
+    return {
+        int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
+        for a, at in zip(answers, places, strict=True)
+        for e in a.get("row_errors", ())
+    }
+
+
 def _length(fields: Mapping[str, NDArray[Any]]) -> int:
     return len(next(iter(fields.values()))) if fields else 0
 
@@ -1013,16 +1033,11 @@ class _Base:
             spans.append(len(starts))
 
         def check(i: int, answer: Any) -> None:
-            if answer.get("row_errors") and not collect:
-                e = answer["row_errors"][0]
-                raise _row_problem(e, int(places[i][e["row"]]))
+            if not collect:
+                _raise_row_error(answer, places[i])
 
         def finish(answers: list[Any]) -> dict[str, Any]:
-            problems = {
-                int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
-                for a, at in zip(answers, places, strict=True)
-                for e in a.get("row_errors", ())
-            }
+            problems = _row_problems(answers, places)
             if problems and not collect:
                 raise problems[min(problems)]
             parts = [_decode_columns(a) for a in answers]
@@ -1086,16 +1101,11 @@ class _Base:
                 requests.append((_YAW_DAMPER_COLUMNS, _dumps(body)))
 
         def check(i: int, answer: Any) -> None:
-            if answer.get("row_errors") and not collect:
-                e = answer["row_errors"][0]
-                raise _row_problem(e, int(places[i][e["row"]]))
+            if not collect:
+                _raise_row_error(answer, places[i])
 
         def finish(answers: list[Any]) -> dict[str, Any]:
-            problems = {
-                int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
-                for a, at in zip(answers, places, strict=True)
-                for e in a.get("row_errors", ())
-            }
+            problems = _row_problems(answers, places)
             if problems and not collect:
                 raise problems[min(problems)]
             out: dict[str, Any] = {}
@@ -1164,16 +1174,11 @@ class _Base:
                 requests.append((_TRANSFER_COLUMNS, _dumps(body)))
 
         def check(i: int, answer: Any) -> None:
-            if answer.get("row_errors") and not collect:
-                e = answer["row_errors"][0]
-                raise _row_problem(e, int(places[i][e["row"]]))
+            if not collect:
+                _raise_row_error(answer, places[i])
 
         def finish(answers: list[Any]) -> dict[str, Any]:
-            problems = {
-                int(at[e["row"]]): _row_problem(e, int(at[e["row"]]))
-                for a, at in zip(answers, places, strict=True)
-                for e in a.get("row_errors", ())
-            }
+            problems = _row_problems(answers, places)
             if problems and not collect:
                 raise problems[min(problems)]
             pairs = [(o, c) for o in (outs or ("beta", "p", "r", "phi")) for c in fleet]
