@@ -9,8 +9,10 @@ Prints one JSON line per measurement:
   quiet build machine with an empty cache.
 - warmup: ``drcore.warmup()`` in a fresh process (its import apart), with an empty cache and
   with a warm one, of which ``drcore.evaluate.warmup_small()`` (what the service's readiness
-  waits for; the rest is the parallel loop), and the number of compiled specializations
-  (numba's ``signatures`` of every compiled function of drcore) after it.
+  waits for: the kernel's first pass; the rest is the derived pass, LAPACK's second pass, the
+  parallel loops and the yaw damper), and the number of compiled specializations (numba's
+  ``signatures`` of every compiled function of drcore) after it. ``duplicated`` lists the
+  functions compiled more than once beyond :data:`TWICE`, those compiled twice by design.
 
 The machine is shared and its load moves compile times by tens of percent: the load average
 is printed beside each line, and ``--root`` measures another checkout (an older commit, say)
@@ -36,6 +38,10 @@ from typing import Any
 ROOT = Path(__file__).resolve().parent.parent
 POLL_S = 0.02
 LIMIT_S = 300.0
+TWICE = {
+    f"drcore.kernel.{f}": 2 for f in ("_exact_roots", "_row", "_rows_serial", "_rows_parallel")
+}
+"""Compiled once for the first pass and once for LAPACK's second (``w`` None or the roots)."""
 
 # Run in a fresh process: drcore's warmup timed apart from its import, and its compiled
 # functions' specializations counted (numba's public ``signatures`` of each dispatcher).
@@ -146,7 +152,7 @@ def warmup(root: Path, cache: str) -> dict[str, Any]:
             "warmup_small_s": None if small is None else round(small, 2),
             "specializations": sum(counts.values()),
             "functions_compiled": sum(1 for n in counts.values() if n),
-            "duplicated": {k: n for k, n in sorted(counts.items()) if n > 1},
+            "duplicated": {k: n for k, n in sorted(counts.items()) if n > TWICE.get(k, 1)},
             "load_before": load, "load_after": _load()}  # fmt: skip
 
 

@@ -785,8 +785,9 @@ def response(
 
 def warmup() -> None:
     """Compile, or load from numba's disk cache, every compiled function the entry points use:
-    one small evaluation of every method in each form, an aircraft for LAPACK among them, one
-    of enough aircraft for the parallel loop, and the yaw damper's passes.
+    :func:`warmup_small`'s, then a small evaluation with handling qualities and sensitivities
+    and one with an aircraft for LAPACK, the same for enough aircraft for the parallel loops,
+    and the yaw damper's passes.
 
     Examples
     --------
@@ -797,22 +798,33 @@ def warmup() -> None:
     from drcore.yaw_damper import yaw_damper
 
     warmup_small()
+    light = examples()["light-airplane"]
+    # Almost no roll damping: a poor seed, so the exact roots come from LAPACK's rows.
+    weak = {**light, "derivatives": {**light["derivatives"], "Cl_pbar": -1e-6}}
+    hq = {"class": "I", "category": "B"}
+    evaluate_batch([light, weak], ("exact", "improved"), handling_qualities=hq)
+    sensitivity(light)
     columns = _warmup_columns()
-    many = {**columns, "Cl_pbar": np.full(SERIAL_ROWS, columns["Cl_pbar"])}
+    many = {k: np.full(SERIAL_ROWS, v) for k, v in columns.items()}
+    many["Cl_pbar"][-1] = -1e-6
     evaluate_columns(many, "imperial", ["exact"], fields=["eigenvalue"])
+    evaluate_columns(many, "imperial", ("exact", "improved"), handling_qualities=hq,
+                     jacobian=["Cn_beta"], fields=["eigenvalue", "hq_level"])  # fmt: skip
     # The yaw damper's passes (its own operation's): a target's scan and bisection, and a
     # Level's checks.
-    light = examples()["light-airplane"]
     rudder = {**light["derivatives"], **CONTROL_DERIVATIVES["light-airplane"]}
     yaw_damper({**light, "derivatives": rudder}, target={"damping_ratio": 0.3}, washout_s=2.0,
                locus_points=3, handling_qualities={"class": "I", "category": "A"})  # fmt: skip
 
 
 def warmup_small() -> None:
-    """:func:`warmup` but the parallel loop and the yaw damper: what an aircraft, or a batch
-    or columns of fewer than :data:`drcore.kernel.SERIAL_ROWS`, runs. With an empty cache, the
-    greater part of the compile; a service is ready to answer once this is done, and compiles
-    the rest after (a yaw-damper request before then compiles its passes itself).
+    """What a service waits for before it is ready: the first pass of an aircraft, or of a
+    batch or columns of fewer than :data:`drcore.kernel.SERIAL_ROWS`, every method in each
+    form, with the outputs that a request names none of. With an empty cache, the greater part
+    of the compile. The rest of :func:`warmup` (handling qualities and sensitivities, the
+    second pass of an aircraft that needs LAPACK, the parallel loops and the yaw damper) a
+    service compiles after it is ready; a request that needs one of them before then compiles
+    it itself.
 
     Examples
     --------
@@ -822,10 +834,7 @@ def warmup_small() -> None:
     from drcore.examples import examples
     from drcore.outputs import METHODS
 
-    light = examples()["light-airplane"]
-    # Almost no roll damping: a poor seed, so the exact roots come from LAPACK's rows.
-    weak = {**light, "derivatives": {**light["derivatives"], "Cl_pbar": -1e-6}}
-    evaluate_batch([light, weak], METHODS)
+    evaluate_batch([examples()["light-airplane"]], METHODS)
     columns = _warmup_columns()
     evaluate_columns({**columns, "altitude": [0.0, 1000.0], "density": None}, "imperial", METHODS)
 

@@ -4,8 +4,14 @@
 numba's ``prange`` (every core by default; ``NUMBA_NUM_THREADS`` sets how many). One aircraft and
 ten million take the same compiled code. The few aircraft whose exact roots Newton-Bairstow does
 not settle are gathered, solved by LAPACK (``numpy.linalg.eigvals``, :mod:`drcore.lapack`) in one
-stacked call, and passed through the same per-aircraft function, in the same loop, again with
-those roots.
+stacked call, and passed through the same per-aircraft function again with those roots.
+
+Three passes, each compiled apart and only when first run (numba compiles a function with
+all it calls): the first (:func:`_row`: the roots, each method's mode and eigenvector, the other
+modes, the plausibility) over every aircraft; the second over the aircraft that need LAPACK,
+the same function given their roots; and, for a call that wants handling qualities or
+sensitivities, :func:`_derived` over every aircraft, from what the first two wrote. A first
+start is ready once the first is compiled (:func:`drcore.evaluate.warmup_small`).
 
 The results are contiguous columns, N values per output named in :data:`OUTPUTS` (NaN where a
 quantity does not exist, 0/1 for booleans, a bit per warning code): a float buffer with a row
@@ -183,11 +189,16 @@ def _estimate(imp: Pair, trad: Pair) -> Pair:
 
 
 @njit(cache=True, error_model="numpy")
-def _exact_roots(r: Ratios, estimate: Pair, use_w: bool, w: np.ndarray) -> tuple[exact.Exact, bool]:
-    """The exact (or, with primed ratios, full) roots: Newton, or LAPACK's ``w`` identified."""
-    if use_w:
-        return exact.identify(r, estimate, w), True
-    return exact.newton(r, estimate)
+def _exact_roots(
+    r: Ratios, estimate: Pair, w: np.ndarray | None, k: np.int64
+) -> tuple[exact.Exact, bool]:
+    """The exact (``k`` 0; or, with primed ratios, full: 1) roots: Newton's; or, given
+    LAPACK's roots ``w`` (2, 4) of an aircraft Newton did not settle, ``w[k]`` identified.
+    ``w`` None is a type of its own to numba, which then drops the other branch: the first
+    pass is compiled without LAPACK's identification, which only the second needs."""
+    if w is None:
+        return exact.newton(r, estimate)
+    return exact.identify(r, estimate, w[k]), True
 
 
 @njit(cache=True, error_model="numpy")
@@ -216,16 +227,17 @@ def _row(
     zout: np.ndarray,
     status: np.ndarray,
     i: int,
-    use_w: bool,
-    w: np.ndarray,
+    w: np.ndarray | None,
     hq: np.ndarray,
-    reqs: np.ndarray,
+    modes: np.ndarray,
     parts: int,
 ) -> int:
-    """Everything for aircraft ``i`` (``parts``: the optional groups wanted, ``PART_*`` bits;
-    ``hq`` its class, category, phase and requirement-set codes, ``reqs`` the sets' rows).
-    Returns 0, or (without writing a result) the bits of the exact (1) and full (2) solutions
-    that need LAPACK's roots ``w`` (2, 4)."""
+    """Everything for aircraft ``i`` but what :func:`_derived` makes of it (``parts``: the
+    optional groups wanted, ``PART_*`` bits; ``hq`` its class, category, phase and
+    requirement-set codes; ``modes`` a row per aircraft for what :func:`_derived` reads of the
+    exact solver's other modes, where handling qualities are wanted). Returns 0, or (without
+    writing a result) the bits of the exact (1) and full (2) solutions that need LAPACK's
+    roots; given those roots ``w`` (2, 4), always 0."""
     code, r, cond = resolve_condition(raw[i], given[i], imperial[i])
     status[i] = code
     if code != 0:
@@ -243,17 +255,13 @@ def _row(
     imp = improved.roots(r, c)
     # Exact also for the approximations' agreement with it, when only they are asked for.
     codes = hq[i] if hq.shape[0] > 1 else hq[0]  # one row: every aircraft's
-    # Its requirement set's row (row 0 of ``reqs`` is NaN: none asked for).
-    req = reqs[0]
-    if codes[0] >= 0:
-        req = reqs[1 + codes[3] * COMBINATIONS + combination(codes[0], codes[1], codes[2])]
     if parts & PART_EXACT or codes[0] >= 0:
-        sol_e, good = _exact_roots(r1, _estimate(imp, trad), use_w, w[0])
+        sol_e, good = _exact_roots(r1, _estimate(imp, trad), w, np.int64(0))
         if not good:
             need |= 1
     if methods & 8:
         estimate = _estimate(improved.roots(rp, improved.components(rp)), traditional.roots(rp))
-        sol_f, good = _exact_roots(rp, estimate, use_w, w[1])
+        sol_f, good = _exact_roots(rp, estimate, w, np.int64(1))
         if not good:
             need |= 2
     if need != 0:
@@ -266,13 +274,13 @@ def _row(
     # the other modes come from).
     if methods & 1 and parts & (PART_MODE << EXACT):
         q_e = _mode(out, zout, slots, i, EXACT * _NM, r1, sol_e.dutch,
-                    W_COUPLED if sol_e.coupled else 0, NAN, req, parts)  # fmt: skip
+                    W_COUPLED if sol_e.coupled else 0, NAN, parts)  # fmt: skip
     else:  # for the approximations' errors (NaN where exact did not run)
         q_e = quantities(sol_e.dutch, 1.0 / r1.ts)
     if methods & 2 and parts & (PART_MODE << TRADITIONAL):
         within = abs_lp >= traditional.VALIDITY_LIMIT
         q = _mode(out, zout, slots, i, TRADITIONAL * _NM, r, trad,
-                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), req, parts)  # fmt: skip
+                  0 if within else W_TRAD, agrees(trad, sol_e.dutch), parts)  # fmt: skip
         if methods & 1:
             _errors(out, zout, slots, i, TRADITIONAL * _NM, trad, q, sol_e.dutch, q_e)
     if methods & 4 and parts & (PART_MODE << IMPROVED):
@@ -283,7 +291,7 @@ def _row(
         if warned and imp.ok and exact.newton_step(r1, imp.lam) > UNRELIABLE_STEP:
             flags |= W_UNRELIABLE
         q = _mode(out, zout, slots, i, IMPROVED * _NM, r, imp,
-                  flags, agrees(imp, sol_e.dutch), req, parts)  # fmt: skip
+                  flags, agrees(imp, sol_e.dutch), parts)  # fmt: skip
         base = IMPROVED * _NM + COMPONENTS
         _put(out, zout, slots, base, i, c.R_Ds if imp.ok else NAN)
         _put(out, zout, slots, base + 1, i, c.R_Dc if imp.ok else NAN)
@@ -293,19 +301,18 @@ def _row(
         _put(out, zout, slots, base + 5, i, c.phase if imp.ok else NAN)
         if methods & 1:
             _errors(out, zout, slots, i, IMPROVED * _NM, imp, q, sol_e.dutch, q_e)
-    if methods & 1 and parts & PART_SENS_EXACT:
-        _sensitivities(out, zout, slots, EXACT * _NM, i, raw[i], cond, r1, sol_e.dutch)
-    if methods & 4 and parts & PART_SENS_IMPROVED:
-        _sensitivities(out, zout, slots, IMPROVED * _NM, i, raw[i], cond, r, imp)
     if methods & 8 and parts & (PART_MODE << FULL):
         _mode(out, zout, slots, i, FULL * _NM, rp, sol_f.dutch,
-              W_COUPLED if sol_f.coupled else 0, NAN, req, parts)  # fmt: skip
+              W_COUPLED if sol_f.coupled else 0, NAN, parts)  # fmt: skip
     if methods & 1:
         _other(out, zout, slots, i, r1, sol_e)
     elif methods & 8:
         _other(out, zout, slots, i, rp, sol_f)
     if parts & PART_HQ:
-        _handling_other(out, zout, slots, i, codes, req, r1, sol_e)
+        # What _derived's Tables VII-VIII read of the exact solver's other modes.
+        modes[i, 0] = sol_e.roll.real / r1.ts
+        modes[i, 1] = sol_e.spiral.real / r1.ts
+        modes[i, 2] = (2.0 if sol_e.coupled else 1.0) if sol_e.dutch.ok else 0.0
     if parts & PART_PLAUSIBLE:
         # Roll and spiral as the other modes report them, from the solver they come from.
         src = sol_f if (methods & 9) == 8 else sol_e
@@ -323,6 +330,78 @@ def _row(
 
 
 @njit(cache=True, error_model="numpy")
+def _requirement(codes: np.ndarray, reqs: np.ndarray) -> np.ndarray:
+    """An aircraft's row of ``reqs`` (row 0, NaN: it asked for none) by its class, category,
+    phase and requirement-set codes (class -1: none asked for)."""
+    row: np.ndarray = reqs[0]
+    if codes[0] >= 0:
+        row = reqs[1 + codes[3] * COMBINATIONS + combination(codes[0], codes[1], codes[2])]
+    return row
+
+
+@njit(cache=True, error_model="numpy")
+def _stored(out: np.ndarray, zout: np.ndarray, slots: np.ndarray, base: int, i: int) -> Pair:
+    """The Dutch-roll root of the method ``base // _NM`` as :func:`_row` wrote it for aircraft
+    ``i`` (its root, and whether it exists and oscillates)."""
+    ok = out[slots[base + EVALUABLE], i] == 1.0
+    oscillatory = out[slots[base + OSCILLATORY], i] == 1.0
+    return Pair(zout[slots[base + LAM], i], 0j, ok, oscillatory)
+
+
+@njit(cache=True, error_model="numpy")
+def _derived(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    zout: np.ndarray,
+    status: np.ndarray,
+    i: int,
+    hq: np.ndarray,
+    reqs: np.ndarray,
+    modes: np.ndarray,
+    parts: int,
+) -> None:
+    """What is made of :func:`_row`'s outputs for aircraft ``i``: each method's Table VI (from
+    its zeta, omega_n and |phi/beta|), Tables VII-VIII (from ``modes``, ``reqs`` the
+    requirement sets' rows) and the sensitivities of the exact and improved roots.
+
+    A pass of its own (:func:`solve` runs it only for a call that wants either, after every
+    aircraft's roots are in), so that it is compiled apart: a first start is ready once
+    :func:`_row` is, and compiles this after. What it reads, :func:`drcore.outputs.plan` has
+    :func:`_row` write."""
+    if status[i] != 0:
+        return
+    if parts & PART_HQ:
+        codes = hq[i] if hq.shape[0] > 1 else hq[0]
+        req = _requirement(codes, reqs)
+        for kind in range(len(METHOD_BITS)):
+            if methods & METHOD_BITS[kind] and parts & (PART_MODE << kind):
+                base = kind * _NM
+                zeta = out[slots[base + SIGMA + 3], i]
+                wn = out[slots[base + SIGMA + 2], i]
+                _handling(out, zout, slots, base + HQ, i, req, zeta, wn,
+                          out[slots[base + PHI_BETA], i])  # fmt: skip
+        _handling_other(out, zout, slots, i, codes, req, modes[i])
+    if parts & (PART_SENS_EXACT | PART_SENS_IMPROVED):
+        _, r, cond = resolve_condition(raw[i], given[i], imperial[i])
+        if methods & 1 and parts & PART_SENS_EXACT:
+            base = EXACT * _NM
+            _sensitivities(out, zout, slots, base, i, raw[i], cond, eq1(r),
+                           _stored(out, zout, slots, base, i))  # fmt: skip
+        if methods & 4 and parts & PART_SENS_IMPROVED:
+            base = IMPROVED * _NM
+            _sensitivities(out, zout, slots, base, i, raw[i], cond, r,
+                           _stored(out, zout, slots, base, i))  # fmt: skip
+
+
+METHOD_BITS = tuple(1 << j for j in range(len(METHODS)))
+"""Each method's bit in ``methods`` (:data:`drcore.outputs.Plan`), by its index."""
+
+
+@njit(cache=True, error_model="numpy")
 def _rows_serial(
     raw: np.ndarray,
     given: np.ndarray,
@@ -334,25 +413,29 @@ def _rows_serial(
     status: np.ndarray,
     need: np.ndarray,
     rows: np.ndarray,
-    w: np.ndarray,
+    w: np.ndarray | None,
     hq: np.ndarray,
-    reqs: np.ndarray,
+    modes: np.ndarray,
     parts: int,
 ) -> None:
-    """:func:`_row` for every aircraft (``rows`` empty), ``need`` set where LAPACK's roots are
+    """:func:`_row` for every aircraft (``w`` None), ``need`` set where LAPACK's roots are
     needed; or, given those roots ``w`` (k, 2, 4), for the aircraft ``rows`` again; on the
     calling thread, with no parallel region (for the few aircraft :func:`parallel` runs so).
 
     A function of its own rather than a branch of :func:`_rows_parallel`: compiled apart, it is
     all a first start needs to answer single aircraft and small batches (the service is ready
-    once it is), and the parallel loop is compiled after, or on the first large batch."""
-    again = rows.shape[0] > 0
-    m = rows.shape[0] if again else raw.shape[0]
-    for t in range(m):
-        i: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-        wt = w[t] if again else w[0]
-        need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, again, wt,
-                       hq, reqs, parts)  # fmt: skip
+    once it is), and the parallel loop is compiled after, or on the first large batch. So is
+    the second pass (``w`` given), on the first aircraft that needs LAPACK."""
+    if w is None:
+        for t in range(raw.shape[0]):
+            i: int = np.int64(t)  # type: ignore[assignment]
+            need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, None,
+                           hq, modes, parts)  # fmt: skip
+    else:
+        for t in range(rows.shape[0]):
+            j: int = np.int64(rows[t])  # type: ignore[assignment]
+            need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, w[t],
+                           hq, modes, parts)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -367,20 +450,67 @@ def _rows_parallel(
     status: np.ndarray,
     need: np.ndarray,
     rows: np.ndarray,
-    w: np.ndarray,
+    w: np.ndarray | None,
     hq: np.ndarray,
-    reqs: np.ndarray,
+    modes: np.ndarray,
     parts: int,
 ) -> None:
     """:func:`_rows_serial`'s loop over numba's threads (``prange``), for many aircraft."""
-    again = rows.shape[0] > 0
-    m = rows.shape[0] if again else raw.shape[0]
-    for t in prange(m):
-        # numba's prange index is unsigned: both made int64, or they would unify to a float.
-        j: int = np.int64(rows[t]) if again else np.int64(t)  # type: ignore[assignment]
-        wt = w[t] if again else w[0]
-        need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, again, wt,
-                       hq, reqs, parts)  # fmt: skip
+    # numba's prange index is unsigned: made int64, or _row would compile again for it.
+    if w is None:
+        for t in prange(raw.shape[0]):
+            i: int = np.int64(t)  # type: ignore[assignment]
+            need[i] = _row(raw, given, imperial, methods, slots, out, zout, status, i, None,
+                           hq, modes, parts)  # fmt: skip
+    else:
+        for u in prange(rows.shape[0]):
+            j: int = np.int64(rows[u])  # type: ignore[assignment]
+            need[j] = _row(raw, given, imperial, methods, slots, out, zout, status, j, w[u],
+                           hq, modes, parts)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def _derived_serial(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    zout: np.ndarray,
+    status: np.ndarray,
+    hq: np.ndarray,
+    reqs: np.ndarray,
+    modes: np.ndarray,
+    parts: int,
+) -> None:
+    """:func:`_derived` for every aircraft, on the calling thread (as :func:`_rows_serial`)."""
+    for t in range(raw.shape[0]):
+        i: int = np.int64(t)  # type: ignore[assignment]
+        _derived(raw, given, imperial, methods, slots, out, zout, status, i, hq, reqs, modes,
+                 parts)  # fmt: skip
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _derived_parallel(
+    raw: np.ndarray,
+    given: np.ndarray,
+    imperial: np.ndarray,
+    methods: int,
+    slots: np.ndarray,
+    out: np.ndarray,
+    zout: np.ndarray,
+    status: np.ndarray,
+    hq: np.ndarray,
+    reqs: np.ndarray,
+    modes: np.ndarray,
+    parts: int,
+) -> None:
+    """:func:`_derived_serial`'s loop over numba's threads."""
+    for t in prange(raw.shape[0]):
+        i: int = np.int64(t)  # type: ignore[assignment]
+        _derived(raw, given, imperial, methods, slots, out, zout, status, i, hq, reqs, modes,
+                 parts)  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
@@ -646,25 +776,33 @@ def solve(
     buf = (np.empty((p.n_real, n)), np.empty((p.n_complex, n), dtype=np.complex128))
     status = np.empty(n, dtype=np.int64)
     need = np.empty(n, dtype=np.int64)
+    modes = np.empty((n, 3)) if p.parts & PART_HQ else _NO_MODES
     raw = np.ascontiguousarray(raw, dtype=np.float64)
     given = np.ascontiguousarray(given, dtype=np.bool_)
     imperial = np.ascontiguousarray(imperial, dtype=np.bool_)
     with parallel(n) as serial:
         loop = _rows_serial if serial else _rows_parallel
-        loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL,
-             _NO_ROOTS, codes, reqs, p.parts)  # fmt: skip
+        loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, _ALL, None,
+             codes, modes, p.parts)  # fmt: skip
         if np.count_nonzero(need):
             rows = np.flatnonzero(need).astype(np.int64)
             w = _lapack_roots(raw, given, imperial, rows)
             loop(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, need, rows, w,
-                 codes, reqs, p.parts)  # fmt: skip
+                 codes, modes, p.parts)  # fmt: skip
+        if p.parts & DERIVED:
+            derive = _derived_serial if serial else _derived_parallel
+            derive(raw, given, imperial, p.methods, p.place, buf[0], buf[1], status, codes, reqs,
+                   modes, p.parts)  # fmt: skip
     return Solution(n=n, methods=methods, real=buf[0], cplx=buf[1], plan=p, status=status,
                     inputs=raw, standards=tuple(s.name for s in sets))  # fmt: skip
 
 
 _ALL = np.empty(0, dtype=np.int64)
 """No rows given to :func:`_rows_serial` or :func:`_rows_parallel`: every aircraft."""
-_NO_ROOTS = np.zeros((1, 2, 4), dtype=np.complex128)
+DERIVED = PART_HQ | PART_SENS_EXACT | PART_SENS_IMPROVED
+"""The parts that :func:`_derived` makes."""
+_NO_MODES = np.empty((1, 3))
+"""No handling qualities wanted: :func:`_row` writes no other modes for :func:`_derived`."""
 _NO_HQ = np.full((1, 4), -1, dtype=np.int64)
 """No aircraft asked for handling qualities (one row, read for every aircraft)."""
 _NO_REQ = np.full((1, RQ_WIDTH), np.nan)

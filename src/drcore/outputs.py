@@ -13,7 +13,7 @@ re-exports every name.
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -244,6 +244,7 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
     :func:`default_outputs`)."""
     # A name asked for twice gets one slot: the matrix has a column per distinct output.
     names = default_outputs(methods, with_hq) if wanted is None else tuple(dict.fromkeys(wanted))
+    names = (*names, *_derived_inputs(methods, names))
     slots = np.full(len(OUTPUTS), -1, dtype=np.int64)
     for s, name in enumerate(names):
         slots[_INDEX[name]] = s
@@ -272,6 +273,27 @@ def plan(methods: tuple[str, ...], wanted: tuple[str, ...] | None, with_hq: bool
             position[k] = place[k] + (n_real if k in _RE else 0)
     bits = sum(1 << METHODS.index(m) for m in methods)
     return Plan(bits, slots, place, n_real, n_complex, _parts(methods, slots), position)
+
+
+_DERIVED_FROM = {
+    "hq.": ("damping_ratio", "natural_frequency_rad_s", "phi_beta_ratio"),
+    "d.": ("evaluable", "oscillatory", "eigenvalue.re"),
+}
+"""What :func:`drcore.kernel._derived` reads of a method's outputs to make its handling
+qualities (``hq.``) and its sensitivities (``d.``)."""
+
+
+def _derived_inputs(methods: tuple[str, ...], names: Sequence[str]) -> list[str]:
+    """The outputs that the derived pass reads for the wanted ``names`` and that they lack:
+    written (after the wanted ones) though not asked for."""
+    have = set(names)
+    extra: list[str] = []
+    for m in methods:
+        for group, inputs in _DERIVED_FROM.items():
+            if any(name.startswith(f"{m}.{group}") for name in names):
+                extra += [f"{m}.{x}" for x in inputs if f"{m}.{x}" not in have]
+                have.update(extra)
+    return extra
 
 
 def _parts(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:

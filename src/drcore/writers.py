@@ -2,7 +2,8 @@
 outputs a call wants (``slots``, from :func:`drcore.outputs.plan`), NaN where a quantity does not
 exist: a method's Dutch roll, eigenvector and warning bits (:func:`_mode`), its sensitivities,
 handling qualities and errors against exact, and the other modes. :func:`drcore.kernel._row`
-calls them for each aircraft.
+calls them for each aircraft, and :func:`drcore.kernel._derived` the sensitivities and each
+method's handling qualities.
 
 A compiled function called with a constant (a module's int, ``True``) is compiled again for
 that constant's literal type: the output indices and method numbers passed here are computed
@@ -24,14 +25,12 @@ from drcore.outputs import (
     EVALUABLE,
     EXACT,
     FULL,
-    HQ,
     HQ_OTHER,
     LAM,
     LAM2,
     OSCILLATORY,
     OTHER_COUPLED,
     OTHER_OK,
-    PART_HQ,
     PART_VECTOR,
     PER_S,
     PHI_BETA,
@@ -99,7 +98,6 @@ def _mode(
     p: Pair,
     flags: int,
     agreement: float,
-    req: np.ndarray,
     parts: int,
 ) -> Quantities:
     """Write one method's Dutch-roll result and its warning bits (``flags`` and its own; the
@@ -158,8 +156,6 @@ def _mode(
             ratio = NAN
     _put(out, zout, slots, base + PHI_BETA, i, ratio)
     _put(out, zout, slots, base + WARNINGS, i, float(bits))
-    if parts & PART_HQ:
-        _handling(out, zout, slots, base + HQ, i, req, q.damping_ratio, q.natural_frequency, ratio)
     for j in range(6):  # each component: re and im, and where wanted magnitude and phase
         k = base + VECTOR + 4 * j
         z = vec[j] if vok else complex(NAN, NAN)
@@ -229,11 +225,13 @@ def _handling(
 @njit(cache=True, error_model="numpy")
 def _handling_other(
     out: np.ndarray, zout: np.ndarray, slots: np.ndarray, i: int, hq: np.ndarray,
-    req: np.ndarray, r: Ratios, sol: exact.Exact,
+    req: np.ndarray, modes: np.ndarray,
 ) -> None:  # fmt: skip
     """Tables VII-VIII and the roll-spiral rule of the aircraft's requirement set (``req``
-    its row, ``hq`` its class, category, phase and set codes), from the exact solver's
-    modes."""
+    its row, ``hq`` its class, category, phase and set codes), from the exact solver's other
+    modes (``modes``: the roll and spiral roots' real parts in 1/s, and 1 where they are two
+    real roots, 2 where they are a coupled pair, the roll root's real part its, 0 where the
+    Dutch roll was not found; :func:`drcore.kernel._row` writes them)."""
     k: int = np.int64(HQ_OTHER)  # type: ignore[assignment]
     if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
         for j in range(19):
@@ -243,10 +241,10 @@ def _handling_other(
     _put(out, zout, slots, k + 1, i, float(hq[1]))
     _put(out, zout, slots, k + 2, i, float(hq[2]))
     _put(out, zout, slots, k + 18, i, float(hq[3]))
-    single = sol.dutch.ok and not sol.coupled
-    coupled = sol.dutch.ok and sol.coupled
+    single = modes[2] == 1.0
+    coupled = modes[2] == 2.0
     # The roll mode: its time constant, where it converges.
-    rs = sol.roll.real / r.ts if single else NAN
+    rs = modes[0] if single else NAN
     tau = -1.0 / rs if rs < 0.0 else NAN
     limits = handling.roll_maxima(req)
     _put(out, zout, slots, k + 3, i, handling.level_at_most(tau, limits) if single else NAN)
@@ -255,13 +253,13 @@ def _handling_other(
         _put(out, zout, slots, k + 5 + L, i, limits[L] if single else NAN)
     # The spiral: its time to double, where it diverges (a convergent one meets Level 1).
     limits = handling.spiral_minima(req)
-    level, t2 = handling.spiral_level(sol.spiral.real / r.ts if single else NAN, limits)
+    level, t2 = handling.spiral_level(modes[1] if single else NAN, limits)
     _put(out, zout, slots, k + 8, i, level)
     _put(out, zout, slots, k + 9, i, t2)
     for L in range(3):
         _put(out, zout, slots, k + 10 + L, i, limits[L] if single else NAN)
     # The coupled roll-spiral oscillation: its zeta omega_n, the damping rate.
-    zw = -sol.roll.real / r.ts if coupled else NAN
+    zw = -modes[0] if coupled else NAN
     limits = handling.roll_spiral_minima(req)
     _put(out, zout, slots, k + 13, i, handling.level_at_least(zw, limits) if coupled else NAN)
     _put(out, zout, slots, k + 14, i, zw)

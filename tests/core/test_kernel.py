@@ -1,10 +1,17 @@
 """The kernel's decisions do not turn on rounding: another machine's last bits (OpenBLAS's
 CPU-specific kernels in the LAPACK pass, a fused multiply-add in numba's code) change no
-boolean, mask or warning, and no float beyond 1e-12 relative."""
+boolean, mask or warning, and no float beyond 1e-12 relative. And its passes: the derived
+pass reads what the first wrote, whichever outputs a call names, and a first start compiles
+the first pass alone."""
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -108,3 +115,61 @@ def test_the_degenerate_fleet_takes_every_path() -> None:
         assert answer[m]["warn_non_oscillatory"].any(), m
     assert answer["exact"]["warn_roll_spiral_coupled"].any()
     assert answer["full"]["warn_roll_spiral_coupled"].any()
+
+
+@pytest.mark.parametrize(("fleet", "ixz"), FLEETS)
+def test_the_derived_pass_reads_what_the_first_wrote_whatever_is_named(
+    fleet: Callable[..., dict[str, np.ndarray]], ixz: bool
+) -> None:
+    """The handling qualities asked for alone (the derived pass then reads zeta, omega_n and
+    |phi/beta| that nobody named, which the plan has the first pass write) equal, bit for
+    bit and mask for mask, those of the whole answer, LAPACK's rows among them."""
+    cols = fleet(2000, seed=7, ixz=ixz)
+    whole = _answer(cols)
+    fields = ["hq_level", "handling_qualities"]
+    alone = drcore.evaluate_columns(cols, "imperial", METHODS, handling_qualities=HQ,
+                                    fields=fields)  # fmt: skip
+    named = {g: c for g, c in alone.items() if g != "errors"}
+    assert set(named) == {*METHODS, "handling_qualities"}
+    assert all(set(named[m]) == {"hq_level"} for m in METHODS)
+    assert set(named["handling_qualities"]) == {"roll_level", "spiral_level", "roll_spiral_level"}
+    for group, columns in named.items():
+        for key, got in columns.items():
+            want = whole[group][key]
+            where = f"{group}.{key}"
+            np.testing.assert_array_equal(np.ma.getmaskarray(got), np.ma.getmaskarray(want),
+                                          err_msg=where)  # fmt: skip
+            np.testing.assert_array_equal(np.ma.getdata(got), np.ma.getdata(want), err_msg=where)
+    levels = np.ma.compressed(named["exact"]["hq_level"])
+    assert {1, 2, 3} <= set(levels.tolist())  # the fleet reaches every Level
+
+
+_FIRST_START = """
+import json
+from drcore import kernel, lapack, writers
+from drcore.evaluate import warmup_small
+from drcore.physics import exact, handling
+warmup_small()
+compiled = {"kernel._derived": kernel._derived, "kernel._rows_parallel": kernel._rows_parallel,
+            "writers._sensitivities": writers._sensitivities,
+            "writers._handling": writers._handling,
+            "writers._handling_other": writers._handling_other,
+            "handling.dutch_roll_level": handling.dutch_roll_level,
+            "exact.identify": exact.identify, "lapack._matrices": lapack._matrices,
+            "kernel._row": kernel._row, "kernel._rows_serial": kernel._rows_serial}
+print(json.dumps({name: len(f.signatures) for name, f in compiled.items()}))
+"""
+
+
+def test_a_first_start_compiles_the_first_pass_alone(tmp_path: Path) -> None:
+    """What a service's readiness waits for (``warmup_small``, here with an empty cache)
+    compiles the first pass once and none of what runs only when a call needs it: the derived
+    pass and what it calls, LAPACK's second pass (exact's identification of its roots), the
+    parallel loop. (With a warm cache nothing is compiled, which would prove nothing.)"""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    done = subprocess.run([sys.executable, "-c", _FIRST_START], env=env, capture_output=True,
+                          text=True, check=True, timeout=900)  # fmt: skip
+    counts = json.loads(done.stdout.strip().splitlines()[-1])
+    assert counts.pop("kernel._row") == 1
+    assert counts.pop("kernel._rows_serial") == 1
+    assert counts == dict.fromkeys(counts, 0)

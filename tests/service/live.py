@@ -74,13 +74,14 @@ class LiveServer:
     def start(self, timeout: float = 30.0) -> LiveServer:
         """Start it and wait until every worker is ready (``/readyz``: the server listens, and
         answers ``/healthz``, before its kernel is loaded)."""
-        # What the server's readiness waits for, compiled here first (a load, with a warm cache)
-        # into the on-disk cache the server shares: the timeout then bounds the server's start,
-        # not a first compile (32.7 s to /readyz on an empty cache, 2026-12-18), which a test
-        # run alone on a fresh clone would otherwise meet.
-        from drcore.evaluate import warmup_small
+        # Everything the server compiles, compiled here first (a load, with a warm cache) into
+        # the on-disk cache the server shares: the timeout then bounds the server's start, not
+        # a first compile, which a test run alone on a fresh clone would otherwise meet; and a
+        # test's first request for handling qualities, sensitivities or a large batch does not
+        # wait for what the server compiles after it is ready.
+        import drcore
 
-        warmup_small()
+        drcore.warmup()
         command = [sys.executable, "-m", "service", "--host", "127.0.0.1", "--port"]
         command += [str(self.port), "--workers", str(self.workers)]
         self.proc = subprocess.Popen(
