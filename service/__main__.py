@@ -33,6 +33,7 @@ import uvicorn
 
 from service.config import Settings
 from service.logs import log_config
+from service.startup import compile_apart
 from service.supervisor import EXIT_STARTUP_FAILED, Supervisor, exit_quietly
 
 HTTP = "httptools"
@@ -98,6 +99,8 @@ def serve(config: uvicorn.Config, drain_s: float = 60.0) -> None:
             if status:
                 sys.exit(status)
             return
+        # The kernel compiles in a child on another core while this process imports the app.
+        compile_apart()
         config.load_app()
         server = uvicorn.Server(config)
         # uvicorn drains on SIGTERM, then re-raises the signal with the handler that was there

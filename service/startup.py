@@ -1,9 +1,10 @@
 """The numerical core's self-check at start-up, in a thread of its own.
 
 With an empty numba cache the first :func:`drcore.warmup` compiles the kernel (tens of seconds
-on a small machine); with a warm one it loads it (well under a second). The check compiles what
-single aircraft and small batches run (:func:`drcore.evaluate.warmup_small`); the parallel loop
-of large batches is compiled after it, in the same thread, while the service already answers.
+on a small machine); with a warm one it loads it (a few seconds). The check compiles what
+single aircraft and small batches run (:func:`drcore.evaluate.warmup_small`); the rest
+(handling qualities, sensitivities, LAPACK's second pass, the parallel loops of large batches,
+the yaw damper) is compiled after it, in the same thread, while the service already answers.
 
 Run in the lifespan itself, the check would keep the server from listening until it is done:
 no ``/healthz`` either, and an orchestrator would restart a process that is only compiling. So
@@ -11,20 +12,64 @@ the lifespan starts it here and returns at once: ``/healthz`` answers 200 from t
 moment, ``/readyz`` 503 (with ``Retry-After``) until the check has passed, and a ``POST`` that
 arrives meanwhile waits for it off the event loop (:class:`service.middleware.RequestMiddleware`)
 rather than compile on the loop and stall every other request behind it.
+
+The compile itself starts before that, in a child process (:func:`compile_apart`, which
+``python -m service`` calls before it imports the application): it fills numba's disk cache on
+another core while this process imports the web stack and starts listening, and the check,
+which waits for it first (:func:`wait_for_compile`), then loads the kernel from the cache. A
+thread of this process could not do the same, as numba's compile holds the GIL.
 """
 
 from __future__ import annotations
 
 import asyncio
+import atexit
 import contextlib
+import subprocess
+import sys
 import threading
 from collections.abc import Callable
 from concurrent.futures import Future
 
-__all__ = ["RETRY_AFTER_S", "SelfCheck"]
+__all__ = ["RETRY_AFTER_S", "SelfCheck", "compile_apart", "wait_for_compile"]
 
 RETRY_AFTER_S = 1
 """The ``Retry-After`` (seconds) of an answer refused while the core is not ready."""
+COMPILE_WAIT_S = 600.0
+"""How long the self-check waits for :func:`compile_apart`'s child before it compiles itself."""
+_COMPILE = "from drcore.evaluate import warmup_small; warmup_small()"
+_child: list[subprocess.Popen[bytes]] = []
+
+
+def compile_apart() -> None:
+    """Start compiling what readiness waits for (:func:`drcore.evaluate.warmup_small`) in a
+    child process with this one's environment (so its numba cache), to be waited for by
+    :func:`wait_for_compile`. Nothing where the child cannot start: the self-check compiles."""
+    try:
+        child = subprocess.Popen([sys.executable, "-c", _COMPILE], stdin=subprocess.DEVNULL,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    except OSError:
+        return
+    _child.append(child)
+    atexit.register(_stop, child)
+
+
+def wait_for_compile(timeout: float = COMPILE_WAIT_S) -> None:
+    """Wait for :func:`compile_apart`'s child, if there is one, up to ``timeout`` s (then stop
+    it). Whatever it did not compile, the caller's :func:`~drcore.evaluate.warmup_small`
+    compiles."""
+    while _child:
+        child = _child.pop()
+        try:
+            child.wait(timeout)
+        except subprocess.TimeoutExpired:
+            _stop(child)
+
+
+def _stop(child: subprocess.Popen[bytes]) -> None:
+    if child.poll() is None:
+        child.kill()
+        child.wait()
 
 
 class SelfCheck:

@@ -13,7 +13,7 @@ from service import schemas
 from service.errors import problem
 from service.openapi import problem_response
 from service.responses import JSONResponse, ProblemResponse, dumps
-from service.startup import RETRY_AFTER_S, SelfCheck
+from service.startup import RETRY_AFTER_S, SelfCheck, wait_for_compile
 
 __all__ = ["finish_warmup", "router", "self_check"]
 
@@ -26,9 +26,11 @@ _JET = drcore.examples()["jet-transport"]
 
 def self_check() -> bool:
     """Whether the numerical core is compiled (or loaded from its cache) and answers the paper's
-    jet transport as it should: a damped oscillatory exact root with finite parts. What a large
-    batch's parallel loop adds is compiled by :func:`finish_warmup`, after."""
+    jet transport as it should: a damped oscillatory exact root with finite parts. The rest
+    (handling qualities, sensitivities, LAPACK's second pass, the parallel loops, the yaw
+    damper) is compiled by :func:`finish_warmup`, after."""
     try:
+        wait_for_compile()
         warmup_small()
         z = drcore.evaluate(_JET, ["exact"])["methods"]["exact"]["eigenvalue"]
     except Exception:
@@ -37,7 +39,7 @@ def self_check() -> bool:
 
 
 def finish_warmup() -> None:
-    """The rest of :func:`drcore.warmup` (the parallel loop), once the service is ready."""
+    """The rest of :func:`drcore.warmup`, once the service is ready."""
     drcore.warmup()
 
 
