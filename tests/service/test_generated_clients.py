@@ -5,7 +5,8 @@ build without warnings and work against the real server.
   from the test environment because it pins httpx below the service's version); the typed
   client is imported and called for the single request, both batch forms, the sweep and a
   picture. It reads no ``image/svg+xml`` answer by itself: its documented
-  ``content_type_overrides`` option (:data:`GENERATOR_CONFIG`) reads the pictures as text.
+  ``content_type_overrides`` option (:data:`GENERATOR_CONFIG`, the committed configuration that
+  docs/http.md gives users) reads the pictures as text.
 - TypeScript: openapi-typescript's types, installed from the npm registry into a temporary
   directory, type-checked with ``tsc --strict`` together with a small program that uses them,
   which is then run by node against the server. Skipped, saying why, without npm or node.
@@ -34,8 +35,10 @@ from tests.service.live import ROOT, LiveServer
 SPEC = ROOT / "openapi" / "openapi.json"
 GENERATORS = Path(os.environ.get("DRCORE_GENERATORS", ROOT / ".venv-test" / "generators"))
 NPM_PACKAGES = ("openapi-typescript@7.13.0", "typescript@5.9.3")
-GENERATOR_CONFIG = "content_type_overrides:\n  image/svg+xml: text/plain\n"
-"""openapi-python-client's configuration (``--config``): SVG answers read as text."""
+GENERATOR_CONFIG = ROOT / "openapi" / "python-client.yaml"
+"""openapi-python-client's configuration (``--config``): SVG answers read as text, and the
+generated package formatted without the default hook's rewrites, so that all of it passes
+``mypy --strict``."""
 
 pytestmark = pytest.mark.slow
 
@@ -64,11 +67,9 @@ def python_client(tmp_path_factory: pytest.TempPathFactory) -> Any:
         "PYTHONPATH": str(GENERATORS),
         "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
     }
-    config = where / "config.yaml"
-    config.write_text(GENERATOR_CONFIG, encoding="utf-8")
     command = [sys.executable, "-m", "openapi_python_client", "generate", "--path", str(SPEC)]
     command += ["--meta", "none", "--output-path", str(where / "drcore_api")]
-    command += ["--config", str(config)]
+    command += ["--config", str(GENERATOR_CONFIG)]
     proc = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output
@@ -145,12 +146,12 @@ def test_every_operation_through_the_python_client_type_checks_and_answers(
     python_client: Any, live: LiveServer
 ) -> None:
     """``typed_clients/use_client.py`` calls every operation through the generated client:
-    ``mypy --strict`` passes on it without a ``type: ignore`` or a cast (the generated
-    package's own httpx glue, ``drcore_api.client``, is the generator's and not checked), and
-    its answers are drcore's."""
+    ``mypy --strict`` passes on it, and on the whole generated package it imports, without a
+    ``type: ignore``, a cast or a module left unchecked, and its answers are drcore's."""
     script = TYPED / "use_client.py"
     text = script.read_text()
     assert "type: ignore" not in text and "cast(" not in text
+    assert (TYPED / "mypy.ini").read_text().split() == ["[mypy]", "strict", "=", "True"]
     where = str(Path(python_client.__file__).parent.parent)
     env = {**os.environ, "MYPYPATH": where, "PYTHONPATH": where}
     check = [sys.executable, "-m", "mypy", "--config-file", str(TYPED / "mypy.ini")]
@@ -311,3 +312,10 @@ main(process.argv[2]);
         "zeta": drcore.evaluate(jet, ["exact"])["methods"]["exact"]["damping_ratio"],
         "drawn": True,
     }
+
+
+def test_the_docs_give_the_configuration_the_tests_generate_with() -> None:
+    """docs/http.md's command for the Python client names the committed configuration."""
+    doc = (ROOT / "docs" / "http.md").read_text()
+    command = "openapi-python-client generate --path openapi/openapi.json --config "
+    assert command + str(GENERATOR_CONFIG.relative_to(ROOT)) in doc
