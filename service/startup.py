@@ -1,7 +1,7 @@
 """The numerical core's self-check at start-up, in a thread of its own.
 
 With an empty numba cache the first :func:`drcore.warmup` compiles the kernel (tens of seconds
-on a small machine); with a warm one it loads it (a few seconds). The check compiles what
+on a small machine); with a warm one it loads it (well under a second). The check compiles what
 single aircraft and small batches run (:func:`drcore.evaluate.warmup_small`); the rest
 (handling qualities, sensitivities, LAPACK's second pass, the parallel loops of large batches,
 the yaw damper) is compiled after it, in the same thread, while the service already answers.
@@ -25,6 +25,8 @@ from __future__ import annotations
 import asyncio
 import atexit
 import contextlib
+import logging
+import os
 import subprocess
 import sys
 import threading
@@ -35,8 +37,10 @@ __all__ = ["RETRY_AFTER_S", "SelfCheck", "compile_apart", "wait_for_compile"]
 
 RETRY_AFTER_S = 1
 """The ``Retry-After`` (seconds) of an answer refused while the core is not ready."""
-COMPILE_WAIT_S = 600.0
-"""How long the self-check waits for :func:`compile_apart`'s child before it compiles itself."""
+COMPILE_WAIT_S = 300.0
+"""How long the self-check waits for :func:`compile_apart`'s child before it stops it and
+compiles itself (a first start takes some 11 s on a quiet 2-core machine, about 100 s on one
+loaded 8-11)."""
 _COMPILE = "from drcore.evaluate import warmup_small; warmup_small()"
 _child: list[subprocess.Popen[bytes]] = []
 
@@ -44,11 +48,14 @@ _child: list[subprocess.Popen[bytes]] = []
 def compile_apart() -> None:
     """Start compiling what readiness waits for (:func:`drcore.evaluate.warmup_small`) in a
     child process with this one's environment (so its numba cache), to be waited for by
-    :func:`wait_for_compile`. Nothing where the child cannot start: the self-check compiles."""
+    :func:`wait_for_compile`. Nothing on a single CPU (the child would only take turns with
+    this process) or where the child cannot start: the self-check then compiles."""
+    if len(os.sched_getaffinity(0)) < 2:
+        return
     try:
         child = subprocess.Popen([sys.executable, "-c", _COMPILE], stdin=subprocess.DEVNULL,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
-    except OSError:
+    except (OSError, ValueError, TypeError):  # no executable, or none usable
         return
     _child.append(child)
     atexit.register(_stop, child)
@@ -61,9 +68,17 @@ def wait_for_compile(timeout: float = COMPILE_WAIT_S) -> None:
     while _child:
         child = _child.pop()
         try:
-            child.wait(timeout)
+            status = child.wait(timeout)
         except subprocess.TimeoutExpired:
             _stop(child)
+            status = None
+        if status != 0:
+            why = f"exited with status {status}" if status is not None else "took too long"
+            logging.getLogger("service").warning(
+                "the kernel's compile in a child process %s; compiling it here",
+                why,
+                extra={"event": "compile_child_failed"},
+            )
 
 
 def _stop(child: subprocess.Popen[bytes]) -> None:

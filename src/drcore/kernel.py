@@ -1,4 +1,4 @@
-"""The one loop: every requested method for N aircraft, row by row, in parallel.
+"""The kernel: every requested method for N aircraft, row by row, in parallel, in passes.
 
 :func:`solve` runs the per-aircraft physics of :mod:`drcore.physics` over the input columns with
 numba's ``prange`` (every core by default; ``NUMBA_NUM_THREADS`` sets how many). One aircraft and
@@ -100,6 +100,7 @@ from drcore.outputs import PART_MODE as PART_MODE
 from drcore.outputs import PART_PLAUSIBLE as PART_PLAUSIBLE
 from drcore.outputs import PART_SENS_EXACT as PART_SENS_EXACT
 from drcore.outputs import PART_SENS_IMPROVED as PART_SENS_IMPROVED
+from drcore.outputs import PART_TABLE_VI as PART_TABLE_VI
 from drcore.outputs import PART_VECTOR as PART_VECTOR
 from drcore.outputs import PER_S as PER_S
 from drcore.outputs import PHI_BETA as PHI_BETA
@@ -378,7 +379,7 @@ def _derived(
         codes = hq[i] if hq.shape[0] > 1 else hq[0]
         req = _requirement(codes, reqs)
         for kind in range(len(METHOD_BITS)):
-            if methods & METHOD_BITS[kind] and parts & (PART_MODE << kind):
+            if methods & METHOD_BITS[kind] and parts & (PART_TABLE_VI << kind):
                 base = kind * _NM
                 zeta = out[slots[base + SIGMA + 3], i]
                 wn = out[slots[base + SIGMA + 2], i]
@@ -658,7 +659,8 @@ def _threads(n: int) -> Iterator[bool]:
 class Solution:
     """The kernel's answer for N aircraft.
 
-    Output ``OUTPUTS[k]`` is wanted where ``slots[k] >= 0``. The kernel wrote it into
+    Output ``OUTPUTS[k]`` is written where ``slots[k] >= 0`` (wanted, or read by the derived
+    pass: :class:`drcore.outputs.Plan`). The kernel wrote it into
     ``real[place[k]]`` (N floats) or, complex, into ``cplx[place[k]]`` (N complex), so that
     every column is a contiguous view. ``status`` is 0 for an aircraft that was evaluated and
     the code of its failed input check otherwise (its outputs are then unset). ``methods`` are
@@ -798,7 +800,8 @@ def solve(
 
 
 _ALL = np.empty(0, dtype=np.int64)
-"""No rows given to :func:`_rows_serial` or :func:`_rows_parallel`: every aircraft."""
+"""The rows of the first pass of :func:`_rows_serial` and :func:`_rows_parallel` (``w``
+None: every aircraft, and the rows unread)."""
 DERIVED = PART_HQ | PART_SENS_EXACT | PART_SENS_IMPROVED
 """The parts that :func:`_derived` makes."""
 _NO_MODES = np.empty((1, 3))

@@ -174,6 +174,8 @@ PART_VECTOR = 256
 handling qualities that use it, or the warnings, one of which says whether it exists)."""
 PART_PLAUSIBLE = 4096
 """The aircraft's plausibility is wanted (:data:`AIRCRAFT_OUTPUTS`)."""
+PART_TABLE_VI = 8192
+"""Shifted by the method's index: its handling qualities (Table VI) are wanted."""
 
 
 def offset(method: str) -> int:
@@ -186,7 +188,7 @@ class Plan:
     """Where the kernel puts the outputs a call wants (:func:`plan`).
 
     ``slots[k]`` is output ``OUTPUTS[k]``'s place in the order the caller wanted the outputs
-    (-1: not wanted).
+    (-1: not written), those the derived pass reads (:func:`_derived_inputs`) after them.
     ``place[k]`` is its row in the real buffer, or for a complex output (the ``.re`` of a pair:
     both parts) its row in the complex buffer (-1 for the ``.im``: written with its ``.re``).
     ``methods``: the methods' bits (1 << METHODS.index); ``parts``: the ``PART_*`` bits of the
@@ -285,7 +287,9 @@ qualities (``hq.``) and its sensitivities (``d.``)."""
 
 def _derived_inputs(methods: tuple[str, ...], names: Sequence[str]) -> list[str]:
     """The outputs that the derived pass reads for the wanted ``names`` and that they lack:
-    written (after the wanted ones) though not asked for."""
+    written (after the wanted ones) though not asked for. They are rows of the buffers the
+    answer's columns view (three per method with its handling qualities or sensitivities, at
+    most 12 of N floats each)."""
     have = set(names)
     extra: list[str] = []
     for m in methods:
@@ -316,6 +320,8 @@ def _parts(methods: tuple[str, ...], slots: NDArray[np.int64]) -> int:
         vector = block[VECTOR:_VECTOR_END], block[HQ:_HQ_END], block[[PHI_BETA, WARNINGS]]
         if any(part.any() for part in vector):
             parts |= PART_VECTOR << j
+        if block[HQ:_HQ_END].any():
+            parts |= PART_TABLE_VI << j
         if m == "exact":
             exact_wanted |= bool(block.any() or others)
         elif m in APPROXIMATIONS:

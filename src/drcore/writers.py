@@ -229,9 +229,9 @@ def _handling_other(
 ) -> None:  # fmt: skip
     """Tables VII-VIII and the roll-spiral rule of the aircraft's requirement set (``req``
     its row, ``hq`` its class, category, phase and set codes), from the exact solver's other
-    modes (``modes``: the roll and spiral roots' real parts in 1/s, and 1 where they are two
-    real roots, 2 where they are a coupled pair, the roll root's real part its, 0 where the
-    Dutch roll was not found; :func:`drcore.kernel._row` writes them)."""
+    modes as :func:`drcore.kernel._row` wrote them in ``modes``: the roll and spiral roots'
+    real parts in 1/s (for a coupled pair, the roll root is the pair's), then 1 where they are
+    two real roots, 2 where they are a coupled pair, 0 where the Dutch roll was not found."""
     k: int = np.int64(HQ_OTHER)  # type: ignore[assignment]
     if hq[0] < 0:  # not asked for this aircraft (a batch may mix)
         for j in range(19):

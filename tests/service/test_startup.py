@@ -36,3 +36,20 @@ def test_without_a_child_there_is_nothing_to_wait_for() -> None:
     t0 = time.monotonic()
     startup.wait_for_compile()
     assert time.monotonic() - t0 < 0.1
+
+
+def test_a_child_that_fails_is_logged(
+    monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    monkeypatch.setattr(startup, "_COMPILE", "raise SystemExit(3)")
+    startup.compile_apart()
+    with caplog.at_level("WARNING", logger="service"):
+        startup.wait_for_compile()
+    (record,) = [r for r in caplog.records if getattr(r, "event", "") == "compile_child_failed"]
+    assert "exited with status 3" in record.getMessage()
+
+
+def test_on_one_cpu_no_child_is_started(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(startup.os, "sched_getaffinity", lambda pid: {0})
+    startup.compile_apart()
+    assert startup._child == []
