@@ -378,8 +378,8 @@ def _derived(
     if parts & PART_HQ:
         codes = hq[i] if hq.shape[0] > 1 else hq[0]
         req = _requirement(codes, reqs)
-        for kind in range(len(METHOD_BITS)):
-            if methods & METHOD_BITS[kind] and parts & (PART_TABLE_VI << kind):
+        for kind in range(len(METHODS)):
+            if parts & (PART_TABLE_VI << kind):  # set only for a method of the call
                 base = kind * _NM
                 zeta = out[slots[base + SIGMA + 3], i]
                 wn = out[slots[base + SIGMA + 2], i]
@@ -396,10 +396,6 @@ def _derived(
             base = IMPROVED * _NM
             _sensitivities(out, zout, slots, base, i, raw[i], cond, r,
                            _stored(out, zout, slots, base, i))  # fmt: skip
-
-
-METHOD_BITS = tuple(1 << j for j in range(len(METHODS)))
-"""Each method's bit in ``methods`` (:data:`drcore.outputs.Plan`), by its index."""
 
 
 @njit(cache=True, error_model="numpy")

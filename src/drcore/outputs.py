@@ -295,8 +295,10 @@ def _derived_inputs(methods: tuple[str, ...], names: Sequence[str]) -> list[str]
     for m in methods:
         for group, inputs in _DERIVED_FROM.items():
             if any(name.startswith(f"{m}.{group}") for name in names):
-                extra += [f"{m}.{x}" for x in inputs if f"{m}.{x}" not in have]
-                have.update(extra)
+                for name in (f"{m}.{x}" for x in inputs):
+                    if name not in have:
+                        extra.append(name)
+                        have.add(name)
     return extra
 
 
